@@ -1,0 +1,269 @@
+"""Planar revolute 2-link arms: joint-space dynamics and task-space model (SPEC 1).
+
+Every arm of the suite has the form (SPEC 1, [TMDB] (184), [ZAS] section V)
+
+    D(q) q'' + C(q, q') q' + F q' + g(q) = tau + J(q)^T f_ext
+
+    D(q) = [[a1 + 2 a3 cos q2, a2 + a3 cos q2],
+            [a2 + a3 cos q2,   a2          ]]
+    C(q, q') = a3 sin q2 [[-q2', -(q1' + q2')],
+                          [ q1',   0        ]]
+    g(q) = (g1 sin q1 + g2 sin(q1 + q2), g2 sin(q1 + q2))
+    F = diag(f1, f2)
+
+so one parameter vector ``[a1, a2, a3, l1, l2, f1, f2, g1, g2]`` describes the
+paper arm of [TMDB] and the experimental arm of [ZAS].  Kernels take that vector.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+
+# indices into an arm parameter vector
+A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
+ARM_PARAMETER_COUNT = 9
+
+
+@kernel
+def inertia(arm, q):
+    """D(q) [kg m^2], SPEC 1."""
+    c2 = np.cos(q[1])
+    d = np.empty((2, 2))
+    d[0, 0] = arm[A1] + 2.0 * arm[A3] * c2
+    d[0, 1] = arm[A2] + arm[A3] * c2
+    d[1, 0] = d[0, 1]
+    d[1, 1] = arm[A2]
+    return d
+
+
+@kernel
+def inertia_dot(arm, q, qd):
+    """d/dt D(q) along q' [kg m^2 / s]."""
+    s2 = np.sin(q[1])
+    d = np.empty((2, 2))
+    d[0, 0] = -2.0 * arm[A3] * s2 * qd[1]
+    d[0, 1] = -arm[A3] * s2 * qd[1]
+    d[1, 0] = d[0, 1]
+    d[1, 1] = 0.0
+    return d
+
+
+@kernel
+def coriolis(arm, q, qd):
+    """C(q, q') of SPEC 1 (Christoffel-consistent: D' - 2C is skew-symmetric)."""
+    h = arm[A3] * np.sin(q[1])
+    c = np.empty((2, 2))
+    c[0, 0] = -h * qd[1]
+    c[0, 1] = -h * (qd[0] + qd[1])
+    c[1, 0] = h * qd[0]
+    c[1, 1] = 0.0
+    return c
+
+
+@kernel
+def gravity(arm, q):
+    """g(q) [N m]."""
+    s12 = np.sin(q[0] + q[1])
+    g = np.empty(2)
+    g[0] = arm[G1] * np.sin(q[0]) + arm[G2] * s12
+    g[1] = arm[G2] * s12
+    return g
+
+
+@kernel
+def bias_torque(arm, q, qd):
+    """C(q, q') q' + F q' + g(q) [N m]."""
+    c = coriolis(arm, q, qd)
+    g = gravity(arm, q)
+    b = np.empty(2)
+    b[0] = c[0, 0] * qd[0] + c[0, 1] * qd[1] + arm[F1] * qd[0] + g[0]
+    b[1] = c[1, 0] * qd[0] + c[1, 1] * qd[1] + arm[F2] * qd[1] + g[1]
+    return b
+
+
+@kernel
+def forward_kinematics(arm, q):
+    """End-effector position x(q) [m]."""
+    x = np.empty(2)
+    x[0] = arm[L1] * np.cos(q[0]) + arm[L2] * np.cos(q[0] + q[1])
+    x[1] = arm[L1] * np.sin(q[0]) + arm[L2] * np.sin(q[0] + q[1])
+    return x
+
+
+@kernel
+def jacobian(arm, q):
+    """J(q) = dx/dq [m]."""
+    s1, c1 = np.sin(q[0]), np.cos(q[0])
+    s12, c12 = np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
+    j = np.empty((2, 2))
+    j[0, 0] = -arm[L1] * s1 - arm[L2] * s12
+    j[0, 1] = -arm[L2] * s12
+    j[1, 0] = arm[L1] * c1 + arm[L2] * c12
+    j[1, 1] = arm[L2] * c12
+    return j
+
+
+@kernel
+def jacobian_dot(arm, q, qd):
+    """J'(q, q') = d/dt J along q' [m/s]."""
+    s1, c1 = np.sin(q[0]), np.cos(q[0])
+    s12, c12 = np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
+    w1 = qd[0]
+    w12 = qd[0] + qd[1]
+    j = np.empty((2, 2))
+    j[0, 0] = -arm[L1] * c1 * w1 - arm[L2] * c12 * w12
+    j[0, 1] = -arm[L2] * c12 * w12
+    j[1, 0] = -arm[L1] * s1 * w1 - arm[L2] * s12 * w12
+    j[1, 1] = -arm[L2] * s12 * w12
+    return j
+
+
+@kernel
+def inverse2(m):
+    """Inverse of a 2x2 matrix (callers check the determinant first)."""
+    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    inv = np.empty((2, 2))
+    inv[0, 0] = m[1, 1] / det
+    inv[0, 1] = -m[0, 1] / det
+    inv[1, 0] = -m[1, 0] / det
+    inv[1, 1] = m[0, 0] / det
+    return inv
+
+
+@kernel
+def joint_acceleration(arm, q, qd, tau, f_ext):
+    """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g), SPEC 1."""
+    d = inertia(arm, q)
+    j = jacobian(arm, q)
+    b = bias_torque(arm, q, qd)
+    r0 = tau[0] + j[0, 0] * f_ext[0] + j[1, 0] * f_ext[1] - b[0]
+    r1 = tau[1] + j[0, 1] * f_ext[0] + j[1, 1] * f_ext[1] - b[1]
+    det = d[0, 0] * d[1, 1] - d[0, 1] * d[1, 0]
+    qdd = np.empty(2)
+    qdd[0] = (d[1, 1] * r0 - d[0, 1] * r1) / det
+    qdd[1] = (-d[1, 0] * r0 + d[0, 0] * r1) / det
+    return qdd
+
+
+@kernel
+def task_space_model(arm, q, qd):
+    """Task-space model of SPEC 1: (Mx, Nx, Mx') at (q, q').
+
+    Mx  = J^-T D J^-1                            [kg]
+    Nx  = J^-T (C q' + F q' + g) - Mx J' q'      [N]
+    Mx' = d/dt Mx, exact by the product rule with d/dt J^-1 = -J^-1 J' J^-1.
+    Callers make sure J is regular (|sin q2| above the singularity margin).
+    """
+    d = inertia(arm, q)
+    dd = inertia_dot(arm, q, qd)
+    j = jacobian(arm, q)
+    jd = jacobian_dot(arm, q, qd)
+    ji = inverse2(j)
+    jit = ji.T.copy()
+    mx = jit @ d @ ji
+    b = bias_torque(arm, q, qd)
+    nx = jit @ b - mx @ (jd @ qd)
+    jid = -ji @ jd @ ji  # d/dt J^-1
+    mxd = jid.T @ d @ ji + jit @ dd @ ji + jit @ d @ jid
+    return mx, nx, mxd
+
+
+@kernel
+def task_inertia(arm, q):
+    """Mx = J^-T D J^-1 alone [kg] (the plant's force scaling needs no more)."""
+    ji = inverse2(jacobian(arm, q))
+    return ji.T @ inertia(arm, q) @ ji
+
+
+@kernel
+def inverse_kinematics(arm, x, elbow):
+    """Joint angles reaching x on the elbow branch sign(sin q2) = elbow.
+
+    Returns (q, ok); ok is False outside the reachable annulus.
+    """
+    l1, l2 = arm[L1], arm[L2]
+    r2 = x[0] * x[0] + x[1] * x[1]
+    c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    q = np.zeros(2)
+    if c2 < -1.0 or c2 > 1.0:
+        return q, False
+    s2 = elbow * np.sqrt(max(0.0, 1.0 - c2 * c2))
+    q[1] = np.arctan2(s2, c2)
+    q[0] = np.arctan2(x[1], x[0]) - np.arctan2(l2 * s2, l1 + l2 * c2)
+    return q, True
+
+
+@dataclass(frozen=True)
+class ArmModel:
+    """Parameters of one planar 2-link arm (SPEC 1); ``vector`` feeds the kernels."""
+
+    name: str
+    a1: float  # [kg m^2]
+    a2: float  # [kg m^2]
+    a3: float  # [kg m^2]
+    l1: float  # [m]
+    l2: float  # [m]
+    friction: tuple[float, float] = (0.0, 0.0)  # viscous, [N m s]
+    gravity: tuple[float, float] = (0.0, 0.0)  # g1, g2 [N m]
+    torque_bounds: tuple[float, float] | None = None  # [N m]
+    property_constants: dict = field(default_factory=dict)  # as printed by a paper
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array(
+            [self.a1, self.a2, self.a3, self.l1, self.l2, *self.friction, *self.gravity],
+            dtype=np.float64,
+        )
+
+    @property
+    def reach(self) -> float:
+        return self.l1 + self.l2
+
+    def replace(self, **changes) -> ArmModel:
+        from dataclasses import replace
+
+        return replace(self, **changes)
+
+
+def paper_arm(**changes) -> ArmModel:
+    """The master and slave of [TMDB] (184), read as SPEC 1a: p = (3.12, 0.75, 1.0), l = 1 m."""
+    arm = ArmModel("paper_arm", 3.12, 0.75, 1.0, 1.0, 1.0)
+    return arm.replace(**changes) if changes else arm
+
+
+def zas_arm(**changes) -> ArmModel:
+    """The direct-drive arm of [ZAS] section V (SPEC 1b), with its torque bounds."""
+    arm = ArmModel(
+        "zas_arm",
+        a1=2.351,  # D11 = a1 + 2 a3 cos q2 = 2.351 + 0.168 cos q2
+        a2=0.102,
+        a3=0.084,
+        l1=0.45,
+        l2=0.45,
+        friction=(2.288, 0.175),
+        gravity=(38.465, 1.825),
+        torque_bounds=(150.0, 15.0),
+        property_constants={
+            "d_m": 0.07,
+            "d_M": 2.5,
+            "k_c": 0.1422,
+            "gamma": (40.29, 1.83),
+            "f_m": 0.175,
+            "f_M": 2.288,
+        },
+    )
+    return arm.replace(**changes) if changes else arm
+
+
+ARMS = {"paper_arm": paper_arm, "zas_arm": zas_arm}
+
+
+def make_arm(name: str, **changes) -> ArmModel:
+    """Arm by name (``paper_arm``, ``zas_arm``); an unknown name lists the known ones."""
+    if name not in ARMS:
+        raise ValueError(f"unknown arm {name!r}; known arms: {sorted(ARMS)}")
+    return ARMS[name](**changes)

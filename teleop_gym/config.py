@@ -1,0 +1,112 @@
+"""Configuration: defaults, deep merge, YAML loading, validation with clear errors.
+
+A configuration is a nested dict.  User values are deep-merged over a defaults
+dict; every key must exist in the defaults (an unknown key fails with the keys
+allowed there) and keep the default's type (an int is accepted for a float, a
+list of numbers for a list of numbers; a default of ``None`` accepts a number,
+a list or ``None``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A configuration value or key is not allowed; the message names it."""
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """A YAML mapping from ``path`` (an empty file is an empty mapping)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {str(path)!r} does not exist")
+    with path.open() as handle:
+        data = yaml.safe_load(handle) or {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(
+            f"config file {str(path)!r} must hold a mapping, got {type(data).__name__}")
+    return dict(data)
+
+
+def _type_name(value) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, (int, float)):
+        return "number"
+    if isinstance(value, str):
+        return "string"
+    if isinstance(value, (list, tuple)):
+        return "list"
+    if isinstance(value, Mapping):
+        return "mapping"
+    if value is None:
+        return "null"
+    return type(value).__name__
+
+
+def _check_value(path: str, default, value):
+    expected = _type_name(default)
+    got = _type_name(value)
+    if default is None:
+        if got not in ("number", "list", "null", "string"):
+            raise ConfigError(
+                f"config key {path!r}: expected a number, a list or null, got {value!r}")
+        return copy.deepcopy(value)
+    if expected != got:
+        raise ConfigError(f"config key {path!r}: expected a {expected} (like {default!r}), "
+                          f"got {got} {value!r}")
+    if got == "number":
+        if not math.isfinite(value):
+            raise ConfigError(f"config key {path!r}: expected a finite number, got {value!r}")
+        return float(value) if isinstance(default, float) else value
+    if got == "list":
+        if default and all(_type_name(v) == "number" for v in default):
+            for v in value:
+                if _type_name(v) != "number" or not math.isfinite(v):
+                    raise ConfigError(
+                        f"config key {path!r}: expected finite numbers, got {value!r}")
+            if len(value) != len(default):
+                raise ConfigError(f"config key {path!r}: expected {len(default)} numbers, "
+                                  f"got {len(value)} ({value!r})")
+            return [float(v) for v in value]
+        return copy.deepcopy(list(value))
+    return copy.deepcopy(value)
+
+
+def merge(defaults: Mapping, override: Mapping | None, path: str = "") -> dict:
+    """Deep-merge ``override`` over ``defaults``, validating keys and types."""
+    result = copy.deepcopy(dict(defaults))
+    if override is None:
+        return result
+    if not isinstance(override, Mapping):
+        raise ConfigError(f"config {path or 'root'!r}: expected a mapping, got {override!r}")
+    for key, value in override.items():
+        where = f"{path}.{key}" if path else str(key)
+        if key not in defaults:
+            raise ConfigError(f"unknown config key {where!r}; allowed here: {sorted(defaults)}")
+        default = defaults[key]
+        if isinstance(default, Mapping) and default:
+            result[key] = merge(default, value, where)
+        else:
+            result[key] = _check_value(where, default, value)
+    return result
+
+
+def require(condition: bool, path: str, value, allowed: str) -> None:
+    """Raise ConfigError naming ``path`` and what is allowed unless ``condition``."""
+    if not condition:
+        raise ConfigError(f"config key {path!r} = {value!r} is not allowed: expected {allowed}")
+
+
+def get_path(config: Mapping, path: str):
+    node = config
+    for part in path.split("."):
+        node = node[part]
+    return node

@@ -1,0 +1,152 @@
+"""Closed contours given implicitly by f(p) = 0 (SPEC 3a).
+
+All shapes are one family, the superellipse about a centre c with half-axes a, b
+and exponent n >= 2:
+
+    f(p) = a b ( |dx / a|^n + |dy / b|^n - 1 ),   d = p - c          [m^2]
+
+n = 2 is the ellipse, a = b = r with n = 2 is the paper circle
+``f = px^2 + py^2 - r_o^2`` of [TMDB] (188) exactly, and n = 4 a rounded
+rectangle.  The factor a b keeps the circle's scaling, so the field parameters of
+the paper (``eps`` in m^3, ``mu`` in 1/m) mean the same for every shape.
+Kernels take the vector ``[cx, cy, a, b, n]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+
+CONTOUR_PARAMETER_COUNT = 5
+
+
+@kernel
+def contour_value(contour, p):
+    """f(p) [m^2]."""
+    a, b, n = contour[2], contour[3], contour[4]
+    u = abs((p[0] - contour[0]) / a)
+    v = abs((p[1] - contour[1]) / b)
+    return a * b * (u**n + v**n - 1.0)
+
+
+@kernel
+def contour_gradient(contour, p):
+    """grad f(p) [m]."""
+    a, b, n = contour[2], contour[3], contour[4]
+    dx = (p[0] - contour[0]) / a
+    dy = (p[1] - contour[1]) / b
+    g = np.empty(2)
+    g[0] = a * b * n * abs(dx) ** (n - 1.0) * np.sign(dx) / a
+    g[1] = a * b * n * abs(dy) ** (n - 1.0) * np.sign(dy) / b
+    return g
+
+
+@kernel
+def contour_hessian(contour, p):
+    """Hessian of f(p) [1] (diagonal for this family)."""
+    a, b, n = contour[2], contour[3], contour[4]
+    dx = (p[0] - contour[0]) / a
+    dy = (p[1] - contour[1]) / b
+    h = np.zeros((2, 2))
+    h[0, 0] = a * b * n * (n - 1.0) * abs(dx) ** (n - 2.0) / (a * a)
+    h[1, 1] = a * b * n * (n - 1.0) * abs(dy) ** (n - 2.0) / (b * b)
+    return h
+
+
+@kernel
+def closest_point(contour, p):
+    """A point of f = 0 near p, by Newton steps along grad f (exact for circles)."""
+    x = p.copy()
+    for _ in range(30):
+        f = contour_value(contour, x)
+        g = contour_gradient(contour, x)
+        g2 = g[0] * g[0] + g[1] * g[1]
+        if g2 < 1e-18:
+            break
+        step = f / g2
+        x[0] -= step * g[0]
+        x[1] -= step * g[1]
+        if abs(f) < 1e-14:
+            break
+    return x
+
+
+@kernel
+def contour_features(contour, p, direction):
+    """(signed distance [m], unit tangent along ``direction``, phase [rad]) at p.
+
+    The signed distance is positive outside (f > 0); the phase is the polar angle
+    of p about the centre.
+    """
+    x = closest_point(contour, p)
+    dist = np.sqrt((p[0] - x[0]) ** 2 + (p[1] - x[1]) ** 2)
+    if contour_value(contour, p) < 0.0:
+        dist = -dist
+    g = contour_gradient(contour, x)
+    norm = np.sqrt(g[0] * g[0] + g[1] * g[1]) + 1e-12
+    tangent = np.empty(2)
+    tangent[0] = -direction * g[1] / norm
+    tangent[1] = direction * g[0] / norm
+    phase = np.arctan2(p[1] - contour[1], p[0] - contour[0])
+    return dist, tangent, phase
+
+
+@dataclass(frozen=True)
+class Contour:
+    """A closed task contour (SPEC 3a): centre [m], half-axes [m], exponent."""
+
+    center: tuple[float, float] = (0.0, 0.0)
+    a: float = 1.0
+    b: float = 1.0
+    exponent: float = 2.0
+
+    def __post_init__(self):
+        for name in ("a", "b"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value <= 0:
+                raise ValueError(f"contour {name} must be a positive length [m], got {value!r}")
+        if not np.isfinite(self.exponent) or self.exponent < 2.0:
+            raise ValueError(
+                f"contour exponent must be >= 2 (f must be twice differentiable), "
+                f"got {self.exponent!r}"
+            )
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array([*self.center, self.a, self.b, self.exponent], dtype=np.float64)
+
+    def value(self, p) -> float:
+        return float(contour_value(self.vector, np.asarray(p, dtype=np.float64)))
+
+    def gradient(self, p) -> np.ndarray:
+        return contour_gradient(self.vector, np.asarray(p, dtype=np.float64))
+
+    def points(self, count: int = 400) -> np.ndarray:
+        """Points on the contour, for drawing: shape (count, 2)."""
+        s = np.linspace(0.0, 2.0 * np.pi, count)
+        e = 2.0 / self.exponent
+        x = self.center[0] + self.a * np.sign(np.cos(s)) * np.abs(np.cos(s)) ** e
+        y = self.center[1] + self.b * np.sign(np.sin(s)) * np.abs(np.sin(s)) ** e
+        return np.stack([x, y], axis=1)
+
+
+SHAPES = ("circle", "ellipse", "superellipse")
+
+
+def make_contour(shape: str = "circle", center=(0.0, 0.0), radius: float = 1.0,
+                 a: float | None = None, b: float | None = None,
+                 exponent: float = 4.0) -> Contour:
+    """Contour by shape name: ``circle`` (radius), ``ellipse`` (a, b),
+    ``superellipse`` (a, b, exponent; a rounded rectangle for exponent 4)."""
+    center = (float(center[0]), float(center[1]))
+    if shape == "circle":
+        return Contour(center, radius, radius, 2.0)
+    if shape == "ellipse":
+        return Contour(center, a if a is not None else radius, b if b is not None else radius, 2.0)
+    if shape == "superellipse":
+        return Contour(center, a if a is not None else radius, b if b is not None else radius,
+                       exponent)
+    raise ValueError(f"unknown contour shape {shape!r}; known shapes: {list(SHAPES)}")

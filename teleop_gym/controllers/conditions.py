@@ -1,0 +1,65 @@
+"""Property constants of an arm model and [ZAS]'s sufficient conditions (SPEC 6).
+
+[ZAS] bounds its model by constants: ``d_m I <= D(q) <= d_M I``,
+``||C(q, x) y|| <= k_c ||x|| ||y||``, ``|g_i(q)| <= gamma_i``,
+``f_m <= F_ii <= f_M``.  :func:`property_constants` computes them from the model
+(sampling q and unit vectors), beside the values a paper prints.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym.arms import ArmModel
+from teleop_gym.controllers.base import Condition
+
+
+def property_constants(arm: ArmModel, samples: int = 721) -> dict:
+    """d_m, d_M, k_c, gamma_i, f_m, f_M of ``arm`` computed from its model."""
+    q2 = np.linspace(0.0, 2.0 * np.pi, samples)
+    c2 = np.cos(q2)
+    d11, d12, d22 = arm.a1 + 2 * arm.a3 * c2, arm.a2 + arm.a3 * c2, np.full_like(c2, arm.a2)
+    mean = 0.5 * (d11 + d22)
+    radius = np.sqrt(0.25 * (d11 - d22) ** 2 + d12**2)
+    # C(q, x) y = a3 sin q2 (-x2 y1 - (x1 + x2) y2, x1 y1): largest over unit x, y at |sin q2| = 1
+    angle = np.linspace(0.0, 2.0 * np.pi, 361)
+    x1, x2 = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    y1, y2 = np.cos(angle)[None, :], np.sin(angle)[None, :]
+    norm = np.hypot(-x2 * y1 - (x1 + x2) * y2, x1 * y1)
+    return {
+        "d_m": float(np.min(mean - radius)),
+        "d_M": float(np.max(mean + radius)),
+        "k_c": float(abs(arm.a3) * norm.max()),
+        "gamma": (abs(arm.gravity[0]) + abs(arm.gravity[1]), abs(arm.gravity[1])),
+        "f_m": float(min(arm.friction)),
+        "f_M": float(max(arm.friction)),
+    }
+
+
+def spsd_conditions(arm: ArmModel, bounds1, bounds2, torque_bounds, max_velocity: float,
+                    max_acceleration: float) -> list[Condition]:
+    """Assumption 1, Assumption 2 and (9) of [ZAS], with computed and printed constants."""
+    found = []
+    sets = [("model", property_constants(arm))]
+    if arm.property_constants:
+        sets.append(("printed", arm.property_constants))
+    for label, k in sets:
+        for i in range(2):
+            t_i, g_i = torque_bounds[i], k["gamma"][i]
+            found.append(Condition(
+                f"Assumption 1, joint {i + 1} ({label} constants)", t_i > g_i,
+                f"T_{i + 1} = {t_i:g} > gamma_{i + 1} = {g_i:.4g}", "[ZAS] Assumption 1"))
+        limit = k["f_m"] / k["k_c"] if k["k_c"] > 0 else np.inf
+        found.append(Condition(
+            f"Assumption 2 ({label} constants)", max_velocity < limit,
+            f"B_dv = {max_velocity:g} < f_m / k_c = {k['f_m']:.4g} / {k['k_c']:.4g} = {limit:.4g}",
+            "[ZAS] Assumption 2"))
+        for i in range(2):
+            room = (torque_bounds[i] - k["d_M"] * max_acceleration - k["k_c"] * max_velocity**2
+                    - k["f_M"] * max_velocity - k["gamma"][i])
+            total = bounds1[i] + bounds2[i]
+            found.append(Condition(
+                f"(9), joint {i + 1} ({label} constants)", total < room,
+                f"M_1{i + 1} + M_2{i + 1} = {total:g} < T - d_M B_da - k_c B_dv^2 - f_M B_dv "
+                f"- gamma = {room:.4g}", "[ZAS] (9)"))
+    return found

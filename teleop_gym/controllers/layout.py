@@ -1,0 +1,37 @@
+"""Index layout of the arrays that controller kernels share with the loop.
+
+Python classes fill these arrays by name; kernels read them by index.  Nothing
+outside ``teleop_gym.controllers`` and ``teleop_gym.sim`` needs the numbers.
+"""
+
+# controller parameter vector
+P_KS, P_BETA, P_ALPHA1, P_ALPHA2, P_GAMMA = 0, 1, 2, 3, 4
+P_MASS, P_DAMPING, P_STIFFNESS, P_TARGET_INPUT, P_SUBSTEP = 5, 6, 7, 8, 9
+P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.assist
+P_SPSD = 20  # 16 entries: the SP-SD+ vector below
+P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
+PARAMETER_SIZE = 40
+
+# SP-SD+ vector (relative to its start)
+SP_FAMILY, SP_K1, SP_K2, SP_A, SP_B, SP_M1, SP_M2, SP_LINEAR, SP_TORQUE = (
+    0, 1, 3, 5, 7, 9, 11, 13, 14)
+SPSD_SIZE = 16
+
+# controller state vector
+S_TARGET = 0  # [xi_d (n), eta_d (n), lam_d (n)], n <= 4
+S_INT_E2, S_INT_SGN, S_E2_PREV, S_SGN_PREV, S_E2_0 = 12, 16, 20, 24, 28
+S_STARTED, S_FHAT, S_QC_MASTER, S_QC_SLAVE = 32, 33, 37, 39
+S_LIMITED, S_ELBOW_MASTER, S_ELBOW_SLAVE = 41, 42, 43
+STATE_SIZE = 44
+
+# controller output vector, written every tick
+O_TAU_MASTER, O_TAU_SLAVE, O_T1, O_T2 = 0, 2, 4, 6
+O_XI_D, O_XI_D_DOT, O_E11, O_E12, O_FHAT = 8, 10, 12, 14, 16
+O_STATUS, O_LIMITED = 20, 21
+OUTPUT_SIZE = 22
+
+# target_input values (UMIF)
+TARGET_PAPER, TARGET_ESTIMATED_FORCES = 0.0, 1.0
+
+# kinds of controller kernel
+KIND_MIF, KIND_UMIF, KIND_SPSD = 0, 1, 2

@@ -1,0 +1,122 @@
+"""MIF: coordination control with measurable forces, no model [TMDB] section 3 (SPEC 4).
+
+Measurement: task-space positions and velocities of both arms and the forces
+F_H, F_E (nothing else reaches the kernel).
+
+    x    = (xm, xm - xs),  x_d = (xi_d, 0),  e1 = x_d - x        (4), (5)
+    e2   = e1' + alpha2 e1                                         (24)
+    ubar = (ks + 1)[e2(t) - e2(t0) + alpha1 Int e2] + (beta1 + beta2) Int sgn(e2)   (34)
+    Tbar = ubar - Fbar,   Fbar = (F_H + F_E, -F_E)                 (26), (13)
+    T1 = Tbar_top + Tbar_bottom,  T2 = -Tbar_bottom                (9)-(13)
+
+The target system (20)-(23) is driven by the measured F_H + F_E.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+from teleop_gym.controllers.layout import (
+    O_E11,
+    O_E12,
+    O_FHAT,
+    O_T1,
+    O_T2,
+    O_XI_D,
+    O_XI_D_DOT,
+    P_ALPHA1,
+    P_ALPHA2,
+    P_BETA,
+    P_DAMPING,
+    P_FIELD,
+    P_GAMMA,
+    P_KS,
+    P_MASS,
+    P_STIFFNESS,
+    P_SUBSTEP,
+    S_E2_0,
+    S_INT_E2,
+    S_INT_SGN,
+    S_TARGET,
+)
+from teleop_gym.controllers.rise import update_integrals
+from teleop_gym.target import advance_target, target_velocity_acceleration
+
+
+@kernel
+def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out):
+    """One MIF tick: writes T1, T2 (held over the tick) and advances the target."""
+    field = params[P_FIELD:P_FIELD + 10]
+    gamma, mass = params[P_GAMMA], params[P_MASS]
+    damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
+    target = state[S_TARGET:S_TARGET + 6]
+    accel = (hand_force + environment_force) / mass
+    xi_dot, _ = target_velocity_acceleration(target, 2, accel, gamma, mass, damping, stiffness,
+                                             field)
+    e1 = np.empty(4)
+    e1_dot = np.empty(4)
+    for i in range(2):
+        e1[i] = target[i] - xm[i]
+        e1[2 + i] = xs[i] - xm[i]
+        e1_dot[i] = xi_dot[i] - xm_dot[i]
+        e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
+    e2 = e1_dot + params[P_ALPHA2] * e1
+    update_integrals(state, e2, 4, dt)
+    gain = params[P_KS] + 1.0
+    tbar = np.empty(4)
+    for i in range(4):
+        ubar = gain * (e2[i] - state[S_E2_0 + i] + params[P_ALPHA1] * state[S_INT_E2 + i])
+        ubar += params[P_BETA] * state[S_INT_SGN + i]
+        tbar[i] = ubar
+    for i in range(2):
+        tbar[i] -= hand_force[i] + environment_force[i]
+        tbar[2 + i] += environment_force[i]
+    for i in range(2):
+        out[O_T1 + i] = tbar[i] + tbar[2 + i]
+        out[O_T2 + i] = -tbar[2 + i]
+        out[O_XI_D + i] = target[i]
+        out[O_XI_D_DOT + i] = xi_dot[i]
+        out[O_E11 + i] = e1[i]
+        out[O_E12 + i] = e1[2 + i]
+    out[O_FHAT:O_FHAT + 4] = 0.0
+    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt,
+                   params[P_SUBSTEP])
+
+
+# -- the Python side -------------------------------------------------------------------
+from teleop_gym.controllers.base import (  # noqa: E402
+    Condition,
+    Controller,
+    positive_gains,
+    register,
+)
+from teleop_gym.controllers.layout import KIND_MIF  # noqa: E402
+
+
+@register
+class MIFController(Controller):
+    """MIF (34) with the target (20)-(23). Gains: ks, beta = beta1 + beta2, alpha1, alpha2."""
+
+    name = "mif"
+    kind = KIND_MIF
+    measures = ("xm", "xm_dot", "xs", "xs_dot", "F_H", "F_E")
+    default_gains = {"ks": 100.0, "beta": 100.0, "alpha1": 2.0, "alpha2": 2.0}
+
+    def validate(self) -> None:
+        positive_gains(self, self.default_gains)
+
+    def fill_parameters(self, params):
+        params[P_KS] = self.gains["ks"]
+        params[P_BETA] = self.gains["beta"]
+        params[P_ALPHA1] = self.gains["alpha1"]
+        params[P_ALPHA2] = self.gains["alpha2"]
+
+    def conditions(self, arms=()):
+        found = []
+        for key in ("alpha1", "alpha2"):
+            value = self.gains[key]
+            found.append(Condition(
+                f"{key} > 2", value > 2.0, f"{key} = {value:g}",
+                "[TMDB] Theorem 1 (the paper's own run uses 2)"))
+        return found

@@ -1,0 +1,281 @@
+"""SP-SD+: bounded output-feedback tracking [ZAS] section III (SPEC 6, 6a).
+
+Per arm, from joint positions alone (``qt = q - q_d``):
+
+    u     = -s2(K2 qt) - s1(K1 th) + D(q) q_d'' + C(q, q_d') q_d' + F q_d' + g(q)   (8a)
+    q_c'  = -A K1^-1 s1(K1 (q_c + B qt))                                            (8b)
+    th    = q_c + B qt                                                              (8c)
+    tau_i = T_i sat(u_i / T_i)
+
+S-K'01 is the same law with the tanh saturation family (``sigma = k tanh(s/k)``,
+``K_j = diag(k_j)``), so it is this code with ``family = sk01``.
+
+In the teleoperator (SPEC 6a) the MIF target (3b), driven by the measured
+F_H + F_E, gives xi_d, xi_d', xi_d''; inverse kinematics on each arm's elbow
+branch gives q_d, q_d', q_d'', limited in norm to B_dv and B_da; master and slave
+each track q_d with SP-SD+.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+from teleop_gym.arms import (
+    bias_torque,
+    forward_kinematics,
+    inertia,
+    inverse2,
+    inverse_kinematics,
+    jacobian,
+    jacobian_dot,
+)
+from teleop_gym.controllers.layout import (
+    O_E11,
+    O_E12,
+    O_FHAT,
+    O_LIMITED,
+    O_STATUS,
+    O_TAU_MASTER,
+    O_TAU_SLAVE,
+    O_XI_D,
+    O_XI_D_DOT,
+    P_DAMPING,
+    P_FIELD,
+    P_GAMMA,
+    P_MASS,
+    P_MAX_JOINT_ACCELERATION,
+    P_MAX_JOINT_VELOCITY,
+    P_SPSD,
+    P_STIFFNESS,
+    P_SUBSTEP,
+    S_ELBOW_MASTER,
+    S_ELBOW_SLAVE,
+    S_LIMITED,
+    S_QC_MASTER,
+    S_QC_SLAVE,
+    S_TARGET,
+    SP_A,
+    SP_B,
+    SP_FAMILY,
+    SP_K1,
+    SP_K2,
+    SP_LINEAR,
+    SP_M1,
+    SP_M2,
+    SP_TORQUE,
+    SPSD_SIZE,
+)
+from teleop_gym.controllers.saturation import saturation
+from teleop_gym.target import advance_target, target_velocity_acceleration
+
+FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
+STATUS_UNREACHABLE = 3.0  # the target left the arm's reachable annulus
+STATUS_SINGULAR = 1.0
+
+
+@kernel
+def filter_derivative(sp, qc, qt):
+    """q_c' of (8b) with qt held."""
+    family = int(sp[SP_FAMILY])
+    out = np.empty(2)
+    for i in range(2):
+        k1 = sp[SP_K1 + i]
+        m1 = sp[SP_M1 + i]
+        th = qc[i] + sp[SP_B + i] * qt[i]
+        out[i] = -sp[SP_A + i] / k1 * saturation(k1 * th, m1, sp[SP_LINEAR] * m1, family)
+    return out
+
+
+@kernel
+def advance_filter(sp, qc, qt, dt):
+    """Advance the filter state q_c in place over one tick (input held, RK4)."""
+    steps = max(1, int(np.ceil(dt / FILTER_SUBSTEP - 1e-9)))
+    h = dt / steps
+    for _ in range(steps):
+        k1 = filter_derivative(sp, qc, qt)
+        k2 = filter_derivative(sp, qc + 0.5 * h * k1, qt)
+        k3 = filter_derivative(sp, qc + 0.5 * h * k2, qt)
+        k4 = filter_derivative(sp, qc + h * k3, qt)
+        qc += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@kernel
+def spsd_torque(arm, sp, q, qc, q_des, qd_des, qdd_des):
+    """(tau, qt) of (8a)-(8c) with the actuator bound tau_i = T_i sat(u_i / T_i)."""
+    family = int(sp[SP_FAMILY])
+    qt = q - q_des
+    feedforward = inertia(arm, q) @ qdd_des + bias_torque(arm, q, qd_des)
+    # bias_torque(q, q_d') = C(q, q_d') q_d' + F q_d' + g(q), the terms of (8a)
+    tau = np.empty(2)
+    for i in range(2):
+        th = qc[i] + sp[SP_B + i] * qt[i]
+        m1, m2 = sp[SP_M1 + i], sp[SP_M2 + i]
+        u = -saturation(sp[SP_K2 + i] * qt[i], m2, sp[SP_LINEAR] * m2, family)
+        u -= saturation(sp[SP_K1 + i] * th, m1, sp[SP_LINEAR] * m1, family)
+        u += feedforward[i]
+        bound = sp[SP_TORQUE + i]
+        tau[i] = min(max(u, -bound), bound)
+    return tau, qt
+
+
+@kernel
+def limit_norm(v, bound):
+    """v scaled to norm <= bound; returns (v, limited)."""
+    norm = np.sqrt(v[0] * v[0] + v[1] * v[1])
+    if norm > bound:
+        return v * (bound / norm), True
+    return v, False
+
+
+@kernel
+def desired_joint_motion(arm, xi, xi_dot, xi_ddot, elbow, max_velocity, max_acceleration):
+    """q_d, q_d', q_d'' from the task-space target by inverse kinematics (SPEC 6a).
+
+    Returns (q_d, q_d', q_d'', status, limited).
+    """
+    q_des, reachable = inverse_kinematics(arm, xi, elbow)
+    zero = np.zeros(2)
+    if not reachable:
+        return q_des, zero, zero, STATUS_UNREACHABLE, False
+    j = jacobian(arm, q_des)
+    if abs(np.sin(q_des[1])) < 1e-3:
+        return q_des, zero, zero, STATUS_SINGULAR, False
+    ji = inverse2(j)
+    qd_des = ji @ xi_dot
+    qdd_des = ji @ (xi_ddot - jacobian_dot(arm, q_des, qd_des) @ qd_des)
+    qd_des, limited_v = limit_norm(qd_des, max_velocity)
+    qdd_des, limited_a = limit_norm(qdd_des, max_acceleration)
+    return q_des, qd_des, qdd_des, 0.0, limited_v or limited_a
+
+
+@kernel
+def spsd_teleop_control(params, state, arm_master, arm_slave, qm, qs, hand_force,
+                        environment_force, dt, out):
+    """One tick of SP-SD+ inside the teleoperator (SPEC 6a): joint torques of both arms."""
+    field = params[P_FIELD:P_FIELD + 10]
+    sp = params[P_SPSD:P_SPSD + SPSD_SIZE]
+    gamma, mass = params[P_GAMMA], params[P_MASS]
+    damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
+    target = state[S_TARGET:S_TARGET + 6]
+    accel = (hand_force + environment_force) / mass
+    xi_dot, xi_ddot = target_velocity_acceleration(target, 2, accel, gamma, mass, damping,
+                                                   stiffness, field)
+    xi = target[0:2].copy()
+    limited_any = False
+    for side in range(2):
+        arm = arm_master if side == 0 else arm_slave
+        q = qm if side == 0 else qs
+        elbow = state[S_ELBOW_MASTER] if side == 0 else state[S_ELBOW_SLAVE]
+        qc_index = S_QC_MASTER if side == 0 else S_QC_SLAVE
+        q_des, qd_des, qdd_des, status, limited = desired_joint_motion(
+            arm, xi, xi_dot, xi_ddot, elbow, params[P_MAX_JOINT_VELOCITY],
+            params[P_MAX_JOINT_ACCELERATION])
+        if status != 0.0:
+            out[O_STATUS] = status
+            return
+        limited_any = limited_any or limited
+        qc = state[qc_index:qc_index + 2]
+        tau, qt = spsd_torque(arm, sp, q, qc, q_des, qd_des, qdd_des)
+        advance_filter(sp, qc, qt, dt)
+        tau_index = O_TAU_MASTER if side == 0 else O_TAU_SLAVE
+        out[tau_index] = tau[0]
+        out[tau_index + 1] = tau[1]
+    if limited_any:
+        state[S_LIMITED] += 1.0
+    out[O_LIMITED] = 1.0 if limited_any else 0.0
+    xm = forward_kinematics(arm_master, qm)
+    xs = forward_kinematics(arm_slave, qs)
+    for i in range(2):
+        out[O_XI_D + i] = xi[i]
+        out[O_XI_D_DOT + i] = xi_dot[i]
+        out[O_E11 + i] = xi[i] - xm[i]
+        out[O_E12 + i] = xs[i] - xm[i]
+    out[O_FHAT:O_FHAT + 4] = 0.0
+    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt,
+                   params[P_SUBSTEP])
+
+
+# -- the Python side -------------------------------------------------------------------
+from teleop_gym.controllers.base import Controller, positive_gains, register  # noqa: E402
+from teleop_gym.controllers.layout import KIND_SPSD  # noqa: E402
+from teleop_gym.controllers.saturation import FAMILIES  # noqa: E402
+
+PAIR_GAINS = ("K1", "K2", "A", "B", "bounds1", "bounds2", "torque_bounds", "arm_friction")
+
+
+@register
+class SPSDController(Controller):
+    """SP-SD+ (8a)-(8c) of [ZAS] (``family: spsd``) or S-K'01 (``family: sk01``).
+
+    Per-joint pairs: ``K1`` [N m s], ``K2`` [N m], ``A``, ``B`` [1/s], saturation
+    bounds ``bounds1`` (M_1i), ``bounds2`` (M_2i) [N m], ``torque_bounds`` T_i
+    [N m]; ``linear_ratio`` L/M; the joint-space limits ``max_joint_velocity``
+    (B_dv) [rad/s] and ``max_joint_acceleration`` (B_da) [rad/s^2] of SPEC 6a; the
+    arms' viscous friction ``arm_friction`` [N m s] that Assumption 2 needs.
+    For S-K'01 the bounds are the k_ji and K_j = diag(k_ji) (SPEC 6).
+    """
+
+    name = "spsd"
+    kind = KIND_SPSD
+    measures = ("qm", "qs", "F_H + F_E (target only)")
+    default_gains = {
+        "family": "spsd",
+        "K1": [40.0, 15.0],
+        "K2": [400.0, 150.0],
+        "A": [150.0, 150.0],
+        "B": [10.0, 15.0],
+        "bounds1": [12.0, 12.0],
+        "bounds2": [12.0, 12.0],
+        "linear_ratio": 0.9,
+        "torque_bounds": [40.0, 40.0],
+        "max_joint_velocity": 0.28,
+        "max_joint_acceleration": 2.0,
+        "arm_friction": [0.5, 0.5],
+    }
+
+    def validate(self) -> None:
+        if self.gains["family"] not in FAMILIES:
+            raise ValueError(f"gains.spsd.family = {self.gains['family']!r}; "
+                             f"allowed: {sorted(FAMILIES)}")
+        for key in PAIR_GAINS:
+            value = np.asarray(self.gains[key], dtype=float)
+            if value.shape != (2,):
+                raise ValueError(f"gains.spsd.{key} = {self.gains[key]!r}: expected two values, "
+                                 "one per joint")
+        positive_gains(self, ("K1", "K2", "A", "B", "bounds1", "bounds2", "torque_bounds",
+                              "max_joint_velocity", "max_joint_acceleration"))
+        ratio = self.gains["linear_ratio"]
+        if not 0.0 < ratio < 1.0:
+            raise ValueError(f"gains.spsd.linear_ratio = {ratio!r}: expected 0 < L/M < 1")
+        if np.any(np.asarray(self.gains["arm_friction"], dtype=float) < 0):
+            raise ValueError(f"gains.spsd.arm_friction = {self.gains['arm_friction']!r}: "
+                             "expected values >= 0 [N m s]")
+
+    def spsd_vector(self) -> np.ndarray:
+        g = self.gains
+        sp = np.zeros(SPSD_SIZE)
+        sp[SP_FAMILY] = FAMILIES[g["family"]]
+        for index, key in ((SP_K1, "K1"), (SP_K2, "K2"), (SP_A, "A"), (SP_B, "B"),
+                           (SP_M1, "bounds1"), (SP_M2, "bounds2"), (SP_TORQUE, "torque_bounds")):
+            sp[index:index + 2] = g[key]
+        sp[SP_LINEAR] = g["linear_ratio"]
+        if g["family"] == "sk01":  # sigma = k tanh(s / k) with K_j = diag(k_j), SPEC 6
+            sp[SP_K1:SP_K1 + 2] = g["bounds1"]
+            sp[SP_K2:SP_K2 + 2] = g["bounds2"]
+        return sp
+
+    def fill_parameters(self, params):
+        params[P_SPSD:P_SPSD + SPSD_SIZE] = self.spsd_vector()
+        params[P_MAX_JOINT_VELOCITY] = self.gains["max_joint_velocity"]
+        params[P_MAX_JOINT_ACCELERATION] = self.gains["max_joint_acceleration"]
+
+    def conditions(self, arms=()):
+        from teleop_gym.controllers.conditions import spsd_conditions
+
+        found = []
+        for arm in arms:
+            found += spsd_conditions(arm, self.gains["bounds1"], self.gains["bounds2"],
+                                     self.gains["torque_bounds"], self.gains["max_joint_velocity"],
+                                     self.gains["max_joint_acceleration"])
+        return found

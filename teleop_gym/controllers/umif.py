@@ -1,0 +1,153 @@
+"""UMIF: exact model, unmeasured forces [TMDB] section 4 (SPEC 5, 5a).
+
+Measurement: joint positions and velocities of both arms (task-space positions
+and velocities follow from them and the model); no force reaches the kernel.
+
+    x    = (xm, xm - xs + xi2),   e1 = xi_d - x                        (40), (41)
+    e2   = Mbar (e1' + alpha e1)                                       (44)
+    Fhat = -(ks + 1)[e2(t) - e2(t0) + Int e2] - (beta1 + beta2) Int sgn(e2)   (61)
+    Tbar1 = Mbar' e1' + alpha Mbar' e1 + alpha Mbar e1'                (57)
+    Tbar  = Tbar1 + Mbar (xi_d'' - (0, xi2'')) + Nbar - Fhat           (54), SPEC 5a
+
+so that ``e2' = Fhat - Fbar``: the observer output Fhat converges to Fbar.
+With the paper target (3c), (49)-(50), ``xi_d'' - (0, xi2'') = (xi1'', 0)`` and
+the law is (54) term by term; with force reflection (5a) the master's target is
+driven by ``Fhat_top`` (the estimated F_H + F_E) and ``xi2 = 0``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+from teleop_gym.arms import forward_kinematics, jacobian
+from teleop_gym.controllers.layout import (
+    O_E11,
+    O_E12,
+    O_FHAT,
+    O_T1,
+    O_T2,
+    O_XI_D,
+    O_XI_D_DOT,
+    P_ALPHA1,
+    P_BETA,
+    P_DAMPING,
+    P_FIELD,
+    P_GAMMA,
+    P_KS,
+    P_MASS,
+    P_STIFFNESS,
+    P_SUBSTEP,
+    P_TARGET_INPUT,
+    S_E2_0,
+    S_FHAT,
+    S_INT_E2,
+    S_INT_SGN,
+    S_TARGET,
+    TARGET_PAPER,
+)
+from teleop_gym.controllers.rise import update_integrals
+from teleop_gym.plant import coupled_model
+from teleop_gym.target import advance_target, target_velocity_acceleration
+
+
+@kernel
+def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out):
+    """One UMIF tick: writes T1, T2 and Fhat, and advances the target."""
+    field = params[P_FIELD:P_FIELD + 10]
+    gamma, mass = params[P_GAMMA], params[P_MASS]
+    damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
+    paper_target = params[P_TARGET_INPUT] == TARGET_PAPER
+    n = 4 if paper_target else 2
+    target = state[S_TARGET:S_TARGET + 3 * n]
+
+    xm = forward_kinematics(arm_master, qm)
+    xs = forward_kinematics(arm_slave, qs)
+    xm_dot = jacobian(arm_master, qm) @ qm_dot
+    xs_dot = jacobian(arm_slave, qs) @ qs_dot
+    mbar, mbar_dot, nbar = coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot)
+
+    zero_accel = np.zeros(n)
+    xi_dot, _ = target_velocity_acceleration(target, n, zero_accel, gamma, mass, damping,
+                                             stiffness, field)
+    e1 = np.empty(4)
+    e1_dot = np.empty(4)
+    for i in range(2):
+        e1[i] = target[i] - xm[i]
+        e1[2 + i] = xs[i] - xm[i]  # xi2 - (xm - xs + xi2)
+        e1_dot[i] = xi_dot[i] - xm_dot[i]
+        e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
+    alpha = params[P_ALPHA1]
+    e2 = mbar @ (e1_dot + alpha * e1)
+    update_integrals(state, e2, 4, dt)
+    gain = params[P_KS] + 1.0
+    fhat = np.empty(4)
+    for i in range(4):
+        fhat[i] = -gain * (e2[i] - state[S_E2_0 + i] + state[S_INT_E2 + i])
+        fhat[i] -= params[P_BETA] * state[S_INT_SGN + i]
+
+    if paper_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
+        accel = np.linalg.solve(mbar, fhat)
+    else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
+        accel = fhat[0:2] / mass
+    _, xi_ddot = target_velocity_acceleration(target, n, accel, gamma, mass, damping,
+                                              stiffness, field)
+    reference = np.zeros(4)  # xi_d'' - (0, xi2'')
+    reference[0:2] = xi_ddot[0:2]
+    tbar1 = mbar_dot @ e1_dot + alpha * (mbar_dot @ e1) + alpha * (mbar @ e1_dot)
+    tbar = tbar1 + mbar @ reference + nbar - fhat
+    for i in range(2):
+        out[O_T1 + i] = tbar[i] + tbar[2 + i]
+        out[O_T2 + i] = -tbar[2 + i]
+        out[O_XI_D + i] = target[i]
+        out[O_XI_D_DOT + i] = xi_dot[i]
+        out[O_E11 + i] = e1[i]
+        out[O_E12 + i] = e1[2 + i]
+    for i in range(4):
+        out[O_FHAT + i] = fhat[i]
+        state[S_FHAT + i] = fhat[i]
+    advance_target(target, n, accel, gamma, mass, damping, stiffness, field, dt,
+                   params[P_SUBSTEP])
+
+
+# -- the Python side -------------------------------------------------------------------
+from teleop_gym.controllers.base import Controller, positive_gains, register  # noqa: E402
+from teleop_gym.controllers.layout import KIND_UMIF, TARGET_ESTIMATED_FORCES  # noqa: E402
+
+TARGET_INPUTS = {"paper": TARGET_PAPER, "estimated_forces": TARGET_ESTIMATED_FORCES}
+
+
+@register
+class UMIFController(Controller):
+    """UMIF (54), (57), (61). Gains: ks, beta, alpha; ``target_input`` is ``paper``
+    (target (48)-(50)) or ``estimated_forces`` (SPEC 5a); ``paper_force_scaling``
+    makes the plant receive (190)'s scaled forces."""
+
+    name = "umif"
+    kind = KIND_UMIF
+    measures = ("qm", "qm_dot", "qs", "qs_dot", "model")
+    default_gains = {"ks": 100.0, "beta": 100.0, "alpha": 1.0, "target_input": "paper",
+                     "paper_force_scaling": False}
+
+    @property
+    def target_dimension(self) -> int:
+        return 4 if self.gains["target_input"] == "paper" else 2
+
+    def validate(self) -> None:
+        positive_gains(self, ("ks", "beta", "alpha"))
+        if self.gains["target_input"] not in TARGET_INPUTS:
+            raise ValueError(f"gains.umif.target_input = {self.gains['target_input']!r}; "
+                             f"allowed: {sorted(TARGET_INPUTS)}")
+        if not isinstance(self.gains["paper_force_scaling"], bool):
+            raise ValueError("gains.umif.paper_force_scaling must be true or false, got "
+                             f"{self.gains['paper_force_scaling']!r}")
+
+    @property
+    def force_scaling(self) -> float:
+        return self.target.mass if self.gains["paper_force_scaling"] else 0.0
+
+    def fill_parameters(self, params):
+        params[P_KS] = self.gains["ks"]
+        params[P_BETA] = self.gains["beta"]
+        params[P_ALPHA1] = self.gains["alpha"]
+        params[P_TARGET_INPUT] = TARGET_INPUTS[self.gains["target_input"]]

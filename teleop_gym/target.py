@@ -1,0 +1,70 @@
+"""Target systems of [TMDB] (SPEC 3b, 3c, 5a), advanced over one control tick.
+
+Both target systems have the form, with xi_d, eta_d, lam_d in R^n (n = 2 or 4):
+
+    xi_d'  = gamma (phi(xi_d[0:2]), 0) + eta_d                  (20), (48)
+    eta_d' = a - (B_T eta_d + K_T lam_d) / M_T                  (21)-(23), (49)-(50)
+    lam_d' = eta_d
+
+with ``a`` the input acceleration held over the tick:
+
+- MIF (3b), n = 2: ``a = (F_H + F_E) / M_T``                     (21)
+- UMIF, paper target (3c), n = 4: ``a = Mbar^-1 Fhat``   (49), as (Mbar M_T^-1)^-1 = M_T Mbar^-1
+- UMIF with force reflection (5a), n = 2: ``a = Fhat_top / M_T``
+
+The field is stiff (radial rate 2400 1/s for the paper circle, SPEC 3a), so the
+tick is cut into RK4 sub-steps of at most ``max_substep`` (default 0.1 ms).
+``M_T, B_T, K_T`` are isotropic (scalar times identity) [choice].
+The state array is ``[xi_d (n), eta_d (n), lam_d (n)]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym._jit import kernel
+from teleop_gym.assist import velocity_field, velocity_field_jacobian
+
+
+@kernel
+def target_derivative(state, n, accel, gamma, mass, damping, stiffness, field):
+    """d/dt [xi_d, eta_d, lam_d] (see the module docstring)."""
+    out = np.empty(3 * n)
+    for i in range(n):
+        eta = state[n + i]
+        out[i] = eta
+        out[n + i] = accel[i] - (damping * eta + stiffness * state[2 * n + i]) / mass
+        out[2 * n + i] = eta
+    if gamma != 0.0:
+        phi = velocity_field(field, state[0:2])
+        out[0] += gamma * phi[0]
+        out[1] += gamma * phi[1]
+    return out
+
+
+@kernel
+def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep):
+    """Advance the target state in place over ``dt`` by RK4 sub-steps <= max_substep."""
+    steps = max(1, int(np.ceil(dt / max_substep - 1e-9)))
+    h = dt / steps
+    for _ in range(steps):
+        k1 = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
+        k2 = target_derivative(state + 0.5 * h * k1, n, accel, gamma, mass, damping, stiffness,
+                               field)
+        k3 = target_derivative(state + 0.5 * h * k2, n, accel, gamma, mass, damping, stiffness,
+                               field)
+        k4 = target_derivative(state + h * k3, n, accel, gamma, mass, damping, stiffness, field)
+        state += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@kernel
+def target_velocity_acceleration(state, n, accel, gamma, mass, damping, stiffness, field):
+    """(xi_d', xi_d'') of the target at its current state (xi_d'' exact, SPEC 3a)."""
+    d = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
+    velocity = d[0:n].copy()
+    acceleration = d[n:2 * n].copy()  # eta_d'
+    if gamma != 0.0:
+        jac = velocity_field_jacobian(field, state[0:2])
+        for i in range(2):
+            acceleration[i] += gamma * (jac[i, 0] * velocity[0] + jac[i, 1] * velocity[1])
+    return velocity, acceleration
