@@ -1,16 +1,59 @@
 """One place that decides how kernels are compiled.
 
 Every per-tick kernel of the suite is decorated with :func:`kernel`: numba's
-``njit(cache=True)`` (compiled once, cached on disk).  With ``NUMBA_DISABLE_JIT=1``
-numba itself turns the decorator into a no-op and the same code runs as Python,
-which the test suite also passes with.
+``njit(cache=True)``, compiled once and cached on disk.  With
+``NUMBA_DISABLE_JIT=1`` numba turns the decorator into a no-op and the same code
+runs as Python, which the test suite also passes with.
+
+Numba checks a cached kernel against its own source file only, so a kernel that
+calls a changed kernel in another file would load stale machine code.  The cache
+therefore lives in a folder named by a hash of the whole package's source
+(unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
+from contextlib import contextmanager
+from pathlib import Path
+
+import numba
 from numba import njit
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def _source_hash() -> str:
+    digest = hashlib.sha1()
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        digest.update(path.relative_to(_PACKAGE).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _cache_root() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "teleop_gym" / f"numba-{numba.__version__}-{_source_hash()}"
+
+
+_CACHE_DIR = None if os.environ.get("NUMBA_CACHE_DIR") else str(_cache_root())
+
+
+@contextmanager
+def _cache_location():
+    if _CACHE_DIR is None:
+        yield
+        return
+    previous = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = _CACHE_DIR
+    try:
+        yield
+    finally:
+        numba.config.CACHE_DIR = previous
 
 
 def kernel(function):
     """Compile ``function`` as a cached, no-Python numba kernel."""
-    return njit(cache=True, fastmath=False)(function)
+    with _cache_location():
+        return njit(cache=True)(function)

@@ -31,7 +31,8 @@ def load_yaml(path: str | os.PathLike) -> dict:
         data = yaml.safe_load(handle) or {}
     if not isinstance(data, Mapping):
         raise ConfigError(
-            f"config file {str(path)!r} must hold a mapping, got {type(data).__name__}")
+            f"config file {str(path)!r} must hold a mapping, got {type(data).__name__}"
+        )
     return dict(data)
 
 
@@ -57,11 +58,13 @@ def _check_value(path: str, default, value):
     if default is None:
         if got not in ("number", "list", "null", "string"):
             raise ConfigError(
-                f"config key {path!r}: expected a number, a list or null, got {value!r}")
+                f"config key {path!r}: expected a number, a list or null, got {value!r}"
+            )
         return copy.deepcopy(value)
     if expected != got:
-        raise ConfigError(f"config key {path!r}: expected a {expected} (like {default!r}), "
-                          f"got {got} {value!r}")
+        raise ConfigError(
+            f"config key {path!r}: expected a {expected} (like {default!r}), got {got} {value!r}"
+        )
     if got == "number":
         if not math.isfinite(value):
             raise ConfigError(f"config key {path!r}: expected a finite number, got {value!r}")
@@ -71,10 +74,13 @@ def _check_value(path: str, default, value):
             for v in value:
                 if _type_name(v) != "number" or not math.isfinite(v):
                     raise ConfigError(
-                        f"config key {path!r}: expected finite numbers, got {value!r}")
+                        f"config key {path!r}: expected finite numbers, got {value!r}"
+                    )
             if len(value) != len(default):
-                raise ConfigError(f"config key {path!r}: expected {len(default)} numbers, "
-                                  f"got {len(value)} ({value!r})")
+                raise ConfigError(
+                    f"config key {path!r}: expected {len(default)} numbers, "
+                    f"got {len(value)} ({value!r})"
+                )
             return [float(v) for v in value]
         return copy.deepcopy(list(value))
     return copy.deepcopy(value)

@@ -136,9 +136,14 @@ class Contour:
 SHAPES = ("circle", "ellipse", "superellipse")
 
 
-def make_contour(shape: str = "circle", center=(0.0, 0.0), radius: float = 1.0,
-                 a: float | None = None, b: float | None = None,
-                 exponent: float = 4.0) -> Contour:
+def make_contour(
+    shape: str = "circle",
+    center=(0.0, 0.0),
+    radius: float = 1.0,
+    a: float | None = None,
+    b: float | None = None,
+    exponent: float = 4.0,
+) -> Contour:
     """Contour by shape name: ``circle`` (radius), ``ellipse`` (a, b),
     ``superellipse`` (a, b, exponent; a rounded rectangle for exponent 4)."""
     center = (float(center[0]), float(center[1]))
@@ -147,6 +152,7 @@ def make_contour(shape: str = "circle", center=(0.0, 0.0), radius: float = 1.0,
     if shape == "ellipse":
         return Contour(center, a if a is not None else radius, b if b is not None else radius, 2.0)
     if shape == "superellipse":
-        return Contour(center, a if a is not None else radius, b if b is not None else radius,
-                       exponent)
+        return Contour(
+            center, a if a is not None else radius, b if b is not None else radius, exponent
+        )
     raise ValueError(f"unknown contour shape {shape!r}; known shapes: {list(SHAPES)}")

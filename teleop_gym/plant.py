@@ -75,11 +75,13 @@ def received_forces(y, t, arm_master, arm_slave, hand, environment, force_scalin
 
 
 @kernel
-def plant_derivative(y, t, arm_master, arm_slave, tau_master, tau_slave, hand, environment,
-                     force_scaling):
+def plant_derivative(
+    y, t, arm_master, arm_slave, tau_master, tau_slave, hand, environment, force_scaling
+):
     """y' for y = [qm, qm', qs, qs'] (SPEC 1, 2)."""
-    _, _, f_master, f_slave = received_forces(y, t, arm_master, arm_slave, hand, environment,
-                                              force_scaling)
+    _, _, f_master, f_slave = received_forces(
+        y, t, arm_master, arm_slave, hand, environment, force_scaling
+    )
     out = np.empty(8)
     out[0:2] = y[2:4]
     out[2:4] = joint_acceleration(arm_master, y[0:2], y[2:4], tau_master, f_master)
@@ -89,8 +91,19 @@ def plant_derivative(y, t, arm_master, arm_slave, tau_master, tau_slave, hand, e
 
 
 @kernel
-def plant_step(y, t, dt, substeps, arm_master, arm_slave, tau_master, tau_slave, hand,
-               environment, force_scaling):
+def plant_step(
+    y,
+    t,
+    dt,
+    substeps,
+    arm_master,
+    arm_slave,
+    tau_master,
+    tau_slave,
+    hand,
+    environment,
+    force_scaling,
+):
     """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold)."""
     h = dt / substeps
     z = y.copy()

@@ -36,6 +36,8 @@ from teleop_gym.controllers.layout import (
     O_XI_D,
     O_XI_D_DOT,
     OUTPUT_SIZE,
+    S_ELBOW_MASTER,
+    S_ELBOW_SLAVE,
 )
 from teleop_gym.controllers.mif import mif_control
 from teleop_gym.controllers.spsd import spsd_teleop_control
@@ -52,12 +54,49 @@ STATUS_REASONS = {
 }
 
 LOG_COLUMNS = (
-    "t", "xm_x", "xm_y", "xm_dot_x", "xm_dot_y", "xs_x", "xs_y", "xs_dot_x", "xs_dot_y",
-    "xid_x", "xid_y", "xid_dot_x", "xid_dot_y", "e11_x", "e11_y", "e12_x", "e12_y",
-    "T1_x", "T1_y", "T2_x", "T2_y", "tau_m1", "tau_m2", "tau_s1", "tau_s2",
-    "FH_x", "FH_y", "FE_x", "FE_y", "Fhat_1", "Fhat_2", "Fhat_3", "Fhat_4",
-    "Fbar_1", "Fbar_2", "Fbar_3", "Fbar_4", "P", "limited",
-    "qm1", "qm2", "qs1", "qs2",
+    "t",
+    "xm_x",
+    "xm_y",
+    "xm_dot_x",
+    "xm_dot_y",
+    "xs_x",
+    "xs_y",
+    "xs_dot_x",
+    "xs_dot_y",
+    "xid_x",
+    "xid_y",
+    "xid_dot_x",
+    "xid_dot_y",
+    "e11_x",
+    "e11_y",
+    "e12_x",
+    "e12_y",
+    "T1_x",
+    "T1_y",
+    "T2_x",
+    "T2_y",
+    "tau_m1",
+    "tau_m2",
+    "tau_s1",
+    "tau_s2",
+    "FH_x",
+    "FH_y",
+    "FE_x",
+    "FE_y",
+    "Fhat_1",
+    "Fhat_2",
+    "Fhat_3",
+    "Fhat_4",
+    "Fbar_1",
+    "Fbar_2",
+    "Fbar_3",
+    "Fbar_4",
+    "P",
+    "limited",
+    "qm1",
+    "qm2",
+    "qs1",
+    "qs2",
 )
 COLUMN = {name: i for i, name in enumerate(LOG_COLUMNS)}
 LOG_WIDTH = len(LOG_COLUMNS)
@@ -72,9 +111,25 @@ def _all_finite(values):
 
 
 @kernel
-def run_ticks(kind, params, cstate, arm_master, arm_slave, y, t0, dt, substeps, hand,
-              environment, force_scaling, singularity_margin, max_joint_speed, passivity,
-              count, log):
+def run_ticks(
+    kind,
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    t0,
+    dt,
+    substeps,
+    hand,
+    environment,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    log,
+):
     """Run up to ``count`` ticks from (y, t0); returns (ticks done, status).
 
     ``y`` and ``cstate`` are advanced in place (on a stop at tick k, ``y`` stays the
@@ -94,8 +149,9 @@ def run_ticks(kind, params, cstate, arm_master, arm_slave, y, t0, dt, substeps, 
         js = jacobian(arm_slave, qs)
         xm, xs = forward_kinematics(arm_master, qm), forward_kinematics(arm_slave, qs)
         xm_dot, xs_dot = jm @ qm_dot, js @ qs_dot
-        fh, fe, f_master, f_slave = received_forces(y, t, arm_master, arm_slave, hand,
-                                                    environment, force_scaling)
+        fh, fe, f_master, f_slave = received_forces(
+            y, t, arm_master, arm_slave, hand, environment, force_scaling
+        )
         out[:] = 0.0
         if kind == KIND_MIF:
             mif_control(params, cstate, xm, xm_dot, xs, xs_dot, fh, fe, dt, out)
@@ -107,13 +163,13 @@ def run_ticks(kind, params, cstate, arm_master, arm_slave, y, t0, dt, substeps, 
         if status != STATUS_OK:
             return k, status
         if kind == KIND_MIF or kind == KIND_UMIF:  # tau = J^T T
-            tau_m = jm.T @ out[O_T1:O_T1 + 2]
-            tau_s = js.T @ out[O_T2:O_T2 + 2]
+            tau_m = jm.T @ out[O_T1 : O_T1 + 2]
+            tau_s = js.T @ out[O_T2 : O_T2 + 2]
         else:  # T = J^-T tau, for the log
-            tau_m = out[O_TAU_MASTER:O_TAU_MASTER + 2].copy()
-            tau_s = out[O_TAU_SLAVE:O_TAU_SLAVE + 2].copy()
-            out[O_T1:O_T1 + 2] = inverse2(jm).T @ tau_m
-            out[O_T2:O_T2 + 2] = inverse2(js).T @ tau_s
+            tau_m = out[O_TAU_MASTER : O_TAU_MASTER + 2].copy()
+            tau_s = out[O_TAU_SLAVE : O_TAU_SLAVE + 2].copy()
+            out[O_T1 : O_T1 + 2] = inverse2(jm).T @ tau_m
+            out[O_T2 : O_T2 + 2] = inverse2(js).T @ tau_s
         if not _all_finite(out) or not _all_finite(tau_m) or not _all_finite(tau_s):
             return k, STATUS_NONFINITE
         power = xm_dot[0] * f_master[0] + xm_dot[1] * f_master[1]
@@ -128,25 +184,36 @@ def run_ticks(kind, params, cstate, arm_master, arm_slave, y, t0, dt, substeps, 
         row[3:5] = xm_dot
         row[5:7] = xs
         row[7:9] = xs_dot
-        row[9:11] = out[O_XI_D:O_XI_D + 2]
-        row[11:13] = out[O_XI_D_DOT:O_XI_D_DOT + 2]
-        row[13:15] = out[O_E11:O_E11 + 2]
-        row[15:17] = out[O_E12:O_E12 + 2]
-        row[17:19] = out[O_T1:O_T1 + 2]
-        row[19:21] = out[O_T2:O_T2 + 2]
+        row[9:11] = out[O_XI_D : O_XI_D + 2]
+        row[11:13] = out[O_XI_D_DOT : O_XI_D_DOT + 2]
+        row[13:15] = out[O_E11 : O_E11 + 2]
+        row[15:17] = out[O_E12 : O_E12 + 2]
+        row[17:19] = out[O_T1 : O_T1 + 2]
+        row[19:21] = out[O_T2 : O_T2 + 2]
         row[21:23] = tau_m
         row[23:25] = tau_s
         row[25:27] = fh
         row[27:29] = fe
-        row[29:33] = out[O_FHAT:O_FHAT + 4]
+        row[29:33] = out[O_FHAT : O_FHAT + 4]
         row[33:35] = f_master + f_slave
         row[35:37] = -f_slave
         row[37] = passivity[0]
         row[38] = out[O_LIMITED]
         row[39:41] = qm
         row[41:43] = qs
-        z = plant_step(y, t, dt, substeps, arm_master, arm_slave, tau_m, tau_s, hand,
-                       environment, force_scaling)
+        z = plant_step(
+            y,
+            t,
+            dt,
+            substeps,
+            arm_master,
+            arm_slave,
+            tau_m,
+            tau_s,
+            hand,
+            environment,
+            force_scaling,
+        )
         if not _all_finite(z):
             return k, STATUS_NONFINITE
         for i in (2, 3, 6, 7):
@@ -164,10 +231,23 @@ class Simulation:
     :mod:`teleop_gym.plant`; an operator or a world writes them between calls.
     """
 
-    def __init__(self, arm_master, arm_slave, controller, *, dt_control=1e-3, plant_substeps=1,
-                 singularity_margin=0.05, max_joint_speed=50.0, initial_joints=None,
-                 target_start="paper", xi0=(0.0, 1.0), eta0=(1.0, 0.0), hand=None,
-                 environment=None):
+    def __init__(
+        self,
+        arm_master,
+        arm_slave,
+        controller,
+        *,
+        dt_control=1e-3,
+        plant_substeps=1,
+        singularity_margin=0.05,
+        max_joint_speed=50.0,
+        initial_joints=None,
+        target_start="paper",
+        xi0=(0.0, 1.0),
+        eta0=(1.0, 0.0),
+        hand=None,
+        environment=None,
+    ):
         self.arm_master, self.arm_slave = arm_master, arm_slave
         self.controller = controller
         self.dt = float(dt_control)
@@ -175,15 +255,19 @@ class Simulation:
         self.singularity_margin = float(singularity_margin)
         self.max_joint_speed = float(max_joint_speed)
         self.initial_joints = np.asarray(
-            initial_joints if initial_joints is not None
-            else [np.pi / 3, np.pi / 2, 0, 0, np.pi / 4, np.pi / 2, 0, 0], dtype=np.float64)
+            initial_joints
+            if initial_joints is not None
+            else [np.pi / 3, np.pi / 2, 0, 0, np.pi / 4, np.pi / 2, 0, 0],
+            dtype=np.float64,
+        )
         if target_start not in ("paper", "aligned"):
             raise ValueError(f"target_start = {target_start!r}; allowed: ['aligned', 'paper']")
         self.target_start = target_start
         self.xi0, self.eta0 = np.asarray(xi0, float), np.asarray(eta0, float)
         self.hand = np.zeros(7) if hand is None else np.asarray(hand, dtype=np.float64).copy()
-        self.environment = (np.zeros(4) if environment is None
-                            else np.asarray(environment, dtype=np.float64).copy())
+        self.environment = (
+            np.zeros(4) if environment is None else np.asarray(environment, dtype=np.float64).copy()
+        )
         self._arm_vectors = (arm_master.vector, arm_slave.vector)
         self.params = controller.parameter_vector()
         self.force_scaling = controller.force_scaling
@@ -207,8 +291,6 @@ class Simulation:
         else:
             xi0, eta0 = self.xi0, self.eta0
         self.cstate = self.controller.initial_state(xi0, eta0)
-        from teleop_gym.controllers.layout import S_ELBOW_MASTER, S_ELBOW_SLAVE
-
         self.cstate[S_ELBOW_MASTER] = 1.0 if np.sin(self.y[1]) >= 0 else -1.0
         self.cstate[S_ELBOW_SLAVE] = 1.0 if np.sin(self.y[5]) >= 0 else -1.0
 
@@ -241,10 +323,24 @@ class Simulation:
         if log is None:
             log = np.empty((count, LOG_WIDTH))
         done, status = run_ticks(
-            self.controller.kind, self.params, self.cstate, self._arm_vectors[0],
-            self._arm_vectors[1], self.y, self.t, self.dt, self.substeps, self.hand,
-            self.environment, self.force_scaling, self.singularity_margin,
-            self.max_joint_speed, self.passivity, count, log)
+            self.controller.kind,
+            self.params,
+            self.cstate,
+            self._arm_vectors[0],
+            self._arm_vectors[1],
+            self.y,
+            self.t,
+            self.dt,
+            self.substeps,
+            self.hand,
+            self.environment,
+            self.force_scaling,
+            self.singularity_margin,
+            self.max_joint_speed,
+            self.passivity,
+            count,
+            log,
+        )
         self.ticks += done
         self.t = self.ticks * self.dt
         self.status = int(status)

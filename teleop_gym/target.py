@@ -49,10 +49,12 @@ def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, 
     h = dt / steps
     for _ in range(steps):
         k1 = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
-        k2 = target_derivative(state + 0.5 * h * k1, n, accel, gamma, mass, damping, stiffness,
-                               field)
-        k3 = target_derivative(state + 0.5 * h * k2, n, accel, gamma, mass, damping, stiffness,
-                               field)
+        k2 = target_derivative(
+            state + 0.5 * h * k1, n, accel, gamma, mass, damping, stiffness, field
+        )
+        k3 = target_derivative(
+            state + 0.5 * h * k2, n, accel, gamma, mass, damping, stiffness, field
+        )
         k4 = target_derivative(state + h * k3, n, accel, gamma, mass, damping, stiffness, field)
         state += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
@@ -62,7 +64,7 @@ def target_velocity_acceleration(state, n, accel, gamma, mass, damping, stiffnes
     """(xi_d', xi_d'') of the target at its current state (xi_d'' exact, SPEC 3a)."""
     d = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
     velocity = d[0:n].copy()
-    acceleration = d[n:2 * n].copy()  # eta_d'
+    acceleration = d[n : 2 * n].copy()  # eta_d'
     if gamma != 0.0:
         jac = velocity_field_jacobian(field, state[0:2])
         for i in range(2):

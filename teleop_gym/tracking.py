@@ -67,12 +67,28 @@ def run_joint_tracking(arm, sp, trajectory, z, dt, substeps, count, log):
     return count
 
 
-def track(arm, controller, trajectory, duration: float, dt: float = 2.5e-3, substeps: int = 5,
-          q0=(0.0, 0.0), qd0=(0.0, 0.0)) -> np.ndarray:
+def track(
+    arm,
+    controller,
+    trajectory,
+    duration: float,
+    dt: float = 2.5e-3,
+    substeps: int = 5,
+    q0=(0.0, 0.0),
+    qd0=(0.0, 0.0),
+) -> np.ndarray:
     """Run the tracking experiment; returns the (ticks, 7) log of TRACKING_COLUMNS."""
     count = int(round(duration / dt))
     log = np.empty((count, len(TRACKING_COLUMNS)))
     z = np.array([*q0, *qd0], dtype=np.float64)
-    done = run_joint_tracking(arm.vector, controller.spsd_vector(),
-                              np.asarray(trajectory, dtype=np.float64), z, dt, substeps, count, log)
+    done = run_joint_tracking(
+        arm.vector,
+        controller.spsd_vector(),
+        np.asarray(trajectory, dtype=np.float64),
+        z,
+        dt,
+        substeps,
+        count,
+        log,
+    )
     return log[:done]

@@ -87,13 +87,15 @@ class Controller:
     default_gains: ClassVar[dict]
     target_dimension: ClassVar[int] = 2
 
-    def __init__(self, target: TargetImpedance | None = None, assist: Assist | None = None,
-                 **gains):
+    def __init__(
+        self, target: TargetImpedance | None = None, assist: Assist | None = None, **gains
+    ):
         unknown = sorted(set(gains) - set(self.default_gains))
         if unknown:
             raise ValueError(
                 f"unknown gain(s) {unknown} for controller {self.name!r}; "
-                f"allowed: {sorted(self.default_gains)}")
+                f"allowed: {sorted(self.default_gains)}"
+            )
         self.gains = {**self.default_gains, **gains}
         self.target = target or TargetImpedance()
         self.assist = assist or Assist()
@@ -123,7 +125,7 @@ class Controller:
         params[P_DAMPING] = self.target.damping
         params[P_STIFFNESS] = self.target.stiffness
         params[P_SUBSTEP] = self.target.max_substep
-        params[P_FIELD:P_FIELD + 10] = self.assist.field.vector
+        params[P_FIELD : P_FIELD + 10] = self.assist.field.vector
         self.fill_parameters(params)
         return params
 
@@ -135,9 +137,9 @@ class Controller:
         eta = np.zeros(n)
         xi[0:2] = xi0
         eta[0:2] = eta0
-        state[S_TARGET:S_TARGET + n] = xi
-        state[S_TARGET + n:S_TARGET + 2 * n] = eta
-        state[S_TARGET + 2 * n:S_TARGET + 3 * n] = xi  # lam_d(0) = xi_d(0), (23)
+        state[S_TARGET : S_TARGET + n] = xi
+        state[S_TARGET + n : S_TARGET + 2 * n] = eta
+        state[S_TARGET + 2 * n : S_TARGET + 3 * n] = xi  # lam_d(0) = xi_d(0), (23)
         return state
 
     def warn_conditions(self, arms=()) -> list[Condition]:
@@ -167,5 +169,9 @@ def make_controller(name: str, **kwargs) -> Controller:
 def positive_gains(controller: Controller, names) -> None:
     for key in names:
         value = controller.gains[key]
-        _require(np.all(np.asarray(value, dtype=float) > 0), f"gains.{controller.name}.{key}",
-                 value, "positive values")
+        _require(
+            np.all(np.asarray(value, dtype=float) > 0),
+            f"gains.{controller.name}.{key}",
+            value,
+            "positive values",
+        )

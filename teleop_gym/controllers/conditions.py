@@ -36,8 +36,9 @@ def property_constants(arm: ArmModel, samples: int = 721) -> dict:
     }
 
 
-def spsd_conditions(arm: ArmModel, bounds1, bounds2, torque_bounds, max_velocity: float,
-                    max_acceleration: float) -> list[Condition]:
+def spsd_conditions(
+    arm: ArmModel, bounds1, bounds2, torque_bounds, max_velocity: float, max_acceleration: float
+) -> list[Condition]:
     """Assumption 1, Assumption 2 and (9) of [ZAS], with computed and printed constants."""
     found = []
     sets = [("model", property_constants(arm))]
@@ -46,20 +47,40 @@ def spsd_conditions(arm: ArmModel, bounds1, bounds2, torque_bounds, max_velocity
     for label, k in sets:
         for i in range(2):
             t_i, g_i = torque_bounds[i], k["gamma"][i]
-            found.append(Condition(
-                f"Assumption 1, joint {i + 1} ({label} constants)", t_i > g_i,
-                f"T_{i + 1} = {t_i:g} > gamma_{i + 1} = {g_i:.4g}", "[ZAS] Assumption 1"))
+            found.append(
+                Condition(
+                    f"Assumption 1, joint {i + 1} ({label} constants)",
+                    t_i > g_i,
+                    f"T_{i + 1} = {t_i:g} > gamma_{i + 1} = {g_i:.4g}",
+                    "[ZAS] Assumption 1",
+                )
+            )
         limit = k["f_m"] / k["k_c"] if k["k_c"] > 0 else np.inf
-        found.append(Condition(
-            f"Assumption 2 ({label} constants)", max_velocity < limit,
-            f"B_dv = {max_velocity:g} < f_m / k_c = {k['f_m']:.4g} / {k['k_c']:.4g} = {limit:.4g}",
-            "[ZAS] Assumption 2"))
+        found.append(
+            Condition(
+                f"Assumption 2 ({label} constants)",
+                max_velocity < limit,
+                f"B_dv = {max_velocity:g} < f_m / k_c = {k['f_m']:.4g} / {k['k_c']:.4g}"
+                f" = {limit:.4g}",
+                "[ZAS] Assumption 2",
+            )
+        )
         for i in range(2):
-            room = (torque_bounds[i] - k["d_M"] * max_acceleration - k["k_c"] * max_velocity**2
-                    - k["f_M"] * max_velocity - k["gamma"][i])
+            room = (
+                torque_bounds[i]
+                - k["d_M"] * max_acceleration
+                - k["k_c"] * max_velocity**2
+                - k["f_M"] * max_velocity
+                - k["gamma"][i]
+            )
             total = bounds1[i] + bounds2[i]
-            found.append(Condition(
-                f"(9), joint {i + 1} ({label} constants)", total < room,
-                f"M_1{i + 1} + M_2{i + 1} = {total:g} < T - d_M B_da - k_c B_dv^2 - f_M B_dv "
-                f"- gamma = {room:.4g}", "[ZAS] (9)"))
+            found.append(
+                Condition(
+                    f"(9), joint {i + 1} ({label} constants)",
+                    total < room,
+                    f"M_1{i + 1} + M_2{i + 1} = {total:g} < T - d_M B_da - k_c B_dv^2 - f_M B_dv "
+                    f"- gamma = {room:.4g}",
+                    "[ZAS] (9)",
+                )
+            )
     return found

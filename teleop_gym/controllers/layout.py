@@ -14,7 +14,16 @@ PARAMETER_SIZE = 40
 
 # SP-SD+ vector (relative to its start)
 SP_FAMILY, SP_K1, SP_K2, SP_A, SP_B, SP_M1, SP_M2, SP_LINEAR, SP_TORQUE = (
-    0, 1, 3, 5, 7, 9, 11, 13, 14)
+    0,
+    1,
+    3,
+    5,
+    7,
+    9,
+    11,
+    13,
+    14,
+)
 SPSD_SIZE = 16
 
 # controller state vector

@@ -47,13 +47,14 @@ from teleop_gym.target import advance_target, target_velocity_acceleration
 @kernel
 def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out):
     """One MIF tick: writes T1, T2 (held over the tick) and advances the target."""
-    field = params[P_FIELD:P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
-    target = state[S_TARGET:S_TARGET + 6]
+    target = state[S_TARGET : S_TARGET + 6]
     accel = (hand_force + environment_force) / mass
-    xi_dot, _ = target_velocity_acceleration(target, 2, accel, gamma, mass, damping, stiffness,
-                                             field)
+    xi_dot, _ = target_velocity_acceleration(
+        target, 2, accel, gamma, mass, damping, stiffness, field
+    )
     e1 = np.empty(4)
     e1_dot = np.empty(4)
     for i in range(2):
@@ -79,9 +80,8 @@ def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_f
         out[O_XI_D_DOT + i] = xi_dot[i]
         out[O_E11 + i] = e1[i]
         out[O_E12 + i] = e1[2 + i]
-    out[O_FHAT:O_FHAT + 4] = 0.0
-    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt,
-                   params[P_SUBSTEP])
+    out[O_FHAT : O_FHAT + 4] = 0.0
+    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
 
 
 # -- the Python side -------------------------------------------------------------------
@@ -116,7 +116,12 @@ class MIFController(Controller):
         found = []
         for key in ("alpha1", "alpha2"):
             value = self.gains[key]
-            found.append(Condition(
-                f"{key} > 2", value > 2.0, f"{key} = {value:g}",
-                "[TMDB] Theorem 1 (the paper's own run uses 2)"))
+            found.append(
+                Condition(
+                    f"{key} > 2",
+                    value > 2.0,
+                    f"{key} = {value:g}",
+                    "[TMDB] Theorem 1 (the paper's own run uses 2)",
+                )
+            )
         return found

@@ -129,12 +129,14 @@ def limit_norm(v, bound):
 
 
 @kernel
-def desired_joint_motion(arm, xi, xi_dot, xi_ddot, elbow, max_velocity, max_acceleration):
+def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_acceleration):
     """q_d, q_d', q_d'' from the task-space target by inverse kinematics (SPEC 6a).
 
+    q_d1 is taken on the turn of the arm's own q1 (no 2 pi jump where atan2 wraps).
     Returns (q_d, q_d', q_d'', status, limited).
     """
     q_des, reachable = inverse_kinematics(arm, xi, elbow)
+    q_des[0] += 2.0 * np.pi * np.round((q[0] - q_des[0]) / (2.0 * np.pi))
     zero = np.zeros(2)
     if not reachable:
         return q_des, zero, zero, STATUS_UNREACHABLE, False
@@ -150,17 +152,19 @@ def desired_joint_motion(arm, xi, xi_dot, xi_ddot, elbow, max_velocity, max_acce
 
 
 @kernel
-def spsd_teleop_control(params, state, arm_master, arm_slave, qm, qs, hand_force,
-                        environment_force, dt, out):
+def spsd_teleop_control(
+    params, state, arm_master, arm_slave, qm, qs, hand_force, environment_force, dt, out
+):
     """One tick of SP-SD+ inside the teleoperator (SPEC 6a): joint torques of both arms."""
-    field = params[P_FIELD:P_FIELD + 10]
-    sp = params[P_SPSD:P_SPSD + SPSD_SIZE]
+    field = params[P_FIELD : P_FIELD + 10]
+    sp = params[P_SPSD : P_SPSD + SPSD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
-    target = state[S_TARGET:S_TARGET + 6]
+    target = state[S_TARGET : S_TARGET + 6]
     accel = (hand_force + environment_force) / mass
-    xi_dot, xi_ddot = target_velocity_acceleration(target, 2, accel, gamma, mass, damping,
-                                                   stiffness, field)
+    xi_dot, xi_ddot = target_velocity_acceleration(
+        target, 2, accel, gamma, mass, damping, stiffness, field
+    )
     xi = target[0:2].copy()
     limited_any = False
     for side in range(2):
@@ -169,13 +173,20 @@ def spsd_teleop_control(params, state, arm_master, arm_slave, qm, qs, hand_force
         elbow = state[S_ELBOW_MASTER] if side == 0 else state[S_ELBOW_SLAVE]
         qc_index = S_QC_MASTER if side == 0 else S_QC_SLAVE
         q_des, qd_des, qdd_des, status, limited = desired_joint_motion(
-            arm, xi, xi_dot, xi_ddot, elbow, params[P_MAX_JOINT_VELOCITY],
-            params[P_MAX_JOINT_ACCELERATION])
+            arm,
+            q,
+            xi,
+            xi_dot,
+            xi_ddot,
+            elbow,
+            params[P_MAX_JOINT_VELOCITY],
+            params[P_MAX_JOINT_ACCELERATION],
+        )
         if status != 0.0:
             out[O_STATUS] = status
             return
         limited_any = limited_any or limited
-        qc = state[qc_index:qc_index + 2]
+        qc = state[qc_index : qc_index + 2]
         tau, qt = spsd_torque(arm, sp, q, qc, q_des, qd_des, qdd_des)
         advance_filter(sp, qc, qt, dt)
         tau_index = O_TAU_MASTER if side == 0 else O_TAU_SLAVE
@@ -191,9 +202,8 @@ def spsd_teleop_control(params, state, arm_master, arm_slave, qm, qs, hand_force
         out[O_XI_D_DOT + i] = xi_dot[i]
         out[O_E11 + i] = xi[i] - xm[i]
         out[O_E12 + i] = xs[i] - xm[i]
-    out[O_FHAT:O_FHAT + 4] = 0.0
-    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt,
-                   params[P_SUBSTEP])
+    out[O_FHAT : O_FHAT + 4] = 0.0
+    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
 
 
 # -- the Python side -------------------------------------------------------------------
@@ -229,44 +239,67 @@ class SPSDController(Controller):
         "bounds2": [12.0, 12.0],
         "linear_ratio": 0.9,
         "torque_bounds": [40.0, 40.0],
-        "max_joint_velocity": 0.28,
+        "max_joint_velocity": 1.0,
         "max_joint_acceleration": 2.0,
-        "arm_friction": [0.5, 0.5],
+        "arm_friction": [2.0, 2.0],
     }
 
     def validate(self) -> None:
         if self.gains["family"] not in FAMILIES:
-            raise ValueError(f"gains.spsd.family = {self.gains['family']!r}; "
-                             f"allowed: {sorted(FAMILIES)}")
+            raise ValueError(
+                f"gains.spsd.family = {self.gains['family']!r}; allowed: {sorted(FAMILIES)}"
+            )
         for key in PAIR_GAINS:
             value = np.asarray(self.gains[key], dtype=float)
             if value.shape != (2,):
-                raise ValueError(f"gains.spsd.{key} = {self.gains[key]!r}: expected two values, "
-                                 "one per joint")
-        positive_gains(self, ("K1", "K2", "A", "B", "bounds1", "bounds2", "torque_bounds",
-                              "max_joint_velocity", "max_joint_acceleration"))
+                raise ValueError(
+                    f"gains.spsd.{key} = {self.gains[key]!r}: expected two values, one per joint"
+                )
+        positive_gains(
+            self,
+            (
+                "K1",
+                "K2",
+                "A",
+                "B",
+                "bounds1",
+                "bounds2",
+                "torque_bounds",
+                "max_joint_velocity",
+                "max_joint_acceleration",
+            ),
+        )
         ratio = self.gains["linear_ratio"]
         if not 0.0 < ratio < 1.0:
             raise ValueError(f"gains.spsd.linear_ratio = {ratio!r}: expected 0 < L/M < 1")
         if np.any(np.asarray(self.gains["arm_friction"], dtype=float) < 0):
-            raise ValueError(f"gains.spsd.arm_friction = {self.gains['arm_friction']!r}: "
-                             "expected values >= 0 [N m s]")
+            raise ValueError(
+                f"gains.spsd.arm_friction = {self.gains['arm_friction']!r}: "
+                "expected values >= 0 [N m s]"
+            )
 
     def spsd_vector(self) -> np.ndarray:
         g = self.gains
         sp = np.zeros(SPSD_SIZE)
         sp[SP_FAMILY] = FAMILIES[g["family"]]
-        for index, key in ((SP_K1, "K1"), (SP_K2, "K2"), (SP_A, "A"), (SP_B, "B"),
-                           (SP_M1, "bounds1"), (SP_M2, "bounds2"), (SP_TORQUE, "torque_bounds")):
-            sp[index:index + 2] = g[key]
+        for index, key in (
+            (SP_K1, "K1"),
+            (SP_K2, "K2"),
+            (SP_A, "A"),
+            (SP_B, "B"),
+            (SP_M1, "bounds1"),
+            (SP_M2, "bounds2"),
+            (SP_TORQUE, "torque_bounds"),
+        ):
+            sp[index : index + 2] = g[key]
         sp[SP_LINEAR] = g["linear_ratio"]
         if g["family"] == "sk01":  # sigma = k tanh(s / k) with K_j = diag(k_j), SPEC 6
-            sp[SP_K1:SP_K1 + 2] = g["bounds1"]
-            sp[SP_K2:SP_K2 + 2] = g["bounds2"]
+            sp[SP_K1 : SP_K1 + 2] = g["bounds1"]
+            sp[SP_K2 : SP_K2 + 2] = g["bounds2"]
         return sp
 
     def fill_parameters(self, params):
-        params[P_SPSD:P_SPSD + SPSD_SIZE] = self.spsd_vector()
+        params[P_SPSD : P_SPSD + SPSD_SIZE] = self.spsd_vector()
         params[P_MAX_JOINT_VELOCITY] = self.gains["max_joint_velocity"]
         params[P_MAX_JOINT_ACCELERATION] = self.gains["max_joint_acceleration"]
 
@@ -275,7 +308,12 @@ class SPSDController(Controller):
 
         found = []
         for arm in arms:
-            found += spsd_conditions(arm, self.gains["bounds1"], self.gains["bounds2"],
-                                     self.gains["torque_bounds"], self.gains["max_joint_velocity"],
-                                     self.gains["max_joint_acceleration"])
+            found += spsd_conditions(
+                arm,
+                self.gains["bounds1"],
+                self.gains["bounds2"],
+                self.gains["torque_bounds"],
+                self.gains["max_joint_velocity"],
+                self.gains["max_joint_acceleration"],
+            )
         return found

@@ -54,12 +54,12 @@ from teleop_gym.target import advance_target, target_velocity_acceleration
 @kernel
 def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out):
     """One UMIF tick: writes T1, T2 and Fhat, and advances the target."""
-    field = params[P_FIELD:P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     paper_target = params[P_TARGET_INPUT] == TARGET_PAPER
     n = 4 if paper_target else 2
-    target = state[S_TARGET:S_TARGET + 3 * n]
+    target = state[S_TARGET : S_TARGET + 3 * n]
 
     xm = forward_kinematics(arm_master, qm)
     xs = forward_kinematics(arm_slave, qs)
@@ -68,8 +68,9 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     mbar, mbar_dot, nbar = coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot)
 
     zero_accel = np.zeros(n)
-    xi_dot, _ = target_velocity_acceleration(target, n, zero_accel, gamma, mass, damping,
-                                             stiffness, field)
+    xi_dot, _ = target_velocity_acceleration(
+        target, n, zero_accel, gamma, mass, damping, stiffness, field
+    )
     e1 = np.empty(4)
     e1_dot = np.empty(4)
     for i in range(2):
@@ -90,8 +91,9 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
         accel = np.linalg.solve(mbar, fhat)
     else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
         accel = fhat[0:2] / mass
-    _, xi_ddot = target_velocity_acceleration(target, n, accel, gamma, mass, damping,
-                                              stiffness, field)
+    _, xi_ddot = target_velocity_acceleration(
+        target, n, accel, gamma, mass, damping, stiffness, field
+    )
     reference = np.zeros(4)  # xi_d'' - (0, xi2'')
     reference[0:2] = xi_ddot[0:2]
     tbar1 = mbar_dot @ e1_dot + alpha * (mbar_dot @ e1) + alpha * (mbar @ e1_dot)
@@ -106,8 +108,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     for i in range(4):
         out[O_FHAT + i] = fhat[i]
         state[S_FHAT + i] = fhat[i]
-    advance_target(target, n, accel, gamma, mass, damping, stiffness, field, dt,
-                   params[P_SUBSTEP])
+    advance_target(target, n, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
 
 
 # -- the Python side -------------------------------------------------------------------
@@ -126,8 +127,13 @@ class UMIFController(Controller):
     name = "umif"
     kind = KIND_UMIF
     measures = ("qm", "qm_dot", "qs", "qs_dot", "model")
-    default_gains = {"ks": 100.0, "beta": 100.0, "alpha": 1.0, "target_input": "paper",
-                     "paper_force_scaling": False}
+    default_gains = {
+        "ks": 100.0,
+        "beta": 100.0,
+        "alpha": 1.0,
+        "target_input": "paper",
+        "paper_force_scaling": False,
+    }
 
     @property
     def target_dimension(self) -> int:
@@ -136,11 +142,15 @@ class UMIFController(Controller):
     def validate(self) -> None:
         positive_gains(self, ("ks", "beta", "alpha"))
         if self.gains["target_input"] not in TARGET_INPUTS:
-            raise ValueError(f"gains.umif.target_input = {self.gains['target_input']!r}; "
-                             f"allowed: {sorted(TARGET_INPUTS)}")
+            raise ValueError(
+                f"gains.umif.target_input = {self.gains['target_input']!r}; "
+                f"allowed: {sorted(TARGET_INPUTS)}"
+            )
         if not isinstance(self.gains["paper_force_scaling"], bool):
-            raise ValueError("gains.umif.paper_force_scaling must be true or false, got "
-                             f"{self.gains['paper_force_scaling']!r}")
+            raise ValueError(
+                "gains.umif.paper_force_scaling must be true or false, got "
+                f"{self.gains['paper_force_scaling']!r}"
+            )
 
     @property
     def force_scaling(self) -> float:

@@ -1,0 +1,98 @@
+"""SPEC 7: the loop, its stops with reasons, determinism, and the no-JIT path."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from teleop_gym.build import build_simulation
+
+
+def test_same_config_same_run_bit_for_bit():
+    a = build_simulation({"controller": "umif"}, warn=False).run(1.0)
+    b = build_simulation({"controller": "umif"}, warn=False).run(1.0)
+    assert np.array_equal(a.log, b.log)
+
+
+def test_reset_restores_the_initial_run():
+    sim = build_simulation(warn=False)
+    first = sim.run(0.5).log
+    sim.reset()
+    assert np.array_equal(first, sim.run(0.5).log)
+
+
+def test_a_run_into_the_workspace_boundary_stops_with_its_reason_and_no_nan():
+    # a constant outward push drives the assist-off target out of reach
+    sim = build_simulation(
+        {
+            "assist": {"gamma": 0.0},
+            "operator": {"type": "constant", "force": [20.0, 20.0]},
+            "world": {"type": "free"},
+        },
+        warn=False,
+    )
+    result = sim.run(10.0)
+    assert result.reason == "workspace_boundary"
+    assert 0 < result.t_end < 10.0
+    assert np.all(np.isfinite(result.log))
+    assert np.all(np.isfinite(sim.y))
+    assert sim.advance(10) == 0  # a stopped run stays stopped
+
+
+def test_a_non_finite_input_stops_the_run_without_nan_output():
+    sim = build_simulation(warn=False)
+    sim.advance(100)
+    sim.hand[0] = np.nan
+    log = np.full((50, 43), -7.0)
+    done = sim.advance(50, log)
+    assert sim.reason == "non_finite"
+    assert done == 0
+    assert np.all(np.isfinite(sim.y))
+
+
+def test_a_runaway_state_stops_the_run():
+    sim = build_simulation({"max_joint_speed": 0.5}, warn=False)
+    result = sim.run(5.0)
+    assert result.reason == "runaway"
+    assert np.all(np.isfinite(result.log))
+
+
+def test_spsd_target_outside_the_workspace_is_reported():
+    sim = build_simulation(
+        {
+            "controller": "spsd",
+            "assist": {"gamma": 0.0},
+            "operator": {"type": "constant", "force": [30.0, 0.0]},
+            "world": {"type": "free"},
+        },
+        warn=False,
+    )
+    result = sim.run(10.0)
+    assert result.reason in ("target_unreachable", "workspace_boundary")
+    assert np.all(np.isfinite(result.log))
+
+
+SCRIPT = """
+import json, numpy as np
+from teleop_gym.build import build_simulation
+out = {}
+for c in ("mif", "umif", "spsd"):
+    r = build_simulation({"controller": c}, warn=False).run(0.3)
+    out[c] = r.log[-1].tolist()
+print(json.dumps(out))
+"""
+
+
+def test_the_loop_runs_without_jit_and_agrees_with_the_compiled_loop():
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    plain = subprocess.run(
+        [sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, check=True
+    )
+    compiled = subprocess.run(
+        [sys.executable, "-c", SCRIPT], capture_output=True, text=True, check=True
+    )
+    a, b = json.loads(plain.stdout), json.loads(compiled.stdout)
+    for name in a:
+        assert np.allclose(a[name], b[name], rtol=1e-9, atol=1e-9), name
