@@ -10,6 +10,7 @@ P_MASS, P_DAMPING, P_STIFFNESS, P_TARGET_INPUT, P_SUBSTEP = 5, 6, 7, 8, 9
 P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.assist
 P_SPSD = 20  # 16 entries: the SP-SD+ vector below
 P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
+P_TARGET_FORCE = 38  # 2 entries: an additive force on the target system's input [N]
 PARAMETER_SIZE = 40
 
 # SP-SD+ vector (relative to its start)

@@ -35,6 +35,7 @@ from teleop_gym.controllers.layout import (
     P_MASS,
     P_STIFFNESS,
     P_SUBSTEP,
+    P_TARGET_FORCE,
     S_E2_0,
     S_INT_E2,
     S_INT_SGN,
@@ -51,7 +52,7 @@ def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_f
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]
-    accel = (hand_force + environment_force) / mass
+    accel = (hand_force + environment_force + params[P_TARGET_FORCE : P_TARGET_FORCE + 2]) / mass
     xi_dot, _ = target_velocity_acceleration(
         target, 2, accel, gamma, mass, damping, stiffness, field
     )

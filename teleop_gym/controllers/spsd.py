@@ -49,6 +49,7 @@ from teleop_gym.controllers.layout import (
     P_SPSD,
     P_STIFFNESS,
     P_SUBSTEP,
+    P_TARGET_FORCE,
     S_ELBOW_MASTER,
     S_ELBOW_SLAVE,
     S_LIMITED,
@@ -161,7 +162,7 @@ def spsd_teleop_control(
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]
-    accel = (hand_force + environment_force) / mass
+    accel = (hand_force + environment_force + params[P_TARGET_FORCE : P_TARGET_FORCE + 2]) / mass
     xi_dot, xi_ddot = target_velocity_acceleration(
         target, 2, accel, gamma, mass, damping, stiffness, field
     )

@@ -38,6 +38,7 @@ from teleop_gym.controllers.layout import (
     P_MASS,
     P_STIFFNESS,
     P_SUBSTEP,
+    P_TARGET_FORCE,
     P_TARGET_INPUT,
     S_E2_0,
     S_FHAT,
@@ -91,6 +92,8 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
         accel = np.linalg.solve(mbar, fhat)
     else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
         accel = fhat[0:2] / mass
+    for i in range(2):  # an assist's additive force on the target (zero in the papers)
+        accel[i] += params[P_TARGET_FORCE + i] / mass
     _, xi_ddot = target_velocity_acceleration(
         target, n, accel, gamma, mass, damping, stiffness, field
     )
