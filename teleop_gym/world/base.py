@@ -24,8 +24,9 @@ class World:
     name = "world"
     static = True
 
-    def reset(self, rng: np.random.Generator | None = None) -> None:
-        """Rebuild the world's state (a pymunk scene rebuilds its space)."""
+    def reset(self, rng: np.random.Generator | None = None, start=None) -> None:
+        """Rebuild the world's state (a pymunk scene rebuilds its space, its proxy at
+        ``start``, the slave's position)."""
 
     def environment_vector(self) -> np.ndarray:
         """The force law for the coming tick: ``[k_e, b_e, f0x, f0y]``."""
