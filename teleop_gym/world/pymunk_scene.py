@@ -203,6 +203,8 @@ class PymunkScene(World):
         for shape in self.shapes_spec:
             getattr(self, f"_add_{shape['type']}")(space, shape)
         self.space = space
+        self._start = (float(start[0]), float(start[1]))
+        self._history = []  # the slave's (xs, xs') of every tick since this reset
         self.last_force = np.zeros(2)
         self.last_contact_force = np.zeros(2)
         self.max_penetration = 0.0
@@ -265,6 +267,10 @@ class PymunkScene(World):
         )
 
     def react(self, xs, xs_dot, dt) -> None:
+        self._history.append((xs[0], xs[1], xs_dot[0], xs_dot[1], dt))
+        self._react(xs, xs_dot, dt)
+
+    def _react(self, xs, xs_dot, dt) -> None:
         p, v = self.proxy.position, self.proxy.velocity
         stretch = np.array([xs[0] - p.x, xs[1] - p.y])
         slip = np.array([xs_dot[0] - v.x, xs_dot[1] - v.y])
@@ -290,6 +296,27 @@ class PymunkScene(World):
         self.last_contact_force = np.array(total)
         self.max_penetration = max(self.max_penetration, deepest[0])
         self.penetration = deepest[0]
+
+    # -- pickling: pymunk keeps contact caches (warm-started impulses) that a pickled
+    # space loses, so a pickle holds the scene's start and the slave's inputs since
+    # reset, and unpickling rebuilds the space and replays them: the same world, bit
+    # for bit.
+    def __getstate__(self):
+        state = {
+            k: v
+            for k, v in self.__dict__.items()
+            if k not in ("space", "proxy", "_static", "_dynamic")
+        }
+        state["_history"] = np.array(self._history, dtype=np.float64).reshape(-1, 5)
+        return state
+
+    def __setstate__(self, state):
+        history = state.pop("_history")
+        self.__dict__.update(state)
+        self.space = None
+        self.reset(start=self._start)
+        for xs_x, xs_y, xd_x, xd_y, dt in history:
+            self.react((xs_x, xs_y), (xd_x, xd_y), dt)
 
     # -- reading ----------------------------------------------------------------------
     def proxy_energy(self, xs) -> float:

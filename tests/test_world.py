@@ -1,0 +1,161 @@
+"""SPEC 8: the virtual environment, felt through the virtual coupling."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym  # noqa: F401
+from teleop_gym.controllers import ConditionWarning
+from teleop_gym.world import make_world, scene_names
+from teleop_gym.world.pymunk_scene import PymunkScene, coupling_conditions
+
+CONTROLLERS = ["mif", "umif", "spsd"]
+
+
+def press(controller, force, seconds, world="wall", **config):
+    """Push straight up (+y) from the top of the circle; per-step F_E and world info."""
+    env = gym.make(
+        "TeleopGym/ContourFollowing-v0",
+        config={"controller": controller, "world": {"type": world}, **config},
+    ).unwrapped
+    env.reset(seed=0)
+    forces, infos = [], []
+    action = np.array([0.0, force / env.config["max_hand_force"]])
+    for _ in range(int(seconds / env.config["dt_agent"])):
+        _, _, terminated, _, info = env.step(action)
+        assert not terminated, info.get("termination_reason")
+        forces.append(info["F_E"])
+        infos.append(info["world"])
+    return env, np.array(forces), infos
+
+
+def test_scenes_are_listed():
+    assert {"groove", "wall", "obstacles", "puck"} <= set(scene_names())
+    with pytest.raises(ValueError, match="known worlds"):
+        make_world("moon")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_pressing_into_the_wall_settles_to_the_hand_force(controller):
+    env, forces, infos = press(controller, 5.0, 6.0)
+    settled = forces[-50:]  # the last second
+    magnitude = np.linalg.norm(settled, axis=1)
+    assert np.all(np.abs(magnitude - 5.0) < 0.05)  # within 1 %
+    assert np.all(settled[:, 1] < 0)  # the wall pushes down on the slave
+    assert env.world.max_penetration < 1e-3
+    print(
+        f"{controller}: |F_E| = {magnitude.mean():.4f} N, ripple "
+        f"{np.ptp(magnitude):.2e} N, max penetration {env.world.max_penetration:.2e} m"
+    )
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_a_slave_held_in_contact_does_not_oscillate_more_and_more(controller):
+    env, forces, _ = press(controller, 5.0, 10.0)
+    magnitude = np.linalg.norm(forces, axis=1)
+    middle, late = magnitude[250:350], magnitude[400:500]  # [5, 7] s and [8, 10] s
+    assert np.ptp(late) <= 1.1 * np.ptp(middle) + 1e-3
+    energy = env.world.proxy_energy(env.sim.slave_position())
+    assert energy < 0.5 * 5.0**2 / env.world.stiffness * 1.1  # the spring's static energy
+
+
+def test_sliding_along_the_groove_gives_a_normal_and_a_bounded_tangential_force():
+    env = gym.make("TeleopGym/ContourFollowing-v0", config={"world": {"type": "groove"}}).unwrapped
+    obs, _ = env.reset(seed=0)
+    normals, tangentials = [], []
+    for k in range(250):
+        tangent = obs[13:15]
+        outward = np.array([tangent[1], -tangent[0]])
+        obs, _, terminated, _, info = env.step(0.3 * tangent + 0.3 * outward)
+        assert not terminated
+        if k >= 100:
+            normals.append(info["F_E"] @ -outward)
+            tangentials.append(info["F_E"] @ tangent)
+    normals, tangentials = np.array(normals), np.array(tangentials)
+    assert normals.min() > 1.0  # the outer wall pushes back inward
+    assert np.abs(tangentials).max() < 0.5 * normals.mean()  # friction-sized drag
+    assert info["metrics"]["progress_laps"] > 0.05  # and it slides
+
+
+@pytest.mark.parametrize("world", ["wall", "obstacles"])
+def test_the_proxy_never_tunnels_at_the_largest_hand_force(world):
+    env = gym.make(
+        "TeleopGym/ContourFollowing-v0",
+        config={"world": {"type": world}, "termination": {"max_contact_force": 1e3}},
+    ).unwrapped
+    env.reset(seed=0)
+    direction = np.array([0.0, 1.0]) if world == "wall" else np.array([0.7071, 0.7071])
+    for _ in range(150):
+        _, _, terminated, _, info = env.step(direction)
+        if terminated:
+            break
+        proxy = info["world"]["proxy_position"]
+        if world == "wall":
+            assert proxy[1] < 1.0 + 1e-3
+    assert env.world.max_penetration < 1e-3
+
+
+def test_same_seed_same_contact_history():
+    def history():
+        env = gym.make(
+            "TeleopGym/ContourFollowing-v0",
+            config={"world": {"type": "puck"}, "assist": {"gamma": 1.0}},
+        ).unwrapped
+        env.reset(seed=4)
+        rng = np.random.default_rng(4)
+        out = []
+        for a in rng.uniform(-0.3, 0.3, (200, 2)):
+            _, _, terminated, _, info = env.step(a)
+            out.append(
+                np.concatenate(
+                    [info["world"]["contact_force"], info["F_E"], info["world"]["proxy_position"]]
+                )
+            )
+            if terminated:
+                break
+        return np.array(out)
+
+    a, b = history(), history()
+    assert np.array_equal(a, b)
+    assert np.abs(a[:, 0:2]).max() > 0  # the puck was touched
+
+
+def test_default_coupling_meets_both_stability_conditions_and_a_bad_one_warns():
+    for condition in coupling_conditions(500.0, 10.0, 0.05, 1e-3).values():
+        assert condition["holds"], condition
+    with pytest.warns(ConditionWarning, match="proxy_update"):
+        PymunkScene.from_name("wall", dt=1e-3, proxy={"mass": 0.002})
+    with pytest.warns(ConditionWarning, match="colgate_passivity"):
+        PymunkScene.from_name("wall", dt=1e-3, coupling={"stiffness": 500.0, "damping": 0.1})
+
+
+def test_breaking_the_proxy_condition_really_destabilises_the_proxy():
+    """The condition is not vacuous: past it, the free proxy's update diverges."""
+    energies = {}
+    for mass in (0.05, 0.002):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConditionWarning)
+            scene = PymunkScene.from_name("wall", dt=1e-3, proxy={"mass": mass})
+        scene.reset(start=(0.0, 0.5))
+        xs = np.array([0.01, 0.5])
+        for _ in range(200):
+            scene.react(xs, np.zeros(2), 1e-3)
+        energies[mass] = scene.proxy_energy(xs)
+    assert energies[0.05] < 1e-3
+    assert energies[0.002] > 1.0
+
+
+def test_umif_never_sees_the_measured_force_and_mif_does():
+    """UMIF's observation carries the observer's estimate, MIF's the measurement."""
+    for controller in ("mif", "umif"):
+        env, _, _ = press(controller, 5.0, 3.0)
+        row = env._last
+        seen = env._environment_force_seen(row)
+        if controller == "mif":
+            assert np.array_equal(seen, row[[27, 28]])
+        else:
+            assert not np.array_equal(seen, row[[27, 28]])
+            # an estimate within the observer's sampled-sgn ripple (SPEC 7: under 0.9 N)
+            assert np.linalg.norm(seen - row[[27, 28]]) < 0.9
