@@ -35,39 +35,26 @@ def _reproduce(args) -> int:
 
 
 def _bench(args) -> int:
-    """Ticks per second of the bare loop (compiled; compile time excluded)."""
-    import numpy as np
+    from teleop_gym import bench
 
-    from teleop_gym.build import build_simulation
-    from teleop_gym.sim import LOG_WIDTH
-
-    rows = {}
-    for controller in args.controllers:
-        config = {"controller": controller, "assist": {"gamma": 1.0}}
-        if controller == "umif":
-            config["gains"] = {"umif": {"target_input": "estimated_forces"}}
-            config["target"] = {"start": "aligned", "damping": 2.0}
-            config["initial"] = {"slave_q": [np.pi / 3, np.pi / 2]}
-        sim = build_simulation(config, warn=False)
-        log = np.empty((args.ticks, LOG_WIDTH))
-        sim.advance(10, log)  # compile
-        best = float("inf")
-        for _ in range(args.repeat):
-            sim.reset()
-            started = time.perf_counter()
-            done = sim.advance(args.ticks, log)
-            best = min(best, (time.perf_counter() - started) / max(done, 1))
-        rows[controller] = {
-            "ticks_per_second": 1.0 / best,
-            "us_per_tick": best * 1e6,
-            "realtime_factor_at_1kHz": 1.0 / best * sim.dt,
-        }
-        print(
-            f"{controller:6s} {1.0 / best:12,.0f} ticks/s  {best * 1e6:7.2f} us/tick  "
-            f"{1.0 / best * sim.dt:7.1f} x real time"
+    results = {}
+    args.what = args.what or ["loop", "envs", "worlds"]
+    unknown = sorted(set(args.what) - {"loop", "envs", "worlds"})
+    if unknown:
+        raise ValueError(f"unknown benchmark(s) {unknown}; allowed: loop, envs, worlds")
+    if "loop" in args.what:
+        results["loop"] = bench.loop_speed(args.controllers, args.ticks)
+        bench.print_rows("bare loop (compiled), free space:", results["loop"])
+    if "envs" in args.what:
+        results["envs"] = bench.env_speed(controllers=args.controllers)
+        bench.print_rows("environment steps (20 ticks each), random actions:", results["envs"])
+    if "worlds" in args.what:
+        results["worlds"] = bench.world_costs()
+        bench.print_rows(
+            "worlds, MIF, pushing with 5 N (ripple over the last 3 s):", results["worlds"]
         )
     if args.json:
-        print(json.dumps(rows))
+        print(json.dumps(results))
     return 0
 
 
@@ -92,10 +79,12 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--out", default="out", help="output folder (default: out)")
     p.set_defaults(func=_reproduce)
-    p = sub.add_parser("bench", help="ticks per second of the bare loop")
+    p = sub.add_parser("bench", help="speed of the loop, the environments, the worlds")
+    p.add_argument(
+        "what", nargs="*", help="any of loop, envs, worlds (default: all three)"
+    )
     p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
     p.add_argument("--ticks", type=int, default=20000)
-    p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_bench)
     p = sub.add_parser("conditions", help="a controller's sufficient conditions")
