@@ -80,9 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="out", help="output folder (default: out)")
     p.set_defaults(func=_reproduce)
     p = sub.add_parser("bench", help="speed of the loop, the environments, the worlds")
-    p.add_argument(
-        "what", nargs="*", help="any of loop, envs, worlds (default: all three)"
-    )
+    p.add_argument("what", nargs="*", help="any of loop, envs, worlds (default: all three)")
     p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
     p.add_argument("--ticks", type=int, default=20000)
     p.add_argument("--json", action="store_true")

@@ -286,3 +286,22 @@ def test_human_render_mode_runs_headless(monkeypatch):
     env.reset(seed=0)
     env.step(np.zeros(2, dtype=np.float32))
     env.close()
+
+
+@pytest.mark.slow
+def test_a_short_ppo_run_learns_and_saves(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(
+        "train_ppo", Path(__file__).parents[1] / "agents" / "train_ppo.py"
+    )
+    train_ppo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(train_ppo)
+    out = tmp_path / "ppo.zip"
+    model = train_ppo.train("TeleopGym/ContourFollowingAssisted-v0", 2048, out)
+    assert out.is_file() and out.stat().st_size > 1000
+    env = gym.make("TeleopGym/ContourFollowingAssisted-v0")
+    obs, _ = env.reset(seed=0)
+    action, _ = model.predict(obs, deterministic=True)
+    assert env.action_space.contains(action)
