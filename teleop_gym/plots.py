@@ -82,15 +82,22 @@ def time_figure(
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time [s]")
     if result.reason != "ok":
-        for ax in axes[:, 0]:
+        # the last ticks before a stop can dwarf the run: scale to the first 98 %
+        keep = max(2, int(0.98 * len(t)))
+        for ax, column in zip(axes[:, 0], columns, strict=True):
+            head = result[column][:keep]
+            low, high = float(head.min()), float(head.max())
+            pad = 0.15 * (high - low) + 1e-9
+            ax.set_ylim(low - pad, high + pad)
             ax.axvline(result.t_end, color="r", ls="--", lw=0.8)
         axes[0, 0].text(
             result.t_end,
             axes[0, 0].get_ylim()[1],
-            f" stopped: {result.reason}",
+            f"stopped: {result.reason} (axes scaled to the first 98 %) ",
             color="r",
             fontsize=8,
             va="top",
+            ha="right",
         )
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
