@@ -7,7 +7,7 @@ runs as Python, which the test suite also passes with.
 
 Numba checks a cached kernel against its own source file only, so a kernel that
 calls a changed kernel in another file would load stale machine code.  The cache
-therefore lives in a folder named by a hash of the whole package's source
+therefore lives in a folder named by a hash of the source of every kernel module
 (unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 """
 
@@ -25,10 +25,13 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def _source_hash() -> str:
+    """A hash of every module that defines kernels (the others cannot stale a cache)."""
     digest = hashlib.sha1()
     for path in sorted(_PACKAGE.rglob("*.py")):
-        digest.update(path.relative_to(_PACKAGE).as_posix().encode())
-        digest.update(path.read_bytes())
+        text = path.read_bytes()
+        if b"@kernel" in text or path.name == "_jit.py":
+            digest.update(path.relative_to(_PACKAGE).as_posix().encode())
+            digest.update(text)
     return digest.hexdigest()[:16]
 
 

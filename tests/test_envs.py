@@ -56,28 +56,27 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
         assert gym.spec(env_id).max_episode_steps == 1000
 
 
+def warnings_of(check, env, **kwargs) -> list:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check(env, **kwargs)
+    return caught
+
+
 @pytest.mark.parametrize("env_id, controller", CASES)
 def test_gymnasium_check_env(env_id, controller):
     from gymnasium.utils.env_checker import check_env
 
-    env = make(env_id, controller).unwrapped
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env, skip_render_check=True)
-    unexpected = [
-        str(w.message) for w in caught if not any(ok in str(w.message) for ok in WHITELIST)
-    ]
-    assert not unexpected
+    caught = warnings_of(check_env, make(env_id, controller).unwrapped, skip_render_check=True)
+    messages = [str(w.message) for w in caught]
+    assert not [m for m in messages if not any(ok in m for ok in WHITELIST)]
 
 
 @pytest.mark.parametrize("env_id, controller", CASES)
 def test_stable_baselines3_check_env(env_id, controller):
     from stable_baselines3.common.env_checker import check_env
 
-    env = make(env_id, controller).unwrapped
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env, warn=True)
+    caught = warnings_of(check_env, make(env_id, controller).unwrapped, warn=True)
     assert not [str(w.message) for w in caught if "stable_baselines3" in w.filename]
 
 
@@ -305,3 +304,20 @@ def test_a_short_ppo_run_learns_and_saves(tmp_path):
     obs, _ = env.reset(seed=0)
     action, _ = model.predict(obs, deterministic=True)
     assert env.action_space.contains(action)
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted((__import__("pathlib").Path(__file__).parents[1] / "configs" / "envs").glob("*.yaml")),
+    ids=lambda p: p.stem,
+)
+def test_every_environment_file_makes_a_working_env(path):
+    from teleop_gym.envs import make_from_yaml
+
+    env = make_from_yaml(path)
+    obs, _ = env.reset(seed=0)
+    for a in actions(env, 25):
+        obs, _, terminated, truncated, _ = env.step(a)
+        assert np.all(np.isfinite(obs))
+        if terminated or truncated:
+            break

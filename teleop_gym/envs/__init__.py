@@ -1,6 +1,28 @@
 """Gymnasium environments: the agent as the operator, or as the assist."""
 
+from __future__ import annotations
+
+from pathlib import Path
+
 from teleop_gym.envs.assist import AssistedContourEnv
 from teleop_gym.envs.contour import ContourFollowingEnv
 
-__all__ = ["AssistedContourEnv", "ContourFollowingEnv"]
+__all__ = ["AssistedContourEnv", "ContourFollowingEnv", "make_from_yaml"]
+
+
+def make_from_yaml(path: str | Path, **kwargs):
+    """``gym.make`` from an environment file ``{id: ..., config: {...}}`` (configs/envs/)."""
+    import gymnasium as gym
+
+    import teleop_gym
+    from teleop_gym.config import ConfigError, load_yaml
+
+    data = load_yaml(path)
+    unknown = sorted(set(data) - {"id", "config"})
+    if unknown or "id" not in data:
+        raise ConfigError(
+            f"{path}: an environment file holds 'id' and 'config'; got {sorted(data)}"
+        )
+    if data["id"] not in teleop_gym.ENV_IDS:
+        raise ConfigError(f"{path}: id = {data['id']!r}; known ids: {list(teleop_gym.ENV_IDS)}")
+    return gym.make(data["id"], config=data.get("config") or {}, **kwargs)
