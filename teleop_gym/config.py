@@ -15,8 +15,6 @@ import os
 from collections.abc import Mapping
 from pathlib import Path
 
-import yaml
-
 
 class ConfigError(ValueError):
     """A configuration value or key is not allowed; the message names it."""
@@ -24,6 +22,8 @@ class ConfigError(ValueError):
 
 def load_yaml(path: str | os.PathLike) -> dict:
     """A YAML mapping from ``path`` (an empty file is an empty mapping)."""
+    import yaml  # lazily: gym.make of a YAML-free config needs no YAML parser
+
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file {str(path)!r} does not exist")

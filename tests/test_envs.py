@@ -114,17 +114,19 @@ def test_pickle_round_trip_mid_episode(env_id, controller):
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
-def test_make_vec(mode):
-    for env_id in teleop_gym.ENV_IDS:
-        envs = gym.make_vec(env_id, num_envs=2, vectorization_mode=mode)
-        obs, _ = envs.reset(seed=[1, 2])
-        assert obs.shape == (2, envs.single_observation_space.shape[0])
-        rng = np.random.default_rng(0)
-        batch = rng.uniform(-1, 1, (5, 2, envs.single_action_space.shape[0])).astype(np.float32)
-        for a in batch:
-            obs, reward, terminated, truncated, info = envs.step(a)
-            assert np.all(np.isfinite(obs)) and reward.shape == (2,)
-        envs.close()
+@pytest.mark.parametrize("env_id, controller", CASES)
+def test_make_vec(env_id, controller, mode):
+    envs = gym.make_vec(
+        env_id, num_envs=2, vectorization_mode=mode, config={"controller": controller}
+    )
+    obs, _ = envs.reset(seed=[1, 2])
+    assert obs.shape == (2, envs.single_observation_space.shape[0])
+    rng = np.random.default_rng(0)
+    batch = rng.uniform(-1, 1, (5, 2, envs.single_action_space.shape[0])).astype(np.float32)
+    for a in batch:
+        obs, reward, terminated, truncated, info = envs.step(a)
+        assert np.all(np.isfinite(obs)) and reward.shape == (2,)
+    envs.close()
 
 
 def test_make_from_module_prefixed_id_in_a_fresh_process():

@@ -90,3 +90,17 @@ def test_reproduce_writes_metrics_trajectory_and_figures(tmp_path):
     assert len(rows) - 1 == round(metrics["main"]["t_end_s"] / 1e-3)
     for name in metrics["figures"]:
         assert (folder / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_halving_the_tick_moves_the_mif_run_as_spec_7_reports():
+    """SPEC 7: halving the tick moves xm by 1.4e-3 m at 5 s (the target drifts with F_E)."""
+    from teleop_gym.build import build_simulation
+
+    a = build_simulation({"duration": 5.0}, warn=False).run(5.0)
+    b = build_simulation(
+        {"duration": 5.0, "dt_control": 5e-4, "target": {"max_substep": 5e-5}}, warn=False
+    ).run(5.0)
+    same_times = b.pair("xm")[::2]  # b's ticks at a's instants
+    assert np.allclose(b.t[::2], a.t)
+    moved = np.linalg.norm(a.pair("xm")[-1] - same_times[-1])
+    assert 0.7e-3 < moved < 3e-3
