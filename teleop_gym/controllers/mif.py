@@ -14,17 +14,9 @@ The target system (20)-(23) is driven by the measured F_H + F_E.
 
 from __future__ import annotations
 
-import numpy as np
-
 from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
-    O_E11,
-    O_E12,
     O_FHAT,
-    O_T1,
-    O_T2,
-    O_XI_D,
-    O_XI_D_DOT,
     P_ALPHA1,
     P_ALPHA2,
     P_BETA,
@@ -36,12 +28,13 @@ from teleop_gym.controllers.layout import (
     P_STIFFNESS,
     P_SUBSTEP,
     P_TARGET_FORCE,
-    S_E2_0,
-    S_INT_E2,
-    S_INT_SGN,
     S_TARGET,
 )
-from teleop_gym.controllers.rise import update_integrals
+from teleop_gym.controllers.rise import (
+    coordination_errors,
+    rise_term,
+    write_coordination_output,
+)
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
 
@@ -56,31 +49,13 @@ def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_f
     xi_dot, _ = target_velocity_acceleration(
         target, 2, accel, gamma, mass, damping, stiffness, field
     )
-    e1 = np.empty(4)
-    e1_dot = np.empty(4)
-    for i in range(2):
-        e1[i] = target[i] - xm[i]
-        e1[2 + i] = xs[i] - xm[i]
-        e1_dot[i] = xi_dot[i] - xm_dot[i]
-        e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
+    e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
     e2 = e1_dot + params[P_ALPHA2] * e1
-    update_integrals(state, e2, 4, dt)
-    gain = params[P_KS] + 1.0
-    tbar = np.empty(4)
-    for i in range(4):
-        ubar = gain * (e2[i] - state[S_E2_0 + i] + params[P_ALPHA1] * state[S_INT_E2 + i])
-        ubar += params[P_BETA] * state[S_INT_SGN + i]
-        tbar[i] = ubar
-    for i in range(2):
+    tbar = rise_term(state, e2, params[P_KS] + 1.0, params[P_ALPHA1], params[P_BETA], dt)  # ubar
+    for i in range(2):  # Tbar = ubar - Fbar, (26)
         tbar[i] -= hand_force[i] + environment_force[i]
         tbar[2 + i] += environment_force[i]
-    for i in range(2):
-        out[O_T1 + i] = tbar[i] + tbar[2 + i]
-        out[O_T2 + i] = -tbar[2 + i]
-        out[O_XI_D + i] = target[i]
-        out[O_XI_D_DOT + i] = xi_dot[i]
-        out[O_E11 + i] = e1[i]
-        out[O_E12 + i] = e1[2 + i]
+    write_coordination_output(out, tbar, target, xi_dot, e1)
     out[O_FHAT : O_FHAT + 4] = 0.0
     advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
 

@@ -1,4 +1,4 @@
-"""The integral terms shared by MIF (34) and UMIF (61) of [TMDB].
+"""The pieces MIF (34) and UMIF (61) of [TMDB] share: errors, integral terms, output.
 
 Both laws integrate ``e2`` and ``sgn(e2)``; SPEC 7 fixes the discretisation
 [choice]: trapezoidal rule over the tick samples, zero at the first tick, with
@@ -12,6 +12,12 @@ import numpy as np
 
 from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
+    O_E11,
+    O_E12,
+    O_T1,
+    O_T2,
+    O_XI_D,
+    O_XI_D_DOT,
     S_E2_0,
     S_E2_PREV,
     S_INT_E2,
@@ -37,3 +43,41 @@ def update_integrals(state, e2, n, dt):
         state[S_E2_PREV + i] = e2[i]
         state[S_SGN_PREV + i] = sgn
     state[S_STARTED] = 1.0
+
+
+@kernel
+def rise_term(state, e2, gain, alpha, beta, dt):
+    """``gain [e2 - e2(t0) + alpha Int e2] + beta Int sgn(e2)`` after this tick's
+    integral update: MIF's ubar (34) with alpha1, UMIF's -Fhat (61) with alpha = 1."""
+    update_integrals(state, e2, 4, dt)
+    out = np.empty(4)
+    for i in range(4):
+        out[i] = gain * (e2[i] - state[S_E2_0 + i] + alpha * state[S_INT_E2 + i])
+        out[i] += beta * state[S_INT_SGN + i]
+    return out
+
+
+@kernel
+def coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot):
+    """(e1, e1') of (4)-(5), (40)-(41): e11 = xi_d - xm, e12 = xs - xm (for UMIF
+    ``xi2 - (xm - xs + xi2)``, the same), and their rates from the measured velocities."""
+    e1 = np.empty(4)
+    e1_dot = np.empty(4)
+    for i in range(2):
+        e1[i] = target[i] - xm[i]
+        e1[2 + i] = xs[i] - xm[i]
+        e1_dot[i] = xi_dot[i] - xm_dot[i]
+        e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
+    return e1, e1_dot
+
+
+@kernel
+def write_coordination_output(out, tbar, target, xi_dot, e1):
+    """T1 = Tbar_top + Tbar_bottom, T2 = -Tbar_bottom (13), and the logged target and errors."""
+    for i in range(2):
+        out[O_T1 + i] = tbar[i] + tbar[2 + i]
+        out[O_T2 + i] = -tbar[2 + i]
+        out[O_XI_D + i] = target[i]
+        out[O_XI_D_DOT + i] = xi_dot[i]
+        out[O_E11 + i] = e1[i]
+        out[O_E12 + i] = e1[2 + i]

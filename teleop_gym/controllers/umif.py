@@ -22,13 +22,7 @@ import numpy as np
 from teleop_gym._jit import kernel
 from teleop_gym.arms import forward_kinematics, jacobian
 from teleop_gym.controllers.layout import (
-    O_E11,
-    O_E12,
     O_FHAT,
-    O_T1,
-    O_T2,
-    O_XI_D,
-    O_XI_D_DOT,
     P_ALPHA1,
     P_BETA,
     P_DAMPING,
@@ -40,14 +34,15 @@ from teleop_gym.controllers.layout import (
     P_SUBSTEP,
     P_TARGET_FORCE,
     P_TARGET_INPUT,
-    S_E2_0,
     S_FHAT,
-    S_INT_E2,
-    S_INT_SGN,
     S_TARGET,
     TARGET_PAPER,
 )
-from teleop_gym.controllers.rise import update_integrals
+from teleop_gym.controllers.rise import (
+    coordination_errors,
+    rise_term,
+    write_coordination_output,
+)
 from teleop_gym.plant import coupled_model
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
@@ -72,21 +67,10 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     xi_dot, _ = target_velocity_acceleration(
         target, n, zero_accel, gamma, mass, damping, stiffness, field
     )
-    e1 = np.empty(4)
-    e1_dot = np.empty(4)
-    for i in range(2):
-        e1[i] = target[i] - xm[i]
-        e1[2 + i] = xs[i] - xm[i]  # xi2 - (xm - xs + xi2)
-        e1_dot[i] = xi_dot[i] - xm_dot[i]
-        e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
+    e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
     alpha = params[P_ALPHA1]
     e2 = mbar @ (e1_dot + alpha * e1)
-    update_integrals(state, e2, 4, dt)
-    gain = params[P_KS] + 1.0
-    fhat = np.empty(4)
-    for i in range(4):
-        fhat[i] = -gain * (e2[i] - state[S_E2_0 + i] + state[S_INT_E2 + i])
-        fhat[i] -= params[P_BETA] * state[S_INT_SGN + i]
+    fhat = -rise_term(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt)
 
     if paper_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
         accel = np.linalg.solve(mbar, fhat)
@@ -101,13 +85,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     reference[0:2] = xi_ddot[0:2]
     tbar1 = mbar_dot @ e1_dot + alpha * (mbar_dot @ e1) + alpha * (mbar @ e1_dot)
     tbar = tbar1 + mbar @ reference + nbar - fhat
-    for i in range(2):
-        out[O_T1 + i] = tbar[i] + tbar[2 + i]
-        out[O_T2 + i] = -tbar[2 + i]
-        out[O_XI_D + i] = target[i]
-        out[O_XI_D_DOT + i] = xi_dot[i]
-        out[O_E11 + i] = e1[i]
-        out[O_E12 + i] = e1[2 + i]
+    write_coordination_output(out, tbar, target, xi_dot, e1)
     for i in range(4):
         out[O_FHAT + i] = fhat[i]
         state[S_FHAT + i] = fhat[i]
