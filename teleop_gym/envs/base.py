@@ -284,8 +284,9 @@ class TeleopEnv(gym.Env):
         rows = self._log[:done]
         if done:
             self._last = rows[-1].copy()
-        self._update_metrics(rows)
-        distance, _, _ = self.task.features(self._last[XS])
+        features = self.task.features(self._last[XS])
+        distance = features[0]
+        self._update_metrics(rows, distance)
         new_position = self._last[XS].copy()
         arc = self.task.arc_progress(self.position, new_position)
         self.position = new_position
@@ -307,7 +308,7 @@ class TeleopEnv(gym.Env):
         }
         if terminated or truncated:
             extra["termination_reason"] = reason if terminated else "time_limit"
-        observation = self._observation(self._last)
+        observation = self._observation(self._last, features)
         if self.render_mode == "human":
             self.render()
         return observation, reward, terminated, truncated, self._info(extra)
@@ -322,9 +323,8 @@ class TeleopEnv(gym.Env):
             return "left_contour"
         return None
 
-    def _update_metrics(self, rows) -> None:
+    def _update_metrics(self, rows, distance: float) -> None:
         m = self.metrics
-        distance, _, _ = self.task.features(self._last[XS])
         m["contour_error_max_m"] = max(m["contour_error_max_m"], abs(distance))
         m["contour_error_sq_sum"] += distance**2
         if not len(rows):
@@ -391,8 +391,8 @@ class TeleopEnv(gym.Env):
             return -row[FHAT[2:4]]
         return row[FE]
 
-    def _base_observation(self, row) -> list:
-        distance, tangent, phase = self.task.features(row[XS])
+    def _base_observation(self, row, features) -> list:
+        distance, tangent, phase = features
         return [
             row[XM] / POSITION_SCALE,
             row[XM_DOT] / VELOCITY_SCALE,
@@ -407,8 +407,11 @@ class TeleopEnv(gym.Env):
             self._environment_force_seen(row) / FORCE_SCALE,
         ]
 
-    def _observation(self, row) -> np.ndarray:
-        parts = self._base_observation(row) + self._role_observation(row)
+    def _observation(self, row, features=None) -> np.ndarray:
+        """The observation at a log row; ``features`` are the slave's contour features."""
+        if features is None:
+            features = self.task.features(row[XS])
+        parts = self._base_observation(row, features) + self._role_observation(row)
         return np.concatenate([np.asarray(p, dtype=np.float64) for p in parts]).astype(np.float32)
 
     # -- rendering ------------------------------------------------------------------------

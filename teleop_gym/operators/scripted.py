@@ -62,7 +62,7 @@ class ContourPursuitOperator(Operator):
 
     def _command(self, xm, xm_dot) -> np.ndarray:
         task = self.task
-        distance, tangent, _ = contour_features(task.contour.vector, xm, task.direction)
+        distance, tangent, _ = contour_features(task.vector, xm, task.direction)
         normal = np.array([tangent[1], -tangent[0]]) * task.direction  # outward
         p_ref = xm - distance * normal + task.pace * self.lookahead * tangent
         v_ref = task.pace * tangent
