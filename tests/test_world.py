@@ -159,3 +159,18 @@ def test_umif_never_sees_the_measured_force_and_mif_does():
             assert not np.array_equal(seen, row[[27, 28]])
             # an estimate within the observer's sampled-sgn ripple (SPEC 7: under 0.9 N)
             assert np.linalg.norm(seen - row[[27, 28]]) < 0.9
+
+
+def test_world_force_is_the_law_the_plant_integrates():
+    from teleop_gym.sim import COLUMN
+
+    env, _, _ = press("mif", 5.0, 1.0)
+    world, row = env.world, env._last
+    xs = row[[COLUMN["xs_x"], COLUMN["xs_y"]]]
+    xs_dot = row[[COLUMN["xs_dot_x"], COLUMN["xs_dot_y"]]]
+    # the law of the coming tick, at the last logged slave state, against the coupling itself
+    p, v = np.array(world.proxy.position), np.array(world.proxy.velocity)
+    expected = -world.stiffness * (xs - p) - world.damping * (xs_dot - v)
+    assert np.allclose(world.force(xs, xs_dot), expected)
+    spring = make_world("paper_spring")
+    assert np.allclose(spring.force([1.0, 2.0], [0.5, 0.0]), [-0.3 - 0.09, -0.6])

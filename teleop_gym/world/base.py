@@ -32,6 +32,13 @@ class World:
         """The force law for the coming tick: ``[k_e, b_e, f0x, f0y]``."""
         raise NotImplementedError
 
+    def force(self, xs, xs_dot) -> np.ndarray:
+        """F_E [N] on a slave at (xs, xs') under this tick's force law."""
+        k_e, b_e, f0x, f0y = self.environment_vector()
+        return np.array(
+            [-k_e * xs[0] - b_e * xs_dot[0] + f0x, -k_e * xs[1] - b_e * xs_dot[1] + f0y]
+        )
+
     def react(self, xs: np.ndarray, xs_dot: np.ndarray, dt: float) -> None:
         """Advance the world over the tick the slave just made (from its state at the
         tick's start, which is what F_E used)."""
