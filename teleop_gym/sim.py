@@ -36,6 +36,7 @@ from teleop_gym.controllers.layout import (
     O_XI_D,
     O_XI_D_DOT,
     OUTPUT_SIZE,
+    P_GAMMA,
     S_ELBOW_MASTER,
     S_ELBOW_SLAVE,
 )
@@ -287,7 +288,7 @@ class Simulation:
             xm, xm_dot = self.master_position(), self.master_velocity()
             field = self.controller.assist.field
             xi0 = xm
-            eta0 = xm_dot - self.controller.assist.gamma * field(xm)
+            eta0 = xm_dot - self.params[P_GAMMA] * field(xm)  # the gamma in force now
         else:
             xi0, eta0 = self.xi0, self.eta0
         self.cstate = self.controller.initial_state(xi0, eta0)

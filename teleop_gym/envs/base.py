@@ -260,6 +260,7 @@ class TeleopEnv(gym.Env):
         row = np.zeros(LOG_WIDTH)
         row[XM], row[XS] = self.sim.master_position(), self.sim.slave_position()
         row[XID] = self.sim.cstate[0:2]
+        row[FE] = self.world.force(row[XS], np.zeros(2))  # the arms start at rest
         return row
 
     def _check_action(self, action) -> np.ndarray:
