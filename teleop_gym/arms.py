@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from teleop_gym._jit import kernel
+from teleop_gym.linalg import inverse2, matmul, matvec
 
 # indices into an arm parameter vector
 A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
@@ -123,18 +124,6 @@ def jacobian_dot(arm, q, qd):
 
 
 @kernel
-def inverse2(m):
-    """Inverse of a 2x2 matrix (callers check the determinant first)."""
-    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
-    inv = np.empty((2, 2))
-    inv[0, 0] = m[1, 1] / det
-    inv[0, 1] = -m[0, 1] / det
-    inv[1, 0] = -m[1, 0] / det
-    inv[1, 1] = m[0, 0] / det
-    return inv
-
-
-@kernel
 def joint_acceleration(arm, q, qd, tau, f_ext):
     """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g), SPEC 1."""
     d = inertia(arm, q)
@@ -164,11 +153,12 @@ def task_space_model(arm, q, qd):
     jd = jacobian_dot(arm, q, qd)
     ji = inverse2(j)
     jit = ji.T.copy()
-    mx = jit @ d @ ji
+    mx = matmul(matmul(jit, d), ji)
     b = bias_torque(arm, q, qd)
-    nx = jit @ b - mx @ (jd @ qd)
-    jid = -ji @ jd @ ji  # d/dt J^-1
-    mxd = jid.T @ d @ ji + jit @ dd @ ji + jit @ d @ jid
+    nx = matvec(jit, b) - matvec(mx, matvec(jd, qd))
+    jid = -matmul(matmul(ji, jd), ji)  # d/dt J^-1
+    jidt = jid.T.copy()
+    mxd = matmul(matmul(jidt, d), ji) + matmul(matmul(jit, dd), ji) + matmul(matmul(jit, d), jid)
     return mx, nx, mxd
 
 
@@ -176,7 +166,7 @@ def task_space_model(arm, q, qd):
 def task_inertia(arm, q):
     """Mx = J^-T D J^-1 alone [kg] (the plant's force scaling needs no more)."""
     ji = inverse2(jacobian(arm, q))
-    return ji.T @ inertia(arm, q) @ ji
+    return matmul(matmul(ji.T.copy(), inertia(arm, q)), ji)
 
 
 @kernel

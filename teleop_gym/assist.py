@@ -17,6 +17,7 @@ import numpy as np
 
 from teleop_gym._jit import kernel
 from teleop_gym.contours import Contour, contour_gradient, contour_hessian, contour_value
+from teleop_gym.linalg import matvec
 
 K_O, EPS, C_O, MU, DIRECTION = range(5, 10)
 GRADIENT_FLOOR = 1e-9  # [m]: guards |grad f| -> 0 (the circle's centre), SPEC 3a
@@ -48,7 +49,7 @@ def velocity_field_jacobian(field, p):
     # d|grad f|/dp = H g / |g| (zero where the floor is active)
     dgn = np.zeros(2)
     if gn_raw > GRADIENT_FLOOR:
-        dgn = (h @ g) / gn_raw
+        dgn = matvec(h, g) / gn_raw
     denominator = abs(f) * gn + field[EPS]
     k = field[K_O] / denominator
     dk = -field[K_O] / denominator**2 * (sf * gn * g + abs(f) * dgn)

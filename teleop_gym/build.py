@@ -211,7 +211,8 @@ def build_arms(config: dict):
 
 
 def initial_joints(config: dict, arms, controller) -> np.ndarray:
-    from teleop_gym.arms import inverse2, inverse_kinematics, jacobian
+    from teleop_gym.arms import inverse_kinematics, jacobian
+    from teleop_gym.linalg import inverse2
 
     init = config["initial"]
     y = np.array([*init["master_q"], *init["master_qd"], *init["slave_q"], *init["slave_qd"]])

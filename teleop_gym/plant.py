@@ -35,6 +35,7 @@ from teleop_gym.arms import (
     task_inertia,
     task_space_model,
 )
+from teleop_gym.linalg import inverse2, matvec
 
 HAND_SIZE = 7
 ENVIRONMENT_SIZE = 4
@@ -64,13 +65,18 @@ def received_forces(y, t, arm_master, arm_slave, hand, environment, force_scalin
     """(F_H, F_E, f_master, f_slave): physical forces and what each arm receives."""
     qs, qs_dot = y[4:6], y[6:8]
     xs = forward_kinematics(arm_slave, qs)
-    xs_dot = jacobian(arm_slave, qs) @ qs_dot
+    xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
     fh = hand_force(hand, t)
     fe = environment_force(environment, xs, xs_dot)
     if force_scaling > 0.0:
         m1 = task_inertia(arm_master, y[0:2])
         m2 = task_inertia(arm_slave, qs)
-        return fh, fe, (m1 @ (fh + fe)) / force_scaling, (m2 @ (fh + 2.0 * fe)) / force_scaling
+        return (
+            fh,
+            fe,
+            matvec(m1, fh + fe) / force_scaling,
+            matvec(m2, fh + 2.0 * fe) / force_scaling,
+        )
     return fh, fe, fh.copy(), fe.copy()
 
 
@@ -137,6 +143,19 @@ def coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot):
     nbar[0:2] = n1 + n2
     nbar[2:4] = -n2
     return mbar, mbar_dot, nbar
+
+
+@kernel
+def coupled_inverse_apply(mbar, f):
+    """Mbar^-1 f from Mbar's blocks: Mbar = S^T diag(M1, M2) S gives
+    Mbar^-1 (a, b) = (M1^-1 (a + b), M1^-1 (a + b) + M2^-1 b)."""
+    m2 = mbar[2:4, 2:4].copy()
+    m1 = mbar[0:2, 0:2] - m2
+    top = matvec(inverse2(m1), f[0:2] + f[2:4])
+    out = np.empty(4)
+    out[0:2] = top
+    out[2:4] = top + matvec(inverse2(m2), f[2:4])
+    return out
 
 
 def split_coordinated_forces(tbar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.arms import forward_kinematics, inverse2, jacobian
+from teleop_gym.arms import forward_kinematics, jacobian
 from teleop_gym.controllers.layout import (
     KIND_MIF,
     KIND_UMIF,
@@ -43,6 +43,7 @@ from teleop_gym.controllers.layout import (
 from teleop_gym.controllers.mif import mif_control
 from teleop_gym.controllers.spsd import spsd_teleop_control
 from teleop_gym.controllers.umif import umif_control
+from teleop_gym.linalg import inverse2, matvec, transpose_matvec
 from teleop_gym.plant import plant_step, received_forces
 
 STATUS_OK, STATUS_SINGULAR, STATUS_NONFINITE, STATUS_UNREACHABLE, STATUS_RUNAWAY = 0, 1, 2, 3, 4
@@ -149,7 +150,7 @@ def run_ticks(
         jm = jacobian(arm_master, qm)
         js = jacobian(arm_slave, qs)
         xm, xs = forward_kinematics(arm_master, qm), forward_kinematics(arm_slave, qs)
-        xm_dot, xs_dot = jm @ qm_dot, js @ qs_dot
+        xm_dot, xs_dot = matvec(jm, qm_dot), matvec(js, qs_dot)
         fh, fe, f_master, f_slave = received_forces(
             y, t, arm_master, arm_slave, hand, environment, force_scaling
         )
@@ -164,13 +165,13 @@ def run_ticks(
         if status != STATUS_OK:
             return k, status
         if kind == KIND_MIF or kind == KIND_UMIF:  # tau = J^T T
-            tau_m = jm.T @ out[O_T1 : O_T1 + 2]
-            tau_s = js.T @ out[O_T2 : O_T2 + 2]
+            tau_m = transpose_matvec(jm, out[O_T1 : O_T1 + 2])
+            tau_s = transpose_matvec(js, out[O_T2 : O_T2 + 2])
         else:  # T = J^-T tau, for the log
             tau_m = out[O_TAU_MASTER : O_TAU_MASTER + 2].copy()
             tau_s = out[O_TAU_SLAVE : O_TAU_SLAVE + 2].copy()
-            out[O_T1 : O_T1 + 2] = inverse2(jm).T @ tau_m
-            out[O_T2 : O_T2 + 2] = inverse2(js).T @ tau_s
+            out[O_T1 : O_T1 + 2] = transpose_matvec(inverse2(jm), tau_m)
+            out[O_T2 : O_T2 + 2] = transpose_matvec(inverse2(js), tau_s)
         if not _all_finite(out) or not _all_finite(tau_m) or not _all_finite(tau_s):
             return k, STATUS_NONFINITE
         power = xm_dot[0] * f_master[0] + xm_dot[1] * f_master[1]

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from teleop_gym.build import build_simulation
 
@@ -96,3 +97,33 @@ def test_the_loop_runs_without_jit_and_agrees_with_the_compiled_loop():
     a, b = json.loads(plain.stdout), json.loads(compiled.stdout)
     for name in a:
         assert np.allclose(a[name], b[name], rtol=1e-9, atol=1e-9), name
+
+
+NO_SCIPY = """
+import sys
+sys.modules["scipy"] = None  # as on a machine without SciPy
+import numpy as np
+import pytest
+from teleop_gym.build import build_simulation
+from teleop_gym.arms import zas_arm
+from teleop_gym.controllers import make_controller
+from teleop_gym.tracking import track
+for c in ("mif", "umif", "spsd"):
+    config = {"controller": c}
+    if c == "umif":
+        config["gains"] = {"umif": {"paper_force_scaling": True}}
+    r = build_simulation(config, warn=False).run(0.05)
+    assert r.reason == "ok", (c, r.reason)
+log = track(zas_arm(), make_controller("spsd"), [0.7, 0, 1, 1, 1, 1, 0, 1.5], 0.05)
+print("ok", len(log))
+"""
+
+
+@pytest.mark.slow
+def test_kernels_compile_and_run_without_scipy(tmp_path):
+    """numba sends 2-D ``@`` and ``np.linalg`` to SciPy's BLAS: the kernels must not."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}  # a fresh compile
+    env.pop("NUMBA_DISABLE_JIT", None)
+    out = subprocess.run([sys.executable, "-c", NO_SCIPY], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.split() == ["ok", "20"]

@@ -25,7 +25,6 @@ from teleop_gym.arms import (
     bias_torque,
     forward_kinematics,
     inertia,
-    inverse2,
     inverse_kinematics,
     jacobian,
     jacobian_dot,
@@ -68,6 +67,7 @@ from teleop_gym.controllers.layout import (
     SPSD_SIZE,
 )
 from teleop_gym.controllers.saturation import saturation
+from teleop_gym.linalg import inverse2, matvec
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
@@ -106,7 +106,7 @@ def spsd_torque(arm, sp, q, qc, q_des, qd_des, qdd_des):
     """(tau, qt) of (8a)-(8c) with the actuator bound tau_i = T_i sat(u_i / T_i)."""
     family = int(sp[SP_FAMILY])
     qt = q - q_des
-    feedforward = inertia(arm, q) @ qdd_des + bias_torque(arm, q, qd_des)
+    feedforward = matvec(inertia(arm, q), qdd_des) + bias_torque(arm, q, qd_des)
     # bias_torque(q, q_d') = C(q, q_d') q_d' + F q_d' + g(q), the terms of (8a)
     tau = np.empty(2)
     for i in range(2):
@@ -145,8 +145,8 @@ def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_a
     if abs(np.sin(q_des[1])) < 1e-3:
         return q_des, zero, zero, STATUS_SINGULAR, False
     ji = inverse2(j)
-    qd_des = ji @ xi_dot
-    qdd_des = ji @ (xi_ddot - jacobian_dot(arm, q_des, qd_des) @ qd_des)
+    qd_des = matvec(ji, xi_dot)
+    qdd_des = matvec(ji, xi_ddot - matvec(jacobian_dot(arm, q_des, qd_des), qd_des))
     qd_des, limited_v = limit_norm(qd_des, max_velocity)
     qdd_des, limited_a = limit_norm(qdd_des, max_acceleration)
     return q_des, qd_des, qdd_des, 0.0, limited_v or limited_a

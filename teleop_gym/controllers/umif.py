@@ -43,7 +43,8 @@ from teleop_gym.controllers.rise import (
     rise_term,
     write_coordination_output,
 )
-from teleop_gym.plant import coupled_model
+from teleop_gym.linalg import matvec
+from teleop_gym.plant import coupled_inverse_apply, coupled_model
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
 
@@ -59,8 +60,8 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
 
     xm = forward_kinematics(arm_master, qm)
     xs = forward_kinematics(arm_slave, qs)
-    xm_dot = jacobian(arm_master, qm) @ qm_dot
-    xs_dot = jacobian(arm_slave, qs) @ qs_dot
+    xm_dot = matvec(jacobian(arm_master, qm), qm_dot)
+    xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
     mbar, mbar_dot, nbar = coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot)
 
     zero_accel = np.zeros(n)
@@ -69,11 +70,11 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     )
     e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
     alpha = params[P_ALPHA1]
-    e2 = mbar @ (e1_dot + alpha * e1)
+    e2 = matvec(mbar, e1_dot + alpha * e1)
     fhat = -rise_term(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt)
 
     if paper_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
-        accel = np.linalg.solve(mbar, fhat)
+        accel = coupled_inverse_apply(mbar, fhat)
     else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
         accel = fhat[0:2] / mass
     for i in range(2):  # an assist's additive force on the target (zero in the papers)
@@ -83,8 +84,8 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     )
     reference = np.zeros(4)  # xi_d'' - (0, xi2'')
     reference[0:2] = xi_ddot[0:2]
-    tbar1 = mbar_dot @ e1_dot + alpha * (mbar_dot @ e1) + alpha * (mbar @ e1_dot)
-    tbar = tbar1 + mbar @ reference + nbar - fhat
+    tbar1 = matvec(mbar_dot, e1_dot) + alpha * matvec(mbar_dot, e1) + alpha * matvec(mbar, e1_dot)
+    tbar = tbar1 + matvec(mbar, reference) + nbar - fhat
     write_coordination_output(out, tbar, target, xi_dot, e1)
     for i in range(4):
         out[O_FHAT + i] = fhat[i]
