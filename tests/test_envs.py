@@ -187,6 +187,10 @@ def test_config_errors_name_the_key(tmp_path):
         gym.make("TeleopGym/ContourFollowing-v0", config={"world": {"type": "moon"}})
     with pytest.raises(ConfigError, match="dt_agent.*integer multiple"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"dt_agent": 0.0025})
+    with pytest.raises(ConfigError, match="reward.contour_error_scale"):
+        gym.make("TeleopGym/ContourFollowing-v0", config={"reward": {"contour_error_scale": 0.0}})
+    with pytest.raises(ConfigError, match="max_correction_force"):
+        gym.make("TeleopGym/AssistedContour-v0", config={"max_correction_force": -1.0})
     with pytest.raises(ConfigError, match="contour.pace"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"contour": {"pace": 0.0}})
     with pytest.raises(ConfigError, match="outside the arms' workspace"):

@@ -135,6 +135,16 @@ class TeleopEnv(gym.Env):
         require(c["world"]["type"] in worlds, "world.type", c["world"]["type"], f"one of {worlds}")
         for key, value in c["termination"].items():
             require(value > 0, f"termination.{key}", value, "> 0")
+        for key, value in c["reward"].items():
+            if key.endswith("_scale"):
+                require(value > 0, f"reward.{key}", value, "> 0 (a scale divides the term)")
+        if "max_correction_force" in c:
+            require(
+                c["max_correction_force"] > 0,
+                "max_correction_force",
+                c["max_correction_force"],
+                "> 0 [N]",
+            )
 
     def _configure(self, config: dict) -> None:
         self._check(config)
