@@ -26,7 +26,6 @@ from teleop_gym.linalg import inverse2, matmul, matvec
 
 # indices into an arm parameter vector
 A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
-ARM_PARAMETER_COUNT = 9
 
 
 @kernel

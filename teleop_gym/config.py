@@ -109,10 +109,3 @@ def require(condition: bool, path: str, value, allowed: str) -> None:
     """Raise ConfigError naming ``path`` and what is allowed unless ``condition``."""
     if not condition:
         raise ConfigError(f"config key {path!r} = {value!r} is not allowed: expected {allowed}")
-
-
-def get_path(config: Mapping, path: str):
-    node = config
-    for part in path.split("."):
-        node = node[part]
-    return node

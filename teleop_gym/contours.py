@@ -20,8 +20,6 @@ import numpy as np
 
 from teleop_gym._jit import kernel
 
-CONTOUR_PARAMETER_COUNT = 5
-
 
 @kernel
 def contour_value(contour, p):

@@ -44,7 +44,7 @@ from teleop_gym.controllers.mif import mif_control
 from teleop_gym.controllers.spsd import spsd_teleop_control
 from teleop_gym.controllers.umif import umif_control
 from teleop_gym.linalg import inverse2, matvec, transpose_matvec
-from teleop_gym.plant import plant_step, received_forces
+from teleop_gym.plant import ENVIRONMENT_SIZE, HAND_SIZE, plant_step, received_forces
 
 STATUS_OK, STATUS_SINGULAR, STATUS_NONFINITE, STATUS_UNREACHABLE, STATUS_RUNAWAY = 0, 1, 2, 3, 4
 STATUS_REASONS = {
@@ -266,9 +266,11 @@ class Simulation:
             raise ValueError(f"target_start = {target_start!r}; allowed: ['aligned', 'paper']")
         self.target_start = target_start
         self.xi0, self.eta0 = np.asarray(xi0, float), np.asarray(eta0, float)
-        self.hand = np.zeros(7) if hand is None else np.asarray(hand, dtype=np.float64).copy()
+        self.hand = np.zeros(HAND_SIZE) if hand is None else np.asarray(hand, float).copy()
         self.environment = (
-            np.zeros(4) if environment is None else np.asarray(environment, dtype=np.float64).copy()
+            np.zeros(ENVIRONMENT_SIZE)
+            if environment is None
+            else np.asarray(environment, float).copy()
         )
         self._arm_vectors = (arm_master.vector, arm_slave.vector)
         self.params = controller.parameter_vector()
