@@ -14,6 +14,8 @@ import os
 
 import numpy as np
 
+from teleop_gym.envs.base import XID
+
 PANEL = 440  # [px] square panel per site
 TOP = 34  # [px] text line
 EXTENT = 2.1  # [m] half-width of the view
@@ -98,7 +100,7 @@ class Renderer:
         # master site
         self._panel(env, 0, "master (operator)")
         self._arm(sim.arm_master, sim.y[0:2], MASTER, 0)
-        tx, ty = self.to_px(env._last[[9, 10]], 0)
+        tx, ty = self.to_px(env._last[XID], 0)
         pg.draw.line(s, TARGET, (tx - 8, ty), (tx + 8, ty), 3)
         pg.draw.line(s, TARGET, (tx, ty - 8), (tx, ty + 8), 3)
         self._arrow(sim.master_position(), FORCE_LENGTH * info["F_H"], HAND, 0)

@@ -8,6 +8,7 @@ import pytest
 
 import teleop_gym  # noqa: F401
 from teleop_gym.controllers import ConditionWarning
+from teleop_gym.envs.base import FE
 from teleop_gym.world import make_world, scene_names
 from teleop_gym.world.pymunk_scene import PymunkScene, coupling_conditions
 
@@ -154,11 +155,11 @@ def test_umif_never_sees_the_measured_force_and_mif_does():
         row = env._last
         seen = env._environment_force_seen(row)
         if controller == "mif":
-            assert np.array_equal(seen, row[[27, 28]])
+            assert np.array_equal(seen, row[FE])
         else:
-            assert not np.array_equal(seen, row[[27, 28]])
+            assert not np.array_equal(seen, row[FE])
             # an estimate within the observer's sampled-sgn ripple (SPEC 7: under 0.9 N)
-            assert np.linalg.norm(seen - row[[27, 28]]) < 0.9
+            assert np.linalg.norm(seen - row[FE]) < 0.9
 
 
 def test_world_force_is_the_law_the_plant_integrates():

@@ -8,7 +8,7 @@ import numpy as np
 
 from teleop_gym.config import ConfigError
 from teleop_gym.controllers.layout import P_GAMMA, P_TARGET_FORCE
-from teleop_gym.envs.base import E12, FE, FH, FHAT, FORCE_SCALE, XM, XM_DOT, TeleopEnv, base_config
+from teleop_gym.envs.base import FE, FH, FHAT, FORCE_SCALE, XM, XM_DOT, TeleopEnv, base_config
 from teleop_gym.operators import OperatorView, make_operator
 
 OPERATOR_DEFAULTS = {
@@ -141,16 +141,10 @@ class AssistedContourEnv(TeleopEnv):
         return [hand / FORCE_SCALE, self.previous_action]
 
     def _reward_terms(self, action, arc, distance, rows, terminated) -> dict:
-        r = self.config["reward"]
-        pace_step = self.task.pace * self.config["dt_agent"]
-        coordination = float(np.linalg.norm(rows[:, E12], axis=1).max()) if len(rows) else 0.0
         human = float(np.linalg.norm(self.hand_force)) / self.config["max_hand_force"]
         correction = self.target_force / self.config["max_correction_force"]
         return {
-            "progress": float(np.clip(arc / pace_step, -1.0, 1.0)),
-            "contour_error": -abs(distance) / r["contour_error_scale"],
-            "coordination": -coordination / r["coordination_scale"],
-            "failure": -1.0 if terminated else 0.0,
+            **self._task_terms(arc, distance, rows, terminated),
             "human_effort": -(human**2),
             "assist_effort": -0.5 * (self.gamma**2 + float(correction @ correction)),
         }

@@ -458,3 +458,16 @@ class TeleopEnv(gym.Env):
 
     def _reward_terms(self, action, arc, distance, rows, terminated) -> dict:
         raise NotImplementedError
+
+    def _task_terms(self, arc, distance, rows, terminated) -> dict:
+        """The terms every role shares: progress at the pace, contour error,
+        coordination error over the step's ticks, failure."""
+        r = self.config["reward"]
+        pace_step = self.task.pace * self.config["dt_agent"]
+        coordination = float(np.linalg.norm(rows[:, E12], axis=1).max()) if len(rows) else 0.0
+        return {
+            "progress": float(np.clip(arc / pace_step, -1.0, 1.0)),
+            "contour_error": -abs(distance) / r["contour_error_scale"],
+            "coordination": -coordination / r["coordination_scale"],
+            "failure": -1.0 if terminated else 0.0,
+        }

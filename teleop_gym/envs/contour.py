@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from teleop_gym.envs.base import E12, TeleopEnv, base_config
+from teleop_gym.envs.base import TeleopEnv, base_config
 
 
 class ContourFollowingEnv(TeleopEnv):
@@ -92,13 +90,11 @@ class ContourFollowingEnv(TeleopEnv):
         self.sim.hand[0:2] = self.config["max_hand_force"] * action
 
     def _reward_terms(self, action, arc, distance, rows, terminated) -> dict:
-        r = self.config["reward"]
-        pace_step = self.task.pace * self.config["dt_agent"]
-        coordination = float(np.linalg.norm(rows[:, E12], axis=1).max()) if len(rows) else 0.0
+        terms = self._task_terms(arc, distance, rows, terminated)
+        # the documented order (the reward sums in it): progress, contour_error, effort, ...
         return {
-            "progress": float(np.clip(arc / pace_step, -1.0, 1.0)),
-            "contour_error": -abs(distance) / r["contour_error_scale"],
+            "progress": terms.pop("progress"),
+            "contour_error": terms.pop("contour_error"),
             "effort": -0.5 * float(action @ action),
-            "coordination": -coordination / r["coordination_scale"],
-            "failure": -1.0 if terminated else 0.0,
+            **terms,
         }

@@ -208,6 +208,7 @@ class PymunkScene(World):
         self.last_force = np.zeros(2)
         self.last_contact_force = np.zeros(2)
         self.max_penetration = 0.0
+        self.penetration = 0.0
 
     def _anchor(self, shape) -> np.ndarray:
         if shape["center"] is not None:
@@ -336,6 +337,6 @@ class PymunkScene(World):
         return {
             "proxy_position": np.array(self.proxy.position),
             "contact_force": self.last_contact_force.copy(),
-            "penetration": getattr(self, "penetration", 0.0),
+            "penetration": self.penetration,
             "max_penetration": self.max_penetration,
         }
