@@ -56,7 +56,9 @@ def _cache_location():
         numba.config.CACHE_DIR = previous
 
 
-def kernel(function):
-    """Compile ``function`` as a cached, no-Python numba kernel."""
+def kernel(function=None, *, cache: bool = True):
+    """Compile ``function`` as a (cached) no-Python numba kernel."""
+    if function is None:
+        return lambda f: kernel(f, cache=cache)
     with _cache_location():
-        return njit(cache=True)(function)
+        return njit(cache=cache)(function)

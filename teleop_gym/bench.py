@@ -15,20 +15,18 @@ CONTROLLERS = ("mif", "umif", "spsd")
 
 def loop_speed(controllers=CONTROLLERS, ticks: int = 20000, repeat: int = 3) -> dict:
     """Ticks per second of the bare compiled loop, in free space on the contour."""
-    from teleop_gym.build import build_simulation
-    from teleop_gym.sim import LOG_WIDTH
+    from teleop_gym.build import build
 
     rows = {}
     for controller in controllers:
         config = {
             "controller": controller,
-            "target": {"start": "aligned", "damping": 2.0},
+            "target_system": {"start": "aligned", "damping": 2.0},
             "initial": {"slave_q": [np.pi / 3, np.pi / 2]},
+            "gains": {"umif": {"target_input": "estimated_forces"}},
         }
-        if controller == "umif":
-            config["gains"] = {"umif": {"target_input": "estimated_forces"}}
-        sim = build_simulation(config, warn=False)
-        log = np.empty((ticks, LOG_WIDTH))
+        sim = build(config, warn=False)
+        log = sim.new_log(ticks)
         sim.advance(10, log)
         best = float("inf")
         for _ in range(repeat):

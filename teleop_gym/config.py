@@ -109,3 +109,70 @@ def require(condition: bool, path: str, value, allowed: str) -> None:
     """Raise ConfigError naming ``path`` and what is allowed unless ``condition``."""
     if not condition:
         raise ConfigError(f"config key {path!r} = {value!r} is not allowed: expected {allowed}")
+
+
+# -- old key names ---------------------------------------------------------------------
+def _deprecated(old: str, new: str) -> None:
+    import warnings
+
+    warnings.warn(
+        f"config key {old!r} is deprecated: use {new!r} (docs/configuration.md)",
+        DeprecationWarning,
+        stacklevel=4,
+    )
+
+
+def upgrade(config: Mapping | None) -> dict | None:
+    """A config with the names before 0.2 rewritten to today's, warning for each.
+
+    ``assist`` -> ``velocity_field`` (its ``contour``, ``c_o`` and ``direction`` ->
+    ``contour``, ``contour.pace``, ``contour.direction``); ``target`` ->
+    ``target_system`` (``start: paper`` -> ``given``); ``duration`` ->
+    ``episode_length``; ``initial.arms_on_target: true`` -> ``initial.placement:
+    target``; an operator's options beside ``type`` -> under its type's name.
+    """
+    if config is None or not isinstance(config, Mapping):
+        return config
+    c = copy.deepcopy(dict(config))
+    if "assist" in c:
+        _deprecated("assist", "velocity_field")
+        old = c.pop("assist")
+        if isinstance(old, Mapping):
+            old = dict(old)
+            contour = dict(c.get("contour") or {})
+            contour.update(old.pop("contour", None) or {})
+            for before, after in (("c_o", "pace"), ("direction", "direction")):
+                if before in old:
+                    contour[after] = old.pop(before)
+            if contour:
+                c["contour"] = contour
+            c["velocity_field"] = {**old, **(c.get("velocity_field") or {})}
+        else:
+            c["velocity_field"] = old  # merge names the wrong type
+    if "target" in c:
+        _deprecated("target", "target_system")
+        c["target_system"] = c.pop("target")
+    target = c.get("target_system")
+    if isinstance(target, Mapping) and target.get("start") == "paper":
+        _deprecated("target_system.start: paper", "target_system.start: given")
+        c["target_system"] = {**target, "start": "given"}
+    if "duration" in c:
+        _deprecated("duration", "episode_length")
+        c["episode_length"] = c.pop("duration")
+    initial = c.get("initial")
+    if isinstance(initial, Mapping) and "arms_on_target" in initial:
+        _deprecated("initial.arms_on_target", "initial.placement")
+        initial = dict(initial)
+        if initial.pop("arms_on_target"):
+            initial["placement"] = "target"
+        c["initial"] = initial
+    operator = c.get("operator")
+    if isinstance(operator, Mapping):
+        flat = {k: v for k, v in operator.items() if k in ("force", "sin", "cos", "omega")}
+        if flat:
+            kind = operator.get("type", "harmonic")
+            _deprecated(f"operator.{sorted(flat)[0]}", f"operator.{kind}.{sorted(flat)[0]}")
+            rest = {k: v for k, v in operator.items() if k not in flat}
+            rest[kind] = {**flat, **(operator.get(kind) or {})}
+            c["operator"] = rest
+    return c

@@ -14,6 +14,7 @@ Kernels take the vector ``[cx, cy, a, b, n]``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -154,3 +155,15 @@ def make_contour(
             center, a if a is not None else radius, b if b is not None else radius, exponent
         )
     raise ValueError(f"unknown contour shape {shape!r}; known shapes: {list(SHAPES)}")
+
+
+def contour_point(contour, phase: float, offset: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The contour's point at polar angle ``phase`` about its centre, moved by ``offset``
+    along the outward normal; returns (point, unit normal)."""
+    c, s = math.cos(phase), math.sin(phase)
+    n = contour.exponent
+    rho = (abs(c / contour.a) ** n + abs(s / contour.b) ** n) ** (-1.0 / n)
+    p = np.array([contour.center[0] + rho * c, contour.center[1] + rho * s])
+    g = contour.gradient(p)
+    normal = g / (np.linalg.norm(g) + 1e-12)
+    return p + offset * normal, normal

@@ -14,7 +14,7 @@ Forces act continuously inside the RK4 step (SPEC 7):
 - hand vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]``:
   ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t)`` (the paper's (185) is
   ``hs = (-1, 0), hc = (0, -1), omega = 1``; an agent holds ``h0``);
-- environment vector ``[k_e, b_e, f0x, f0y]``: ``F_E = -k_e xs - b_e xs' + f0``
+- force-law vector ``[k_e, b_e, f0x, f0y]``: ``F_E = -k_e xs - b_e xs' + f0``
   (the paper's spring field (185) is ``k_e = 0.3, b_e = 0.18``; a virtual coupling
   to a proxy at p is ``k_e = k_v, b_e = b_v, f0 = k_v p + b_v p'``, held per tick).
 
@@ -38,7 +38,7 @@ from teleop_gym.arms import (
 from teleop_gym.linalg import inverse2, matvec
 
 HAND_SIZE = 7
-ENVIRONMENT_SIZE = 4
+FORCE_LAW_SIZE = 4
 
 
 @kernel
@@ -52,22 +52,22 @@ def hand_force(hand, t):
 
 
 @kernel
-def environment_force(environment, xs, xs_dot):
-    """F_E(xs, xs') [N] from the environment vector (module docstring)."""
+def environment_force(force_law, xs, xs_dot):
+    """F_E(xs, xs') [N] from the force-law vector (module docstring)."""
     f = np.empty(2)
     for i in range(2):
-        f[i] = -environment[0] * xs[i] - environment[1] * xs_dot[i] + environment[2 + i]
+        f[i] = -force_law[0] * xs[i] - force_law[1] * xs_dot[i] + force_law[2 + i]
     return f
 
 
 @kernel
-def received_forces(y, t, arm_master, arm_slave, hand, environment, force_scaling):
+def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling):
     """(F_H, F_E, f_master, f_slave): physical forces and what each arm receives."""
     qs, qs_dot = y[4:6], y[6:8]
     xs = forward_kinematics(arm_slave, qs)
     xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
     fh = hand_force(hand, t)
-    fe = environment_force(environment, xs, xs_dot)
+    fe = environment_force(force_law, xs, xs_dot)
     if force_scaling > 0.0:
         m1 = task_inertia(arm_master, y[0:2])
         m2 = task_inertia(arm_slave, qs)
@@ -82,11 +82,11 @@ def received_forces(y, t, arm_master, arm_slave, hand, environment, force_scalin
 
 @kernel
 def plant_derivative(
-    y, t, arm_master, arm_slave, tau_master, tau_slave, hand, environment, force_scaling
+    y, t, arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling
 ):
     """y' for y = [qm, qm', qs, qs'] (SPEC 1, 2)."""
     _, _, f_master, f_slave = received_forces(
-        y, t, arm_master, arm_slave, hand, environment, force_scaling
+        y, t, arm_master, arm_slave, hand, force_law, force_scaling
     )
     out = np.empty(8)
     out[0:2] = y[2:4]
@@ -107,7 +107,7 @@ def plant_step(
     tau_master,
     tau_slave,
     hand,
-    environment,
+    force_law,
     force_scaling,
 ):
     """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold)."""
@@ -115,7 +115,7 @@ def plant_step(
     z = y.copy()
     for k in range(substeps):
         s = t + k * h
-        args = (arm_master, arm_slave, tau_master, tau_slave, hand, environment, force_scaling)
+        args = (arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling)
         k1 = plant_derivative(z, s, *args)
         k2 = plant_derivative(z + 0.5 * h * k1, s + 0.5 * h, *args)
         k3 = plant_derivative(z + 0.5 * h * k2, s + 0.5 * h, *args)

@@ -14,8 +14,6 @@ import os
 
 import numpy as np
 
-from teleop_gym.envs.base import XID
-
 PANEL = 440  # [px] square panel per site
 TOP = 34  # [px] text line
 EXTENT = 2.1  # [m] half-width of the view
@@ -97,10 +95,11 @@ class Renderer:
         pg.draw.line(s, (200, 200, 200), (PANEL, TOP), (PANEL, TOP + PANEL), 1)
         sim = env.sim
         info = env._info({})
+        qm, qs = sim.joint_positions()
         # master site
         self._panel(env, 0, "master (operator)")
-        self._arm(sim.arm_master, sim.y[0:2], MASTER, 0)
-        tx, ty = self.to_px(env._last[XID], 0)
+        self._arm(sim.arm_master, qm, MASTER, 0)
+        tx, ty = self.to_px(sim.signal(env.last_row, "xid"), 0)
         pg.draw.line(s, TARGET, (tx - 8, ty), (tx + 8, ty), 3)
         pg.draw.line(s, TARGET, (tx, ty - 8), (tx, ty + 8), 3)
         self._arrow(sim.master_position(), FORCE_LENGTH * info["F_H"], HAND, 0)
@@ -121,8 +120,8 @@ class Renderer:
                     "proxy": (50, 50, 50),
                 }[item[3]]
                 pg.draw.circle(s, color, self.to_px(item[1], 1), max(3, int(item[2] * scale)))
-        self._arm(sim.arm_master, sim.y[0:2], GHOST, 1, width=2)
-        self._arm(sim.arm_slave, sim.y[4:6], SLAVE, 1)
+        self._arm(sim.arm_master, qm, GHOST, 1, width=2)
+        self._arm(sim.arm_slave, qs, SLAVE, 1)
         for item in (i for i in items if i[0] == "disc" and i[3] == "proxy"):
             pg.draw.circle(s, (50, 50, 50), self.to_px(item[1], 1), max(3, int(item[2] * scale)), 2)
         self._arrow(sim.slave_position(), FORCE_LENGTH * info["F_E"], ENVIRONMENT, 1)

@@ -19,9 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from teleop_gym.build import build_assist, build_simulation, resolve_config
-from teleop_gym.config import ConfigError, load_yaml, merge
-from teleop_gym.sim import COLUMN, RunResult
+from teleop_gym.analysis import at_times, max_in, norms
+from teleop_gym.build import build_contour, build_resolved, resolve_config
+from teleop_gym.config import ConfigError, load_yaml, merge, upgrade
+from teleop_gym.controllers import CONTROLLERS
+from teleop_gym.resources import config_dir
+from teleop_gym.sim import RunResult
 
 TRAJECTORY_COLUMNS = (
     "t",
@@ -50,17 +53,6 @@ REPRODUCTION_KEYS = {
     "figures": [],
     "tracking": {},
 }
-
-
-def config_dir() -> Path:
-    """``configs/`` of the source checkout the package runs from."""
-    here = Path(__file__).resolve().parent.parent / "configs"
-    if not here.is_dir():
-        raise FileNotFoundError(
-            f"no configs/ folder beside the package ({here}); install teleop_gym from its "
-            "source checkout (pip install -e .) or pass a YAML path"
-        )
-    return here
 
 
 def reproduction_names() -> list[str]:
@@ -119,84 +111,27 @@ def write_json(path: Path, data: dict) -> None:
 
 
 # -- metrics ---------------------------------------------------------------------------
-def _norms(result: RunResult, prefix: str) -> np.ndarray:
-    return np.linalg.norm(result.pair(prefix), axis=1)
-
-
-def _window(result: RunResult, start: float, stop: float) -> np.ndarray:
-    t = result.t
-    return (t >= start - 1e-9) & (t <= stop + 1e-9)
-
-
-def _at(values: np.ndarray, result: RunResult, t: float):
-    k = int(round(t / (result.t[1] - result.t[0]))) if len(result.t) > 1 else 0
-    k = min(k, len(values) - 1) if t < result.t_end + 1e-9 else None
-    return None if k is None or k < 0 else float(values[k])
-
-
-def _max_in(values, result, start, stop):
-    mask = _window(result, start, stop)
-    return float(values[mask].max()) if mask.any() else None
-
-
-def force_ripple(result: RunResult, start: float = 5.0, stop: float = 12.0) -> dict:
-    """The sampled ``beta Int sgn(e2)`` oscillation in T1 (SPEC 7): peak, RMS, main line."""
-    mask = _window(result, start, stop)
-    if mask.sum() < 200:
-        return {}
-    dt = result.t[1] - result.t[0]
-    width = max(3, int(round(0.02 / dt)) | 1)  # 20 ms moving average as the slow part
-    kernel = np.ones(width) / width
-    peaks, rms, lines = [], [], []
-    for column in ("T1_x", "T1_y"):
-        signal = result[column][mask]
-        slow = np.convolve(signal, kernel, mode="same")
-        residual = (signal - slow)[width:-width]
-        peaks.append(np.abs(residual).max())
-        rms.append(np.sqrt(np.mean(residual**2)))
-        spectrum = np.abs(np.fft.rfft(residual * np.hanning(len(residual))))
-        freq = np.fft.rfftfreq(len(residual), dt)
-        band = freq > 5.0
-        lines.append(freq[band][np.argmax(spectrum[band])])
-    return {
-        "window_s": [start, stop],
-        "peak_N": max(peaks),
-        "rms_N": float(np.mean(rms)),
-        "main_line_Hz": [float(x) for x in lines],
-    }
-
-
 def teleoperator_metrics(result: RunResult, controller: str) -> dict:
-    e11, e12 = _norms(result, "e11"), _norms(result, "e12")
+    e11, e12 = norms(result, "e11"), norms(result, "e12")
     metrics = {
         "reason": result.reason,
         "completed": result.reason == "ok",
         "t_end_s": result.t_end,
-        "e11_at_s": {str(t): _at(e11, result, t) for t in (2, 5, 10, 20)},
-        "e12_at_s": {str(t): _at(e12, result, t) for t in (2, 5, 10, 20)},
-        "max_e11_5_12_m": _max_in(e11, result, 5, 12),
-        "max_e12_5_12_m": _max_in(e12, result, 5, 12),
-        "max_e11_12_20_m": _max_in(e11, result, 12, 20),
-        "max_e12_12_20_m": _max_in(e12, result, 12, 20),
-        "peak_T1_N": float(_norms(result, "T1").max()),
-        "peak_T2_N": float(_norms(result, "T2").max()),
+        "e11_at_s": at_times(e11, result, (2, 5, 10, 20)),
+        "e12_at_s": at_times(e12, result, (2, 5, 10, 20)),
+        "max_e11_5_12_m": max_in(e11, result, 5, 12),
+        "max_e12_5_12_m": max_in(e12, result, 5, 12),
+        "max_e11_12_20_m": max_in(e11, result, 12, 20),
+        "max_e12_12_20_m": max_in(e12, result, 12, 20),
+        "peak_T1_N": float(norms(result, "T1").max()),
+        "peak_T2_N": float(norms(result, "T2").max()),
         "peak_tau_master_Nm": np.abs(result.pair("tau_m")).max(axis=0),
         "peak_tau_slave_Nm": np.abs(result.pair("tau_s")).max(axis=0),
         "passivity_min": float(result["P"].min()),
         "passivity_final": float(result["P"][-1]),
-        "max_xid_radius_m": float(_norms(result, "xid").max()),
+        "max_xid_radius_m": float(norms(result, "xid").max()),
     }
-    if controller == "mif":
-        metrics["force_ripple"] = force_ripple(result)
-    if controller == "umif":
-        fhat = result.log[:, [COLUMN[c] for c in UMIF_COLUMNS]]
-        fbar = result.log[:, [COLUMN[f"Fbar_{i}"] for i in range(1, 5)]]
-        error = np.linalg.norm(fhat - fbar, axis=1)
-        metrics["observer_error_max_10_20_N"] = _max_in(error, result, 10, 20)
-        metrics["observer_error_at_s"] = {str(t): _at(error, result, t) for t in (2, 5, 10, 20)}
-        metrics["peak_Fhat_N"] = float(np.abs(fhat).max())
-    if controller == "spsd":
-        metrics["limiter_ticks"] = int(result["limited"].sum())
+    metrics.update(CONTROLLERS[controller].run_metrics(None, result))
     return metrics
 
 
@@ -221,23 +156,29 @@ def tracking_metrics(log: np.ndarray, torque_bounds) -> dict:
 
 
 # -- running ---------------------------------------------------------------------------
+def run_logs(spec: dict) -> tuple[dict, dict]:
+    """The runs of a teleoperator reproduction: ({run: RunResult}, {run: config})."""
+    base = resolve_config(spec["simulation"])
+    results, configs = {}, {}
+    for run_name, override in {"main": {}, **spec["runs"]}.items():
+        config = resolve_config(merge(base, upgrade(override), f"runs.{run_name}"), base)
+        sim = build_resolved(config, warn=False)
+        configs[run_name] = config
+        results[run_name] = sim.run(config["episode_length"])
+    return results, configs
+
+
 def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
     from teleop_gym import plots
 
-    base = spec["simulation"]
-    results, configs = {}, {}
     started = time.perf_counter()
-    for run_name, override in {"main": {}, **spec["runs"]}.items():
-        config = merge(resolve_config(base), override)
-        sim = build_simulation(config, warn=False)
-        configs[run_name] = config
-        results[run_name] = sim.run(config["duration"])
+    results, configs = run_logs(spec)
     wall = time.perf_counter() - started
     main = results["main"]
     controller = configs["main"]["controller"]
-    columns = list(TRAJECTORY_COLUMNS) + (list(UMIF_COLUMNS) if controller == "umif" else [])
-    write_csv(out / "trajectory.csv", columns, main.log[:, [COLUMN[c] for c in columns]])
-    contour = build_assist(configs["main"]).field.contour
+    columns = list(TRAJECTORY_COLUMNS) + list(CONTROLLERS[controller].log_signals)
+    write_csv(out / "trajectory.csv", columns, main.columns(*columns))
+    contour = build_contour(configs["main"])
     figures = []
     for figure in spec["figures"]:
         figures.append(_draw(plots, figure, results, out, contour))

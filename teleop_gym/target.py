@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.assist import velocity_field, velocity_field_jacobian
+from teleop_gym.velocity_field import velocity_field, velocity_field_jacobian
 
 
 @kernel

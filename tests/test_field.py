@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from teleop_gym.assist import VelocityField
+from teleop_gym.velocity_field import VelocityField
 from teleop_gym.contours import contour_features, make_contour
 
 CONTOURS = {

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from teleop_gym.assist import VelocityField
+from teleop_gym.velocity_field import VelocityField
 from teleop_gym.build import build_simulation
 from teleop_gym.target import advance_target
 

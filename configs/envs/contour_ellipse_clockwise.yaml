@@ -2,5 +2,5 @@
 id: TeleopGym/ContourFollowing-v0
 config:
   contour: {shape: ellipse, a: 1.2, b: 0.8, direction: -1.0, start_phase: 0.0}
-  assist: {gamma: 0.5}
+  velocity_field: {gamma: 0.5}
   randomize: {enabled: true, start_phase: 0.5, offset: 0.01}

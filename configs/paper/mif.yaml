@@ -5,16 +5,16 @@ description: "[TMDB] appendix I: MIF, velocity-field assist on (Figs. 2-8)"
 kind: teleoperator
 simulation:
   controller: mif
-  duration: 20.0
+  episode_length: 20.0
   dt_control: 0.001
-  target: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: paper,
+  target_system: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: given,
            xi0: [0.0, 1.0], eta0: [1.0, 0.0]}
-  assist: {gamma: 1.0}
+  velocity_field: {gamma: 1.0}
   gains: {mif: {ks: 100.0, beta: 100.0, alpha1: 2.0, alpha2: 2.0}}
   operator: {type: paper}
   world: {type: paper_spring, stiffness: 0.3, damping: 0.18}
 runs:
-  assist_off: {assist: {gamma: 0.0}}
+  assist_off: {velocity_field: {gamma: 0.0}}
 figures:
   - {file: fig02_desired_path.png, figure: path, runs: [assist_off, main],
      labels: {assist_off: "assist disabled (gamma = 0)", main: "assist enabled (gamma = 1)"},

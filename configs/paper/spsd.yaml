@@ -4,7 +4,7 @@ description: "[ZAS] section V: SP-SD+ vs S-K'01 (Figs. 2-3)"
 kind: tracking
 tracking:
   arm: zas_arm
-  duration: 20.0
+  episode_length: 20.0
   dt: 0.0025
   substeps: 5
   trajectory: {offset: [0.7853981633974483, 0.0], amplitude: [1.0, 1.0], omega: [1.0, 1.0],

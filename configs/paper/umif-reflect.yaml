@@ -5,12 +5,12 @@ description: "UMIF with force reflection (SPEC 5a), aligned start, assist on"
 kind: teleoperator
 simulation:
   controller: umif
-  duration: 20.0
+  episode_length: 20.0
   dt_control: 0.001
-  initial: {arms_on_target: true}
-  target: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: paper,
+  initial: {placement: target}
+  target_system: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: given,
            xi0: [0.0, 1.0], eta0: [1.0, 0.0]}
-  assist: {gamma: 1.0}
+  velocity_field: {gamma: 1.0}
   gains: {umif: {ks: 100.0, beta: 100.0, alpha: 1.0, target_input: estimated_forces,
                  paper_force_scaling: false}}
   operator: {type: paper}

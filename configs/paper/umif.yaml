@@ -5,17 +5,17 @@ description: "[TMDB] appendix J: UMIF, paper target and force scaling, assist on
 kind: teleoperator
 simulation:
   controller: umif
-  duration: 20.0
+  episode_length: 20.0
   dt_control: 0.001
-  target: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: paper,
+  target_system: {mass: 1.0, damping: 0.0, stiffness: 0.0, max_substep: 0.0001, start: given,
            xi0: [0.0, 1.0], eta0: [1.0, 0.0]}
-  assist: {gamma: 1.0}
-  gains: {umif: {ks: 100.0, beta: 100.0, alpha: 1.0, target_input: paper,
+  velocity_field: {gamma: 1.0}
+  gains: {umif: {ks: 100.0, beta: 100.0, alpha: 1.0, target_input: coupled,
                  paper_force_scaling: true}}
   operator: {type: paper}
   world: {type: paper_spring, stiffness: 0.3, damping: 0.18}
 runs:
-  assist_off: {assist: {gamma: 0.0}}
+  assist_off: {velocity_field: {gamma: 0.0}}
 figures:
   - {file: fig09_desired_path.png, figure: path, runs: [assist_off, main],
      labels: {assist_off: "assist disabled (gamma = 0)", main: "assist enabled (gamma = 1)"},

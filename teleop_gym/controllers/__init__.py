@@ -1,4 +1,8 @@
-"""Inner controllers: MIF, UMIF ([TMDB]) and SP-SD+ / S-K'01 ([ZAS]), by name."""
+"""Inner controllers: MIF, UMIF ([TMDB]) and SP-SD+ / S-K'01 ([ZAS]), by name.
+
+The registry fills as the controller modules are imported: a new controller is
+one module and one import line below (docs/extending.md).
+"""
 
 from teleop_gym.controllers.base import (
     CONTROLLERS,
@@ -6,8 +10,11 @@ from teleop_gym.controllers.base import (
     Condition,
     ConditionWarning,
     Controller,
+    FieldAssist,
     TargetImpedance,
+    TargetSystem,
     make_controller,
+    register,
 )
 from teleop_gym.controllers.mif import MIFController
 from teleop_gym.controllers.spsd import SPSDController
@@ -19,9 +26,12 @@ __all__ = [
     "Condition",
     "ConditionWarning",
     "Controller",
+    "FieldAssist",
     "MIFController",
     "SPSDController",
     "TargetImpedance",
+    "TargetSystem",
     "UMIFController",
     "make_controller",
+    "register",
 ]

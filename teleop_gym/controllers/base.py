@@ -1,10 +1,16 @@
-"""One controller interface and a registry by name (DESIGN: robosuite's factory).
+"""One controller interface and a registry by name (as robosuite's controller factory).
 
-A controller holds its gains, its target system and its assist, and fills the
-parameter and state vectors its kernel reads.  The kernel's signature is the
-measurement its paper allows: MIF gets task-space positions, velocities and the
-forces; UMIF joint positions and velocities with the model, no forces; SP-SD+
-joint positions only (and the measured F_H + F_E for its admittance target).
+A controller holds its gains, its target system and its velocity-field assist,
+and fills the parameter and state vectors its kernel reads.  It owns everything
+the rest of the suite needs to know about it: its compiled loop (its tick in
+:func:`teleop_gym.loop.run_loop`), its extra log signals, its default target
+damping, which forces it observes, and its run metrics.  Nothing outside this
+package branches on a controller's name; docs/extending.md shows how to add one.
+
+The paper kernel's signature is the measurement its paper allows: MIF gets
+task-space positions, velocities and the forces; UMIF joint positions and
+velocities with the model, no forces; SP-SD+ joint positions only (and the
+measured F_H + F_E for its admittance target).
 """
 
 from __future__ import annotations
@@ -15,7 +21,6 @@ from typing import ClassVar
 
 import numpy as np
 
-from teleop_gym.assist import VelocityField
 from teleop_gym.controllers.layout import (
     P_DAMPING,
     P_FIELD,
@@ -23,10 +28,14 @@ from teleop_gym.controllers.layout import (
     P_MASS,
     P_STIFFNESS,
     P_SUBSTEP,
+    P_TARGET_FORCE,
     PARAMETER_SIZE,
+    S_ELBOW_MASTER,
+    S_ELBOW_SLAVE,
     S_TARGET,
     STATE_SIZE,
 )
+from teleop_gym.velocity_field import VelocityField
 
 
 class ConditionWarning(UserWarning):
@@ -47,8 +56,9 @@ class Condition:
 
 
 @dataclass(frozen=True)
-class TargetImpedance:
-    """M_T, B_T, K_T of the target system (isotropic) and its RK4 sub-step (SPEC 3)."""
+class TargetSystem:
+    """M_T, B_T, K_T of the impedance target system (isotropic) and its RK4 sub-step
+    (docs/model.md section 3)."""
 
     mass: float = 1.0  # [kg]
     damping: float = 0.0  # [N s/m]
@@ -56,21 +66,30 @@ class TargetImpedance:
     max_substep: float = 1e-4  # [s], SPEC 3a: at most 0.1 ms
 
     def __post_init__(self):
-        _require(self.mass > 0, "target.mass", self.mass, "a positive mass [kg]")
-        _require(self.damping >= 0, "target.damping", self.damping, ">= 0 [N s/m]")
-        _require(self.stiffness >= 0, "target.stiffness", self.stiffness, ">= 0 [N/m]")
-        _require(self.max_substep > 0, "target.max_substep", self.max_substep, "> 0 [s]")
+        _require(self.mass > 0, "target_system.mass", self.mass, "a positive mass [kg]")
+        _require(self.damping >= 0, "target_system.damping", self.damping, ">= 0 [N s/m]")
+        _require(self.stiffness >= 0, "target_system.stiffness", self.stiffness, ">= 0 [N/m]")
+        _require(self.max_substep > 0, "target_system.max_substep", self.max_substep, "> 0 [s]")
+
+
+TargetImpedance = TargetSystem  # the name before 0.2
 
 
 @dataclass(frozen=True)
-class Assist:
-    """The velocity-field assist: blend gamma in [0, 1] and the field phi (SPEC 3a, 3b)."""
+class FieldAssist:
+    """The velocity-field assist: the field phi and its blend gamma in [0, 1]
+    (docs/model.md sections 3a, 3b)."""
 
     gamma: float = 1.0
     field: VelocityField = field(default_factory=VelocityField)
 
     def __post_init__(self):
-        _require(0.0 <= self.gamma <= 1.0, "assist.gamma", self.gamma, "a value in [0, 1]")
+        _require(
+            0.0 <= self.gamma <= 1.0, "velocity_field.gamma", self.gamma, "a value in [0, 1]"
+        )
+
+
+Assist = FieldAssist  # the name before 0.2
 
 
 def _require(ok: bool, name: str, value, allowed: str) -> None:
@@ -82,13 +101,21 @@ class Controller:
     """Base of the inner controllers; subclasses set the class variables and gains."""
 
     name: ClassVar[str]
-    kind: ClassVar[int]
     measures: ClassVar[tuple[str, ...]]
     default_gains: ClassVar[dict]
+    # the compiled loop with this controller's tick (teleop_gym.loop.run_loop)
+    loop: ClassVar
+    # extra signals the tick writes after the base log columns (at most loop.MAX_EXTRA)
+    log_signals: ClassVar[tuple[str, ...]] = ()
+    # [N s/m] B_T the environments use unless the config sets target_system.damping
+    default_target_damping: ClassVar[float] = 0.0
     target_dimension: ClassVar[int] = 2
 
     def __init__(
-        self, target: TargetImpedance | None = None, assist: Assist | None = None, **gains
+        self,
+        target: TargetSystem | None = None,
+        field_assist: FieldAssist | None = None,
+        **gains,
     ):
         unknown = sorted(set(gains) - set(self.default_gains))
         if unknown:
@@ -97,8 +124,8 @@ class Controller:
                 f"allowed: {sorted(self.default_gains)}"
             )
         self.gains = {**self.default_gains, **gains}
-        self.target = target or TargetImpedance()
-        self.assist = assist or Assist()
+        self.target = target or TargetSystem()
+        self.field_assist = field_assist or FieldAssist()
         self.validate()
 
     # -- subclasses -----------------------------------------------------------------
@@ -112,6 +139,19 @@ class Controller:
         """The paper's sufficient conditions for these gains (and the plant's arms)."""
         return []
 
+    def arm_friction(self) -> tuple[float, float] | None:
+        """Viscous joint friction [N m s] this controller needs the arms to have, or None."""
+        return None
+
+    def observed_forces(self, row: np.ndarray, column: dict) -> tuple[np.ndarray, np.ndarray]:
+        """(F_H, F_E) as the controller knows them at a log row: measured by default."""
+        return row[[column["FH_x"], column["FH_y"]]], row[[column["FE_x"], column["FE_y"]]]
+
+    @classmethod
+    def run_metrics(cls, result) -> dict:
+        """Controller-specific metrics of a logged run (:class:`teleop_gym.sim.RunResult`)."""
+        return {}
+
     # -- shared -----------------------------------------------------------------
     @property
     def force_scaling(self) -> float:
@@ -120,17 +160,37 @@ class Controller:
 
     def parameter_vector(self) -> np.ndarray:
         params = np.zeros(PARAMETER_SIZE)
-        params[P_GAMMA] = self.assist.gamma
+        params[P_GAMMA] = self.field_assist.gamma
         params[P_MASS] = self.target.mass
         params[P_DAMPING] = self.target.damping
         params[P_STIFFNESS] = self.target.stiffness
         params[P_SUBSTEP] = self.target.max_substep
-        params[P_FIELD : P_FIELD + 10] = self.assist.field.vector
+        params[P_FIELD : P_FIELD + 10] = self.field_assist.field.vector
         self.fill_parameters(params)
         return params
 
-    def initial_state(self, xi0, eta0) -> np.ndarray:
-        """Controller state at t0: target (xi_d, eta_d, lam_d = xi_d), integrals zero."""
+    @staticmethod
+    def set_gamma(params: np.ndarray, gamma: float) -> None:
+        """Blend the velocity field with ``gamma`` in [0, 1] from the next tick on."""
+        params[P_GAMMA] = gamma
+
+    @staticmethod
+    def gamma(params: np.ndarray) -> float:
+        return float(params[P_GAMMA])
+
+    @staticmethod
+    def set_target_force(params: np.ndarray, force) -> None:
+        """An additive force [N] on the target system's input from the next tick on."""
+        params[P_TARGET_FORCE : P_TARGET_FORCE + 2] = force
+
+    @staticmethod
+    def target_position(state: np.ndarray) -> np.ndarray:
+        """xi_d (the master part) [m] of a controller state."""
+        return state[S_TARGET : S_TARGET + 2].copy()
+
+    def initial_state(self, xi0, eta0, joints=None) -> np.ndarray:
+        """Controller state at t0: target (xi_d, eta_d, lam_d = xi_d), integrals zero;
+        with the plant's ``joints`` y, each arm's elbow branch is kept."""
         n = self.target_dimension
         state = np.zeros(STATE_SIZE)
         xi = np.zeros(n)
@@ -140,6 +200,9 @@ class Controller:
         state[S_TARGET : S_TARGET + n] = xi
         state[S_TARGET + n : S_TARGET + 2 * n] = eta
         state[S_TARGET + 2 * n : S_TARGET + 3 * n] = xi  # lam_d(0) = xi_d(0), (23)
+        if joints is not None:
+            state[S_ELBOW_MASTER] = 1.0 if np.sin(joints[1]) >= 0 else -1.0
+            state[S_ELBOW_SLAVE] = 1.0 if np.sin(joints[5]) >= 0 else -1.0
         return state
 
     def warn_conditions(self, arms=()) -> list[Condition]:

@@ -1,13 +1,16 @@
-"""Index layout of the arrays that controller kernels share with the loop.
+"""Index layout of the parameter and state vectors of the controller kernels.
 
-Python classes fill these arrays by name; kernels read them by index.  Nothing
-outside ``teleop_gym.controllers`` and ``teleop_gym.sim`` needs the numbers.
+Controller classes fill these arrays by name and kernels read them by index;
+nothing outside ``teleop_gym.controllers`` uses the numbers (the simulator goes
+through :class:`~teleop_gym.controllers.base.Controller` methods).  The output
+vector that a controller's tick writes for the loop is laid out in
+:mod:`teleop_gym.loop`.
 """
 
 # controller parameter vector
 P_KS, P_BETA, P_ALPHA1, P_ALPHA2, P_GAMMA = 0, 1, 2, 3, 4
 P_MASS, P_DAMPING, P_STIFFNESS, P_TARGET_INPUT, P_SUBSTEP = 5, 6, 7, 8, 9
-P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.assist
+P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.velocity_field
 P_SPSD = 20  # 16 entries: the SP-SD+ vector below
 P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
 P_TARGET_FORCE = 38  # 2 entries: an additive force on the target system's input [N]
@@ -34,14 +37,5 @@ S_STARTED, S_FHAT, S_QC_MASTER, S_QC_SLAVE = 32, 33, 37, 39
 S_LIMITED, S_ELBOW_MASTER, S_ELBOW_SLAVE = 41, 42, 43
 STATE_SIZE = 44
 
-# controller output vector, written every tick
-O_TAU_MASTER, O_TAU_SLAVE, O_T1, O_T2 = 0, 2, 4, 6
-O_XI_D, O_XI_D_DOT, O_E11, O_E12, O_FHAT = 8, 10, 12, 14, 16
-O_STATUS, O_LIMITED = 20, 21
-OUTPUT_SIZE = 22
-
 # target_input values (UMIF)
-TARGET_PAPER, TARGET_ESTIMATED_FORCES = 0.0, 1.0
-
-# kinds of controller kernel
-KIND_MIF, KIND_UMIF, KIND_SPSD = 0, 1, 2
+TARGET_COUPLED, TARGET_ESTIMATED_FORCES = 0.0, 1.0

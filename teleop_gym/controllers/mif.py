@@ -16,7 +16,6 @@ from __future__ import annotations
 
 from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
-    O_FHAT,
     P_ALPHA1,
     P_ALPHA2,
     P_BETA,
@@ -35,6 +34,7 @@ from teleop_gym.controllers.rise import (
     rise_term,
     write_coordination_output,
 )
+from teleop_gym.loop import measured, joint_torques_from_task_forces, make_loop
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
 
@@ -56,8 +56,18 @@ def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_f
         tbar[i] -= hand_force[i] + environment_force[i]
         tbar[2 + i] += environment_force[i]
     write_coordination_output(out, tbar, target, xi_dot, e1)
-    out[O_FHAT : O_FHAT + 4] = 0.0
     advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
+
+
+@kernel
+def mif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
+    """The loop's tick (teleop_gym.loop): MIF measures positions, velocities and forces."""
+    xm, xm_dot, xs, xs_dot, jm, js, fh, fe = measured(meas)
+    mif_control(params, state, xm, xm_dot, xs, xs_dot, fh, fe, dt, out)
+    joint_torques_from_task_forces(out, jm, js)
+
+
+mif_loop = make_loop(mif_tick, "mif_loop")  # the loop with this tick
 
 
 # -- the Python side -------------------------------------------------------------------
@@ -67,7 +77,6 @@ from teleop_gym.controllers.base import (  # noqa: E402
     positive_gains,
     register,
 )
-from teleop_gym.controllers.layout import KIND_MIF  # noqa: E402
 
 
 @register
@@ -75,7 +84,8 @@ class MIFController(Controller):
     """MIF (34) with the target (20)-(23). Gains: ks, beta = beta1 + beta2, alpha1, alpha2."""
 
     name = "mif"
-    kind = KIND_MIF
+    loop = staticmethod(mif_loop)
+    default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("xm", "xm_dot", "xs", "xs_dot", "F_H", "F_E")
     default_gains = {"ks": 100.0, "beta": 100.0, "alpha1": 2.0, "alpha2": 2.0}
 
@@ -101,3 +111,9 @@ class MIFController(Controller):
                 )
             )
         return found
+
+    @classmethod
+    def run_metrics(cls, result) -> dict:
+        from teleop_gym.analysis import force_ripple
+
+        return {"force_ripple": force_ripple(result)}

@@ -12,12 +12,6 @@ import numpy as np
 
 from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
-    O_E11,
-    O_E12,
-    O_T1,
-    O_T2,
-    O_XI_D,
-    O_XI_D_DOT,
     S_E2_0,
     S_E2_PREV,
     S_INT_E2,
@@ -25,6 +19,7 @@ from teleop_gym.controllers.layout import (
     S_SGN_PREV,
     S_STARTED,
 )
+from teleop_gym.loop import O_E11, O_E12, O_T1, O_T2, O_XI_D, O_XI_D_DOT
 
 
 @kernel

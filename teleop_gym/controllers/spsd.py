@@ -30,15 +30,6 @@ from teleop_gym.arms import (
     jacobian_dot,
 )
 from teleop_gym.controllers.layout import (
-    O_E11,
-    O_E12,
-    O_FHAT,
-    O_LIMITED,
-    O_STATUS,
-    O_TAU_MASTER,
-    O_TAU_SLAVE,
-    O_XI_D,
-    O_XI_D_DOT,
     P_DAMPING,
     P_FIELD,
     P_GAMMA,
@@ -68,11 +59,25 @@ from teleop_gym.controllers.layout import (
 )
 from teleop_gym.controllers.saturation import saturation
 from teleop_gym.linalg import inverse2, matvec
+from teleop_gym.loop import (
+    measured,
+    O_E11,
+    O_E12,
+    O_EXTRA,
+    O_STATUS,
+    O_TAU_MASTER,
+    O_TAU_SLAVE,
+    O_XI_D,
+    O_XI_D_DOT,
+    STATUS_SINGULAR,
+    STATUS_UNREACHABLE,
+    make_loop,
+    task_forces_from_joint_torques,
+)
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
+UNREACHABLE, SINGULAR = float(STATUS_UNREACHABLE), float(STATUS_SINGULAR)  # as out[O_STATUS]
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
-STATUS_UNREACHABLE = 3.0  # the target left the arm's reachable annulus
-STATUS_SINGULAR = 1.0
 
 
 @kernel
@@ -140,10 +145,10 @@ def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_a
     q_des[0] += 2.0 * np.pi * np.round((q[0] - q_des[0]) / (2.0 * np.pi))
     zero = np.zeros(2)
     if not reachable:
-        return q_des, zero, zero, STATUS_UNREACHABLE, False
+        return q_des, zero, zero, UNREACHABLE, False
     j = jacobian(arm, q_des)
     if abs(np.sin(q_des[1])) < 1e-3:
-        return q_des, zero, zero, STATUS_SINGULAR, False
+        return q_des, zero, zero, SINGULAR, False
     ji = inverse2(j)
     qd_des = matvec(ji, xi_dot)
     qdd_des = matvec(ji, xi_ddot - matvec(jacobian_dot(arm, q_des, qd_des), qd_des))
@@ -195,7 +200,7 @@ def spsd_teleop_control(
         out[tau_index + 1] = tau[1]
     if limited_any:
         state[S_LIMITED] += 1.0
-    out[O_LIMITED] = 1.0 if limited_any else 0.0
+    out[O_EXTRA] = 1.0 if limited_any else 0.0  # log_signals: limited
     xm = forward_kinematics(arm_master, qm)
     xs = forward_kinematics(arm_slave, qs)
     for i in range(2):
@@ -203,13 +208,24 @@ def spsd_teleop_control(
         out[O_XI_D_DOT + i] = xi_dot[i]
         out[O_E11 + i] = xi[i] - xm[i]
         out[O_E12 + i] = xs[i] - xm[i]
-    out[O_FHAT : O_FHAT + 4] = 0.0
     advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
+
+
+@kernel
+def spsd_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
+    """The loop's tick (teleop_gym.loop): SP-SD+ measures joint positions (its admittance
+    target the measured F_H + F_E); T = J^-T tau is computed for the log only."""
+    _, _, _, _, jm, js, fh, fe = measured(meas)
+    spsd_teleop_control(params, state, arm_master, arm_slave, y[0:2], y[4:6], fh, fe, dt, out)
+    if out[O_STATUS] == 0.0:
+        task_forces_from_joint_torques(out, jm, js)
+
+
+spsd_loop = make_loop(spsd_tick, "spsd_loop")  # the loop with this tick
 
 
 # -- the Python side -------------------------------------------------------------------
 from teleop_gym.controllers.base import Controller, positive_gains, register  # noqa: E402
-from teleop_gym.controllers.layout import KIND_SPSD  # noqa: E402
 from teleop_gym.controllers.saturation import FAMILIES  # noqa: E402
 
 PAIR_GAINS = ("K1", "K2", "A", "B", "bounds1", "bounds2", "torque_bounds", "arm_friction")
@@ -228,7 +244,9 @@ class SPSDController(Controller):
     """
 
     name = "spsd"
-    kind = KIND_SPSD
+    loop = staticmethod(spsd_loop)
+    log_signals = ("limited",)  # 1 where the joint-space limiter acted this tick
+    default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("qm", "qs", "F_H + F_E (target only)")
     default_gains = {
         "family": "spsd",
@@ -303,6 +321,14 @@ class SPSDController(Controller):
         params[P_SPSD : P_SPSD + SPSD_SIZE] = self.spsd_vector()
         params[P_MAX_JOINT_VELOCITY] = self.gains["max_joint_velocity"]
         params[P_MAX_JOINT_ACCELERATION] = self.gains["max_joint_acceleration"]
+
+    def arm_friction(self) -> tuple[float, float]:
+        """The viscous friction Assumption 2 needs (docs/model.md section 6a)."""
+        return tuple(self.gains["arm_friction"])
+
+    @classmethod
+    def run_metrics(cls, result) -> dict:
+        return {"limiter_ticks": int(result["limited"].sum())}
 
     def conditions(self, arms=()):
         from teleop_gym.controllers.conditions import spsd_conditions

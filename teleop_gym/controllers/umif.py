@@ -17,12 +17,13 @@ driven by ``Fhat_top`` (the estimated F_H + F_E) and ``xi2 = 0``.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from teleop_gym._jit import kernel
 from teleop_gym.arms import forward_kinematics, jacobian
 from teleop_gym.controllers.layout import (
-    O_FHAT,
     P_ALPHA1,
     P_BETA,
     P_DAMPING,
@@ -36,7 +37,7 @@ from teleop_gym.controllers.layout import (
     P_TARGET_INPUT,
     S_FHAT,
     S_TARGET,
-    TARGET_PAPER,
+    TARGET_COUPLED,
 )
 from teleop_gym.controllers.rise import (
     coordination_errors,
@@ -44,6 +45,7 @@ from teleop_gym.controllers.rise import (
     write_coordination_output,
 )
 from teleop_gym.linalg import matvec
+from teleop_gym.loop import measured, O_EXTRA, joint_torques_from_task_forces, make_loop
 from teleop_gym.plant import coupled_inverse_apply, coupled_model
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
@@ -54,8 +56,8 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
-    paper_target = params[P_TARGET_INPUT] == TARGET_PAPER
-    n = 4 if paper_target else 2
+    coupled_target = params[P_TARGET_INPUT] == TARGET_COUPLED
+    n = 4 if coupled_target else 2
     target = state[S_TARGET : S_TARGET + 3 * n]
 
     xm = forward_kinematics(arm_master, qm)
@@ -73,7 +75,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     e2 = matvec(mbar, e1_dot + alpha * e1)
     fhat = -rise_term(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt)
 
-    if paper_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
+    if coupled_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
         accel = coupled_inverse_apply(mbar, fhat)
     else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
         accel = fhat[0:2] / mass
@@ -88,41 +90,62 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     tbar = tbar1 + matvec(mbar, reference) + nbar - fhat
     write_coordination_output(out, tbar, target, xi_dot, e1)
     for i in range(4):
-        out[O_FHAT + i] = fhat[i]
+        out[O_EXTRA + i] = fhat[i]  # log_signals: Fhat_1..Fhat_4
         state[S_FHAT + i] = fhat[i]
     advance_target(target, n, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
 
 
+@kernel
+def umif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
+    """The loop's tick (teleop_gym.loop): UMIF measures joint positions and velocities."""
+    _, _, _, _, jm, js, _, _ = measured(meas)
+    umif_control(params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], dt, out)
+    joint_torques_from_task_forces(out, jm, js)
+
+
+umif_loop = make_loop(umif_tick, "umif_loop")  # the loop with this tick
+
+
 # -- the Python side -------------------------------------------------------------------
 from teleop_gym.controllers.base import Controller, positive_gains, register  # noqa: E402
-from teleop_gym.controllers.layout import KIND_UMIF, TARGET_ESTIMATED_FORCES  # noqa: E402
+from teleop_gym.controllers.layout import TARGET_ESTIMATED_FORCES  # noqa: E402
 
-TARGET_INPUTS = {"paper": TARGET_PAPER, "estimated_forces": TARGET_ESTIMATED_FORCES}
+TARGET_INPUTS = {"coupled": TARGET_COUPLED, "estimated_forces": TARGET_ESTIMATED_FORCES}
 
 
 @register
 class UMIFController(Controller):
-    """UMIF (54), (57), (61). Gains: ks, beta, alpha; ``target_input`` is ``paper``
-    (target (48)-(50)) or ``estimated_forces`` (SPEC 5a); ``paper_force_scaling``
+    """UMIF (54), (57), (61). Gains: ks, beta, alpha; ``target_input`` is ``coupled``
+    (the paper's 2n-dimensional target (48)-(50); the old value ``paper`` is a
+    deprecated alias) or ``estimated_forces`` (docs/model.md section 5a); ``paper_force_scaling``
     makes the plant receive (190)'s scaled forces."""
 
     name = "umif"
-    kind = KIND_UMIF
+    loop = staticmethod(umif_loop)
+    log_signals = ("Fhat_1", "Fhat_2", "Fhat_3", "Fhat_4")  # the observer output (61) [N]
+    default_target_damping = 2.0  # [N s/m] the aligned start of docs/model.md section 5a
     measures = ("qm", "qm_dot", "qs", "qs_dot", "model")
     default_gains = {
         "ks": 100.0,
         "beta": 100.0,
         "alpha": 1.0,
-        "target_input": "paper",
+        "target_input": "coupled",
         "paper_force_scaling": False,
     }
 
     @property
     def target_dimension(self) -> int:
-        return 4 if self.gains["target_input"] == "paper" else 2
+        return 4 if self.gains["target_input"] == "coupled" else 2
 
     def validate(self) -> None:
         positive_gains(self, ("ks", "beta", "alpha"))
+        if self.gains["target_input"] == "paper":
+            warnings.warn(
+                "gains.umif.target_input = 'paper' is deprecated: use 'coupled'",
+                DeprecationWarning,
+                stacklevel=4,
+            )
+            self.gains["target_input"] = "coupled"
         if self.gains["target_input"] not in TARGET_INPUTS:
             raise ValueError(
                 f"gains.umif.target_input = {self.gains['target_input']!r}; "
@@ -143,3 +166,22 @@ class UMIFController(Controller):
         params[P_BETA] = self.gains["beta"]
         params[P_ALPHA1] = self.gains["alpha"]
         params[P_TARGET_INPUT] = TARGET_INPUTS[self.gains["target_input"]]
+
+    def observed_forces(self, row, column):
+        """No force sensor: F_E = -Fhat_3:4 and F_H = Fhat_1:2 + Fhat_3:4 estimated by
+        the observer, since Fhat -> Fbar = (F_H + F_E, -F_E)."""
+        fhat = row[[column[f"Fhat_{i}"] for i in range(1, 5)]]
+        return fhat[0:2] + fhat[2:4], -fhat[2:4]
+
+    @classmethod
+    def run_metrics(cls, result) -> dict:
+        from teleop_gym.analysis import at_times, max_in
+
+        fhat = result.columns(*cls.log_signals)
+        fbar = result.columns(*(f"Fbar_{i}" for i in range(1, 5)))
+        error = np.linalg.norm(fhat - fbar, axis=1)
+        return {
+            "observer_error_max_10_20_N": max_in(error, result, 10, 20),
+            "observer_error_at_s": at_times(error, result, (2, 5, 10, 20)),
+            "peak_Fhat_N": float(np.abs(fhat).max()),
+        }

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from teleop_gym.envs.base import TeleopEnv, base_config
+from teleop_gym.envs.roles import OperatorRole
 
 
 class ContourFollowingEnv(TeleopEnv):
@@ -67,7 +68,7 @@ class ContourFollowingEnv(TeleopEnv):
     - v0: first release.
     """
 
-    action_size = 2
+    role_class = OperatorRole
 
     @classmethod
     def default_config(cls) -> dict:
@@ -82,19 +83,3 @@ class ContourFollowingEnv(TeleopEnv):
             "coordination_scale": 0.01,
         }
         return config
-
-    def observation_names(self) -> list[str]:
-        return super().observation_names() + ["action_x", "action_y"]
-
-    def _apply_action(self, action) -> None:
-        self.sim.hand[0:2] = self.config["max_hand_force"] * action
-
-    def _reward_terms(self, action, arc, distance, rows, terminated) -> dict:
-        terms = self._task_terms(arc, distance, rows, terminated)
-        # the documented order (the reward sums in it): progress, contour_error, effort, ...
-        return {
-            "progress": terms.pop("progress"),
-            "contour_error": terms.pop("contour_error"),
-            "effort": -0.5 * float(action @ action),
-            **terms,
-        }

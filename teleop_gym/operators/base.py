@@ -1,4 +1,16 @@
-"""The operator interface: at each agent step, a hand force from what the hand feels."""
+"""The operator interface: who supplies the hand force F_H on the master.
+
+An operator is a *hand source*, as robosuite's ``Device`` is an input source. It
+is reset with the episode's random generator and the task, and returns the hand
+vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]`` of :mod:`teleop_gym.plant` for
+the coming period: ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t)`` acts
+continuously inside the plant's RK4 steps.  A *static* operator (the paper's
+force, a harmonic or constant force) returns one vector for the whole run; any
+other perceives an :class:`OperatorView` each period and returns a held force.
+
+Operators register by name (:func:`register_operator`); :func:`make_operator`
+builds one from its name and options, an unknown name or option fails naming it.
+"""
 
 from __future__ import annotations
 
@@ -6,13 +18,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from teleop_gym.plant import HAND_SIZE
+
 
 @dataclass
 class OperatorView:
     """What an operator perceives at an agent step (the master is in their hand)."""
 
     t: float  # [s]
-    dt: float  # [s] the agent period: the force is held over it
+    dt: float  # [s] the period: the force is held over it
     xm: np.ndarray  # master end effector [m]
     xm_dot: np.ndarray  # [m/s]
     felt_force: np.ndarray  # the environment force the master reflects [N]
@@ -20,15 +34,23 @@ class OperatorView:
 
 
 class Operator:
-    """Supplies F_H; ``reset`` receives the episode's random generator."""
+    """Supplies F_H; ``reset`` receives the episode's random generator and the task."""
 
     name = "operator"
+    static = False  # True: one hand vector for the whole run, no perception
 
     def reset(self, rng: np.random.Generator, task) -> None:
         self.rng = rng
 
     def force(self, view: OperatorView) -> np.ndarray:
+        """The held hand force [N] for the coming period."""
         raise NotImplementedError
+
+    def hand_vector(self, view: OperatorView | None) -> np.ndarray:
+        """The plant's hand vector for the coming period (a held force by default)."""
+        vector = np.zeros(HAND_SIZE)
+        vector[0:2] = self.force(view)
+        return vector
 
 
 OPERATORS: dict[str, type[Operator]] = {}

@@ -1,25 +1,21 @@
-"""The world interface: each tick, F_E on the slave from its position and velocity.
+"""The world interface: each tick, the force law F_E on the slave obeys.
 
-A world hands the plant an *environment vector* ``[k_e, b_e, f0x, f0y]``, the force
-law ``F_E = -k_e xs - b_e xs' + f0`` that acts continuously inside the tick's RK4
+A world hands the plant a *force-law vector* ``[k_e, b_e, f0x, f0y]``, the law
+``F_E = -k_e xs - b_e xs' + f0`` that acts continuously inside the tick's RK4
 step (:mod:`teleop_gym.plant`).  A static world (free space, a spring field) keeps
 one vector, so the loop runs many ticks per kernel call; a pymunk scene sets the
 vector from its proxy every tick (a virtual coupling to a proxy held over the
 tick is exactly such a law) and then steps its space with the opposite force.
+The simulator (:class:`teleop_gym.sim.Simulation`) does that exchange.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym.sim import COLUMN, Simulation
-
-XS = [COLUMN["xs_x"], COLUMN["xs_y"]]
-XS_DOT = [COLUMN["xs_dot_x"], COLUMN["xs_dot_y"]]
-
 
 class World:
-    """Base class: a static world with a fixed environment vector."""
+    """Base class: a static world with a fixed force law."""
 
     name = "world"
     static = True
@@ -28,13 +24,13 @@ class World:
         """Rebuild the world's state (a pymunk scene rebuilds its space, its proxy at
         ``start``, the slave's position)."""
 
-    def environment_vector(self) -> np.ndarray:
+    def force_law(self) -> np.ndarray:
         """The force law for the coming tick: ``[k_e, b_e, f0x, f0y]``."""
         raise NotImplementedError
 
     def force(self, xs, xs_dot) -> np.ndarray:
         """F_E [N] on a slave at (xs, xs') under this tick's force law."""
-        k_e, b_e, f0x, f0y = self.environment_vector()
+        k_e, b_e, f0x, f0y = self.force_law()
         return np.array(
             [-k_e * xs[0] - b_e * xs_dot[0] + f0x, -k_e * xs[1] - b_e * xs_dot[1] + f0y]
         )
@@ -49,33 +45,3 @@ class World:
 
     def info(self) -> dict:
         return {}
-
-
-def advance_with_world(sim: Simulation, world: World, count: int, log: np.ndarray) -> int:
-    """Run ``count`` ticks of ``sim`` in ``world``; returns the ticks done."""
-    if world.static:
-        sim.environment[:] = world.environment_vector()
-        return sim.advance(count, log)
-    for k in range(count):
-        sim.environment[:] = world.environment_vector()
-        if sim.advance(1, log[k : k + 1]) == 0:
-            return k
-        world.react(log[k, XS], log[k, XS_DOT], sim.dt)
-    return count
-
-
-WORLD_TYPES = ("free", "paper_spring")
-
-
-def make_world(kind: str, contour=None, **options) -> World:
-    """A world by type: ``free``, ``paper_spring`` or a scene name of configs/worlds/."""
-    from teleop_gym.world.fields import FreeSpace, SpringField
-    from teleop_gym.world.pymunk_scene import PymunkScene, scene_names
-
-    if kind == "free":
-        return FreeSpace()
-    if kind == "paper_spring":
-        return SpringField(options.get("stiffness", 0.3), options.get("damping", 0.18))
-    if kind in scene_names():
-        return PymunkScene.from_name(kind, contour=contour, **options)
-    raise ValueError(f"unknown world {kind!r}; known worlds: {list(WORLD_TYPES) + scene_names()}")

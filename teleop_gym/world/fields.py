@@ -6,13 +6,16 @@ import numpy as np
 
 from teleop_gym.world.base import World
 
+PAPER_SPRING_STIFFNESS = 0.3  # [N/m] of (185)
+PAPER_SPRING_DAMPING = 0.18  # [N s/m] of (185)
+
 
 class FreeSpace(World):
     """F_E = 0."""
 
     name = "free"
 
-    def environment_vector(self) -> np.ndarray:
+    def force_law(self) -> np.ndarray:
         return np.zeros(4)
 
 
@@ -21,12 +24,14 @@ class SpringField(World):
 
     name = "paper_spring"
 
-    def __init__(self, stiffness: float = 0.3, damping: float = 0.18):
+    def __init__(
+        self, stiffness: float = PAPER_SPRING_STIFFNESS, damping: float = PAPER_SPRING_DAMPING
+    ):
         if not (np.isfinite(stiffness) and stiffness >= 0):
-            raise ValueError(f"spring field stiffness = {stiffness!r}: expected >= 0 [N/m]")
+            raise ValueError(f"world.stiffness = {stiffness!r}: expected >= 0 [N/m]")
         if not (np.isfinite(damping) and damping >= 0):
-            raise ValueError(f"spring field damping = {damping!r}: expected >= 0 [N s/m]")
+            raise ValueError(f"world.damping = {damping!r}: expected >= 0 [N s/m]")
         self.vector = np.array([stiffness, damping, 0.0, 0.0])
 
-    def environment_vector(self) -> np.ndarray:
+    def force_law(self) -> np.ndarray:
         return self.vector

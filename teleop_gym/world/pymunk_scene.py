@@ -43,6 +43,8 @@ import pymunk
 
 from teleop_gym.config import ConfigError, load_yaml, merge
 from teleop_gym.controllers.base import ConditionWarning
+from teleop_gym.contours import contour_point
+from teleop_gym.resources import config_dir
 from teleop_gym.world.base import World
 
 SCENE_DEFAULTS = {
@@ -89,16 +91,7 @@ SHAPE_DEFAULTS = {
 
 
 def scenes_folder() -> Path:
-    from teleop_gym.reproduce import config_dir
-
     return config_dir() / "worlds"
-
-
-def scene_names() -> list[str]:
-    try:
-        return sorted(p.stem for p in scenes_folder().glob("*.yaml"))
-    except FileNotFoundError:
-        return []
 
 
 def coupling_conditions(stiffness: float, damping: float, mass: float, dt: float) -> dict:
@@ -111,18 +104,6 @@ def coupling_conditions(stiffness: float, damping: float, mass: float, dt: float
         "colgate_passivity": {"holds": damping > stiffness * dt / 2, "detail": colgate},
         "proxy_update": {"holds": a < 2 and c + 2 * a < 4, "detail": update},
     }
-
-
-def contour_point(contour, phase: float, offset: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """The contour's point at polar angle ``phase`` about its centre, moved by ``offset``
-    along the outward normal; returns (point, unit normal)."""
-    c, s = math.cos(phase), math.sin(phase)
-    n = contour.exponent
-    rho = (abs(c / contour.a) ** n + abs(s / contour.b) ** n) ** (-1.0 / n)
-    p = np.array([contour.center[0] + rho * c, contour.center[1] + rho * s])
-    g = contour.gradient(p)
-    normal = g / (np.linalg.norm(g) + 1e-12)
-    return p + offset * normal, normal
 
 
 class _FloorDamping:
@@ -165,7 +146,8 @@ class PymunkScene(World):
         for label, condition in self.conditions.items():
             if not condition["holds"]:
                 warnings.warn(
-                    f"virtual coupling of {name!r} breaks {label}: {condition['detail']}",
+                    f"virtual coupling of {name!r} breaks {label}: {condition['detail']} "
+                    "does not hold",
                     ConditionWarning,
                     stacklevel=2,
                 )
@@ -255,7 +237,7 @@ class PymunkScene(World):
         self._dynamic.append((body, shape["radius"]))
 
     # -- the tick ---------------------------------------------------------------------
-    def environment_vector(self) -> np.ndarray:
+    def force_law(self) -> np.ndarray:
         """``F_E = -k_v (xs - p) - b_v (xs' - p')`` as ``[k_v, b_v, k_v p + b_v p']``."""
         p, v = self.proxy.position, self.proxy.velocity
         return np.array(
