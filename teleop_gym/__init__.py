@@ -17,16 +17,16 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # the agent is the operator: no assist, free space
     "TeleopGym/ContourFollowing-v0": (_CONTOUR, {}),
     # the operator with the velocity-field assist on (gamma = 1)
-    "TeleopGym/ContourFollowingAssisted-v0": (_CONTOUR, {"assist": {"gamma": 1.0}}),
+    "TeleopGym/ContourFollowingAssisted-v0": (_CONTOUR, {"velocity_field": {"gamma": 1.0}}),
     # the paper's setting of [TMDB] appendix I: MIF, spring field (185), assist on,
     # target M_T = 1 kg, B_T = K_T = 0
     "TeleopGym/ContourFollowingPaper-v0": (
         _CONTOUR,
         {
             "controller": "mif",
-            "assist": {"gamma": 1.0},
+            "velocity_field": {"gamma": 1.0},
             "world": {"type": "paper_spring"},
-            "target": {"mass": 1.0, "damping": 0.0, "stiffness": 0.0},
+            "target_system": {"mass": 1.0, "damping": 0.0, "stiffness": 0.0},
         },
     ),
     # physical guidance: a pymunk groove along the contour, no assist

@@ -2,7 +2,7 @@
 
 import pytest
 
-from teleop_gym.build import build_simulation, resolve_config
+from teleop_gym.build import build, resolve_config
 from teleop_gym.config import ConfigError, load_yaml
 
 
@@ -10,13 +10,13 @@ from teleop_gym.config import ConfigError, load_yaml
     "override, match",
     [
         ({"controllr": "mif"}, r"unknown config key 'controllr'.*allowed here"),
-        ({"target": {"mas": 1.0}}, r"unknown config key 'target.mas'"),
+        ({"target_system": {"mas": 1.0}}, r"unknown config key 'target_system.mas'"),
         ({"gains": {"mif": {"kp": 1.0}}}, r"unknown config key 'gains.mif.kp'"),
         ({"dt_control": "fast"}, r"'dt_control': expected a number"),
         ({"dt_control": -0.001}, r"'dt_control' = -0.001.*> 0"),
         ({"initial": {"master_q": [1.0]}}, r"'initial.master_q': expected 2 numbers"),
         ({"controller": "pid"}, r"'controller' = 'pid'.*one of"),
-        ({"duration": float("nan")}, r"'duration': expected a finite number"),
+        ({"episode_length": float("nan")}, r"'episode_length': expected a finite number"),
         ({"world": {"type": "moon"}}, r"'world.type' = 'moon'"),
     ],
 )
@@ -30,15 +30,15 @@ def test_bad_configs_name_the_key(override, match):
     [
         ({"gains": {"mif": {"ks": 0.0}}}, r"gains.mif.ks = 0.0"),
         ({"gains": {"mif": {"beta": -1.0}}}, r"gains.mif.beta"),
-        ({"target": {"mass": 0.0}}, r"target.mass = 0.0"),
-        ({"assist": {"gamma": 1.5}}, r"assist.gamma = 1.5.*\[0, 1\]"),
-        ({"assist": {"k_o": -3.0}}, r"k_o must be positive"),
-        ({"target": {"max_substep": 0.01}}, r"target.max_substep.*dt_control"),
+        ({"target_system": {"mass": 0.0}}, r"target_system.mass = 0.0"),
+        ({"velocity_field": {"gamma": 1.5}}, r"velocity_field.gamma = 1.5.*\[0, 1\]"),
+        ({"velocity_field": {"k_o": -3.0}}, r"k_o must be positive"),
+        ({"target_system": {"max_substep": 0.01}}, r"target_system.max_substep.*dt_control"),
     ],
 )
 def test_non_positive_gains_fail_when_building(override, match):
     with pytest.raises(ValueError, match=match):
-        build_simulation(override, warn=False)
+        build(override, warn=False)
 
 
 def test_yaml_loading_checks_the_file(tmp_path):

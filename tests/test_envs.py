@@ -196,9 +196,9 @@ def test_config_errors_name_the_key(tmp_path):
     with pytest.raises(ConfigError, match="outside the arms' workspace"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"contour": {"radius": 2.5}}).reset(seed=0)
     path = tmp_path / "env.yaml"
-    path.write_text("controller: umif\nassist: {gamma: 0.5}\n")
+    path.write_text("controller: umif\nvelocity_field: {gamma: 0.5}\n")
     env = gym.make("TeleopGym/ContourFollowing-v0", config=str(path)).unwrapped
-    assert env.config["controller"] == "umif" and env.config["assist"]["gamma"] == 0.5
+    assert env.config["controller"] == "umif" and env.config["velocity_field"]["gamma"] == 0.5
 
 
 def test_reset_with_a_new_config_rebuilds_everything():

@@ -9,17 +9,16 @@ import pytest
 from teleop_gym.build import resolve_config
 from teleop_gym.config import merge
 from teleop_gym.reproduce import TRAJECTORY_COLUMNS, UMIF_COLUMNS, load_reproduction, reproduce
-from teleop_gym.sim import COLUMN
 
 pytestmark = pytest.mark.paper
 
 
 def _run(name, override=None):
-    from teleop_gym.build import build_simulation
+    from teleop_gym.build import build
 
     _, spec = load_reproduction(name)
     config = merge(resolve_config(spec["simulation"]), override or {})
-    return build_simulation(config, warn=False).run(config["duration"])
+    return build(config, warn=False).run(config["episode_length"])
 
 
 def _window(result, start, stop):
@@ -52,8 +51,8 @@ def test_umif_observer_error_stays_under_2_n_with_the_assist_on():
     for name in ("umif", "umif-reflect"):
         result = _run(name)
         assert result.reason == "ok", name
-        fhat = result.log[:, [COLUMN[c] for c in UMIF_COLUMNS]]
-        fbar = result.log[:, [COLUMN[f"Fbar_{i}"] for i in range(1, 5)]]
+        fhat = result.columns(*UMIF_COLUMNS)
+        fbar = result.columns(*(f"Fbar_{i}" for i in range(1, 5)))
         error = np.linalg.norm(fhat - fbar, axis=1)[_window(result, 10, 20)]
         assert error.max() < 2.0, name
 
@@ -94,11 +93,11 @@ def test_reproduce_writes_metrics_trajectory_and_figures(tmp_path):
 
 def test_halving_the_tick_moves_the_mif_run_as_spec_7_reports():
     """SPEC 7: halving the tick moves xm by 1.4e-3 m at 5 s (the target drifts with F_E)."""
-    from teleop_gym.build import build_simulation
+    from teleop_gym.build import build
 
-    a = build_simulation({"duration": 5.0}, warn=False).run(5.0)
-    b = build_simulation(
-        {"duration": 5.0, "dt_control": 5e-4, "target": {"max_substep": 5e-5}}, warn=False
+    a = build({"episode_length": 5.0}, warn=False).run(5.0)
+    b = build(
+        {"episode_length": 5.0, "dt_control": 5e-4, "target_system": {"max_substep": 5e-5}}, warn=False
     ).run(5.0)
     same_times = b.pair("xm")[::2]  # b's ticks at a's instants
     assert np.allclose(b.t[::2], a.t)

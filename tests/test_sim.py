@@ -8,17 +8,17 @@ import sys
 import numpy as np
 import pytest
 
-from teleop_gym.build import build_simulation
+from teleop_gym.build import build
 
 
 def test_same_config_same_run_bit_for_bit():
-    a = build_simulation({"controller": "umif"}, warn=False).run(1.0)
-    b = build_simulation({"controller": "umif"}, warn=False).run(1.0)
+    a = build({"controller": "umif"}, warn=False).run(1.0)
+    b = build({"controller": "umif"}, warn=False).run(1.0)
     assert np.array_equal(a.log, b.log)
 
 
 def test_reset_restores_the_initial_run():
-    sim = build_simulation(warn=False)
+    sim = build(warn=False)
     first = sim.run(0.5).log
     sim.reset()
     assert np.array_equal(first, sim.run(0.5).log)
@@ -26,10 +26,10 @@ def test_reset_restores_the_initial_run():
 
 def test_a_run_into_the_workspace_boundary_stops_with_its_reason_and_no_nan():
     # a constant outward push drives the assist-off target out of reach
-    sim = build_simulation(
+    sim = build(
         {
-            "assist": {"gamma": 0.0},
-            "operator": {"type": "constant", "force": [20.0, 20.0]},
+            "velocity_field": {"gamma": 0.0},
+            "operator": {"type": "constant", "constant": {"force": [20.0, 20.0]}},
             "world": {"type": "free"},
         },
         warn=False,
@@ -43,10 +43,10 @@ def test_a_run_into_the_workspace_boundary_stops_with_its_reason_and_no_nan():
 
 
 def test_a_non_finite_input_stops_the_run_without_nan_output():
-    sim = build_simulation(warn=False)
+    sim = build(warn=False)
     sim.advance(100)
-    sim.hand[0] = np.nan
-    log = np.full((50, 43), -7.0)
+    sim.set_hand_force([np.nan, 0.0])
+    log = np.full((50, sim.log_width), -7.0)
     done = sim.advance(50, log)
     assert sim.reason == "non_finite"
     assert done == 0
@@ -54,18 +54,18 @@ def test_a_non_finite_input_stops_the_run_without_nan_output():
 
 
 def test_a_runaway_state_stops_the_run():
-    sim = build_simulation({"max_joint_speed": 0.5}, warn=False)
+    sim = build({"max_joint_speed": 0.5}, warn=False)
     result = sim.run(5.0)
     assert result.reason == "runaway"
     assert np.all(np.isfinite(result.log))
 
 
 def test_spsd_target_outside_the_workspace_is_reported():
-    sim = build_simulation(
+    sim = build(
         {
             "controller": "spsd",
-            "assist": {"gamma": 0.0},
-            "operator": {"type": "constant", "force": [30.0, 0.0]},
+            "velocity_field": {"gamma": 0.0},
+            "operator": {"type": "constant", "constant": {"force": [30.0, 0.0]}},
             "world": {"type": "free"},
         },
         warn=False,
@@ -77,10 +77,10 @@ def test_spsd_target_outside_the_workspace_is_reported():
 
 SCRIPT = """
 import json, numpy as np
-from teleop_gym.build import build_simulation
+from teleop_gym.build import build
 out = {}
 for c in ("mif", "umif", "spsd"):
-    r = build_simulation({"controller": c}, warn=False).run(0.3)
+    r = build({"controller": c}, warn=False).run(0.3)
     out[c] = r.log[-1].tolist()
 print(json.dumps(out))
 """
@@ -104,7 +104,7 @@ import sys
 sys.modules["scipy"] = None  # as on a machine without SciPy
 import numpy as np
 import pytest
-from teleop_gym.build import build_simulation
+from teleop_gym.build import build
 from teleop_gym.arms import zas_arm
 from teleop_gym.controllers import make_controller
 from teleop_gym.tracking import track
@@ -112,7 +112,7 @@ for c in ("mif", "umif", "spsd"):
     config = {"controller": c}
     if c == "umif":
         config["gains"] = {"umif": {"paper_force_scaling": True}}
-    r = build_simulation(config, warn=False).run(0.05)
+    r = build(config, warn=False).run(0.05)
     assert r.reason == "ok", (c, r.reason)
 log = track(zas_arm(), make_controller("spsd"), [0.7, 0, 1, 1, 1, 1, 0, 1.5], 0.05)
 print("ok", len(log))

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from teleop_gym.velocity_field import VelocityField
-from teleop_gym.build import build_simulation
+from teleop_gym.build import build
 from teleop_gym.target import advance_target
 
 
@@ -37,10 +37,10 @@ def test_stiff_field_is_integrated_stably_and_converges():
 def test_halving_the_target_substep_changes_xi_d_by_less_than_1e_4_up_to_5_s(controller):
     runs = []
     for substep in (1e-4, 5e-5):
-        config = {"controller": controller, "duration": 5.0, "target": {"max_substep": substep}}
+        config = {"controller": controller, "episode_length": 5.0, "target_system": {"max_substep": substep}}
         if controller == "umif":
             config["gains"] = {"umif": {"paper_force_scaling": True}}
-        runs.append(build_simulation(config, warn=False).run(5.0))
+        runs.append(build(config, warn=False).run(5.0))
     assert runs[0].reason == runs[1].reason == "ok"
     difference = np.abs(runs[0].pair("xid") - runs[1].pair("xid")).max()
     assert difference < 1e-4

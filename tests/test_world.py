@@ -8,7 +8,6 @@ import pytest
 
 import teleop_gym  # noqa: F401
 from teleop_gym.controllers import ConditionWarning
-from teleop_gym.envs.base import FE
 from teleop_gym.world import make_world, scene_names
 from teleop_gym.world.pymunk_scene import PymunkScene, coupling_conditions
 
@@ -102,7 +101,7 @@ def test_same_seed_same_contact_history():
     def history():
         env = gym.make(
             "TeleopGym/ContourFollowing-v0",
-            config={"world": {"type": "puck"}, "assist": {"gamma": 1.0}},
+            config={"world": {"type": "puck"}, "velocity_field": {"gamma": 1.0}},
         ).unwrapped
         env.reset(seed=4)
         rng = np.random.default_rng(4)
@@ -152,21 +151,22 @@ def test_umif_never_sees_the_measured_force_and_mif_does():
     """UMIF's observation carries the observer's estimate, MIF's the measurement."""
     for controller in ("mif", "umif"):
         env, _, _ = press(controller, 5.0, 3.0)
-        row = env._last
-        seen = env._environment_force_seen(row)
+        row = env.last_row
+        _, seen = env.sim.observed_forces(row)
+        measured = env.sim.signal(row, "FE")
         if controller == "mif":
-            assert np.array_equal(seen, row[FE])
+            assert np.array_equal(seen, measured)
         else:
-            assert not np.array_equal(seen, row[FE])
-            # an estimate within the observer's sampled-sgn ripple (SPEC 7: under 0.9 N)
-            assert np.linalg.norm(seen - row[FE]) < 0.9
+            assert not np.array_equal(seen, measured)
+            # an estimate within the observer's sampled-sgn ripple (docs/model.md 7: < 0.9 N)
+            assert np.linalg.norm(seen - measured) < 0.9
 
 
 def test_world_force_is_the_law_the_plant_integrates():
     from teleop_gym.sim import COLUMN
 
     env, _, _ = press("mif", 5.0, 1.0)
-    world, row = env.world, env._last
+    world, row = env.world, env.last_row
     xs = row[[COLUMN["xs_x"], COLUMN["xs_y"]]]
     xs_dot = row[[COLUMN["xs_dot_x"], COLUMN["xs_dot_y"]]]
     # the law of the coming tick, at the last logged slave state, against the coupling itself
