@@ -1,6 +1,6 @@
-"""Planar revolute 2-link arms: joint-space dynamics and task-space model (SPEC 1).
+"""Planar revolute 2-link arms: joint-space dynamics and task-space model (docs/model.md 1).
 
-Every arm of the suite has the form (SPEC 1, [TMDB] (184), [ZAS] section V)
+Every arm of the suite has the form (docs/model.md 1, [TMDB] (184), [ZAS] section V)
 
     D(q) q'' + C(q, q') q' + F q' + g(q) = tau + J(q)^T f_ext
 
@@ -30,7 +30,7 @@ A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
 
 @kernel
 def inertia(arm, q):
-    """D(q) [kg m^2], SPEC 1."""
+    """D(q) [kg m^2], docs/model.md 1."""
     c2 = np.cos(q[1])
     d = np.empty((2, 2))
     d[0, 0] = arm[A1] + 2.0 * arm[A3] * c2
@@ -54,7 +54,7 @@ def inertia_dot(arm, q, qd):
 
 @kernel
 def coriolis(arm, q, qd):
-    """C(q, q') of SPEC 1 (Christoffel-consistent: D' - 2C is skew-symmetric)."""
+    """C(q, q') of docs/model.md 1 (Christoffel-consistent: D' - 2C is skew-symmetric)."""
     h = arm[A3] * np.sin(q[1])
     c = np.empty((2, 2))
     c[0, 0] = -h * qd[1]
@@ -124,7 +124,7 @@ def jacobian_dot(arm, q, qd):
 
 @kernel
 def joint_acceleration(arm, q, qd, tau, f_ext):
-    """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g), SPEC 1."""
+    """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g), docs/model.md 1."""
     d = inertia(arm, q)
     j = jacobian(arm, q)
     b = bias_torque(arm, q, qd)
@@ -139,7 +139,7 @@ def joint_acceleration(arm, q, qd, tau, f_ext):
 
 @kernel
 def task_space_model(arm, q, qd):
-    """Task-space model of SPEC 1: (Mx, Nx, Mx') at (q, q').
+    """Task-space model of docs/model.md 1: (Mx, Nx, Mx') at (q, q').
 
     Mx  = J^-T D J^-1                            [kg]
     Nx  = J^-T (C q' + F q' + g) - Mx J' q'      [N]
@@ -188,7 +188,7 @@ def inverse_kinematics(arm, x, elbow):
 
 @dataclass(frozen=True)
 class ArmModel:
-    """Parameters of one planar 2-link arm (SPEC 1); ``vector`` feeds the kernels."""
+    """Parameters of one planar 2-link arm (docs/model.md 1); ``vector`` feeds the kernels."""
 
     name: str
     a1: float  # [kg m^2]
@@ -219,13 +219,14 @@ class ArmModel:
 
 
 def paper_arm(**changes) -> ArmModel:
-    """The master and slave of [TMDB] (184), read as SPEC 1a: p = (3.12, 0.75, 1.0), l = 1 m."""
+    """The master and slave of [TMDB] (184), read as docs/model.md 1a:
+    p = (3.12, 0.75, 1.0), l = 1 m."""
     arm = ArmModel("paper_arm", 3.12, 0.75, 1.0, 1.0, 1.0)
     return arm.replace(**changes) if changes else arm
 
 
 def zas_arm(**changes) -> ArmModel:
-    """The direct-drive arm of [ZAS] section V (SPEC 1b), with its torque bounds."""
+    """The direct-drive arm of [ZAS] section V (docs/model.md 1b), with its torque bounds."""
     arm = ArmModel(
         "zas_arm",
         a1=2.351,  # D11 = a1 + 2 a3 cos q2 = 2.351 + 0.168 cos q2

@@ -115,7 +115,12 @@ def resolve_config(override: dict | None = None, defaults: dict | None = None) -
 
 def check_config(c: dict) -> None:
     """Raise ConfigError naming the first bad value of a merged simulation config."""
-    require(c["controller"] in CONTROLLERS, "controller", c["controller"], f"one of {sorted(CONTROLLERS)}")
+    require(
+        c["controller"] in CONTROLLERS,
+        "controller",
+        c["controller"],
+        f"one of {sorted(CONTROLLERS)}",
+    )
     for key in ("dt_control", "dt_agent", "episode_length"):
         require(c[key] > 0, key, c[key], "> 0 [s]")
     ticks = c["dt_agent"] / c["dt_control"]
@@ -188,7 +193,12 @@ def build_field_assist(config: dict, contour=None) -> FieldAssist:
     v, ct = config["velocity_field"], config["contour"]
     try:
         field = VelocityField(
-            contour or build_contour(config), v["k_o"], v["eps"], ct["pace"], v["mu"], ct["direction"]
+            contour or build_contour(config),
+            v["k_o"],
+            v["eps"],
+            ct["pace"],
+            v["mu"],
+            ct["direction"],
         )
         return FieldAssist(v["gamma"], field)
     except ValueError as error:

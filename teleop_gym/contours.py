@@ -1,4 +1,4 @@
-"""Closed contours given implicitly by f(p) = 0 (SPEC 3a).
+"""Closed contours given implicitly by f(p) = 0 (docs/model.md 3a).
 
 All shapes are one family, the superellipse about a centre c with half-axes a, b
 and exponent n >= 2:
@@ -95,7 +95,7 @@ def contour_features(contour, p, direction):
 
 @dataclass(frozen=True)
 class Contour:
-    """A closed task contour (SPEC 3a): centre [m], half-axes [m], exponent."""
+    """A closed task contour (docs/model.md 3a): centre [m], half-axes [m], exponent."""
 
     center: tuple[float, float] = (0.0, 0.0)
     a: float = 1.0

@@ -12,8 +12,8 @@ Each tick of ``dt`` (docs/model.md section 7):
 :func:`make_loop` never names a controller: it binds the controller's tick into
 one loop source.  A controller module compiles its own copy of the loop with one line,
 ``loop = make_loop(tick, "mif_loop")`` (see :mod:`teleop_gym.controllers.mif`),
-so the copy is cached on disk like every other kernel.  The contract between the two is the tick's signature and the
-output vector below.
+so the copy is cached on disk like every other kernel.  The contract between the
+two is the tick's signature and the output vector below.
 
 The tick's signature (the loop hands it everything; the tick passes on to its
 paper's kernel only what that paper may measure)::
@@ -161,8 +161,23 @@ def measured(meas):
 
 
 @kernel
-def finish_tick(k, t, y, dt, substeps, arm_master, arm_slave, hand, force_law, force_scaling,
-                max_joint_speed, passivity, meas, out, log):
+def finish_tick(
+    k,
+    t,
+    y,
+    dt,
+    substeps,
+    arm_master,
+    arm_slave,
+    hand,
+    force_law,
+    force_scaling,
+    max_joint_speed,
+    passivity,
+    meas,
+    out,
+    log,
+):
     """After the controller's tick: check its output, log row k, integrate the plant."""
     status = int(out[O_STATUS])
     if status != STATUS_OK:
@@ -247,14 +262,36 @@ def _loop(
     for k in range(count):
         t = t0 + k * dt
         status = measure(
-            y, t, arm_master, arm_slave, hand, force_law, force_scaling, singularity_margin, meas, out
+            y,
+            t,
+            arm_master,
+            arm_slave,
+            hand,
+            force_law,
+            force_scaling,
+            singularity_margin,
+            meas,
+            out,
         )
         if status != STATUS_OK:
             return k, status
         tick(params, cstate, arm_master, arm_slave, y, meas, dt, out)  # noqa: F821 (bound)
         status = finish_tick(
-            k, t, y, dt, substeps, arm_master, arm_slave, hand, force_law, force_scaling,
-            max_joint_speed, passivity, meas, out, log,
+            k,
+            t,
+            y,
+            dt,
+            substeps,
+            arm_master,
+            arm_slave,
+            hand,
+            force_law,
+            force_scaling,
+            max_joint_speed,
+            passivity,
+            meas,
+            out,
+            log,
         )
         if status != STATUS_OK:
             return k, status

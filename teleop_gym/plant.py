@@ -1,15 +1,15 @@
-"""The coupled master/slave plant of [TMDB] (1)-(2), (9)-(13) (SPEC 2).
+"""The coupled master/slave plant of [TMDB] (1)-(2), (9)-(13) (docs/model.md 2).
 
     M1(xm) xm'' + N1 = T1 + F_H        M2(xs) xs'' + N2 = T2 + F_E        (1), (2)
 
 integrated in joint space: the state is ``y = [qm, qm', qs, qs']`` and each arm
-receives ``tau + J^T f_ext`` (SPEC 1).  With ``S = [[I, 0], [I, -I]]`` the pair is
+receives ``tau + J^T f_ext`` (docs/model.md 1).  With ``S = [[I, 0], [I, -I]]`` the pair is
 ``Mbar (xm, xm - xs)'' + Nbar = Tbar + Fbar`` with
 
     Mbar = [[M1 + M2, -M2], [-M2, M2]]   Nbar = (N1 + N2, -N2)
     Fbar = (F_H + F_E, -F_E)             Tbar = (T1 + T2, -T2)
 
-Forces act continuously inside the RK4 step (SPEC 7):
+Forces act continuously inside the RK4 step (docs/model.md 7):
 
 - hand vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]``:
   ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t)`` (the paper's (185) is
@@ -20,7 +20,7 @@ Forces act continuously inside the RK4 step (SPEC 7):
 
 With ``force_scaling = M_T > 0`` the plant receives the paper's scaled forces of
 [TMDB] (190), ``Fbar = Mbar M_T^-1 (F_H + F_E, -F_E)``: the master
-``M1 (F_H + F_E) / M_T`` and the slave ``M2 (F_H + 2 F_E) / M_T`` (SPEC 5).
+``M1 (F_H + F_E) / M_T`` and the slave ``M2 (F_H + 2 F_E) / M_T`` (docs/model.md 5).
 """
 
 from __future__ import annotations
@@ -84,7 +84,7 @@ def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling)
 def plant_derivative(
     y, t, arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling
 ):
-    """y' for y = [qm, qm', qs, qs'] (SPEC 1, 2)."""
+    """y' for y = [qm, qm', qs, qs'] (docs/model.md 1, 2)."""
     _, _, f_master, f_slave = received_forces(
         y, t, arm_master, arm_slave, hand, force_law, force_scaling
     )

@@ -131,7 +131,7 @@ def teleoperator_metrics(result: RunResult, controller: str) -> dict:
         "passivity_final": float(result["P"][-1]),
         "max_xid_radius_m": float(norms(result, "xid").max()),
     }
-    metrics.update(CONTROLLERS[controller].run_metrics(None, result))
+    metrics.update(CONTROLLERS[controller].run_metrics(result))
     return metrics
 
 
@@ -231,7 +231,7 @@ def _draw(plots, figure: dict, results: dict, out: Path, contour) -> str:
 
 TRACKING_KEYS = {
     "arm": "zas_arm",
-    "duration": 20.0,
+    "episode_length": 20.0,
     "dt": 2.5e-3,
     "substeps": 5,
     "trajectory": {
@@ -267,7 +267,7 @@ def run_tracking(name: str, spec: dict, out: Path) -> dict:
             torque_bounds=list(arm.torque_bounds),
             **gains,
         )
-        log = track(arm, controller, trajectory, cfg["duration"], cfg["dt"], cfg["substeps"])
+        log = track(arm, controller, trajectory, cfg["episode_length"], cfg["dt"], cfg["substeps"])
         logs[label] = log
         write_csv(out / f"{label}.csv", TRACKING_COLUMNS, log)
         entry = tracking_metrics(log, arm.torque_bounds)

@@ -1,4 +1,4 @@
-"""Target systems of [TMDB] (SPEC 3b, 3c, 5a), advanced over one control tick.
+"""Target systems of [TMDB] (docs/model.md 3b, 3c, 5a), advanced over one control tick.
 
 Both target systems have the form, with xi_d, eta_d, lam_d in R^n (n = 2 or 4):
 
@@ -12,7 +12,7 @@ with ``a`` the input acceleration held over the tick:
 - UMIF, paper target (3c), n = 4: ``a = Mbar^-1 Fhat``   (49), as (Mbar M_T^-1)^-1 = M_T Mbar^-1
 - UMIF with force reflection (5a), n = 2: ``a = Fhat_top / M_T``
 
-The field is stiff (radial rate 2400 1/s for the paper circle, SPEC 3a), so the
+The field is stiff (radial rate 2400 1/s for the paper circle, docs/model.md 3a), so the
 tick is cut into RK4 sub-steps of at most ``max_substep`` (default 0.1 ms).
 ``M_T, B_T, K_T`` are isotropic (scalar times identity) [choice].
 The state array is ``[xi_d (n), eta_d (n), lam_d (n)]``.
@@ -61,7 +61,7 @@ def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, 
 
 @kernel
 def target_velocity_acceleration(state, n, accel, gamma, mass, damping, stiffness, field):
-    """(xi_d', xi_d'') of the target at its current state (xi_d'' exact, SPEC 3a)."""
+    """(xi_d', xi_d'') of the target at its current state (xi_d'' exact, docs/model.md 3a)."""
     d = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
     velocity = d[0:n].copy()
     acceleration = d[n : 2 * n].copy()  # eta_d'

@@ -1,4 +1,4 @@
-"""Single-arm joint tracking: the experiment of [ZAS] section V (SPEC 6).
+"""Single-arm joint tracking: the experiment of [ZAS] section V (docs/model.md 6).
 
 One arm tracks ``q_d(t) = offset + amplitude * sin(omega t + phase)`` (per joint)
 under SP-SD+ or S-K'01, sampled at ``dt`` (2.5 ms in [ZAS]) with the torque held,

@@ -1,4 +1,4 @@
-"""The velocity-field user assist of [TMDB] (188), (189), generalised (SPEC 3a).
+"""The velocity-field user assist of [TMDB] (188), (189), generalised (docs/model.md 3a).
 
     phi(p) = -K(p) f(p) grad f(p) + direction * c(p) R grad f(p)
     K(p)   = k_o / ( |f(p)| |grad f(p)| + eps )
@@ -6,7 +6,7 @@
 
 with R the rotation by +90 degrees.  For the circle ``f = |p|^2 - r_o^2`` this is
 (188)-(189).  Kernels take the field vector
-``[cx, cy, a, b, n, k_o, eps, c_o, mu, direction]`` (contour first, SPEC 3a).
+``[cx, cy, a, b, n, k_o, eps, c_o, mu, direction]`` (contour first, docs/model.md 3a).
 """
 
 from __future__ import annotations
@@ -20,12 +20,12 @@ from teleop_gym.contours import Contour, contour_gradient, contour_hessian, cont
 from teleop_gym.linalg import matvec
 
 K_O, EPS, C_O, MU, DIRECTION = range(5, 10)
-GRADIENT_FLOOR = 1e-9  # [m]: guards |grad f| -> 0 (the circle's centre), SPEC 3a
+GRADIENT_FLOOR = 1e-9  # [m]: guards |grad f| -> 0 (the circle's centre), docs/model.md 3a
 
 
 @kernel
 def velocity_field(field, p):
-    """phi(p) [m/s], SPEC 3a / [TMDB] (188)."""
+    """phi(p) [m/s], docs/model.md 3a / [TMDB] (188)."""
     f = contour_value(field, p)
     g = contour_gradient(field, p)
     gn = max(np.sqrt(g[0] * g[0] + g[1] * g[1]), GRADIENT_FLOOR)
@@ -39,7 +39,7 @@ def velocity_field(field, p):
 
 @kernel
 def velocity_field_jacobian(field, p):
-    """D phi(p) = d phi / d p [1/s], analytic (SPEC 3a: never a time difference)."""
+    """D phi(p) = d phi / d p [1/s], analytic (docs/model.md 3a: never a time difference)."""
     f = contour_value(field, p)
     g = contour_gradient(field, p)
     h = contour_hessian(field, p)
@@ -72,7 +72,7 @@ def velocity_field_jacobian(field, p):
 
 @dataclass(frozen=True)
 class VelocityField:
-    """The assist field phi of SPEC 3a around ``contour``; paper values by default."""
+    """The assist field phi of docs/model.md 3a around ``contour``; paper values by default."""
 
     contour: Contour = Contour()
     k_o: float = 3.0  # [m/s]

@@ -1,4 +1,4 @@
-"""SPEC 1: arm dynamics, kinematics and the task-space model."""
+"""docs/model.md 1: arm dynamics, kinematics and the task-space model."""
 
 import numpy as np
 import pytest

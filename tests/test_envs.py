@@ -1,4 +1,4 @@
-"""Every environment id, with every controller (DESIGN: panda-gym's loop over ids)."""
+"""Every environment id, with every controller (as panda-gym tests its ids in one loop)."""
 
 import pickle
 import subprocess

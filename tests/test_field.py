@@ -1,10 +1,10 @@
-"""SPEC 3a: contours and the velocity field."""
+"""docs/model.md 3a: contours and the velocity field."""
 
 import numpy as np
 import pytest
 
-from teleop_gym.velocity_field import VelocityField
 from teleop_gym.contours import contour_features, make_contour
+from teleop_gym.velocity_field import VelocityField
 
 CONTOURS = {
     "circle": make_contour("circle", radius=1.0),

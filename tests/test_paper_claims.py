@@ -1,4 +1,4 @@
-"""The papers' claims in numbers, on the reproduction runs (SPEC 7)."""
+"""The papers' claims in numbers, on the reproduction runs (docs/model.md 7)."""
 
 import csv
 import json
@@ -37,7 +37,7 @@ def test_mif_with_assist_keeps_errors_below_1e_3_over_5_12_s_and_bounds_the_slip
     assert np.linalg.norm(mif.pair("e12")[w], axis=1).max() < 1e-3
     late = _window(mif, 12, 20)
     slip = np.linalg.norm(mif.pair("e11")[late], axis=1).max()
-    assert 1e-3 < slip < 0.05  # SPEC 7: the slip near 14 s peaks at about 0.02 m
+    assert 1e-3 < slip < 0.05  # docs/model.md 7: the slip near 14 s peaks at about 0.02 m
     assert np.linalg.norm(mif.pair("T1"), axis=1)[_window(mif, 5, 20)].max() < 25.0
 
 
@@ -92,12 +92,14 @@ def test_reproduce_writes_metrics_trajectory_and_figures(tmp_path):
 
 
 def test_halving_the_tick_moves_the_mif_run_as_spec_7_reports():
-    """SPEC 7: halving the tick moves xm by 1.4e-3 m at 5 s (the target drifts with F_E)."""
+    """docs/model.md 7: halving the tick moves xm by 1.4e-3 m at 5 s (the target drifts
+    with F_E)."""
     from teleop_gym.build import build
 
     a = build({"episode_length": 5.0}, warn=False).run(5.0)
     b = build(
-        {"episode_length": 5.0, "dt_control": 5e-4, "target_system": {"max_substep": 5e-5}}, warn=False
+        {"episode_length": 5.0, "dt_control": 5e-4, "target_system": {"max_substep": 5e-5}},
+        warn=False,
     ).run(5.0)
     same_times = b.pair("xm")[::2]  # b's ticks at a's instants
     assert np.allclose(b.t[::2], a.t)

@@ -1,4 +1,4 @@
-"""SPEC 2: the coupled plant and the S transform."""
+"""docs/model.md 2: the coupled plant and the S transform."""
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""SPEC 7: the loop, its stops with reasons, determinism, and the no-JIT path."""
+"""docs/model.md 7: the loop, its stops with reasons, determinism, and the no-JIT path."""
 
 import json
 import os

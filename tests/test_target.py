@@ -1,11 +1,11 @@
-"""SPEC 3b, 3c: the target systems and their sub-stepping."""
+"""docs/model.md 3b, 3c: the target systems and their sub-stepping."""
 
 import numpy as np
 import pytest
 
-from teleop_gym.velocity_field import VelocityField
 from teleop_gym.build import build
 from teleop_gym.target import advance_target
+from teleop_gym.velocity_field import VelocityField
 
 
 def test_free_target_follows_the_papers_circle():
@@ -37,7 +37,11 @@ def test_stiff_field_is_integrated_stably_and_converges():
 def test_halving_the_target_substep_changes_xi_d_by_less_than_1e_4_up_to_5_s(controller):
     runs = []
     for substep in (1e-4, 5e-5):
-        config = {"controller": controller, "episode_length": 5.0, "target_system": {"max_substep": substep}}
+        config = {
+            "controller": controller,
+            "episode_length": 5.0,
+            "target_system": {"max_substep": substep},
+        }
         if controller == "umif":
             config["gains"] = {"umif": {"paper_force_scaling": True}}
         runs.append(build(config, warn=False).run(5.0))

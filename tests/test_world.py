@@ -1,4 +1,4 @@
-"""SPEC 8: the virtual environment, felt through the virtual coupling."""
+"""docs/model.md 8: the virtual environment, felt through the virtual coupling."""
 
 import warnings
 

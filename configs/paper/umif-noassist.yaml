@@ -1,4 +1,4 @@
-# [TMDB] appendix J with the assist off. SPEC 7 expects this run to reach the
+# [TMDB] appendix J with the assist off. docs/model.md 7 expects this run to reach the
 # workspace boundary after about 3 s: the model cannot finish it, and the
 # reproduction reports that end (reason and time in metrics.json), untuned.
 description: "[TMDB] appendix J: UMIF, paper target and force scaling, assist off (Fig. 9)"

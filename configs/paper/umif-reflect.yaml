@@ -1,7 +1,7 @@
-# UMIF with force reflection (SPEC 5a, an extension of [TMDB]): the master's target
+# UMIF with force reflection (docs/model.md 5a, an extension of [TMDB]): the master's target
 # is driven by the observer's estimate of F_H + F_E, the plant receives the physical
 # forces. Aligned start: both arms on xi1(0) = (0, 1) moving with xi1'(0). Assist on.
-description: "UMIF with force reflection (SPEC 5a), aligned start, assist on"
+description: "UMIF with force reflection (docs/model.md 5a), aligned start, assist on"
 kind: teleoperator
 simulation:
   controller: umif

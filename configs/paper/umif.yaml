@@ -1,5 +1,5 @@
 # [TMDB] appendix J: the UMIF controller (54), (57) with the paper target (48)-(50)
-# and the paper's scaled plant forces (190) (SPEC 5: paper_force_scaling), assist on
+# and the paper's scaled plant forces (190) (docs/model.md 5: paper_force_scaling), assist on
 # (Figs. 9-16). Gains ks = 100, beta1 + beta2 = 100, alpha = 1; M_T = I4, B_T = K_T = 0.
 description: "[TMDB] appendix J: UMIF, paper target and force scaling, assist on (Figs. 9-16)"
 kind: teleoperator

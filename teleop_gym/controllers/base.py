@@ -63,7 +63,7 @@ class TargetSystem:
     mass: float = 1.0  # [kg]
     damping: float = 0.0  # [N s/m]
     stiffness: float = 0.0  # [N/m]
-    max_substep: float = 1e-4  # [s], SPEC 3a: at most 0.1 ms
+    max_substep: float = 1e-4  # [s], docs/model.md 3a: at most 0.1 ms
 
     def __post_init__(self):
         _require(self.mass > 0, "target_system.mass", self.mass, "a positive mass [kg]")
@@ -84,9 +84,7 @@ class FieldAssist:
     field: VelocityField = field(default_factory=VelocityField)
 
     def __post_init__(self):
-        _require(
-            0.0 <= self.gamma <= 1.0, "velocity_field.gamma", self.gamma, "a value in [0, 1]"
-        )
+        _require(0.0 <= self.gamma <= 1.0, "velocity_field.gamma", self.gamma, "a value in [0, 1]")
 
 
 Assist = FieldAssist  # the name before 0.2

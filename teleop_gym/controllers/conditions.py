@@ -1,4 +1,4 @@
-"""Property constants of an arm model and [ZAS]'s sufficient conditions (SPEC 6).
+"""Property constants of an arm model and [ZAS]'s sufficient conditions (docs/model.md 6).
 
 [ZAS] bounds its model by constants: ``d_m I <= D(q) <= d_M I``,
 ``||C(q, x) y|| <= k_c ||x|| ||y||``, ``|g_i(q)| <= gamma_i``,

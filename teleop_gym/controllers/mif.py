@@ -1,4 +1,4 @@
-"""MIF: coordination control with measurable forces, no model [TMDB] section 3 (SPEC 4).
+"""MIF: coordination control with measurable forces, no model [TMDB] section 3 (docs/model.md 4).
 
 Measurement: task-space positions and velocities of both arms and the forces
 F_H, F_E (nothing else reaches the kernel).
@@ -34,7 +34,7 @@ from teleop_gym.controllers.rise import (
     rise_term,
     write_coordination_output,
 )
-from teleop_gym.loop import measured, joint_torques_from_task_forces, make_loop
+from teleop_gym.loop import joint_torques_from_task_forces, make_loop, measured
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
 

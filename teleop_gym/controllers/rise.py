@@ -1,6 +1,6 @@
 """The pieces MIF (34) and UMIF (61) of [TMDB] share: errors, integral terms, output.
 
-Both laws integrate ``e2`` and ``sgn(e2)``; SPEC 7 fixes the discretisation
+Both laws integrate ``e2`` and ``sgn(e2)``; docs/model.md 7 fixes the discretisation
 [choice]: trapezoidal rule over the tick samples, zero at the first tick, with
 ``sgn(0) = 0``, and the first sample ``e2(t0)`` kept so that ``e2(t) - e2(t0)``
 starts at zero (``ubar(t0) = 0``, ``Fhat(t0) = 0`` exactly).

@@ -1,4 +1,4 @@
-"""Generalized saturation functions of [ZAS] Definition 1 (SPEC 6).
+"""Generalized saturation functions of [ZAS] Definition 1 (docs/model.md 6).
 
 Two families, one code path:
 
@@ -25,7 +25,7 @@ FAMILIES = {"spsd": FAMILY_SPSD, "sk01": FAMILY_TANH}
 
 @kernel
 def saturation(s, bound, linear, family):
-    """sigma(s) with bound M = ``bound`` and linear range L = ``linear`` (SPEC 6)."""
+    """sigma(s) with bound M = ``bound`` and linear range L = ``linear`` (docs/model.md 6)."""
     if family == FAMILY_TANH:
         return bound * np.tanh(s / bound)
     a = abs(s)

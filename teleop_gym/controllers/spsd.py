@@ -1,4 +1,4 @@
-"""SP-SD+: bounded output-feedback tracking [ZAS] section III (SPEC 6, 6a).
+"""SP-SD+: bounded output-feedback tracking [ZAS] section III (docs/model.md 6, 6a).
 
 Per arm, from joint positions alone (``qt = q - q_d``):
 
@@ -10,7 +10,7 @@ Per arm, from joint positions alone (``qt = q - q_d``):
 S-K'01 is the same law with the tanh saturation family (``sigma = k tanh(s/k)``,
 ``K_j = diag(k_j)``), so it is this code with ``family = sk01``.
 
-In the teleoperator (SPEC 6a) the MIF target (3b), driven by the measured
+In the teleoperator (docs/model.md 6a) the MIF target (3b), driven by the measured
 F_H + F_E, gives xi_d, xi_d', xi_d''; inverse kinematics on each arm's elbow
 branch gives q_d, q_d', q_d'', limited in norm to B_dv and B_da; master and slave
 each track q_d with SP-SD+.
@@ -60,7 +60,6 @@ from teleop_gym.controllers.layout import (
 from teleop_gym.controllers.saturation import saturation
 from teleop_gym.linalg import inverse2, matvec
 from teleop_gym.loop import (
-    measured,
     O_E11,
     O_E12,
     O_EXTRA,
@@ -72,6 +71,7 @@ from teleop_gym.loop import (
     STATUS_SINGULAR,
     STATUS_UNREACHABLE,
     make_loop,
+    measured,
     task_forces_from_joint_torques,
 )
 from teleop_gym.target import advance_target, target_velocity_acceleration
@@ -136,7 +136,7 @@ def limit_norm(v, bound):
 
 @kernel
 def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_acceleration):
-    """q_d, q_d', q_d'' from the task-space target by inverse kinematics (SPEC 6a).
+    """q_d, q_d', q_d'' from the task-space target by inverse kinematics (docs/model.md 6a).
 
     q_d1 is taken on the turn of the arm's own q1 (no 2 pi jump where atan2 wraps).
     Returns (q_d, q_d', q_d'', status, limited).
@@ -161,7 +161,7 @@ def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_a
 def spsd_teleop_control(
     params, state, arm_master, arm_slave, qm, qs, hand_force, environment_force, dt, out
 ):
-    """One tick of SP-SD+ inside the teleoperator (SPEC 6a): joint torques of both arms."""
+    """One tick of SP-SD+ inside the teleoperator (docs/model.md 6a): joint torques of both arms."""
     field = params[P_FIELD : P_FIELD + 10]
     sp = params[P_SPSD : P_SPSD + SPSD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
@@ -238,9 +238,9 @@ class SPSDController(Controller):
     Per-joint pairs: ``K1`` [N m s], ``K2`` [N m], ``A``, ``B`` [1/s], saturation
     bounds ``bounds1`` (M_1i), ``bounds2`` (M_2i) [N m], ``torque_bounds`` T_i
     [N m]; ``linear_ratio`` L/M; the joint-space limits ``max_joint_velocity``
-    (B_dv) [rad/s] and ``max_joint_acceleration`` (B_da) [rad/s^2] of SPEC 6a; the
+    (B_dv) [rad/s] and ``max_joint_acceleration`` (B_da) [rad/s^2] of docs/model.md 6a; the
     arms' viscous friction ``arm_friction`` [N m s] that Assumption 2 needs.
-    For S-K'01 the bounds are the k_ji and K_j = diag(k_ji) (SPEC 6).
+    For S-K'01 the bounds are the k_ji and K_j = diag(k_ji) (docs/model.md 6).
     """
 
     name = "spsd"
@@ -312,7 +312,7 @@ class SPSDController(Controller):
         ):
             sp[index : index + 2] = g[key]
         sp[SP_LINEAR] = g["linear_ratio"]
-        if g["family"] == "sk01":  # sigma = k tanh(s / k) with K_j = diag(k_j), SPEC 6
+        if g["family"] == "sk01":  # sigma = k tanh(s / k) with K_j = diag(k_j), docs/model.md 6
             sp[SP_K1 : SP_K1 + 2] = g["bounds1"]
             sp[SP_K2 : SP_K2 + 2] = g["bounds2"]
         return sp

@@ -1,4 +1,4 @@
-"""UMIF: exact model, unmeasured forces [TMDB] section 4 (SPEC 5, 5a).
+"""UMIF: exact model, unmeasured forces [TMDB] section 4 (docs/model.md 5, 5a).
 
 Measurement: joint positions and velocities of both arms (task-space positions
 and velocities follow from them and the model); no force reaches the kernel.
@@ -7,7 +7,7 @@ and velocities follow from them and the model); no force reaches the kernel.
     e2   = Mbar (e1' + alpha e1)                                       (44)
     Fhat = -(ks + 1)[e2(t) - e2(t0) + Int e2] - (beta1 + beta2) Int sgn(e2)   (61)
     Tbar1 = Mbar' e1' + alpha Mbar' e1 + alpha Mbar e1'                (57)
-    Tbar  = Tbar1 + Mbar (xi_d'' - (0, xi2'')) + Nbar - Fhat           (54), SPEC 5a
+    Tbar  = Tbar1 + Mbar (xi_d'' - (0, xi2'')) + Nbar - Fhat           (54), docs/model.md 5a
 
 so that ``e2' = Fhat - Fbar``: the observer output Fhat converges to Fbar.
 With the paper target (3c), (49)-(50), ``xi_d'' - (0, xi2'') = (xi1'', 0)`` and
@@ -45,7 +45,7 @@ from teleop_gym.controllers.rise import (
     write_coordination_output,
 )
 from teleop_gym.linalg import matvec
-from teleop_gym.loop import measured, O_EXTRA, joint_torques_from_task_forces, make_loop
+from teleop_gym.loop import O_EXTRA, joint_torques_from_task_forces, make_loop, measured
 from teleop_gym.plant import coupled_inverse_apply, coupled_model
 from teleop_gym.target import advance_target, target_velocity_acceleration
 
@@ -77,7 +77,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
 
     if coupled_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
         accel = coupled_inverse_apply(mbar, fhat)
-    else:  # SPEC 5a: the master's target feels the estimated F_H + F_E
+    else:  # docs/model.md 5a: the master's target feels the estimated F_H + F_E
         accel = fhat[0:2] / mass
     for i in range(2):  # an assist's additive force on the target (zero in the papers)
         accel[i] += params[P_TARGET_FORCE + i] / mass

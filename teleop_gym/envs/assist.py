@@ -20,7 +20,7 @@ class AssistedContourEnv(TeleopEnv):
 
     | index | lever | mapping |
     |---|---|---|
-    | 0 | assist gain gamma on the velocity field (SPEC 3b) | ``gamma = (a0 + 1) / 2`` in [0, 1] |
+    | 0 | assist gain gamma on the velocity field (docs/model.md 3b) | ``gamma = (a0 + 1) / 2`` in [0, 1] |
     | 1-2 | additive force on the target system's input | ``max_correction_force * a[1:3]`` [N] (5 N) |
 
     NaN or infinite actions raise ``ValueError``; actions outside the box are

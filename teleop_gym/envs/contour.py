@@ -14,7 +14,7 @@ class ContourFollowingEnv(TeleopEnv):
     slave must trace the task contour (default: the paper circle, r = 1 m about the
     base, counter-clockwise like its velocity field) at ``contour.pace`` in the
     chosen world.  The target system starts aligned with the master and the slave
-    on the master (SPEC 5a), so no controller starts with a transient.
+    on the master (docs/model.md 5a), so no controller starts with a transient.
 
     ## Action space
     ``Box(-1, 1, (2,), float32)``: the hand force ``F_H = max_hand_force * a`` [N]

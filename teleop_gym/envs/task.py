@@ -62,9 +62,11 @@ class EpisodeTask:
         if self.sim.status != 0:
             return self.sim.reason
         limits = self.config["termination"]
-        if len(rows) and np.linalg.norm(rows[:, self.index["FE"]], axis=1).max() > limits[
-            "max_contact_force"
-        ]:
+        if (
+            len(rows)
+            and np.linalg.norm(rows[:, self.index["FE"]], axis=1).max()
+            > limits["max_contact_force"]
+        ):
             return "contact_force_limit"
         if abs(distance) > limits["max_contour_error"]:
             return "left_contour"
@@ -97,8 +99,12 @@ class EpisodeTask:
         )
         m["passivity"] = float(rows[-1, self.passivity])
         m["passivity_min"] = min(m["passivity_min"], float(rows[:, self.passivity].min()))
-        m["peak_tau_master_Nm"] = np.maximum(m["peak_tau_master_Nm"], np.abs(rows[:, i["tau_m"]]).max(0))
-        m["peak_tau_slave_Nm"] = np.maximum(m["peak_tau_slave_Nm"], np.abs(rows[:, i["tau_s"]]).max(0))
+        m["peak_tau_master_Nm"] = np.maximum(
+            m["peak_tau_master_Nm"], np.abs(rows[:, i["tau_m"]]).max(0)
+        )
+        m["peak_tau_slave_Nm"] = np.maximum(
+            m["peak_tau_slave_Nm"], np.abs(rows[:, i["tau_s"]]).max(0)
+        )
         m["peak_contact_force_N"] = max(
             m["peak_contact_force_N"], float(np.linalg.norm(rows[:, i["FE"]], axis=1).max())
         )

@@ -1,4 +1,4 @@
-"""pymunk scenes: a proxy disc on a virtual coupling to the slave (SPEC 8).
+"""pymunk scenes: a proxy disc on a virtual coupling to the slave (docs/model.md 8).
 
 The slave end effector is joined to a proxy body (a small disc) by a spring-damper
 
@@ -42,8 +42,8 @@ import numpy as np
 import pymunk
 
 from teleop_gym.config import ConfigError, load_yaml, merge
-from teleop_gym.controllers.base import ConditionWarning
 from teleop_gym.contours import contour_point
+from teleop_gym.controllers.base import ConditionWarning
 from teleop_gym.resources import config_dir
 from teleop_gym.world.base import World
 
