@@ -3,7 +3,7 @@
 A controller holds its gains, its target system and its velocity-field assist,
 and fills the parameter and state vectors its kernel reads.  It owns everything
 the rest of the suite needs to know about it: its compiled loop (its tick in
-:func:`teleop_gym.loop.run_loop`), its extra log signals, its default target
+:func:`teleop_gym.loop.make_loop`), its extra log signals, its default target
 damping, which forces it observes, and its run metrics.  Nothing outside this
 package branches on a controller's name; docs/extending.md shows how to add one.
 
@@ -101,7 +101,7 @@ class Controller:
     name: ClassVar[str]
     measures: ClassVar[tuple[str, ...]]
     default_gains: ClassVar[dict]
-    # the compiled loop with this controller's tick (teleop_gym.loop.run_loop)
+    # the compiled loop with this controller's tick bound (teleop_gym.loop.make_loop)
     loop: ClassVar
     # extra signals the tick writes after the base log columns (at most loop.MAX_EXTRA)
     log_signals: ClassVar[tuple[str, ...]] = ()
