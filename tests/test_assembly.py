@@ -202,7 +202,9 @@ def test_nothing_cites_a_file_outside_the_repository():
     listed = subprocess.run(
         ["git", "ls-files"], cwd=root, capture_output=True, text=True, check=True
     ).stdout.split()
-    pattern = re.compile(r"shared/|\bSPEC(\.md| [0-9])|\bDESIGN\b")
+    # the planning documents users do not have (spelled in pieces so this line is no hit)
+    names = ("shar" + "ed/", r"\bSP" + r"EC(\.md| [0-9])", r"\bDES" + r"IGN\b")
+    pattern = re.compile("|".join(names))
     hits = []
     for name in listed:
         path = root / name
