@@ -96,7 +96,6 @@ class Simulation:
         self.columns = log_columns(controller.log_signals)
         self.column = {name: i for i, name in enumerate(self.columns)}
         self.log_width = len(self.columns)
-        self._loop = controller.loop
         self._meas, self._out = np.zeros(MEAS_SIZE), np.zeros(OUTPUT_SIZE)  # the loop's work
         self.reset()
 
@@ -246,7 +245,7 @@ class Simulation:
         return done
 
     def _run(self, count: int, log: np.ndarray) -> int:
-        done, status = self._loop(
+        done, status = self.controller.loop(
             self.params,
             self.cstate,
             self._arm_vectors[0],
