@@ -27,7 +27,7 @@ def loop_speed(controllers=CONTROLLERS, ticks: int = 20000, repeat: int = 3) -> 
         }
         sim = build(config, warn=False)
         log = sim.new_log(ticks)
-        sim.advance(10, log)
+        sim.advance(min(10, ticks), log)  # compile and warm up
         best = float("inf")
         for _ in range(repeat):
             sim.reset()
@@ -84,8 +84,12 @@ def world_costs(seconds: float = 6.0, force: float = 5.0) -> dict:
     rows = {}
     for world in ("free", "paper_spring", *WORLD_PUSH):
         env = gym.make(
-            "TeleopGym/ContourFollowing-v0",
-            config={"world": {"type": world}, "termination": {"max_contour_error": 2.0}},
+            "TeleopGym/ContourFollowing-v1",
+            config={
+                "world": {"type": world},
+                "termination": {"max_contour_error": 2.0},
+                "randomize": {"enabled": False},  # push from the top of the circle
+            },
         ).unwrapped
         env.reset(seed=0)
         direction = np.asarray(WORLD_PUSH.get(world, (0.0, 0.0)))

@@ -276,9 +276,15 @@ def contour_start_joints(arm, contour, phase: float, offset: float, margin: floa
     start, _ = contour_point(contour, phase, offset)
     q, ok = inverse_kinematics(arm.vector, start, 1.0)
     if not ok or abs(math.sin(q[1])) < 2 * margin:
+        # |sin q2| >= 2 margin keeps the start away from the folded and stretched arm
+        c = math.sqrt(1.0 - min(1.0, 4 * margin * margin))
+        near = math.sqrt(max(0.0, arm.l1**2 + arm.l2**2 - 2 * arm.l1 * arm.l2 * c))
+        far = math.sqrt(arm.l1**2 + arm.l2**2 + 2 * arm.l1 * arm.l2 * c)
         raise ConfigError(
-            f"contour start point {start.tolist()} is outside the arms' "
-            f"workspace (reach {arm.reach} m)"
+            f"contour start point {np.round(start, 4).tolist()} is "
+            f"{float(np.hypot(*start)):.3g} m from the arms' base; a start must lie between "
+            f"{near:.3g} and {far:.3g} m from it (singularity_margin = {margin:g}): move "
+            "or resize the contour, or change contour.start_phase"
         )
     return np.array([q[0], q[1], 0.0, 0.0, q[0], q[1], 0.0, 0.0])
 
@@ -326,6 +332,7 @@ def build_resolved(config: dict, warn: bool = True) -> Simulation:
     arms = build_arms(config, controller)
     if warn:
         controller.warn_conditions(arms)
+    controller.warn_sampling(config["dt_control"])  # whatever warn says: a runaway ahead
     t = config["target_system"]
     return Simulation(
         arms[0],

@@ -5,12 +5,39 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
 import time
+from pathlib import Path
+
+
+def _writable_folder(path: str) -> Path:
+    """``path`` as a folder this process can write into (made if missing), or an error."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"--out {path!r} is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise ValueError(f"--out {path!r} is not a writable folder ({error.strerror})") from None
+    return folder
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not allowed: expected a whole number >= 1")
+    return value
 
 
 def _reproduce(args) -> int:
     from teleop_gym.reproduce import reproduce
 
+    _writable_folder(args.out)
     started = time.perf_counter()
     result = reproduce(args.name, args.out)
     wall = time.perf_counter() - started
@@ -82,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("bench", help="speed of the loop, the environments, the worlds")
     p.add_argument("what", nargs="*", help="any of loop, envs, worlds (default: all three)")
     p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
-    p.add_argument("--ticks", type=int, default=20000)
+    p.add_argument("--ticks", type=_positive_int, default=20000, help="ticks per timing (>= 1)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_bench)
     p = sub.add_parser("conditions", help="a controller's sufficient conditions")
@@ -92,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError) as error:
+    except (ValueError, OSError) as error:  # ConfigError is a ValueError
         print(f"teleop-gym: error: {error}", file=sys.stderr)
         return 2
 

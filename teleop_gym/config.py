@@ -25,10 +25,17 @@ def load_yaml(path: str | os.PathLike) -> dict:
     import yaml  # lazily: gym.make of a YAML-free config needs no YAML parser
 
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError(f"config file {str(path)!r} is a folder, not a YAML file")
     if not path.is_file():
         raise ConfigError(f"config file {str(path)!r} does not exist")
-    with path.open() as handle:
-        data = yaml.safe_load(handle) or {}
+    try:
+        with path.open(encoding="utf-8") as handle:
+            data = yaml.safe_load(handle) or {}
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"config file {str(path)!r} is not UTF-8 text: {error}") from None
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config file {str(path)!r} is not valid YAML: {error}") from None
     if not isinstance(data, Mapping):
         raise ConfigError(
             f"config file {str(path)!r} must hold a mapping, got {type(data).__name__}"
@@ -52,15 +59,54 @@ def _type_name(value) -> str:
     return type(value).__name__
 
 
+# what a key whose default is null accepts besides null, by the key's last names
+NULLABLE = {
+    "contour.a": "number",  # [m] the half-axes default to the radius
+    "contour.b": "number",
+    "target_system.damping": "number",  # [N s/m] null: the controller's default
+    "coupling.stiffness": "number",  # [N/m] null: the scene's
+    "coupling.damping": "number",  # [N s/m]
+    "center": "point",  # [m] a scene shape's centre; null: placed on the contour
+}
+
+
+def _nullable_kind(path: str) -> str | None:
+    bare = path.split(".", 1)[1] if path.startswith(("config.", "preset.")) else path
+    for key, kind in NULLABLE.items():
+        if bare == key or bare.endswith("." + key):
+            return kind
+    return None
+
+
+def _check_nullable(path: str, value):
+    if value is None:
+        return None
+    kind = _nullable_kind(path)
+    got = _type_name(value)
+    if kind == "number":
+        if got != "number" or not math.isfinite(value):
+            raise ConfigError(
+                f"config key {path!r}: expected a finite number or null, got {value!r}"
+            )
+        return float(value)
+    if kind == "point":
+        if (
+            got != "list"
+            or len(value) != 2
+            or not all(_type_name(v) == "number" and math.isfinite(v) for v in value)
+        ):
+            raise ConfigError(f"config key {path!r}: expected [x, y] in m or null, got {value!r}")
+        return [float(v) for v in value]
+    if got not in ("number", "list", "string"):
+        raise ConfigError(f"config key {path!r}: expected a number, a list or null, got {value!r}")
+    return copy.deepcopy(value)
+
+
 def _check_value(path: str, default, value):
     expected = _type_name(default)
     got = _type_name(value)
     if default is None:
-        if got not in ("number", "list", "null", "string"):
-            raise ConfigError(
-                f"config key {path!r}: expected a number, a list or null, got {value!r}"
-            )
-        return copy.deepcopy(value)
+        return _check_nullable(path, value)
     if expected != got:
         raise ConfigError(
             f"config key {path!r}: expected a {expected} (like {default!r}), got {got} {value!r}"

@@ -56,8 +56,8 @@ def contour_hessian(contour, p):
 
 
 @kernel
-def closest_point(contour, p):
-    """A point of f = 0 near p, by Newton steps along grad f (exact for circles)."""
+def _newton_projection(contour, p):
+    """Newton steps on f along grad f: the radial projection for a circle."""
     x = p.copy()
     for _ in range(30):
         f = contour_value(contour, x)
@@ -71,6 +71,63 @@ def closest_point(contour, p):
         if abs(f) < 1e-14:
             break
     return x
+
+
+@kernel
+def polar_point(contour, theta):
+    """The contour's point at polar angle ``theta`` about its centre."""
+    c, s = np.cos(theta), np.sin(theta)
+    n = contour[4]
+    rho = (abs(c / contour[2]) ** n + abs(s / contour[3]) ** n) ** (-1.0 / n)
+    x = np.empty(2)
+    x[0] = contour[0] + rho * c
+    x[1] = contour[1] + rho * s
+    return x
+
+
+SEARCH_SAMPLES = 180  # polar angles of the coarse search of closest_point
+GOLDEN = 0.6180339887498949
+
+
+@kernel
+def _distance2(contour, p, theta):
+    x = polar_point(contour, theta)
+    return (p[0] - x[0]) ** 2 + (p[1] - x[1]) ** 2
+
+
+@kernel
+def closest_point(contour, p):
+    """The point of f = 0 closest to p.
+
+    A circle's is the radial projection (Newton steps on f, exact there).  Other
+    shapes can have several local foot points (deep inside a rounded rectangle a
+    gradient step overshoots by metres), so the distance is minimised over the
+    polar angle: a coarse search of SEARCH_SAMPLES angles brackets the global
+    minimum, a golden-section search refines it to about 1e-13 rad.
+    """
+    if contour[2] == contour[3] and contour[4] == 2.0:
+        return _newton_projection(contour, p)
+    step = 2.0 * np.pi / SEARCH_SAMPLES
+    best, best_theta = np.inf, 0.0
+    for k in range(SEARCH_SAMPLES):
+        theta = k * step
+        d = _distance2(contour, p, theta)
+        if d < best:
+            best, best_theta = d, theta
+    lo, hi = best_theta - step, best_theta + step
+    c = hi - GOLDEN * (hi - lo)
+    d = lo + GOLDEN * (hi - lo)
+    fc, fd = _distance2(contour, p, c), _distance2(contour, p, d)
+    for _ in range(64):
+        if fc < fd:
+            hi, d, fd = d, c, fc
+            c = hi - GOLDEN * (hi - lo)
+            fc = _distance2(contour, p, c)
+        else:
+            lo, c, fc = c, d, fd
+            d = lo + GOLDEN * (hi - lo)
+            fd = _distance2(contour, p, d)
+    return polar_point(contour, 0.5 * (lo + hi))
 
 
 @kernel
@@ -93,6 +150,9 @@ def contour_features(contour, p, direction):
     return dist, tangent, phase
 
 
+MAX_EXPONENT = 40.0  # a nearly square corner; (|d| / a)^40 stays finite for |d| / a < 1e7
+
+
 @dataclass(frozen=True)
 class Contour:
     """A closed task contour (docs/model.md 3a): centre [m], half-axes [m], exponent."""
@@ -107,10 +167,10 @@ class Contour:
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"contour {name} must be a positive length [m], got {value!r}")
-        if not np.isfinite(self.exponent) or self.exponent < 2.0:
+        if not np.isfinite(self.exponent) or not 2.0 <= self.exponent <= MAX_EXPONENT:
             raise ValueError(
-                f"contour exponent must be >= 2 (f must be twice differentiable), "
-                f"got {self.exponent!r}"
+                f"contour exponent must be in [2, {MAX_EXPONENT:g}] (f twice differentiable, "
+                f"and |d/a|^n finite over the workspace), got {self.exponent!r}"
             )
 
     @property

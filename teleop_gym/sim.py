@@ -198,9 +198,12 @@ class Simulation:
         """An empty log for ``count`` ticks."""
         return np.empty((count, self.log_width))
 
-    def _check_log(self, count, log) -> None:
+    @staticmethod
+    def _check_count(count) -> None:
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
             raise ValueError(f"count = {count!r}: expected a whole number of ticks >= 0")
+
+    def _check_log(self, count, log) -> None:
         if (
             not isinstance(log, np.ndarray)
             or log.dtype != np.float64
@@ -223,6 +226,7 @@ class Simulation:
         ``log_width`` columns; its first rows receive the signals.  After a stop,
         ``status`` and ``reason`` say why and further calls do nothing.
         """
+        self._check_count(count)
         if log is None:
             log = self.new_log(count)
         self._check_log(count, log)

@@ -56,7 +56,7 @@ def toy():
 
 
 def test_a_controller_added_from_a_test_file_runs_an_episode(toy):
-    env = gym.make("TeleopGym/ContourFollowing-v0", config={"controller": "toy_pd"})
+    env = gym.make("TeleopGym/ContourFollowing-v1", config={"controller": "toy_pd"})
     obs, info = env.reset(seed=0)
     for _ in range(20):
         obs, reward, terminated, truncated, info = env.step(np.array([0.3, 0.0], np.float32))

@@ -52,8 +52,10 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
     teleop_gym.register_envs()
     teleop_gym.register_envs()
     for env_id in teleop_gym.ENV_IDS:
-        assert env_id.startswith("TeleopGym/") and env_id.endswith("-v0")
-        assert gym.spec(env_id).max_episode_steps == 1000
+        assert env_id.startswith("TeleopGym/") and env_id[-3:] in ("-v0", "-v1")
+        assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
+    for env_id in teleop_gym.LEGACY_ENV_IDS:
+        assert env_id.endswith("-v0") and gym.spec(env_id).max_episode_steps == 1000
 
 
 def warnings_of(check, env, **kwargs) -> list:

@@ -1,5 +1,5 @@
 # Shared autonomy around obstacles: a slower, shakier scripted operator.
-id: TeleopGym/AssistedContour-v0
+id: TeleopGym/AssistedContour-v1
 config:
   world: {type: obstacles}
   operator:

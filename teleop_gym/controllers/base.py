@@ -42,6 +42,10 @@ class ConditionWarning(UserWarning):
     """A paper's sufficient condition does not hold for the chosen gains."""
 
 
+class SamplingWarning(ConditionWarning):
+    """The control period is longer than the one at which the sampled loop was stable."""
+
+
 @dataclass(frozen=True)
 class Condition:
     """One sufficient condition of a paper, evaluated for a configuration."""
@@ -107,6 +111,9 @@ class Controller:
     log_signals: ClassVar[tuple[str, ...]] = ()
     # [N s/m] B_T the environments use unless the config sets target_system.damping
     default_target_damping: ClassVar[float] = 0.0
+    # [s] the longest tick at which the default gains' sampled loop was measured stable
+    # (ContourFollowing, 150 steps of random hand forces up to 3 N); longer ticks warn
+    max_stable_tick: ClassVar[float] = 2.5e-3
     target_dimension: ClassVar[int] = 2
 
     def __init__(
@@ -136,6 +143,19 @@ class Controller:
     def conditions(self, arms=()) -> list[Condition]:
         """The paper's sufficient conditions for these gains (and the plant's arms)."""
         return []
+
+    def warn_sampling(self, dt_control: float) -> bool:
+        """Warn (SamplingWarning) where ``dt_control`` exceeds :attr:`max_stable_tick`."""
+        if dt_control <= self.max_stable_tick:
+            return False
+        warnings.warn(
+            f"dt_control = {dt_control:g} s is longer than the longest tick at which the "
+            f"{self.name} loop was found stable with its default gains "
+            f"({self.max_stable_tick:g} s, docs/model.md 7): expect a runaway",
+            SamplingWarning,
+            stacklevel=4,
+        )
+        return True
 
     def arm_friction(self) -> tuple[float, float] | None:
         """Viscous joint friction [N m s] this controller needs the arms to have, or None."""

@@ -36,11 +36,24 @@ def property_constants(arm: ArmModel, samples: int = 721) -> dict:
     }
 
 
+def needs(left: str, a: float, relation: str, right: str, b: float) -> str:
+    """The condition and both sides' values, true or not: 'needs x < y: x = 1, y = 2'."""
+    return f"needs {left} {relation} {right}: {left} = {a:.4g}, {right} = {b:.4g}"
+
+
 def spsd_conditions(
-    arm: ArmModel, bounds1, bounds2, torque_bounds, max_velocity: float, max_acceleration: float
+    arm: ArmModel,
+    bounds1,
+    bounds2,
+    torque_bounds,
+    max_velocity: float,
+    max_acceleration: float,
+    side: str = "",
 ) -> list[Condition]:
-    """Assumption 1, Assumption 2 and (9) of [ZAS], with computed and printed constants."""
+    """Assumption 1, Assumption 2 and (9) of [ZAS], with computed and printed constants;
+    ``side`` names the arm (master, slave) in each condition."""
     found = []
+    arm_name = f"{side} arm, " if side else ""
     sets = [("model", property_constants(arm))]
     if arm.property_constants:
         sets.append(("printed", arm.property_constants))
@@ -49,19 +62,18 @@ def spsd_conditions(
             t_i, g_i = torque_bounds[i], k["gamma"][i]
             found.append(
                 Condition(
-                    f"Assumption 1, joint {i + 1} ({label} constants)",
+                    f"Assumption 1, {arm_name}joint {i + 1} ({label} constants)",
                     t_i > g_i,
-                    f"T_{i + 1} = {t_i:g} > gamma_{i + 1} = {g_i:.4g}",
+                    needs(f"T_{i + 1}", t_i, ">", f"gamma_{i + 1}", g_i),
                     "[ZAS] Assumption 1",
                 )
             )
         limit = k["f_m"] / k["k_c"] if k["k_c"] > 0 else np.inf
         found.append(
             Condition(
-                f"Assumption 2 ({label} constants)",
+                f"Assumption 2, {arm_name}({label} constants)".replace(", (", " ("),
                 max_velocity < limit,
-                f"B_dv = {max_velocity:g} < f_m / k_c = {k['f_m']:.4g} / {k['k_c']:.4g}"
-                f" = {limit:.4g}",
+                needs("B_dv", max_velocity, "<", "f_m / k_c", limit),
                 "[ZAS] Assumption 2",
             )
         )
@@ -76,10 +88,15 @@ def spsd_conditions(
             total = bounds1[i] + bounds2[i]
             found.append(
                 Condition(
-                    f"(9), joint {i + 1} ({label} constants)",
+                    f"(9), {arm_name}joint {i + 1} ({label} constants)",
                     total < room,
-                    f"M_1{i + 1} + M_2{i + 1} = {total:g} < T - d_M B_da - k_c B_dv^2 - f_M B_dv "
-                    f"- gamma = {room:.4g}",
+                    needs(
+                        f"M_1{i + 1} + M_2{i + 1}",
+                        total,
+                        "<",
+                        "T - d_M B_da - k_c B_dv^2 - f_M B_dv - gamma",
+                        room,
+                    ),
                     "[ZAS] (9)",
                 )
             )

@@ -85,6 +85,7 @@ class MIFController(Controller):
 
     name = "mif"
     loop = staticmethod(mif_loop)
+    max_stable_tick = 5e-3  # [s] measured: at 10 ms the loop ran away
     default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("xm", "xm_dot", "xs", "xs_dot", "F_H", "F_E")
     default_gains = {"ks": 100.0, "beta": 100.0, "alpha1": 2.0, "alpha2": 2.0}

@@ -246,6 +246,7 @@ class SPSDController(Controller):
     name = "spsd"
     loop = staticmethod(spsd_loop)
     log_signals = ("limited",)  # 1 where the joint-space limiter acted this tick
+    max_stable_tick = 2e-2  # [s] measured: the longest tick tried (stable)
     default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("qm", "qs", "F_H + F_E (target only)")
     default_gains = {
@@ -334,7 +335,8 @@ class SPSDController(Controller):
         from teleop_gym.controllers.conditions import spsd_conditions
 
         found = []
-        for arm in arms:
+        sides = ("master", "slave") if len(arms) == 2 else ("",) * len(arms)
+        for side, arm in zip(sides, arms, strict=True):
             found += spsd_conditions(
                 arm,
                 self.gains["bounds1"],
@@ -342,5 +344,6 @@ class SPSDController(Controller):
                 self.gains["torque_bounds"],
                 self.gains["max_joint_velocity"],
                 self.gains["max_joint_acceleration"],
+                side,
             )
         return found

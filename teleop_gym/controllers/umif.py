@@ -123,6 +123,7 @@ class UMIFController(Controller):
     name = "umif"
     loop = staticmethod(umif_loop)
     log_signals = ("Fhat_1", "Fhat_2", "Fhat_3", "Fhat_4")  # the observer output (61) [N]
+    max_stable_tick = 1e-2  # [s] measured: at 20 ms the slave left the contour
     default_target_damping = 2.0  # [N s/m] the aligned start of docs/model.md section 5a
     measures = ("qm", "qm_dot", "qs", "qs_dot", "model")
     default_gains = {

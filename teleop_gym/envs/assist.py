@@ -27,7 +27,7 @@ class AssistedContourEnv(TeleopEnv):
     clipped and counted.
 
     ## Observation space
-    ``Box(-inf, inf, (25,), float32)``: indices 0-19 as in ContourFollowing-v0, then
+    ``Box(-inf, inf, (25,), float32)``: indices 0-19 as in ContourFollowing-v1, then
 
     | index | component | unit | scale |
     |---|---|---|---|
@@ -45,7 +45,12 @@ class AssistedContourEnv(TeleopEnv):
     As ContourFollowing-v0; ``info`` also carries ``gamma`` and ``target_force``.
 
     ## Version history
-    - v0: first release.
+    - v1: ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a
+      normal offset within 2 cm); no registered TimeLimit (the episode ends at
+      ``episode_length``); a step after any end raises until ``reset``.
+    - v0: first release (a fixed start), still registered.
+
+    The full page: docs/envs/.
     """
 
     role_class = AssistantRole

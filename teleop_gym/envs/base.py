@@ -29,7 +29,8 @@ from teleop_gym.build import (
 from teleop_gym.build import (
     default_config as simulation_config,
 )
-from teleop_gym.config import load_yaml, merge, require, upgrade
+from teleop_gym.config import ConfigError, load_yaml, merge, require, upgrade
+from teleop_gym.contours import contour_point
 from teleop_gym.envs.roles import FORCE_SCALE, Role
 from teleop_gym.envs.task import EpisodeTask
 
@@ -54,7 +55,9 @@ def base_config() -> dict:
     config["target_system"]["damping"] = None  # null: the controller's default
     config["max_hand_force"] = 10.0  # [N]
     config["termination"] = {"max_contact_force": 50.0, "max_contour_error": 0.5}  # [N], [m]
-    config["randomize"] = {"enabled": False, "start_phase": np.pi, "offset": 0.02}  # [rad], [m]
+    # reset(seed=...) draws the start: a phase within +-start_phase of contour.start_phase
+    # (pi: anywhere) and a normal offset within +-offset
+    config["randomize"] = {"enabled": True, "start_phase": np.pi, "offset": 0.02}  # [rad], [m]
     return config
 
 
@@ -87,7 +90,9 @@ class TeleopEnv(gym.Env):
         merged = merge(merged, upgrade(config), "config")
         self.render_mode = render_mode
         self._renderer = None
+        self._ended = None  # why the episode ended, or None; "no reset yet" before the first
         self._configure(merge(merged, upgrade(overrides), "config"))
+        self._ended = "no reset yet"
 
     # -- configuration ------------------------------------------------------------------
     def _check(self, c: dict) -> None:
@@ -106,11 +111,53 @@ class TeleopEnv(gym.Env):
                 "> 0 [N]",
             )
 
+    @staticmethod
+    def _check_starts(config: dict, sim) -> None:
+        """Every start that reset may draw is inside the workspace, inside the
+        termination limits and clear of the scene: checked once, for all seeds."""
+        r, limit = config["randomize"], config["termination"]["max_contour_error"]
+        require(
+            0 <= r["offset"] < 0.5 * limit,
+            "randomize.offset",
+            r["offset"],
+            f">= 0 and < termination.max_contour_error / 2 = {0.5 * limit:g} [m]",
+        )
+        require(
+            0 <= r["start_phase"] <= np.pi,
+            "randomize.start_phase",
+            r["start_phase"],
+            "in [0, pi] [rad]",
+        )
+        phase0 = config["contour"]["start_phase"]
+        starts = [(phase0, 0.0)]
+        if r["enabled"]:
+            phases = phase0 + np.linspace(-r["start_phase"], r["start_phase"], 73)
+            starts = [(p, o) for p in phases for o in (-r["offset"], 0.0, r["offset"])]
+        overlaps = getattr(sim.world, "overlaps", None)
+        for phase, offset in starts:
+            where = (
+                f"the start at phase {phase:.3g} rad, offset {offset:+.3g} m (randomize)"
+                if r["enabled"]
+                else "the start"
+            )
+            try:
+                contour_start_joints(
+                    sim.arm_master, sim.task.contour, phase, offset, sim.singularity_margin
+                )
+            except ConfigError as error:
+                raise ConfigError(f"{where}: {error}") from None
+            if overlaps is not None and overlaps(contour_point(sim.task.contour, phase, offset)[0]):
+                raise ConfigError(
+                    f"{where} puts the proxy inside the shapes of world {sim.world.name!r}: "
+                    "lower randomize.offset (or randomize.start_phase)"
+                )
+
     def _configure(self, config: dict) -> None:
         """Check the whole config and build everything from it, then take it: a
         config that fails leaves the environment as it was."""
         self._check(config)
         sim = build_resolved(config, warn=False)
+        self._check_starts(config, sim)
         task = EpisodeTask(sim, config)
         role = self.role_class(config)
         ticks_per_step = int(round(config["dt_agent"] / config["dt_control"]))
@@ -167,6 +214,7 @@ class TeleopEnv(gym.Env):
         self.previous_action = np.zeros(self.action_size)
         self.clipped_actions = 0
         self.episode_task.reset()
+        self._ended = None
         observation = self._observation(self.last_row)
         if self.render_mode == "human":
             self.render()
@@ -186,8 +234,10 @@ class TeleopEnv(gym.Env):
         return clipped
 
     def step(self, action):
-        if self.sim.status != 0:
-            raise RuntimeError("step() after the episode ended: call reset()")
+        if self._ended is not None:
+            raise RuntimeError(
+                f"step() after the episode ended ({self._ended}): call reset() first"
+            )
         a = self._check_action(action)
         self.role.apply(a, self)  # the agent's lever reaches the plant
         done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
@@ -209,9 +259,16 @@ class TeleopEnv(gym.Env):
             "reward_weights": {k: weights[k] for k in terms},
             "ticks": done,
         }
+        observation = self._observation(self.last_row, features)
+        if not (np.all(np.isfinite(observation)) and np.isfinite(reward)):
+            # a safety net behind the simulator's own checks: never hand out NaN
+            terminated, truncated, reason = True, False, "non_finite"
+            observation = np.nan_to_num(observation, nan=0.0, posinf=1e6, neginf=-1e6)
+            if not np.isfinite(reward):
+                reward = -float(weights["failure"])
         if terminated or truncated:
             extra["termination_reason"] = reason if terminated else "time_limit"
-        observation = self._observation(self.last_row, features)
+            self._ended = extra["termination_reason"]
         if self.render_mode == "human":
             self.render()
         return observation, reward, terminated, truncated, self._info(extra)

@@ -55,8 +55,8 @@ class ContourFollowingEnv(TeleopEnv):
     near its singularity), ``non_finite``, ``runaway``, ``target_unreachable``
     (SP-SD+), ``contact_force_limit`` (|F_E| above ``termination.max_contact_force``,
     50 N), ``left_contour`` (distance above ``termination.max_contour_error``,
-    0.5 m). Truncated at ``episode_length`` (20 s; ``max_episode_steps`` 1000 in the
-    registration), reason ``time_limit``.
+    0.5 m). Truncated at ``episode_length`` (20 s, 1000 steps), reason ``time_limit``;
+    the environment owns its time limit (no TimeLimit wrapper in the registration).
 
     ## Info
     ``t``, ``metrics`` (arc length, laps, contour error max and RMS, tracking and
@@ -65,7 +65,12 @@ class ContourFollowingEnv(TeleopEnv):
     scenes: proxy, contact force, penetration), ``reward_terms``, ``reward_weights``.
 
     ## Version history
-    - v0: first release.
+    - v1: ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a
+      normal offset within 2 cm); no registered TimeLimit (the episode ends at
+      ``episode_length``); a step after any end raises until ``reset``.
+    - v0: first release (a fixed start), still registered.
+
+    The full page: docs/envs/.
     """
 
     role_class = OperatorRole

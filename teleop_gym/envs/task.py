@@ -62,11 +62,10 @@ class EpisodeTask:
         if self.sim.status != 0:
             return self.sim.reason
         limits = self.config["termination"]
-        if (
-            len(rows)
-            and np.linalg.norm(rows[:, self.index["FE"]], axis=1).max()
-            > limits["max_contact_force"]
-        ):
+        contact = np.linalg.norm(rows[:, self.index["FE"]], axis=1).max() if len(rows) else 0.0
+        if not (np.isfinite(contact) and np.isfinite(distance)):
+            return "non_finite"
+        if contact > limits["max_contact_force"]:
             return "contact_force_limit"
         if abs(distance) > limits["max_contour_error"]:
             return "left_contour"

@@ -98,8 +98,14 @@ def coupling_conditions(stiffness: float, damping: float, mass: float, dt: float
     """The two stability conditions of the module docstring, with their margins."""
     a = dt * damping / mass
     c = dt * dt * stiffness / mass
-    colgate = f"b_v = {damping:g} > k_v T / 2 = {stiffness * dt / 2:g}"
-    update = f"T b/m = {a:.3g} < 2 and T^2 k/m + 2 T b/m = {c + 2 * a:.3g} < 4"
+    colgate = (
+        f"needs b_v > k_v T / 2: b_v = {damping:.4g} N s/m, k_v T / 2 = "
+        f"{stiffness * dt / 2:.4g} N s/m"
+    )
+    update = (
+        f"needs T b/m < 2 and T^2 k/m + 2 T b/m < 4: T b/m = {a:.3g}, "
+        f"T^2 k/m + 2 T b/m = {c + 2 * a:.3g}"
+    )
     return {
         "colgate_passivity": {"holds": damping > stiffness * dt / 2, "detail": colgate},
         "proxy_update": {"holds": a < 2 and c + 2 * a < 4, "detail": update},
@@ -146,8 +152,7 @@ class PymunkScene(World):
         for label, condition in self.conditions.items():
             if not condition["holds"]:
                 warnings.warn(
-                    f"virtual coupling of {name!r} breaks {label}: {condition['detail']} "
-                    "does not hold",
+                    f"virtual coupling of {name!r} breaks {label}: {condition['detail']}",
                     ConditionWarning,
                     stacklevel=2,
                 )
@@ -186,7 +191,10 @@ class PymunkScene(World):
             getattr(self, f"_add_{shape['type']}")(space, shape)
         self.space = space
         self._start = (float(start[0]), float(start[1]))
-        self._history = []  # the slave's (xs, xs') of every tick since this reset
+        # the slave's (xs, xs') of every tick since this reset, for exact pickling:
+        # 32 bytes a tick in a buffer that doubles when full
+        self._history = np.empty((1024, 4))
+        self._ticks = 0
         self.last_force = np.zeros(2)
         self.last_contact_force = np.zeros(2)
         self.max_penetration = 0.0
@@ -250,7 +258,12 @@ class PymunkScene(World):
         )
 
     def react(self, xs, xs_dot, dt) -> None:
-        self._history.append((xs[0], xs[1], xs_dot[0], xs_dot[1], dt))
+        if dt != self.dt:
+            raise ValueError(f"scene {self.name!r} ticks at dt = {self.dt}, got a tick of {dt}")
+        if self._ticks == len(self._history):
+            self._history = np.concatenate([self._history, np.empty_like(self._history)])
+        self._history[self._ticks] = (xs[0], xs[1], xs_dot[0], xs_dot[1])
+        self._ticks += 1
         self._react(xs, xs_dot, dt)
 
     def _react(self, xs, xs_dot, dt) -> None:
@@ -290,7 +303,7 @@ class PymunkScene(World):
             for k, v in self.__dict__.items()
             if k not in ("space", "proxy", "_static", "_dynamic")
         }
-        state["_history"] = np.array(self._history, dtype=np.float64).reshape(-1, 5)
+        state["_history"] = self._history[: self._ticks].copy()
         return state
 
     def __setstate__(self, state):
@@ -298,10 +311,18 @@ class PymunkScene(World):
         self.__dict__.update(state)
         self.space = None
         self.reset(start=self._start)
-        for xs_x, xs_y, xd_x, xd_y, dt in history:
-            self.react((xs_x, xs_y), (xd_x, xd_y), dt)
+        for xs_x, xs_y, xd_x, xd_y in history:
+            self.react((xs_x, xs_y), (xd_x, xd_y), self.dt)
 
     # -- reading ----------------------------------------------------------------------
+    def overlaps(self, point) -> bool:
+        """Whether a proxy centred at ``point`` would start inside the scene's shapes."""
+        radius = self.spec["proxy"]["radius"]
+        found = self.space.point_query(
+            (float(point[0]), float(point[1])), radius, pymunk.ShapeFilter()
+        )
+        return any(hit.shape.body is not self.proxy and hit.distance < radius for hit in found)
+
     def proxy_energy(self, xs) -> float:
         """Kinetic energy of the proxy plus the coupling spring's [J]."""
         p, v = self.proxy.position, self.proxy.velocity

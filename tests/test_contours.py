@@ -1,0 +1,52 @@
+"""The closest-point solver against a dense sampling of every shape, inside and outside."""
+
+import numpy as np
+import pytest
+
+from teleop_gym.contours import MAX_EXPONENT, contour_features, make_contour
+
+SHAPES = [
+    ("circle", {}),
+    ("ellipse", {"a": 1.2, "b": 0.7}),
+    ("superellipse", {"exponent": 4.0}),
+    ("superellipse", {"a": 0.9, "b": 0.5, "exponent": 8.0}),
+    ("superellipse", {"exponent": MAX_EXPONENT}),
+]
+
+
+def dense_distance(contour, p, count=400_000):
+    """|p - nearest of ``count`` contour points|, the points by polar angle."""
+    theta = np.linspace(0.0, 2.0 * np.pi, count, endpoint=False)
+    c, s = np.cos(theta), np.sin(theta)
+    n = contour.exponent
+    rho = (np.abs(c / contour.a) ** n + np.abs(s / contour.b) ** n) ** (-1.0 / n)
+    points = np.stack([contour.center[0] + rho * c, contour.center[1] + rho * s], axis=1)
+    return float(np.min(np.linalg.norm(points - p, axis=1)))
+
+
+@pytest.mark.parametrize("shape, options", SHAPES)
+def test_distance_matches_a_dense_sampling_inside_and_outside(shape, options):
+    contour = make_contour(shape, (0.2, -0.1), 1.0, **options)
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-1.6, 1.6, (40, 2)) + np.array([0.2, -0.1])
+    points[0] = (0.2 + 0.01, -0.1)  # 1 cm from the centre
+    for p in points:
+        distance, tangent, _ = contour_features(contour.vector, p, 1.0)
+        inside = contour.value(p) < 0
+        assert (distance < 0) == inside
+        # the dense sampling is an upper bound within its spacing (about 1.6e-5 m here)
+        assert abs(abs(distance) - dense_distance(contour, p)) < 5e-5, (shape, p)
+        assert abs(np.linalg.norm(tangent) - 1.0) < 1e-9
+
+
+def test_the_reported_superellipse_cases():
+    for exponent, p, expected in ((8.0, (0.1, 0.0), -0.9), (4.0, (0.01, 0.0), -0.99)):
+        contour = make_contour("superellipse", (0, 0), 1.0, exponent=exponent)
+        distance = contour_features(contour.vector, np.array(p), 1.0)[0]
+        assert distance == pytest.approx(expected, abs=1e-9)
+
+
+@pytest.mark.parametrize("exponent", [1.5, MAX_EXPONENT + 1, 400.0, float("nan")])
+def test_the_exponent_is_bounded(exponent):
+    with pytest.raises(ValueError, match="exponent must be in"):
+        make_contour("superellipse", exponent=exponent)

@@ -1,0 +1,235 @@
+"""Each defect an adversarial user found, with the test that now guards it."""
+
+import pickle
+import subprocess
+import sys
+import tracemalloc
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym
+from teleop_gym.build import build
+from teleop_gym.config import ConfigError
+from teleop_gym.controllers import SamplingWarning
+from teleop_gym.envs import ContourFollowingEnv
+
+CURRENT = "TeleopGym/ContourFollowing-v1"
+
+
+# 1. a compiled kernel never writes outside the arrays it was given
+def test_a_short_or_wrong_log_is_refused_at_the_boundary():
+    sim = build(warn=False)
+    with pytest.raises(ValueError, match="at least \\(10, "):
+        sim.advance(10, np.empty((0, sim.log_width)))
+    big = np.zeros((12, sim.log_width))
+    with pytest.raises(ValueError, match="at least"):
+        sim.advance(10, big[:2])
+    assert not big.any()  # nothing was written
+    with pytest.raises(ValueError, match="whole number of ticks"):
+        sim.advance(-5)
+    with pytest.raises(ValueError, match="float64"):
+        sim.advance(3, np.zeros((3, sim.log_width), np.float32))
+    assert sim.advance(0) == 0
+
+
+@pytest.mark.parametrize("ticks, code", [("0", 2), ("-5", 2), ("5", 0)])
+def test_bench_loop_ticks_are_checked(ticks, code):
+    run = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "teleop_gym.cli",
+            "bench",
+            "loop",
+            "--controllers",
+            "mif",
+            "--ticks",
+            ticks,
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == code, run.stderr
+    if code:
+        assert "expected a whole number >= 1" in run.stderr
+
+
+# 2. no NaN observation or reward: the exponent is bounded, the ends are NaN-safe
+def test_a_huge_superellipse_exponent_is_refused_naming_the_key():
+    with pytest.raises(ConfigError, match="contour.*exponent must be in"):
+        gym.make(CURRENT, config={"contour": {"shape": "superellipse", "exponent": 400.0}})
+
+
+def test_a_non_finite_distance_ends_the_episode_with_its_reason():
+    env = gym.make(CURRENT).unwrapped
+    env.reset(seed=0)
+    assert env.episode_task.termination(env._log[:0], float("nan")) == "non_finite"
+
+
+# 4. a failed reset changes nothing
+@pytest.mark.parametrize(
+    "bad",
+    [{"dt_control": 5e-5, "dt_agent": 0.001}, {"contour": {"radius": 3.0}}],
+)
+def test_a_failed_reset_leaves_the_environment_as_it_was(bad):
+    env = gym.make(CURRENT).unwrapped
+    env.reset(seed=1)
+    config, sim = env.config, env.sim
+    with pytest.raises(ConfigError):
+        env.reset(options={"config": bad})
+    assert env.config is config and env.sim is sim
+    obs, _ = env.reset(seed=1)
+    assert np.all(np.isfinite(obs))
+    env.step(np.zeros(2, np.float32))
+
+
+# 5. every key is type-checked, whatever its default
+@pytest.mark.parametrize(
+    "config, key",
+    [
+        ({"contour": {"a": "abc"}}, "contour.a"),
+        ({"target_system": {"damping": "x"}}, "target_system.damping"),
+        ({"world": {"coupling": {"stiffness": [1, 2]}}}, "world.coupling.stiffness"),
+    ],
+)
+def test_keys_with_a_null_default_are_type_checked(config, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        gym.make(CURRENT, config=config)
+
+
+# 6. messages that say what is wrong
+def test_a_tick_finer_than_the_target_substep_names_an_existing_key():
+    with pytest.raises(ConfigError, match="target_system.max_substep") as caught:
+        gym.make(CURRENT, config={"dt_control": 5e-5, "dt_agent": 0.001})
+    assert "target_system" in ContourFollowingEnv.default_config()
+    assert "max_substep" in ContourFollowingEnv.default_config()["target_system"]
+    assert "dt_control" in str(caught.value)
+
+
+@pytest.mark.parametrize("offset", [0.6, 1.5, -0.1])
+def test_randomize_offset_is_checked_for_every_seed_at_once(offset):
+    with pytest.raises(ConfigError, match="randomize.offset"):
+        gym.make(CURRENT, config={"randomize": {"offset": offset}})
+
+
+def test_a_start_in_a_scene_wall_is_refused_at_construction():
+    with pytest.raises(ConfigError, match="inside the shapes of world 'groove'"):
+        gym.make("TeleopGym/ContourFollowingGroove-v1", config={"randomize": {"offset": 0.02}})
+
+
+def test_a_small_contour_is_refused_for_the_right_reason():
+    with pytest.raises(ConfigError, match="0.05 m from the arms' base.*between 0.1 and 2 m"):
+        gym.make(CURRENT, config={"contour": {"radius": 0.05}, "randomize": {"enabled": False}})
+
+
+def test_the_coupling_warning_states_the_condition_it_needs():
+    from teleop_gym.world.pymunk_scene import coupling_conditions
+
+    detail = coupling_conditions(1000.0, 0.1, 0.05, 1.0)["colgate_passivity"]["detail"]
+    assert detail.startswith("needs b_v > k_v T / 2: b_v = 0.1")
+
+
+def test_a_tick_known_to_run_away_warns_and_the_default_does_not():
+    with pytest.warns(SamplingWarning, match="dt_control = 0.05 s"):
+        gym.make(CURRENT, config={"dt_control": 0.05, "dt_agent": 0.05})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SamplingWarning)
+        gym.make(CURRENT)
+
+
+# 7. the command line
+def _cli(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "teleop_gym.cli", *args], capture_output=True, text=True
+    )
+
+
+def test_the_cli_reports_bad_paths_without_a_traceback(tmp_path):
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(bytes(range(256)))
+    for args, message in (
+        (("reproduce", "mif", "--out", str(afile)), "is a file, not a folder"),
+        (("conditions", "--config", str(tmp_path)), "is a folder, not a YAML file"),
+        (("conditions", "--config", str(binary)), "is not UTF-8 text"),
+    ):
+        run = _cli(*args)
+        assert run.returncode == 2 and message in run.stderr, run.stderr
+        assert "Traceback" not in run.stderr
+
+
+def test_spsd_conditions_name_each_arm_once():
+    run = _cli("conditions", "--controller", "spsd")
+    lines = run.stdout.splitlines()
+    assert len(lines) == len(set(lines))
+    assert any("master arm" in line for line in lines)
+    assert any("slave arm" in line for line in lines)
+
+
+# 8. every end behaves the same
+def test_step_before_reset_and_after_any_end_raises():
+    env = ContourFollowingEnv()
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step(np.zeros(2))
+    env = gym.make(CURRENT, config={"episode_length": 0.1}).unwrapped  # 5 steps
+    env.reset(seed=0)
+    for _ in range(5):
+        *_, truncated, info = env.step(np.zeros(2, np.float32))
+    assert truncated and info["termination_reason"] == "time_limit"
+    with pytest.raises(RuntimeError, match="time_limit.*call reset"):
+        env.step(np.zeros(2, np.float32))
+    env.reset(seed=0)
+    while True:  # push straight out until the episode ends
+        *_, terminated, _, info = env.step(np.array([0.0, 1.0], np.float32))
+        if terminated:
+            break
+    with pytest.raises(RuntimeError, match=info["termination_reason"]):
+        env.step(np.zeros(2, np.float32))
+
+
+# 9. memory of a pymunk world grows by a fixed, small amount a tick
+def test_pymunk_history_is_compact_and_pickling_stays_exact():
+    env = gym.make("TeleopGym/ContourFollowingGroove-v1").unwrapped
+    env.reset(seed=0)
+    tracemalloc.start()
+    before = tracemalloc.take_snapshot()
+    for _ in range(200):  # 4000 ticks
+        env.step(np.array([0.2, 0.0], np.float32))
+    after = tracemalloc.take_snapshot()
+    tracemalloc.stop()
+    grown = sum(s.size_diff for s in after.compare_to(before, "filename"))
+    assert grown / 4000 < 64  # [bytes a tick]; the list of tuples grew by about 205
+    clone = pickle.loads(pickle.dumps(env))
+    a = env.step(np.array([0.1, 0.1], np.float32))[0]
+    b = clone.step(np.array([0.1, 0.1], np.float32))[0]
+    assert np.array_equal(a, b)
+
+
+# 10. the seed draws the start in the learning ids, not in the paper's
+def test_the_seed_draws_the_start_in_every_learning_id():
+    for env_id in teleop_gym.ENV_IDS:
+        env = gym.make(env_id)
+        first, _ = env.reset(seed=0)
+        other, _ = env.reset(seed=1)
+        again, _ = env.reset(seed=0)
+        assert np.array_equal(first, again)
+        assert np.array_equal(first, other) == (env_id == "TeleopGym/ContourFollowingPaper-v0")
+    for env_id in teleop_gym.LEGACY_ENV_IDS:  # the first release kept a fixed start
+        env = gym.make(env_id)
+        assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0])
+
+
+# 11. the environment owns its time limit, so no TimeLimit can end it without a reason
+def test_the_episode_length_alone_sets_the_truncation_with_its_reason():
+    for env_id in teleop_gym.ENV_IDS:
+        assert gym.spec(env_id).max_episode_steps is None
+    env = gym.make(CURRENT, config={"episode_length": 0.14})
+    env.reset(seed=0)
+    for step in range(7):
+        *_, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+        assert not terminated and truncated == (step == 6)
+    assert info["termination_reason"] == "time_limit"
