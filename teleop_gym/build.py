@@ -23,7 +23,7 @@ from teleop_gym.config import ConfigError, merge, require, upgrade
 from teleop_gym.contours import contour_point, make_contour
 from teleop_gym.controllers import CONTROLLERS, FieldAssist, TargetSystem, make_controller
 from teleop_gym.linalg import inverse2
-from teleop_gym.operators import OPERATORS, make_operator
+from teleop_gym.operators import OPERATORS, PILOT_DEFAULTS, make_operator, wrap_pilot
 from teleop_gym.sim import TARGET_STARTS, Simulation
 from teleop_gym.task import ContourTask
 from teleop_gym.velocity_field import VelocityField
@@ -36,6 +36,9 @@ def _operator_defaults() -> dict:
     """Each registered operator's options with their defaults (from its signature)."""
     options = {}
     for name, cls in sorted(OPERATORS.items()):
+        if cls.default_options is not None:
+            options[name] = copy.deepcopy(cls.default_options)
+            continue
         entries = {}
         for key, p in inspect.signature(cls.__init__).parameters.items():
             if key == "self" or p.default is inspect.Parameter.empty:
@@ -95,7 +98,9 @@ def default_config() -> dict:
                 "mu": 20.0,  # [1/m]
             },
             "gains": {name: dict(cls.default_gains) for name, cls in CONTROLLERS.items()},
-            "operator": {"type": "paper", **_operator_defaults()},
+            # type: a name of teleop_gym.operators.OPERATORS; each one's options under its
+            # name; pilot: a laggy or noisy wrapper on it (docs/operators.md)
+            "operator": {"type": "paper", "pilot": dict(PILOT_DEFAULTS), **_operator_defaults()},
             "world": {
                 "type": "paper_spring",  # free | paper_spring | a scene of configs/worlds/
                 "stiffness": PAPER_SPRING_STIFFNESS,  # [N/m] paper_spring
@@ -264,7 +269,9 @@ def build_world(config: dict, contour=None):
 def build_operator(config: dict):
     o = config["operator"]
     try:
-        return make_operator(o["type"], **o.get(o["type"], {}))
+        return wrap_pilot(make_operator(o["type"], **o.get(o["type"], {})), o["pilot"])
+    except ConfigError:
+        raise
     except (TypeError, ValueError) as error:
         raise ConfigError(f"operator: {error}") from None
 

@@ -96,6 +96,21 @@ def _conditions(args) -> int:
     return 0
 
 
+def _play(args) -> int:
+    from teleop_gym.play import play
+
+    out = Path(args.out)
+    _writable_folder(str(out.parent if str(out.parent) else "."))
+    metrics = play(args.controller, args.world, args.shape, args.assist, args.seconds, out)
+    print(
+        f"{metrics['termination_reason']}: contour error RMS "
+        f"{1000 * metrics['contour_error_rms_m']:.1f} mm, max "
+        f"{1000 * metrics['contour_error_max_m']:.1f} mm, {metrics['progress_laps']:.2f} laps, "
+        f"score {metrics['score']:.1f}; log in {out}"
+    )
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="teleop-gym", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -112,6 +127,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--ticks", type=_positive_int, default=20000, help="ticks per timing (>= 1)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_bench)
+    p = sub.add_parser("play", help="drive the master with the mouse in a pygame window")
+    p.add_argument("--controller", default="mif")
+    p.add_argument("--world", default="free", help="free, paper_spring or a scene")
+    p.add_argument("--shape", default="circle", help="circle, ellipse or superellipse")
+    p.add_argument("--assist", default="0", help="a gamma in [0, 1] or an assistant policy zip")
+    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--out", default="play.csv", help="the episode's log (CSV)")
+    p.set_defaults(func=_play)
     p = sub.add_parser("conditions", help="a controller's sufficient conditions")
     p.add_argument("--controller", default="mif")
     p.add_argument("--config", help="a simulation config YAML")

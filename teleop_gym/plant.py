@@ -11,9 +11,12 @@ receives ``tau + J^T f_ext`` (docs/model.md 1).  With ``S = [[I, 0], [I, -I]]`` 
 
 Forces act continuously inside the RK4 step (docs/model.md 7):
 
-- hand vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]``:
-  ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t)`` (the paper's (185) is
-  ``hs = (-1, 0), hc = (0, -1), omega = 1``; an agent holds ``h0``);
+- hand vector ``[h0 (2), hs (2), hc (2), omega, k_h, b_h, aim (2), aim' (2), limit]``:
+  ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t) + k_h (aim - xm) + b_h (aim' - xm')``,
+  limited in norm to ``limit`` where it is > 0. The paper's (185) is
+  ``hs = (-1, 0), hc = (0, -1), omega = 1``; an agent holds ``h0``; a human arm (or
+  a mouse spring) is the impedance ``k_h, b_h`` about an aim point, acting on the
+  master's state inside every RK4 stage, as a real hand on a handle does;
 - force-law vector ``[k_e, b_e, f0x, f0y]``: ``F_E = -k_e xs - b_e xs' + f0``
   (the paper's spring field (185) is ``k_e = 0.3, b_e = 0.18``; a virtual coupling
   to a proxy at p is ``k_e = k_v, b_e = b_v, f0 = k_v p + b_v p'``, held per tick).
@@ -37,7 +40,8 @@ from teleop_gym.arms import (
 )
 from teleop_gym.linalg import inverse2, matvec
 
-HAND_SIZE = 7
+HAND_SIZE = 14
+H_STIFFNESS, H_DAMPING, H_AIM, H_AIM_VELOCITY, H_LIMIT = 7, 8, 9, 11, 13
 FORCE_LAW_SIZE = 4
 
 
@@ -67,6 +71,16 @@ def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling)
     xs = forward_kinematics(arm_slave, qs)
     xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
     fh = hand_force(hand, t)
+    if hand[H_STIFFNESS] != 0.0 or hand[H_DAMPING] != 0.0:  # the hand's impedance
+        xm = forward_kinematics(arm_master, y[0:2])
+        xm_dot = matvec(jacobian(arm_master, y[0:2]), y[2:4])
+        for i in range(2):
+            fh[i] += hand[H_STIFFNESS] * (hand[H_AIM + i] - xm[i])
+            fh[i] += hand[H_DAMPING] * (hand[H_AIM_VELOCITY + i] - xm_dot[i])
+    if hand[H_LIMIT] > 0.0:
+        norm = np.sqrt(fh[0] * fh[0] + fh[1] * fh[1])
+        if norm > hand[H_LIMIT]:
+            fh *= hand[H_LIMIT] / norm
     fe = environment_force(force_law, xs, xs_dot)
     if force_scaling > 0.0:
         m1 = task_inertia(arm_master, y[0:2])

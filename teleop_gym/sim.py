@@ -286,6 +286,8 @@ class Simulation:
             xm_dot=self.signal(row, "xm_dot"),
             felt_force=self.signal(row, "FE"),
             task=self.task,
+            xs=self.signal(row, "xs"),
+            xs_dot=self.signal(row, "xs_dot"),
         )
 
     def run(self, duration: float) -> RunResult:

@@ -108,11 +108,14 @@ def test_pickle_round_trip_mid_episode(env_id, controller):
     env = make(env_id, controller).unwrapped
     env.reset(seed=5)
     for a in actions(env, 20):
-        env.step(a)
+        if any(env.step(a)[2:4]):
+            env.reset()  # a step after an end raises: start the next episode
     copy = pickle.loads(pickle.dumps(env))
     for a in actions(env, 20, seed=9):
         first, second = env.step(a), copy.step(a)
         assert np.array_equal(first[0], second[0]) and first[1] == second[1]
+        if first[2] or first[3]:
+            break
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])

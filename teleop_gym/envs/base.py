@@ -241,7 +241,7 @@ class TeleopEnv(gym.Env):
         a = self._check_action(action)
         self.role.apply(a, self)  # the agent's lever reaches the plant
         done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
-        rows = self._log[:done]
+        rows = self.step_rows = self._log[:done]
         task = self.episode_task
         features = task.features(self.last_row)
         arc = task.advance(rows, self.last_row, features)  # progress and metrics
@@ -320,14 +320,19 @@ class TeleopEnv(gym.Env):
             "FE_y",
         ] + self.role.observation_names()
 
-    def _observation(self, row, features=None) -> np.ndarray:
-        """The observation at a log row; ``features`` are the slave's contour features."""
+    def task_observation(self, row, features=None) -> np.ndarray:
+        """The observation's task part (indices 0-19 of every id) at a log row."""
+        return np.concatenate(
+            [np.asarray(p, dtype=np.float64) for p in self._task_parts(row, features)]
+        ).astype(np.float32)
+
+    def _task_parts(self, row, features=None) -> list:
         sim = self.sim
         if features is None:
             features = self.episode_task.features(row)
         distance, tangent, phase = features
         _, environment_force = sim.observed_forces(row)
-        parts = [
+        return [
             sim.signal(row, "xm") / POSITION_SCALE,
             sim.signal(row, "xm_dot") / VELOCITY_SCALE,
             sim.signal(row, "xs") / POSITION_SCALE,
@@ -339,7 +344,11 @@ class TeleopEnv(gym.Env):
             [math.cos(phase), math.sin(phase)],
             [self.episode_task.metrics["progress_laps"]],
             environment_force / FORCE_SCALE,
-        ] + self.role.observation(self, row)
+        ]
+
+    def _observation(self, row, features=None) -> np.ndarray:
+        """The observation at a log row; ``features`` are the slave's contour features."""
+        parts = self._task_parts(row, features) + self.role.observation(self, row)
         return np.concatenate([np.asarray(p, dtype=np.float64) for p in parts]).astype(np.float32)
 
     # -- rendering ------------------------------------------------------------------------

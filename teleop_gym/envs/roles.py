@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym.plant import hand_force
+from teleop_gym.plant import H_LIMIT, hand_force
 
 FORCE_SCALE = 10.0  # [N] observation scale of forces
 
@@ -79,13 +79,21 @@ class AssistantRole(Role):
         sim.set_gamma(self.gamma)
         sim.set_target_force(self.target_force)
         operator = sim.operator
+        limit = self.config["max_hand_force"]
         if operator.static:  # an open-loop force acts continuously, as in a reproduction
             vector = operator.hand_vector(None)
             sim.set_hand(vector)
             self.hand_force = hand_force(vector, sim.t)
             return
-        force = operator.force(sim.operator_view())
-        limit = self.config["max_hand_force"]
+        view = sim.operator_view()
+        view.observation = env.task_observation(env.last_row)
+        vector = operator.hand_vector(view)
+        if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
+            vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
+            sim.set_hand(vector)
+            self.hand_force = None  # the effort is read from the step's ticks
+            return
+        force = vector[0:2]  # a force held over the step
         norm = float(np.linalg.norm(force))
         if norm > limit:
             force = force * (limit / norm)
@@ -100,11 +108,17 @@ class AssistantRole(Role):
         return [hand / FORCE_SCALE, env.previous_action]
 
     def terms(self, env, action, task_terms) -> dict:
-        human = float(np.linalg.norm(self.hand_force)) / self.config["max_hand_force"]
+        limit = self.config["max_hand_force"]
+        if self.hand_force is not None:
+            effort = (float(np.linalg.norm(self.hand_force)) / limit) ** 2
+        else:  # the mean over the step's ticks of the hand force the plant received
+            rows = env.step_rows
+            hand = rows[:, env.sim.signal_index("FH")] if len(rows) else np.zeros((1, 2))
+            effort = float(np.mean(np.sum(hand**2, axis=1))) / limit**2
         correction = self.target_force / self.config["max_correction_force"]
         return {
             **task_terms,
-            "human_effort": -(human**2),
+            "human_effort": -effort,
             "assist_effort": -0.5 * (self.gamma**2 + float(correction @ correction)),
         }
 

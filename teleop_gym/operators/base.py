@@ -31,6 +31,9 @@ class OperatorView:
     xm_dot: np.ndarray  # [m/s]
     felt_force: np.ndarray  # the environment force the master reflects [N]
     task: object  # the task (contour, pace, direction)
+    xs: np.ndarray | None = None  # what it sees of the remote site: the slave [m]
+    xs_dot: np.ndarray | None = None  # [m/s]
+    observation: np.ndarray | None = None  # an environment's task observation, if any
 
 
 class Operator:
@@ -38,6 +41,8 @@ class Operator:
 
     name = "operator"
     static = False  # True: one hand vector for the whole run, no perception
+    # the config options with their defaults (None: taken from __init__'s signature)
+    default_options: dict | None = None
 
     def reset(self, rng: np.random.Generator, task) -> None:
         self.rng = rng

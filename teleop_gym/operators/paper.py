@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from teleop_gym.operators.base import Operator, register_operator
+from teleop_gym.plant import HAND_SIZE
 
 
 def _finite(name: str, values, allowed: str = "finite numbers [N]") -> np.ndarray:
@@ -30,7 +31,8 @@ class HarmonicForce(Operator):
     def __init__(self, force=(0.0, 0.0), sin=(0.0, 0.0), cos=(0.0, 0.0), omega: float = 1.0):
         if not (isinstance(omega, (int, float)) and math.isfinite(omega) and omega >= 0):
             raise ValueError(f"operator.omega = {omega!r}: expected a number >= 0 [rad/s]")
-        self.vector = np.concatenate(
+        self.vector = np.zeros(HAND_SIZE)
+        self.vector[0:7] = np.concatenate(
             [_finite("force", force), _finite("sin", sin), _finite("cos", cos), [float(omega)]]
         )
 

@@ -1,0 +1,243 @@
+"""Operators: the scripted human with an intent and presets, pilots, policies, the mouse."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym  # noqa: F401
+from teleop_gym.build import build
+from teleop_gym.config import ConfigError
+from teleop_gym.contours import make_contour
+from teleop_gym.operators import LaggyPilot, OperatorPolicy, OperatorView, make_operator
+from teleop_gym.plant import H_AIM, H_LIMIT
+from teleop_gym.task import ContourTask
+
+ASSISTED = "TeleopGym/AssistedContour-v1"
+OFF = np.array([-1.0, 0.0, 0.0], np.float32)  # the assistant does nothing (gamma 0)
+
+
+def episode(preset=None, seed=0, steps=1000, action=OFF, **human):
+    options = {"preset": preset, **human} if preset else human
+    env = gym.make(ASSISTED, config={"operator": {"type": "human", "human": options}})
+    env.reset(seed=seed)
+    observations = []
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(action)
+        observations.append(obs)
+        if terminated or truncated:
+            break
+    return np.array(observations), info, env.unwrapped
+
+
+def test_the_human_is_deterministic_under_a_seed_and_the_seed_matters():
+    a, _, _ = episode("novice", seed=4, steps=200)
+    b, _, _ = episode("novice", seed=4, steps=200)
+    c, _, _ = episode("novice", seed=5, steps=200)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def _view(t, xs, task):
+    return OperatorView(
+        t=t,
+        dt=0.02,
+        xm=np.array(xs),
+        xm_dot=np.zeros(2),
+        felt_force=np.zeros(2),
+        task=task,
+        xs=np.array(xs),
+        xs_dot=np.zeros(2),
+    )
+
+
+def test_the_delay_delays_a_step_in_what_the_human_sees():
+    task = ContourTask(make_contour("circle"), 1.0, 0.25)
+    runs = []
+    for jump in (False, True):
+        human = make_operator(
+            "human", delay=0.1, tremor=0.0, motor_noise=0.0, drift=0.0, correction=1.0
+        )
+        human.reset(np.random.default_rng(0), task)
+        aims = []
+        for k in range(30):
+            xs = [0.0, 1.1] if (jump and k >= 10) else [0.0, 1.0]  # 10 cm off at step 10
+            aims.append(human.hand_vector(_view(0.02 * k, xs, task))[H_AIM : H_AIM + 2])
+        runs.append(np.array(aims))
+    differs = np.where(np.any(runs[0] != runs[1], axis=1))[0]
+    # 0.1 s at 20 ms: the aim answers at step 10 + 5, never before
+    assert differs[0] == 15
+
+
+def test_the_tremor_reaches_the_plant_in_its_band():
+    sim = build(
+        {
+            "operator": {
+                "type": "human",
+                "human": {"tremor": 1.0, "motor_noise": 0.0, "drift": 0.0},
+            },
+            "world": {"type": "free"},
+            "velocity_field": {"gamma": 0.0},
+            "initial": {"placement": "contour"},
+            "target_system": {"start": "aligned", "damping": 10.0},
+        },
+        warn=False,
+    )
+    result = sim.run(8.0)
+    hand = result.pair("FH")[2000:]  # after the first two seconds
+    spectrum = np.abs(np.fft.rfft((hand - hand.mean(0)) * np.hanning(len(hand))[:, None], axis=0))
+    freq = np.fft.rfftfreq(len(hand), sim.dt)
+    band = freq > 3.0
+    peak = freq[band][np.argmax(spectrum[band].sum(axis=1))]
+    assert 8.0 <= peak <= 12.0, peak
+
+
+def test_an_opposing_device_force_raises_the_hand_force_up_to_its_limit():
+    forces = {}
+    for push in (0.0, 1.0):  # the assistant pushes the target backwards (5 N) or not
+        env = gym.make(
+            ASSISTED,
+            config={
+                "operator": {"type": "human", "human": {"max_force": 6.0}},
+                "randomize": {"enabled": False},
+                "max_correction_force": 5.0,
+            },
+        ).unwrapped
+        env.reset(seed=0)
+        hand = []
+        for _ in range(150):
+            tangent = env.task.features(env.sim.slave_position())[1]
+            env.step(np.array([-1.0, *(-push * tangent)], np.float32))
+            hand.append(np.linalg.norm(env.step_rows[:, env.sim.signal_index("FH")], axis=1))
+        forces[push] = np.concatenate(hand)
+    assert forces[1.0][1000:].mean() > forces[0.0][1000:].mean() + 1.0
+    assert forces[1.0].max() <= 6.0 + 1e-9  # the limit holds at every tick
+    assert forces[1.0].max() > 5.5  # and is reached
+
+
+def test_an_intent_against_the_task_shows_in_the_trajectory():
+    _, ahead, _ = episode(steps=300, tremor=0.0)
+    _, back, _ = episode(steps=300, tremor=0.0, reverse_start=1.0)
+    assert ahead["metrics"]["progress_laps"] > 0.15
+    assert back["metrics"]["progress_laps"] < -0.15
+    _, _, env = episode(steps=500, change_rate=2.0)
+    assert {kind for _, kind in env.sim.operator.events} >= {"reversal", "pause", "detour"}
+
+
+def test_the_presets_order_on_contour_error():
+    errors = {
+        preset: np.mean(
+            [
+                episode(preset, seed=s, steps=500)[1]["metrics"]["contour_error_rms_m"]
+                for s in range(4)
+            ]
+        )
+        for preset in ("expert", "novice")
+    }
+    assert errors["expert"] < 0.7 * errors["novice"]
+
+
+def test_laggy_repeats_at_its_rate():
+    task = ContourTask(make_contour("circle"), 1.0, 0.25)
+    pilot = LaggyPilot(make_operator("human"), 0.8)
+    pilot.reset(np.random.default_rng(1), task)
+    repeats, previous = 0, None
+    for k in range(1000):
+        vector = pilot.hand_vector(_view(0.02 * k, [0.0, 1.0], task))
+        repeats += previous is not None and np.array_equal(vector, previous)
+        previous = vector
+    assert abs(repeats / 999 - 0.8) < 0.04
+    assert pilot.corrupted == repeats
+
+
+def test_pilots_from_the_config():
+    env = gym.make(
+        ASSISTED,
+        config={"operator": {"type": "human", "pilot": {"type": "noisy", "probability": 0.3}}},
+    ).unwrapped
+    env.reset(seed=0)
+    for _ in range(200):
+        env.step(OFF)
+    assert env.sim.operator.name == "noisy(human)"
+    assert 0.2 < env.sim.operator.corrupted / env.sim.operator.steps < 0.4
+
+
+def test_bad_operator_options_fail_naming_them(tmp_path):
+    with pytest.raises(ConfigError, match="preset = 'ninja'.*known"):
+        gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"preset": "ninja"}}})
+    with pytest.raises(ConfigError, match="operator.human.stiffnes"):
+        gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"stiffnes": 1.0}}})
+    with pytest.raises(ConfigError, match="operator.human.delay = -0.1"):
+        gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"delay": -0.1}}})
+    missing = str(tmp_path / "missing.zip")
+    with pytest.raises(ConfigError, match="does not exist.*pickles"):
+        gym.make(ASSISTED, config={"operator": {"type": "policy", "policy": {"path": missing}}})
+
+
+def test_a_preset_is_overridden_by_a_given_option():
+    human = make_operator("human", preset="novice", delay=0.3)
+    assert human.options["delay"] == 0.3
+    assert human.options["stiffness"] == 150.0  # the preset's
+
+
+def test_any_operator_drives_contour_following_as_a_policy():
+    env = gym.make("TeleopGym/ContourFollowing-v1")
+    policy = OperatorPolicy(env, "human", seed=0, preset="expert")
+    obs, _ = env.reset(seed=0)
+    for _ in range(400):
+        action, _ = policy.predict(obs)
+        assert env.action_space.contains(action)
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not terminated
+    assert info["metrics"]["progress_laps"] > 0.2
+    assert info["metrics"]["contour_error_max_m"] < 0.02
+
+
+def test_a_trained_sb3_model_is_an_operator(tmp_path):
+    from stable_baselines3 import PPO
+
+    env = gym.make("TeleopGym/ContourFollowing-v1")
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=32, seed=0)
+    path = tmp_path / "operator.zip"
+    model.save(path)
+    assisted = gym.make(
+        ASSISTED, config={"operator": {"type": "policy", "policy": {"path": str(path)}}}
+    )
+    assisted.reset(seed=0)
+    for _ in range(5):
+        *_, info = assisted.step(OFF)
+    assert np.all(np.abs(info["F_H"]) <= 10.0)
+
+
+def test_the_mouse_drives_the_master_headless(tmp_path):
+    import pygame
+
+    from teleop_gym.play import play
+
+    frame = {"n": 0}
+
+    def events():  # the cursor circles the master panel's centre at 0.95 m
+        frame["n"] += 1
+        angle = frame["n"] / 40.0
+        position = (int(220 + 100 * np.cos(angle)), int(254 - 100 * np.sin(angle)))
+        return [pygame.event.Event(pygame.MOUSEMOTION, pos=position, rel=(0, 0), buttons=(0, 0, 0))]
+
+    out = tmp_path / "play.csv"
+    metrics = play(seconds=2.0, out=out, render_mode="rgb_array", events=events)
+    assert metrics["termination_reason"] == "time_limit"
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("t,xm_x") and len(lines) == 2001
+    hand = np.loadtxt(out, delimiter=",", skiprows=1)[:, 25:27]
+    assert np.linalg.norm(hand, axis=1).max() > 1.0  # the cursor pulled the handle
+
+
+def test_the_hand_limit_holds_in_the_plant():
+    human = make_operator("human", max_force=3.0)
+    task = ContourTask(make_contour("circle"), 1.0, 0.25)
+    human.reset(np.random.default_rng(0), task)
+    vector = human.hand_vector(_view(0.0, [0.0, 1.0], task))
+    assert vector[H_LIMIT] == 3.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert make_operator("human", preset="fatigued").options["fatigue_time"] == 10.0
