@@ -53,9 +53,7 @@ class Renderer:
     def to_world(self, pixel) -> np.ndarray:
         """The base-frame point [m] under a pixel of the master panel (left)."""
         scale = PANEL / (2 * EXTENT)
-        return np.array(
-            [(pixel[0] - PANEL / 2) / scale, (TOP + PANEL / 2 - pixel[1]) / scale]
-        )
+        return np.array([(pixel[0] - PANEL / 2) / scale, (TOP + PANEL / 2 - pixel[1]) / scale])
 
     def _arrow(self, start, vector, color, panel):
         pg = self.pygame

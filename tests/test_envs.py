@@ -198,7 +198,7 @@ def test_config_errors_name_the_key(tmp_path):
         gym.make("TeleopGym/AssistedContour-v0", config={"max_correction_force": -1.0})
     with pytest.raises(ConfigError, match="contour.pace"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"contour": {"pace": 0.0}})
-    with pytest.raises(ConfigError, match="outside the arms' workspace"):
+    with pytest.raises(ConfigError, match="must lie between"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"contour": {"radius": 2.5}}).reset(seed=0)
     path = tmp_path / "env.yaml"
     path.write_text("controller: umif\nvelocity_field: {gamma: 0.5}\n")

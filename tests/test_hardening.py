@@ -115,9 +115,14 @@ def test_randomize_offset_is_checked_for_every_seed_at_once(offset):
         gym.make(CURRENT, config={"randomize": {"offset": offset}})
 
 
-def test_a_start_in_a_scene_wall_is_refused_at_construction():
-    with pytest.raises(ConfigError, match="inside the shapes of world 'groove'"):
-        gym.make("TeleopGym/ContourFollowingGroove-v1", config={"randomize": {"offset": 0.02}})
+def test_a_start_in_a_scene_shape_is_refused_and_random_starts_avoid_them():
+    fixed = {"randomize": {"enabled": False}, "contour": {"start_phase": 0.7854}}
+    with pytest.raises(ConfigError, match="every start puts the proxy inside.*'obstacles'"):
+        gym.make(CURRENT, config={"world": {"type": "obstacles"}, **fixed})
+    env = gym.make("TeleopGym/ContourFollowingGroove-v1", config={"randomize": {"offset": 0.02}})
+    for seed in range(30):  # half the offsets would be in a wall: reset draws the others
+        env.reset(seed=seed)
+        assert not env.unwrapped.world.overlaps(env.unwrapped.sim.slave_position())
 
 
 def test_a_small_contour_is_refused_for_the_right_reason():
@@ -182,11 +187,13 @@ def test_step_before_reset_and_after_any_end_raises():
     assert truncated and info["termination_reason"] == "time_limit"
     with pytest.raises(RuntimeError, match="time_limit.*call reset"):
         env.step(np.zeros(2, np.float32))
+    env = gym.make(CURRENT).unwrapped
     env.reset(seed=0)
     while True:  # push straight out until the episode ends
-        *_, terminated, _, info = env.step(np.array([0.0, 1.0], np.float32))
-        if terminated:
+        *_, terminated, truncated, info = env.step(np.array([0.0, 1.0], np.float32))
+        if terminated or truncated:
             break
+    assert terminated and info["termination_reason"] in ("left_contour", "workspace_boundary")
     with pytest.raises(RuntimeError, match=info["termination_reason"]):
         env.step(np.zeros(2, np.float32))
 

@@ -3,6 +3,7 @@
 import numpy as np
 
 from teleop_gym.arms import forward_kinematics, jacobian, jacobian_dot, paper_arm, zas_arm
+from teleop_gym.operators import PaperOperator
 from teleop_gym.plant import (
     coordinated_forces,
     coupled_model,
@@ -12,7 +13,7 @@ from teleop_gym.plant import (
 )
 from teleop_gym.tracking import _arm_derivative
 
-PAPER_HAND = np.array([0, 0, -1, 0, 0, -1, 1.0])
+PAPER_HAND = PaperOperator().hand_vector()  # (-sin t, -cos t) of (185), HAND_SIZE long
 FREE = np.zeros(4)
 
 

@@ -113,8 +113,9 @@ class TeleopEnv(gym.Env):
 
     @staticmethod
     def _check_starts(config: dict, sim) -> None:
-        """Every start that reset may draw is inside the workspace, inside the
-        termination limits and clear of the scene: checked once, for all seeds."""
+        """Every start that reset may draw is inside the workspace and inside the
+        termination limits, and some are clear of the scene: checked once, for all
+        seeds (reset draws among the clear ones)."""
         r, limit = config["randomize"], config["termination"]["max_contour_error"]
         require(
             0 <= r["offset"] < 0.5 * limit,
@@ -134,6 +135,7 @@ class TeleopEnv(gym.Env):
             phases = phase0 + np.linspace(-r["start_phase"], r["start_phase"], 73)
             starts = [(p, o) for p in phases for o in (-r["offset"], 0.0, r["offset"])]
         overlaps = getattr(sim.world, "overlaps", None)
+        free = 0
         for phase, offset in starts:
             where = (
                 f"the start at phase {phase:.3g} rad, offset {offset:+.3g} m (randomize)"
@@ -146,11 +148,13 @@ class TeleopEnv(gym.Env):
                 )
             except ConfigError as error:
                 raise ConfigError(f"{where}: {error}") from None
-            if overlaps is not None and overlaps(contour_point(sim.task.contour, phase, offset)[0]):
-                raise ConfigError(
-                    f"{where} puts the proxy inside the shapes of world {sim.world.name!r}: "
-                    "lower randomize.offset (or randomize.start_phase)"
-                )
+            point = contour_point(sim.task.contour, phase, offset)[0]
+            free += overlaps is None or not overlaps(point)
+        if free == 0:
+            raise ConfigError(
+                f"every start puts the proxy inside the shapes of world {sim.world.name!r}: "
+                "change contour.start_phase, or lower randomize.offset"
+            )
 
     def _configure(self, config: dict) -> None:
         """Check the whole config and build everything from it, then take it: a
@@ -187,12 +191,22 @@ class TeleopEnv(gym.Env):
 
     # -- the episode ----------------------------------------------------------------------
     def _start_joints(self) -> np.ndarray:
+        """The start: fixed, or drawn from the seed among the starts clear of the scene."""
         c = self.config
         phase = c["contour"]["start_phase"]
         offset = 0.0
+        overlaps = getattr(self.world, "overlaps", None)
         if c["randomize"]["enabled"]:
-            phase += self.np_random.uniform(-1, 1) * c["randomize"]["start_phase"]
-            offset = self.np_random.uniform(-1, 1) * c["randomize"]["offset"]
+            for _ in range(1000):
+                phase = c["contour"]["start_phase"]
+                phase += self.np_random.uniform(-1, 1) * c["randomize"]["start_phase"]
+                offset = self.np_random.uniform(-1, 1) * c["randomize"]["offset"]
+                if overlaps is None or not overlaps(
+                    contour_point(self.task.contour, phase, offset)[0]
+                ):
+                    break
+            else:
+                raise ConfigError(f"no start clear of world {self.world.name!r} in 1000 draws")
         return contour_start_joints(
             self.sim.arm_master, self.task.contour, phase, offset, self.sim.singularity_margin
         )

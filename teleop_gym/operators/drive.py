@@ -31,7 +31,9 @@ class OperatorPolicy:
 
     def __init__(self, env, operator: str | Operator = "human", seed: int = 0, **options):
         self.env = env.unwrapped
-        self.operator = make_operator(operator, **options) if isinstance(operator, str) else operator
+        self.operator = (
+            make_operator(operator, **options) if isinstance(operator, str) else operator
+        )
         self.rng = np.random.default_rng(seed)
         self._episode = None
 

@@ -79,8 +79,7 @@ def preset_options(name: str) -> dict:
 
     if name not in config_names("operators"):
         raise ConfigError(
-            f"operator.human.preset = {name!r}: no such preset; known: "
-            f"{config_names('operators')}"
+            f"operator.human.preset = {name!r}: no such preset; known: {config_names('operators')}"
         )
     data = load_yaml(config_dir() / "operators" / f"{name}.yaml")
     unknown = sorted(set(data) - {"description", "sources", "human"})

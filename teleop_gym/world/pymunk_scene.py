@@ -316,12 +316,26 @@ class PymunkScene(World):
 
     # -- reading ----------------------------------------------------------------------
     def overlaps(self, point) -> bool:
-        """Whether a proxy centred at ``point`` would start inside the scene's shapes."""
-        radius = self.spec["proxy"]["radius"]
-        found = self.space.point_query(
-            (float(point[0]), float(point[1])), radius, pymunk.ShapeFilter()
-        )
-        return any(hit.shape.body is not self.proxy and hit.distance < radius for hit in found)
+        """Whether a proxy centred at ``point`` would overlap the scene's shapes as they
+        are at reset (static shapes, and movable ones where they start)."""
+        p = np.asarray(point, dtype=float)
+        clearance = self.spec["proxy"]["radius"]
+        for item in self._static:
+            if item[0] == "segment":
+                a, b, radius = np.asarray(item[1]), np.asarray(item[2]), item[3]
+                ab = b - a
+                u = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-18), 0, 1))
+                gap = float(np.linalg.norm(p - (a + u * ab)))
+            else:
+                gap, radius = float(np.linalg.norm(p - np.asarray(item[1]))), item[2]
+            if gap < radius + clearance:
+                return True
+        for shape in self.shapes_spec:
+            if shape["type"] == "puck":
+                gap = float(np.linalg.norm(p - self._anchor(shape)))
+                if gap < shape["radius"] + clearance:
+                    return True
+        return False
 
     def proxy_energy(self, xs) -> float:
         """Kinetic energy of the proxy plus the coupling spring's [J]."""
