@@ -3,7 +3,9 @@
     python agents/evaluate_operators.py --seeds 20 [--controller mif] [--json out.json]
 
 Each preset of configs/operators/ holds the master of AssistedContour-v1 alone
-(gamma 0, no correction) and with the velocity-field assist (gamma 1); per cell the
+(gamma 0, no correction) and with the velocity-field assist (gamma 1 from the reset
+on: a gamma switched on after an aligned start steps the target into the field, a
+transient of its own); per cell the
 mean and a 95 % confidence interval (Student t) over the seeds of: the slave's RMS
 contour error [mm], progress [laps in 20 s], and the operator's effort, the integral
 of |F_H|^2 over the episode [N^2 s].
@@ -41,6 +43,8 @@ def run(preset: str, gamma: float, seed: int, controller: str) -> dict:
         config={
             "controller": controller,
             "operator": {"type": "human", "human": {"preset": preset}},
+            # the target starts aligned with the gamma it keeps: no step into the field
+            "velocity_field": {"gamma": gamma},
         },
     ).unwrapped
     env.reset(seed=seed)

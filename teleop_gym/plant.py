@@ -67,6 +67,8 @@ def environment_force(force_law, xs, xs_dot):
 @kernel
 def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling):
     """(F_H, F_E, f_master, f_slave): physical forces and what each arm receives."""
+    if hand.shape[0] != HAND_SIZE or force_law.shape[0] != FORCE_LAW_SIZE:
+        raise ValueError("the hand vector needs HAND_SIZE entries, the force law FORCE_LAW_SIZE")
     qs, qs_dot = y[4:6], y[6:8]
     xs = forward_kinematics(arm_slave, qs)
     xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)

@@ -241,3 +241,20 @@ def test_the_hand_limit_holds_in_the_plant():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         assert make_operator("human", preset="fatigued").options["fatigue_time"] == 10.0
+
+
+def test_a_reproduction_run_takes_any_operator():
+    sim = build(
+        {
+            "operator": {"type": "human", "human": {"preset": "expert"}},
+            "world": {"type": "free"},
+            "velocity_field": {"gamma": 0.0},
+            "initial": {"placement": "contour"},
+            "target_system": {"start": "aligned", "damping": 10.0},
+        },
+        warn=False,
+    )
+    result = sim.run(2.0)
+    assert result.reason == "ok" and np.all(np.isfinite(result.log))
+    moved = np.linalg.norm(result.pair("xs")[-1] - result.pair("xs")[0])
+    assert moved > 0.2  # about 0.25 m/s for 2 s along the contour

@@ -5,6 +5,7 @@ import numpy as np
 from teleop_gym.arms import forward_kinematics, jacobian, jacobian_dot, paper_arm, zas_arm
 from teleop_gym.operators import PaperOperator
 from teleop_gym.plant import (
+    HAND_SIZE,
     coordinated_forces,
     coupled_model,
     plant_derivative,
@@ -21,7 +22,7 @@ def test_coupled_plant_equals_the_two_arms_simulated_separately():
     m, s = paper_arm().vector, zas_arm().vector
     y = np.array([1.0, 1.5, 0.2, -0.1, 0.7, 1.4, -0.3, 0.4])
     tau_m, tau_s = np.array([0.5, -0.2]), np.array([3.0, 1.0])
-    zero_force = np.zeros(7)
+    zero_force = np.zeros(HAND_SIZE)
     zm, zs = y[:4].copy(), y[4:].copy()
     h = 1e-3
     for k in range(1000):

@@ -36,13 +36,13 @@ class AssistedContourEnv(TeleopEnv):
 
     ## Reward
     ``progress``, ``contour_error``, ``coordination`` and ``failure`` as in
-    ContourFollowing-v0 (weights 1, 1, 0.1, 20), plus ``human_effort``:
+    ContourFollowing-v1 (weights 1, 1, 0.1, 20), plus ``human_effort``:
     ``-(|F_H| / max_hand_force)^2`` (weight 0.2: the operator should not have to
     fight the assist) and ``assist_effort``: ``-(gamma^2 + |u / max_correction_force|^2) / 2``
     (weight 0.05: help no more than needed).
 
     ## Episode end and info
-    As ContourFollowing-v0; ``info`` also carries ``gamma`` and ``target_force``.
+    As ContourFollowing-v1; ``info`` also carries ``gamma`` and ``target_force``.
 
     ## Version history
     - v1: ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a

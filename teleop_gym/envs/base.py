@@ -212,12 +212,12 @@ class TeleopEnv(gym.Env):
         )
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        if options:
+        if options:  # first, so that a config that fails changes nothing, the seed neither
             unknown = sorted(set(options) - {"config"})
             if unknown:
                 raise ValueError(f"unknown reset option(s) {unknown}; allowed: ['config']")
             self._configure(merge(self.config, upgrade(options["config"]), "config"))
+        super().reset(seed=seed)
         sim = self.sim
         sim.set_gamma(self.config["velocity_field"]["gamma"])
         sim.set_target_force(np.zeros(2))

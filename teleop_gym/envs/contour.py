@@ -61,7 +61,7 @@ class ContourFollowingEnv(TeleopEnv):
     ## Info
     ``t``, ``metrics`` (arc length, laps, contour error max and RMS, tracking and
     coordination error max, passivity integral and its minimum, peak joint torques,
-    peak contact force, score), ``F_H``, ``F_E``, ``Fhat`` (UMIF), ``world`` (pymunk
+    peak contact force, score), ``F_H``, ``F_E``, ``controller_signals`` (UMIF ``Fhat_1..4``, SP-SD+ ``limited``), ``world`` (pymunk
     scenes: proxy, contact force, penetration), ``reward_terms``, ``reward_weights``.
 
     ## Version history
