@@ -85,6 +85,23 @@ def _bench(args) -> int:
     return 0
 
 
+def _perf(args) -> int:
+    from teleop_gym import perf
+
+    result = perf.measure(
+        steps=args.steps,
+        repeats=args.repeats,
+        controllers=args.controllers,
+        worlds=args.worlds,
+        vector_sizes=tuple(args.vector_sizes),
+    )
+    if args.json:
+        print(json.dumps(result))
+    else:
+        perf.print_result(result)
+    return 0
+
+
 def _conditions(args) -> int:
     from teleop_gym.build import build_arms, build_controller, resolve_config
     from teleop_gym.config import load_yaml
@@ -121,6 +138,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--out", default="out", help="output folder (default: out)")
     p.set_defaults(func=_reproduce)
+    p = sub.add_parser("perf", help="the speed benchmark (medians in one process)")
+    p.add_argument("--steps", type=_positive_int, default=1000, help="steps per timing")
+    p.add_argument("--repeats", type=_positive_int, default=3)
+    p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
+    p.add_argument("--worlds", nargs="+", help="default: every world")
+    p.add_argument("--vector-sizes", nargs="+", type=_positive_int, default=[1, 16, 64])
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_perf)
     p = sub.add_parser("bench", help="speed of the loop, the environments, the worlds")
     p.add_argument("what", nargs="*", help="any of loop, envs, worlds (default: all three)")
     p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])

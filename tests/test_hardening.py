@@ -240,3 +240,25 @@ def test_the_episode_length_alone_sets_the_truncation_with_its_reason():
         *_, terminated, truncated, info = env.step(np.zeros(2, np.float32))
         assert not terminated and truncated == (step == 6)
     assert info["termination_reason"] == "time_limit"
+
+
+@pytest.mark.slow
+def test_perf_reports_every_figure_it_promises():
+    from teleop_gym import perf
+
+    result = perf.measure(
+        steps=5,
+        repeats=1,
+        controllers=("mif",),
+        worlds=("paper_spring", "groove"),
+        vector_sizes=(1, 64),
+        loop_ticks=50,
+    )
+    assert set(result["env_steps_per_second"]) == {"mif/paper_spring", "mif/groove"}
+    assert all(v > 0 for v in result["env_steps_per_second"].values())
+    assert result["loop_ticks_per_second"]["mif"] > 0
+    assert set(result["vector_steps_per_second"]) == {"1", "64"}
+    assert result["vector_speedup_64"] > 0 and 0 < result["import_s"] < 60
+    if result["reacher_v5_steps_per_second"] is not None:  # with gymnasium[mujoco]
+        assert result["ratio_vs_reacher_mif_spring"] > 0
+        assert result["ratio_vs_reacher_groove"] > 0

@@ -1,0 +1,177 @@
+"""``teleop-gym perf``: the project's speed benchmark (the figures speed work is judged by).
+
+Every figure is a median over ``repeats`` runs in this one process, with pre-drawn
+actions (a gymnasium ``Box.sample()`` costs about as much as a cheap step) and one
+warm-up step first (compilation excluded):
+
+- single-environment steps per second of ContourFollowing-v1 for each controller
+  in free space, in the spring field and in each pymunk scene (1 ms tick, 20 ms step);
+- ticks per second of the bare simulator (``teleop_gym.bench.loop_speed``);
+- aggregate steps per second of ``gym.make_vec`` (sync) at N = 1, 16, 64 (256 with
+  ``vector_sizes``), and the speed-up at 64 over the single environment;
+- the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
+- where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
+  run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+
+ENV_ID = "TeleopGym/ContourFollowing-v1"
+CONTROLLERS = ("mif", "umif", "spsd")
+
+
+def _steps_per_second(env, actions: np.ndarray, repeats: int) -> float:
+    env.reset(seed=0)
+    env.step(actions[0])  # warm-up: compile, fill caches
+    rates = []
+    for _ in range(repeats):
+        env.reset(seed=0)
+        started = time.perf_counter()
+        for action in actions:
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+        rates.append(len(actions) / (time.perf_counter() - started))
+    return statistics.median(rates)
+
+
+def _actions(count: int, size: int, scale: float = 0.3) -> np.ndarray:
+    rng = np.random.default_rng(0)
+    return rng.uniform(-scale, scale, (count, size)).astype(np.float32)
+
+
+def env_speeds(controllers=CONTROLLERS, worlds=None, steps: int = 1000, repeats: int = 3) -> dict:
+    """{controller/world: steps per second} of ContourFollowing-v1."""
+    import gymnasium as gym
+
+    from teleop_gym.world import world_names
+
+    rows = {}
+    for world in worlds or world_names():
+        for controller in controllers:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                env = gym.make(
+                    ENV_ID,
+                    config={
+                        "controller": controller,
+                        "world": {"type": world},
+                        "randomize": {"enabled": False},
+                        "termination": {"max_contour_error": 2.0},
+                    },
+                )
+            rows[f"{controller}/{world}"] = _steps_per_second(env, _actions(steps, 2), repeats)
+    return rows
+
+
+def vector_speeds(sizes=(1, 16, 64), steps: int = 200, repeats: int = 3) -> dict:
+    """{N: aggregate steps per second} of gym.make_vec(ENV_ID, N, sync)."""
+    import gymnasium as gym
+
+    rows = {}
+    for n in sizes:
+        envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync")
+        actions = _actions(steps * n, 2).reshape(steps, n, 2)
+        envs.reset(seed=0)
+        envs.step(actions[0])
+        rates = []
+        for _ in range(repeats):
+            envs.reset(seed=0)
+            started = time.perf_counter()
+            for action in actions:
+                envs.step(action)
+            rates.append(steps * n / (time.perf_counter() - started))
+        rows[n] = statistics.median(rates)
+        envs.close()
+    return rows
+
+
+def _subprocess_time(code: str, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        run = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        )
+        times.append(float(run.stdout.strip().splitlines()[-1]))
+    return statistics.median(times)
+
+
+IMPORT = "import time; t = time.perf_counter(); import teleop_gym; print(time.perf_counter() - t)"
+MAKE = (
+    "import time, warnings; warnings.simplefilter('ignore'); import gymnasium as gym, teleop_gym; "
+    f"t = time.perf_counter(); gym.make('{ENV_ID}').reset(seed=0); print(time.perf_counter() - t)"
+)
+
+
+def reacher_speed(steps: int = 5000, repeats: int = 3) -> float | None:
+    """Reacher-v5's steps per second, or None without gymnasium[mujoco]."""
+    import gymnasium as gym
+
+    try:
+        env = gym.make("Reacher-v5")
+    except Exception:  # noqa: BLE001 - mujoco missing or broken: no anchor
+        return None
+    return _steps_per_second(env, _actions(steps, 2, 1.0), repeats)
+
+
+def measure(
+    steps: int = 1000,
+    repeats: int = 3,
+    controllers=CONTROLLERS,
+    worlds=None,
+    vector_sizes=(1, 16, 64),
+    loop_ticks: int = 20000,
+) -> dict:
+    """Every figure of the module docstring, as one flat-ish dict."""
+    from teleop_gym.bench import loop_speed
+
+    result = {"env_steps_per_second": env_speeds(controllers, worlds, steps, repeats)}
+    result["loop_ticks_per_second"] = {
+        k: v["ticks_per_second"] for k, v in loop_speed(controllers, loop_ticks, repeats).items()
+    }
+    vector = vector_speeds(vector_sizes, max(20, steps // 5), repeats)
+    result["vector_steps_per_second"] = {str(k): v for k, v in vector.items()}
+    result["import_s"] = _subprocess_time(IMPORT, repeats)
+    result["warm_make_s"] = _subprocess_time(MAKE, repeats)
+    reacher = reacher_speed(max(steps, 1000), repeats)
+    result["reacher_v5_steps_per_second"] = reacher
+    single = result["env_steps_per_second"]
+    if reacher:
+        for key, cell in (("mif_spring", "mif/paper_spring"), ("groove", "mif/groove")):
+            if cell in single:
+                result[f"ratio_vs_reacher_{key}"] = single[cell] / reacher
+    if 64 in vector and "1" in result["vector_steps_per_second"]:
+        result["vector_speedup_64"] = vector[64] / vector[1]
+    return result
+
+
+def print_result(result: dict) -> None:
+    print("ContourFollowing-v1 steps per second (20 ticks of 1 ms a step):")
+    for cell, rate in result["env_steps_per_second"].items():
+        print(f"  {cell:24s} {rate:10,.0f}")
+    print("bare simulator ticks per second:")
+    for controller, rate in result["loop_ticks_per_second"].items():
+        print(f"  {controller:24s} {rate:10,.0f}")
+    print("gym.make_vec (sync), aggregate steps per second:")
+    for n, rate in result["vector_steps_per_second"].items():
+        print(f"  N = {n:20s} {rate:10,.0f}")
+    print(
+        f"import teleop_gym: {result['import_s']:.3f} s; warm gym.make + reset: "
+        f"{result['warm_make_s']:.3f} s"
+    )
+    reacher = result["reacher_v5_steps_per_second"]
+    if reacher is None:
+        print("Reacher-v5: not measured (pip install 'gymnasium[mujoco]')")
+    else:
+        print(f"Reacher-v5: {reacher:,.0f} steps per second")
+    for key in ("ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove", "vector_speedup_64"):
+        if key in result:
+            print(f"{key}: {result[key]:.3f}")
