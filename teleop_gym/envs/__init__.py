@@ -23,6 +23,7 @@ def make_from_yaml(path: str | Path, **kwargs):
         raise ConfigError(
             f"{path}: an environment file holds 'id' and 'config'; got {sorted(data)}"
         )
-    if data["id"] not in teleop_gym.ENV_IDS:
-        raise ConfigError(f"{path}: id = {data['id']!r}; known ids: {list(teleop_gym.ENV_IDS)}")
+    known = teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
+    if data["id"] not in known:
+        raise ConfigError(f"{path}: id = {data['id']!r}; known ids: {list(known)}")
     return gym.make(data["id"], config=data.get("config") or {}, **kwargs)

@@ -86,7 +86,8 @@ class AssistantRole(Role):
             self.hand_force = hand_force(vector, sim.t)
             return
         view = sim.operator_view()
-        view.observation = env.task_observation(env.last_row)
+        if operator.needs_observation:  # a policy trained on the task's observation
+            view.observation = env.task_observation(env.last_row)
         vector = operator.hand_vector(view)
         if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
             vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit

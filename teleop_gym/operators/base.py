@@ -41,6 +41,7 @@ class Operator:
 
     name = "operator"
     static = False  # True: one hand vector for the whole run, no perception
+    needs_observation = False  # True: it reads an environment's task observation
     # the config options with their defaults (None: taken from __init__'s signature)
     default_options: dict | None = None
 

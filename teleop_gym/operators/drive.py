@@ -44,7 +44,8 @@ class OperatorPolicy:
             self._episode = env.episode_task.metrics
         sim = env.sim
         view = sim.operator_view()
-        view.observation = env.task_observation(env.last_row)
+        if self.operator.needs_observation:
+            view.observation = env.task_observation(env.last_row)
         vector = self.operator.hand_vector(view)
         force = held_force(vector, sim.t, sim.master_position(), sim.master_velocity())
         action = np.clip(force / env.config["max_hand_force"], -1.0, 1.0)

@@ -34,6 +34,10 @@ class Pilot(Operator):
         self.inner, self.probability, self.max_force = inner, float(probability), float(max_force)
         self.name = f"{self.kind}({inner.name})"
 
+    @property
+    def needs_observation(self) -> bool:
+        return self.inner.needs_observation
+
     def reset(self, rng, task) -> None:
         super().reset(rng, task)
         self.inner.reset(rng, task)

@@ -45,6 +45,7 @@ class PolicyOperator(Operator):
     """``F_H = max_force * policy(observation)``, held over the step."""
 
     name = "policy"
+    needs_observation = True
 
     def __init__(
         self,
