@@ -56,9 +56,14 @@ def _cache_location():
         numba.config.CACHE_DIR = previous
 
 
-def kernel(function=None, *, cache: bool = True):
-    """Compile ``function`` as a (cached) no-Python numba kernel."""
+def kernel(function=None, *, cache: bool = True, inline: bool = False):
+    """Compile ``function`` as a (cached) no-Python numba kernel.
+
+    ``inline=True`` inlines it into its callers at numba's IR level (``inline="always"``):
+    for the small per-stage kernels of the hot path, where a call's cost (the reference
+    counting of every array argument) exceeds the work.
+    """
     if function is None:
-        return lambda f: kernel(f, cache=cache)
+        return lambda f: kernel(f, cache=cache, inline=inline)
     with _cache_location():
-        return njit(cache=cache)(function)
+        return njit(cache=cache, inline="always" if inline else "never")(function)

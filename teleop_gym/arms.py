@@ -28,6 +28,111 @@ from teleop_gym.linalg import inverse2, matmul, matvec
 A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
 
 
+# -- scalar kernels: the hot path (plant, loop) allocates nothing -----------------------
+# Each returns a tuple of floats and evaluates the same expressions, in the same order,
+# as the array kernels below, which wrap them (so both give the same bits).
+
+
+@kernel(inline=True)
+def arm_trig(q0, q1):
+    """(sin q1, cos q1, sin(q1 + q2), cos(q1 + q2), sin q2, cos q2) at q = (q0, q1):
+    every angle function the kernels below need, evaluated once."""
+    q01 = q0 + q1
+    return np.sin(q0), np.cos(q0), np.sin(q01), np.cos(q01), np.sin(q1), np.cos(q1)
+
+
+@kernel(inline=True)
+def fk_trig(arm, trig):
+    """End-effector position (x, y) [m] from :func:`arm_trig`."""
+    s1, c1, s12, c12 = trig[0], trig[1], trig[2], trig[3]
+    return arm[L1] * c1 + arm[L2] * c12, arm[L1] * s1 + arm[L2] * s12
+
+
+@kernel(inline=True)
+def jacobian_trig(arm, trig):
+    """J(q) row-major as (j00, j01, j10, j11) [m] from :func:`arm_trig`."""
+    s1, c1, s12, c12 = trig[0], trig[1], trig[2], trig[3]
+    return (
+        -arm[L1] * s1 - arm[L2] * s12,
+        -arm[L2] * s12,
+        arm[L1] * c1 + arm[L2] * c12,
+        arm[L2] * c12,
+    )
+
+
+@kernel(inline=True)
+def velocity_trig(arm, trig, qd0, qd1):
+    """x' = J(q) q' as (x', y') [m/s] from :func:`arm_trig`."""
+    j00, j01, j10, j11 = jacobian_trig(arm, trig)
+    return 0.0 + j00 * qd0 + j01 * qd1, 0.0 + j10 * qd0 + j11 * qd1
+
+
+@kernel(inline=True)
+def bias_trig(arm, trig, qd0, qd1):
+    """C(q, q') q' + F q' + g(q) [N m] as a pair, from :func:`arm_trig`."""
+    h = arm[A3] * trig[4]
+    c00 = -h * qd1
+    c01 = -h * (qd0 + qd1)
+    c10 = h * qd0
+    c11 = 0.0
+    s12 = trig[2]
+    g0 = arm[G1] * trig[0] + arm[G2] * s12
+    g1 = arm[G2] * s12
+    return (
+        c00 * qd0 + c01 * qd1 + arm[F1] * qd0 + g0,
+        c10 * qd0 + c11 * qd1 + arm[F2] * qd1 + g1,
+    )
+
+
+@kernel(inline=True)
+def joint_acceleration_trig(arm, trig, qd0, qd1, tau0, tau1, f0, f1):
+    """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g) as a pair, docs/model.md 1."""
+    c2 = trig[5]
+    d00 = arm[A1] + 2.0 * arm[A3] * c2
+    d01 = arm[A2] + arm[A3] * c2
+    d10 = d01
+    d11 = arm[A2]
+    j00, j01, j10, j11 = jacobian_trig(arm, trig)
+    b0, b1 = bias_trig(arm, trig, qd0, qd1)
+    r0 = tau0 + j00 * f0 + j10 * f1 - b0
+    r1 = tau1 + j01 * f0 + j11 * f1 - b1
+    det = d00 * d11 - d01 * d10
+    return (d11 * r0 - d01 * r1) / det, (-d10 * r0 + d00 * r1) / det
+
+
+@kernel(inline=True)
+def fk_xy(arm, q0, q1):
+    """End-effector position (x, y) [m] at q = (q0, q1)."""
+    return fk_trig(arm, arm_trig(q0, q1))
+
+
+@kernel(inline=True)
+def jacobian4(arm, q0, q1):
+    """J(q) row-major as (j00, j01, j10, j11) [m]."""
+    return jacobian_trig(arm, arm_trig(q0, q1))
+
+
+@kernel(inline=True)
+def task_velocity_xy(arm, q0, q1, qd0, qd1):
+    """x' = J(q) q' as (x', y') [m/s]."""
+    return velocity_trig(arm, arm_trig(q0, q1), qd0, qd1)
+
+
+@kernel(inline=True)
+def bias_xy(arm, q0, q1, qd0, qd1):
+    """C(q, q') q' + F q' + g(q) [N m] as a pair."""
+    return bias_trig(arm, arm_trig(q0, q1), qd0, qd1)
+
+
+@kernel(inline=True)
+def joint_acceleration_xy(arm, q0, q1, qd0, qd1, tau0, tau1, f0, f1):
+    """q'' as a pair at (q, q'), docs/model.md 1."""
+    return joint_acceleration_trig(arm, arm_trig(q0, q1), qd0, qd1, tau0, tau1, f0, f1)
+
+
+# -- array kernels ----------------------------------------------------------------------
+
+
 @kernel
 def inertia(arm, q):
     """D(q) [kg m^2], docs/model.md 1."""
@@ -77,11 +182,8 @@ def gravity(arm, q):
 @kernel
 def bias_torque(arm, q, qd):
     """C(q, q') q' + F q' + g(q) [N m]."""
-    c = coriolis(arm, q, qd)
-    g = gravity(arm, q)
     b = np.empty(2)
-    b[0] = c[0, 0] * qd[0] + c[0, 1] * qd[1] + arm[F1] * qd[0] + g[0]
-    b[1] = c[1, 0] * qd[0] + c[1, 1] * qd[1] + arm[F2] * qd[1] + g[1]
+    b[0], b[1] = bias_xy(arm, q[0], q[1], qd[0], qd[1])
     return b
 
 
@@ -89,21 +191,15 @@ def bias_torque(arm, q, qd):
 def forward_kinematics(arm, q):
     """End-effector position x(q) [m]."""
     x = np.empty(2)
-    x[0] = arm[L1] * np.cos(q[0]) + arm[L2] * np.cos(q[0] + q[1])
-    x[1] = arm[L1] * np.sin(q[0]) + arm[L2] * np.sin(q[0] + q[1])
+    x[0], x[1] = fk_xy(arm, q[0], q[1])
     return x
 
 
 @kernel
 def jacobian(arm, q):
     """J(q) = dx/dq [m]."""
-    s1, c1 = np.sin(q[0]), np.cos(q[0])
-    s12, c12 = np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
     j = np.empty((2, 2))
-    j[0, 0] = -arm[L1] * s1 - arm[L2] * s12
-    j[0, 1] = -arm[L2] * s12
-    j[1, 0] = arm[L1] * c1 + arm[L2] * c12
-    j[1, 1] = arm[L2] * c12
+    j[0, 0], j[0, 1], j[1, 0], j[1, 1] = jacobian4(arm, q[0], q[1])
     return j
 
 
@@ -125,15 +221,10 @@ def jacobian_dot(arm, q, qd):
 @kernel
 def joint_acceleration(arm, q, qd, tau, f_ext):
     """q'' = D^-1 (tau + J^T f_ext - C q' - F q' - g), docs/model.md 1."""
-    d = inertia(arm, q)
-    j = jacobian(arm, q)
-    b = bias_torque(arm, q, qd)
-    r0 = tau[0] + j[0, 0] * f_ext[0] + j[1, 0] * f_ext[1] - b[0]
-    r1 = tau[1] + j[0, 1] * f_ext[0] + j[1, 1] * f_ext[1] - b[1]
-    det = d[0, 0] * d[1, 1] - d[0, 1] * d[1, 0]
     qdd = np.empty(2)
-    qdd[0] = (d[1, 1] * r0 - d[0, 1] * r1) / det
-    qdd[1] = (-d[1, 0] * r0 + d[0, 0] * r1) / det
+    qdd[0], qdd[1] = joint_acceleration_xy(
+        arm, q[0], q[1], qd[0], qd[1], tau[0], tau[1], f_ext[0], f_ext[1]
+    )
     return qdd
 
 

@@ -22,24 +22,38 @@ import numpy as np
 from teleop_gym._jit import kernel
 
 
+@kernel(inline=True)
+def contour_value_xy(contour, px, py):
+    """f at (px, py) [m^2]."""
+    a, b, n = contour[2], contour[3], contour[4]
+    u = abs((px - contour[0]) / a)
+    v = abs((py - contour[1]) / b)
+    return a * b * (u**n + v**n - 1.0)
+
+
+@kernel(inline=True)
+def contour_gradient_xy(contour, px, py):
+    """grad f at (px, py) as a pair [m]."""
+    a, b, n = contour[2], contour[3], contour[4]
+    dx = (px - contour[0]) / a
+    dy = (py - contour[1]) / b
+    return (
+        a * b * n * abs(dx) ** (n - 1.0) * np.sign(dx) / a,
+        a * b * n * abs(dy) ** (n - 1.0) * np.sign(dy) / b,
+    )
+
+
 @kernel
 def contour_value(contour, p):
     """f(p) [m^2]."""
-    a, b, n = contour[2], contour[3], contour[4]
-    u = abs((p[0] - contour[0]) / a)
-    v = abs((p[1] - contour[1]) / b)
-    return a * b * (u**n + v**n - 1.0)
+    return contour_value_xy(contour, p[0], p[1])
 
 
 @kernel
 def contour_gradient(contour, p):
     """grad f(p) [m]."""
-    a, b, n = contour[2], contour[3], contour[4]
-    dx = (p[0] - contour[0]) / a
-    dy = (p[1] - contour[1]) / b
     g = np.empty(2)
-    g[0] = a * b * n * abs(dx) ** (n - 1.0) * np.sign(dx) / a
-    g[1] = a * b * n * abs(dy) ** (n - 1.0) * np.sign(dy) / b
+    g[0], g[1] = contour_gradient_xy(contour, p[0], p[1])
     return g
 
 

@@ -35,9 +35,9 @@ import types
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.arms import forward_kinematics, jacobian
-from teleop_gym.linalg import inverse2, matvec, transpose_matvec
-from teleop_gym.plant import plant_step, received_forces
+from teleop_gym.arms import arm_trig, fk_trig, jacobian_trig
+from teleop_gym.linalg import inverse2, transpose_matvec
+from teleop_gym.plant import check_vectors, forces_trig, plant_step
 
 # -- the controller's output vector, written every tick --------------------------------
 O_TAU_MASTER, O_TAU_SLAVE, O_T1, O_T2 = 0, 2, 4, 6
@@ -123,24 +123,26 @@ def _all_finite(values):
 @kernel
 def measure(y, t, arm_master, arm_slave, hand, force_law, force_scaling, margin, meas, out):
     """The measurement at t_k into ``meas`` (and ``out`` zeroed); a status."""
-    qm, qm_dot, qs, qs_dot = y[0:2], y[2:4], y[4:6], y[6:8]
-    if abs(np.sin(qm[1])) < margin or abs(np.sin(qs[1])) < margin:
+    if abs(np.sin(y[1])) < margin or abs(np.sin(y[5])) < margin:
         return STATUS_SINGULAR
-    jm = jacobian(arm_master, qm)
-    js = jacobian(arm_slave, qs)
-    meas[M_XM : M_XM + 2] = forward_kinematics(arm_master, qm)
-    meas[M_XS : M_XS + 2] = forward_kinematics(arm_slave, qs)
-    meas[M_XM_DOT : M_XM_DOT + 2] = matvec(jm, qm_dot)
-    meas[M_XS_DOT : M_XS_DOT + 2] = matvec(js, qs_dot)
-    meas[M_JM : M_JM + 4] = jm.ravel()
-    meas[M_JS : M_JS + 4] = js.ravel()
-    fh, fe, f_master, f_slave = received_forces(
-        y, t, arm_master, arm_slave, hand, force_law, force_scaling
-    )
-    meas[M_FH : M_FH + 2] = fh
-    meas[M_FE : M_FE + 2] = fe
-    meas[M_F_MASTER : M_F_MASTER + 2] = f_master
-    meas[M_F_SLAVE : M_F_SLAVE + 2] = f_slave
+    check_vectors(hand, force_law)
+    tm = arm_trig(y[0], y[1])
+    ts = arm_trig(y[4], y[5])
+    meas[M_XM], meas[M_XM + 1] = fk_trig(arm_master, tm)
+    meas[M_XS], meas[M_XS + 1] = fk_trig(arm_slave, ts)
+    jm = jacobian_trig(arm_master, tm)
+    js = jacobian_trig(arm_slave, ts)
+    meas[M_XM_DOT] = 0.0 + jm[0] * y[2] + jm[1] * y[3]
+    meas[M_XM_DOT + 1] = 0.0 + jm[2] * y[2] + jm[3] * y[3]
+    meas[M_XS_DOT] = 0.0 + js[0] * y[6] + js[1] * y[7]
+    meas[M_XS_DOT + 1] = 0.0 + js[2] * y[6] + js[3] * y[7]
+    for i in range(4):
+        meas[M_JM + i] = jm[i]
+        meas[M_JS + i] = js[i]
+    f = forces_trig(y, t, arm_master, arm_slave, hand, force_law, force_scaling, tm, ts)
+    meas[M_FH], meas[M_FH + 1], meas[M_FE], meas[M_FE + 1] = f[0], f[1], f[2], f[3]
+    meas[M_F_MASTER], meas[M_F_MASTER + 1] = f[4], f[5]
+    meas[M_F_SLAVE], meas[M_F_SLAVE + 1] = f[6], f[7]
     out[:] = 0.0
     return STATUS_OK
 

@@ -32,11 +32,12 @@ import numpy as np
 
 from teleop_gym._jit import kernel
 from teleop_gym.arms import (
-    forward_kinematics,
-    jacobian,
-    joint_acceleration,
+    arm_trig,
+    fk_trig,
+    joint_acceleration_trig,
     task_inertia,
     task_space_model,
+    velocity_trig,
 )
 from teleop_gym.linalg import inverse2, matvec
 
@@ -65,35 +66,84 @@ def environment_force(force_law, xs, xs_dot):
 
 
 @kernel
-def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling):
-    """(F_H, F_E, f_master, f_slave): physical forces and what each arm receives."""
+def check_vectors(hand, force_law):
     if hand.shape[0] != HAND_SIZE or force_law.shape[0] != FORCE_LAW_SIZE:
         raise ValueError("the hand vector needs HAND_SIZE entries, the force law FORCE_LAW_SIZE")
-    qs, qs_dot = y[4:6], y[6:8]
-    xs = forward_kinematics(arm_slave, qs)
-    xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
-    fh = hand_force(hand, t)
+
+
+@kernel(inline=True)
+def forces_trig(y, t, arm_master, arm_slave, hand, force_law, force_scaling, tm, ts):
+    """(F_H, F_E, f_master, f_slave) as eight floats, from both arms' :func:`arm_trig`
+    ``tm``, ``ts`` (no allocation on the unscaled path).  The caller has checked the
+    vectors' sizes (:func:`check_vectors`)."""
+    xs0, xs1 = fk_trig(arm_slave, ts)
+    vs0, vs1 = velocity_trig(arm_slave, ts, y[6], y[7])
+    s, c = np.sin(hand[6] * t), np.cos(hand[6] * t)
+    fh0 = hand[0] + hand[2] * s + hand[4] * c
+    fh1 = hand[1] + hand[3] * s + hand[5] * c
     if hand[H_STIFFNESS] != 0.0 or hand[H_DAMPING] != 0.0:  # the hand's impedance
-        xm = forward_kinematics(arm_master, y[0:2])
-        xm_dot = matvec(jacobian(arm_master, y[0:2]), y[2:4])
-        for i in range(2):
-            fh[i] += hand[H_STIFFNESS] * (hand[H_AIM + i] - xm[i])
-            fh[i] += hand[H_DAMPING] * (hand[H_AIM_VELOCITY + i] - xm_dot[i])
+        xm0, xm1 = fk_trig(arm_master, tm)
+        vm0, vm1 = velocity_trig(arm_master, tm, y[2], y[3])
+        fh0 += hand[H_STIFFNESS] * (hand[H_AIM] - xm0)
+        fh0 += hand[H_DAMPING] * (hand[H_AIM_VELOCITY] - vm0)
+        fh1 += hand[H_STIFFNESS] * (hand[H_AIM + 1] - xm1)
+        fh1 += hand[H_DAMPING] * (hand[H_AIM_VELOCITY + 1] - vm1)
     if hand[H_LIMIT] > 0.0:
-        norm = np.sqrt(fh[0] * fh[0] + fh[1] * fh[1])
+        norm = np.sqrt(fh0 * fh0 + fh1 * fh1)
         if norm > hand[H_LIMIT]:
-            fh *= hand[H_LIMIT] / norm
-    fe = environment_force(force_law, xs, xs_dot)
+            scale = hand[H_LIMIT] / norm
+            fh0 *= scale
+            fh1 *= scale
+    fe0 = -force_law[0] * xs0 - force_law[1] * vs0 + force_law[2]
+    fe1 = -force_law[0] * xs1 - force_law[1] * vs1 + force_law[3]
     if force_scaling > 0.0:
+        fh = np.array([fh0, fh1])
+        fe = np.array([fe0, fe1])
         m1 = task_inertia(arm_master, y[0:2])
-        m2 = task_inertia(arm_slave, qs)
-        return (
-            fh,
-            fe,
-            matvec(m1, fh + fe) / force_scaling,
-            matvec(m2, fh + 2.0 * fe) / force_scaling,
-        )
-    return fh, fe, fh.copy(), fe.copy()
+        m2 = task_inertia(arm_slave, y[4:6])
+        fm = matvec(m1, fh + fe) / force_scaling
+        fs = matvec(m2, fh + 2.0 * fe) / force_scaling
+        return fh0, fh1, fe0, fe1, fm[0], fm[1], fs[0], fs[1]
+    return fh0, fh1, fe0, fe1, fh0, fh1, fe0, fe1
+
+
+@kernel(inline=True)
+def forces_xy(y, t, arm_master, arm_slave, hand, force_law, force_scaling):
+    """(F_H, F_E, f_master, f_slave) as eight floats at state ``y`` (see forces_trig)."""
+    tm = arm_trig(y[0], y[1])
+    ts = arm_trig(y[4], y[5])
+    return forces_trig(y, t, arm_master, arm_slave, hand, force_law, force_scaling, tm, ts)
+
+
+@kernel
+def received_forces(y, t, arm_master, arm_slave, hand, force_law, force_scaling):
+    """(F_H, F_E, f_master, f_slave): physical forces and what each arm receives."""
+    check_vectors(hand, force_law)
+    f = forces_xy(y, t, arm_master, arm_slave, hand, force_law, force_scaling)
+    fh, fe, f_master, f_slave = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
+    fh[0], fh[1], fe[0], fe[1] = f[0], f[1], f[2], f[3]
+    f_master[0], f_master[1], f_slave[0], f_slave[1] = f[4], f[5], f[6], f[7]
+    return fh, fe, f_master, f_slave
+
+
+@kernel(inline=True)
+def plant_derivative_into(
+    y, t, arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling, out
+):
+    """y' for y = [qm, qm', qs, qs'] into ``out`` (docs/model.md 1, 2)."""
+    tm = arm_trig(y[0], y[1])
+    ts = arm_trig(y[4], y[5])
+    f = forces_trig(y, t, arm_master, arm_slave, hand, force_law, force_scaling, tm, ts)
+    out[0] = y[2]
+    out[1] = y[3]
+    out[2], out[3] = joint_acceleration_trig(
+        arm_master, tm, y[2], y[3], tau_master[0], tau_master[1], f[4], f[5]
+    )
+    out[4] = y[6]
+    out[5] = y[7]
+    out[6], out[7] = joint_acceleration_trig(
+        arm_slave, ts, y[6], y[7], tau_slave[0], tau_slave[1], f[6], f[7]
+    )
 
 
 @kernel
@@ -101,14 +151,11 @@ def plant_derivative(
     y, t, arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling
 ):
     """y' for y = [qm, qm', qs, qs'] (docs/model.md 1, 2)."""
-    _, _, f_master, f_slave = received_forces(
-        y, t, arm_master, arm_slave, hand, force_law, force_scaling
-    )
+    check_vectors(hand, force_law)
     out = np.empty(8)
-    out[0:2] = y[2:4]
-    out[2:4] = joint_acceleration(arm_master, y[0:2], y[2:4], tau_master, f_master)
-    out[4:6] = y[6:8]
-    out[6:8] = joint_acceleration(arm_slave, y[4:6], y[6:8], tau_slave, f_slave)
+    plant_derivative_into(
+        y, t, arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling, out
+    )
     return out
 
 
@@ -126,17 +173,32 @@ def plant_step(
     force_law,
     force_scaling,
 ):
-    """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold)."""
+    """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold).
+
+    Six work vectors a call, the stages written in place (the same arithmetic, in the
+    same order, as ``z + 0.5 h k1`` ... ``z + h/6 (k1 + 2 k2 + 2 k3 + k4)``)."""
+    check_vectors(hand, force_law)
+    am, sl, tm, ts = arm_master, arm_slave, tau_master, tau_slave
     h = dt / substeps
     z = y.copy()
+    w = np.empty(8)
+    k1, k2, k3, k4 = np.empty(8), np.empty(8), np.empty(8), np.empty(8)
+    half = 0.5 * h
+    sixth = h / 6.0
     for k in range(substeps):
         s = t + k * h
-        args = (arm_master, arm_slave, tau_master, tau_slave, hand, force_law, force_scaling)
-        k1 = plant_derivative(z, s, *args)
-        k2 = plant_derivative(z + 0.5 * h * k1, s + 0.5 * h, *args)
-        k3 = plant_derivative(z + 0.5 * h * k2, s + 0.5 * h, *args)
-        k4 = plant_derivative(z + h * k3, s + h, *args)
-        z = z + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        plant_derivative_into(z, s, am, sl, tm, ts, hand, force_law, force_scaling, k1)
+        for i in range(8):
+            w[i] = z[i] + half * k1[i]
+        plant_derivative_into(w, s + 0.5 * h, am, sl, tm, ts, hand, force_law, force_scaling, k2)
+        for i in range(8):
+            w[i] = z[i] + half * k2[i]
+        plant_derivative_into(w, s + 0.5 * h, am, sl, tm, ts, hand, force_law, force_scaling, k3)
+        for i in range(8):
+            w[i] = z[i] + h * k3[i]
+        plant_derivative_into(w, s + h, am, sl, tm, ts, hand, force_law, force_scaling, k4)
+        for i in range(8):
+            z[i] = z[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return z
 
 

@@ -23,40 +23,78 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.velocity_field import velocity_field, velocity_field_jacobian
+from teleop_gym.velocity_field import velocity_field_jacobian, velocity_field_xy
+
+
+@kernel(inline=True)
+def linear_derivative_into(state, n, accel, mass, damping, stiffness, out):
+    """d/dt [xi_d, eta_d, lam_d] without the field (gamma = 0) into ``out``."""
+    for i in range(n):
+        eta = state[n + i]
+        out[i] = eta
+        out[n + i] = accel[i] - (damping * eta + stiffness * state[2 * n + i]) / mass
+        out[2 * n + i] = eta
+
+
+@kernel(inline=True)
+def target_derivative_into(state, n, accel, gamma, mass, damping, stiffness, field, out):
+    """d/dt [xi_d, eta_d, lam_d] into ``out`` (see the module docstring)."""
+    linear_derivative_into(state, n, accel, mass, damping, stiffness, out)
+    if gamma != 0.0:
+        phi0, phi1 = velocity_field_xy(field, state[0], state[1])
+        out[0] += gamma * phi0
+        out[1] += gamma * phi1
 
 
 @kernel
 def target_derivative(state, n, accel, gamma, mass, damping, stiffness, field):
     """d/dt [xi_d, eta_d, lam_d] (see the module docstring)."""
     out = np.empty(3 * n)
-    for i in range(n):
-        eta = state[n + i]
-        out[i] = eta
-        out[n + i] = accel[i] - (damping * eta + stiffness * state[2 * n + i]) / mass
-        out[2 * n + i] = eta
-    if gamma != 0.0:
-        phi = velocity_field(field, state[0:2])
-        out[0] += gamma * phi[0]
-        out[1] += gamma * phi[1]
+    target_derivative_into(state, n, accel, gamma, mass, damping, stiffness, field, out)
     return out
 
 
 @kernel
 def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep):
-    """Advance the target state in place over ``dt`` by RK4 sub-steps <= max_substep."""
+    """Advance the target state in place over ``dt`` by RK4 sub-steps <= max_substep.
+
+    The stages are written into five work vectors allocated once a call (the same
+    arithmetic, in the same order, as ``state + 0.5 h k1`` ... ``h/6 (k1 + 2 k2 + ...)``)."""
     steps = max(1, int(np.ceil(dt / max_substep - 1e-9)))
     h = dt / steps
+    size = 3 * n
+    w = np.empty(size)
+    k1, k2, k3, k4 = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+    half = 0.5 * h
+    sixth = h / 6.0
+    if gamma == 0.0:  # the same stages without the field's branch (faster, same bits)
+        for _ in range(steps):
+            linear_derivative_into(state, n, accel, mass, damping, stiffness, k1)
+            for i in range(size):
+                w[i] = state[i] + half * k1[i]
+            linear_derivative_into(w, n, accel, mass, damping, stiffness, k2)
+            for i in range(size):
+                w[i] = state[i] + half * k2[i]
+            linear_derivative_into(w, n, accel, mass, damping, stiffness, k3)
+            for i in range(size):
+                w[i] = state[i] + h * k3[i]
+            linear_derivative_into(w, n, accel, mass, damping, stiffness, k4)
+            for i in range(size):
+                state[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        return
     for _ in range(steps):
-        k1 = target_derivative(state, n, accel, gamma, mass, damping, stiffness, field)
-        k2 = target_derivative(
-            state + 0.5 * h * k1, n, accel, gamma, mass, damping, stiffness, field
-        )
-        k3 = target_derivative(
-            state + 0.5 * h * k2, n, accel, gamma, mass, damping, stiffness, field
-        )
-        k4 = target_derivative(state + h * k3, n, accel, gamma, mass, damping, stiffness, field)
-        state += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        target_derivative_into(state, n, accel, gamma, mass, damping, stiffness, field, k1)
+        for i in range(size):
+            w[i] = state[i] + half * k1[i]
+        target_derivative_into(w, n, accel, gamma, mass, damping, stiffness, field, k2)
+        for i in range(size):
+            w[i] = state[i] + half * k2[i]
+        target_derivative_into(w, n, accel, gamma, mass, damping, stiffness, field, k3)
+        for i in range(size):
+            w[i] = state[i] + h * k3[i]
+        target_derivative_into(w, n, accel, gamma, mass, damping, stiffness, field, k4)
+        for i in range(size):
+            state[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
 @kernel

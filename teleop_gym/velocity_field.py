@@ -16,24 +16,36 @@ from dataclasses import dataclass
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.contours import Contour, contour_gradient, contour_hessian, contour_value
+from teleop_gym.contours import (
+    Contour,
+    contour_gradient,
+    contour_gradient_xy,
+    contour_hessian,
+    contour_value,
+    contour_value_xy,
+)
 from teleop_gym.linalg import matvec
 
 K_O, EPS, C_O, MU, DIRECTION = range(5, 10)
 GRADIENT_FLOOR = 1e-9  # [m]: guards |grad f| -> 0 (the circle's centre), docs/model.md 3a
 
 
+@kernel(inline=True)
+def velocity_field_xy(field, px, py):
+    """phi at (px, py) as a pair [m/s] (no allocation), docs/model.md 3a / [TMDB] (188)."""
+    f = contour_value_xy(field, px, py)
+    g0, g1 = contour_gradient_xy(field, px, py)
+    gn = max(np.sqrt(g0 * g0 + g1 * g1), GRADIENT_FLOOR)
+    k = field[K_O] / (abs(f) * gn + field[EPS])
+    c = field[DIRECTION] * field[C_O] * np.exp(-field[MU] * abs(f)) / gn
+    return -k * f * g0 - c * g1, -k * f * g1 + c * g0
+
+
 @kernel
 def velocity_field(field, p):
     """phi(p) [m/s], docs/model.md 3a / [TMDB] (188)."""
-    f = contour_value(field, p)
-    g = contour_gradient(field, p)
-    gn = max(np.sqrt(g[0] * g[0] + g[1] * g[1]), GRADIENT_FLOOR)
-    k = field[K_O] / (abs(f) * gn + field[EPS])
-    c = field[DIRECTION] * field[C_O] * np.exp(-field[MU] * abs(f)) / gn
     out = np.empty(2)
-    out[0] = -k * f * g[0] - c * g[1]
-    out[1] = -k * f * g[1] + c * g[0]
+    out[0], out[1] = velocity_field_xy(field, p[0], p[1])
     return out
 
 
