@@ -11,6 +11,9 @@ __version__ = "0.1.0"
 
 _CONTOUR = "teleop_gym.envs:ContourFollowingEnv"
 _ASSIST = "teleop_gym.envs:AssistedContourEnv"
+_INTENT = "teleop_gym.envs:AssistedIntentEnv"
+_CONTOUR_V1 = "teleop_gym.envs.legacy:LegacyContourFollowingEnv"
+_ASSIST_V1 = "teleop_gym.envs.legacy:LegacyAssistedContourEnv"
 
 _FIXED_START = {"randomize": {"enabled": False}}
 _PAPER = {
@@ -21,41 +24,51 @@ _PAPER = {
     **_FIXED_START,
 }
 _GROOVE = {"world": {"type": "groove"}, "randomize": {"offset": 0.005}}  # inside the clearance
+_FIXTURE = {"velocity_field": {"gamma": 1.0, "tangential": 0.0}}  # pulls onto the path only
 
-# id -> (entry point, preset merged under the user's config). The learning ids draw
-# their start from the seed (v1); the paper's setting keeps the paper's start.
+# id -> (entry point, preset merged under the user's config): the current versions
 ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # the agent is the operator: no assist, free space
-    "TeleopGym/ContourFollowing-v1": (_CONTOUR, {}),
-    # the operator with the velocity-field assist on (gamma = 1)
-    "TeleopGym/ContourFollowingAssisted-v1": (_CONTOUR, {"velocity_field": {"gamma": 1.0}}),
-    # the paper's setting of [TMDB] appendix I: MIF, spring field (185), assist on,
-    # target M_T = 1 kg, B_T = K_T = 0, the start fixed
-    "TeleopGym/ContourFollowingPaper-v0": (_CONTOUR, _PAPER),
+    "TeleopGym/ContourFollowing-v2": (_CONTOUR, {}),
+    # the operator with a virtual fixture: the velocity field's pull onto the contour
+    # (its drive along it off: the agent supplies the progress)
+    "TeleopGym/ContourFollowingAssisted-v2": (_CONTOUR, _FIXTURE),
+    # the paper's setting of [TMDB] appendix I: MIF, spring field (185), the full
+    # assist, target M_T = 1 kg, B_T = K_T = 0, the paper's start
+    "TeleopGym/ContourFollowingPaper-v1": (_CONTOUR, _PAPER),
     # physical guidance: a pymunk groove along the contour, no assist
-    "TeleopGym/ContourFollowingGroove-v1": (_CONTOUR, _GROOVE),
-    # the agent is the assistant; a scripted human operator holds the master
-    "TeleopGym/AssistedContour-v1": (_ASSIST, {}),
+    "TeleopGym/ContourFollowingGroove-v2": (_CONTOUR, _GROOVE),
+    # the agent is the assist; a scripted human (a preset per episode) holds the master
+    "TeleopGym/AssistedContour-v2": (_ASSIST, {}),
+    # the assist must infer the human's hidden direction and pace
+    "TeleopGym/AssistedIntent-v0": (_INTENT, {}),
 }
-# the first release: the same environments with a fixed start (the seed drew nothing)
+# earlier versions, registered unchanged: the first release (v0, a fixed start) and
+# v1 (the start drawn from the seed), both with the first release's task
 LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
-    "TeleopGym/ContourFollowing-v0": (_CONTOUR, _FIXED_START),
+    "TeleopGym/ContourFollowing-v0": (_CONTOUR_V1, _FIXED_START),
     "TeleopGym/ContourFollowingAssisted-v0": (
-        _CONTOUR,
+        _CONTOUR_V1,
         {"velocity_field": {"gamma": 1.0}, **_FIXED_START},
     ),
     "TeleopGym/ContourFollowingGroove-v0": (
-        _CONTOUR,
+        _CONTOUR_V1,
         {"world": {"type": "groove"}, **_FIXED_START},
     ),
-    "TeleopGym/AssistedContour-v0": (_ASSIST, _FIXED_START),
+    "TeleopGym/AssistedContour-v0": (_ASSIST_V1, _FIXED_START),
+    "TeleopGym/ContourFollowingPaper-v0": (_CONTOUR_V1, _PAPER),
+    "TeleopGym/ContourFollowing-v1": (_CONTOUR_V1, {}),
+    "TeleopGym/ContourFollowingAssisted-v1": (_CONTOUR_V1, {"velocity_field": {"gamma": 1.0}}),
+    "TeleopGym/ContourFollowingGroove-v1": (_CONTOUR_V1, _GROOVE),
+    "TeleopGym/AssistedContour-v1": (_ASSIST_V1, {}),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)  # the current versions
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)
-# The current ids end their episodes themselves at config["episode_length"] (with a
-# termination_reason); a registered TimeLimit could only disagree with it, since
-# Gymnasium hides the limit from the environment. The first release had one.
+# The current ids (and v1) end their episodes themselves at config["episode_length"]
+# (with a termination_reason); a registered TimeLimit could only disagree with it,
+# since Gymnasium hides the limit from the environment. The first release had one.
 LEGACY_MAX_EPISODE_STEPS = 1000  # 20 s at the default 20 ms agent period
+_TIME_LIMITED = tuple(i for i in LEGACY_ENVIRONMENTS if i.endswith("-v0") and "Paper" not in i)
 
 
 def register_envs() -> None:
@@ -66,11 +79,10 @@ def register_envs() -> None:
     for env_id, (entry_point, preset) in {**ENVIRONMENTS, **LEGACY_ENVIRONMENTS}.items():
         if env_id in gym.registry:
             continue
-        legacy = env_id in LEGACY_ENVIRONMENTS
         gym.register(
             id=env_id,
             entry_point=entry_point,
-            max_episode_steps=LEGACY_MAX_EPISODE_STEPS if legacy else None,
+            max_episode_steps=LEGACY_MAX_EPISODE_STEPS if env_id in _TIME_LIMITED else None,
             kwargs={"preset": preset},
         )
 

@@ -84,7 +84,7 @@ def world_costs(seconds: float = 6.0, force: float = 5.0) -> dict:
     rows = {}
     for world in ("free", "paper_spring", *WORLD_PUSH):
         env = gym.make(
-            "TeleopGym/ContourFollowing-v1",
+            "TeleopGym/ContourFollowing-v2",
             config={
                 "world": {"type": world},
                 "termination": {"max_contour_error": 2.0},

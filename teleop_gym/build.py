@@ -96,6 +96,11 @@ def default_config() -> dict:
                 "k_o": 3.0,  # [m/s]
                 "eps": 0.005,  # [m^3]
                 "mu": 20.0,  # [1/m]
+                # gains on the field's two parts (docs/model.md 3a): normal, the pull
+                # onto the contour (1: k_o as given); tangential, the drive along it
+                # (1: at the pace, 0: a virtual fixture that only pulls onto the path)
+                "normal": 1.0,
+                "tangential": 1.0,
             },
             "gains": {name: dict(cls.default_gains) for name, cls in CONTROLLERS.items()},
             # type: a name of teleop_gym.operators.OPERATORS; each one's options under its
@@ -197,11 +202,14 @@ def build_field_assist(config: dict, contour=None) -> FieldAssist:
     """The velocity field of the task contour, moving at its pace and direction."""
     v, ct = config["velocity_field"], config["contour"]
     try:
+        for key in ("normal", "tangential"):
+            if not 0.0 <= v[key] <= 1.0:
+                raise ValueError(f"{key} must be in [0, 1], got {v[key]!r}")
         field = VelocityField(
             contour or build_contour(config),
-            v["k_o"],
+            v["k_o"] * v["normal"],
             v["eps"],
-            ct["pace"],
+            ct["pace"] * v["tangential"],
             v["mu"],
             ct["direction"],
         )

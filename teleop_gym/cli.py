@@ -128,6 +128,43 @@ def _play(args) -> int:
     return 0
 
 
+def _train(args) -> int:
+    from teleop_gym.training import check_training_config, load_training_config, train
+
+    config = load_training_config(args.config)
+    if args.timesteps is not None:
+        config["timesteps"] = args.timesteps
+    if args.seeds is not None:
+        config["seeds"] = args.seeds
+    check_training_config(config, args.config)
+    out = _writable_folder(args.out or str(Path("runs") / Path(args.config).stem))
+    train(config, out, resume=args.resume)
+    return 0
+
+
+def _evaluate(args) -> int:
+    import json
+
+    from teleop_gym.config import load_yaml
+    from teleop_gym.evaluation import evaluate_policy, format_summary
+    from teleop_gym.training import load_card
+
+    card = load_card(args.model) if args.model.endswith(".zip") else {}
+    env_id = args.env or card.get("env_id")
+    if env_id is None:
+        raise ValueError(f"{args.model}: no card names its environment; pass --env ID")
+    config = dict(card.get("env_config") or {})
+    if args.config:
+        config = load_yaml(args.config)
+    result = evaluate_policy(args.model, env_id, config, args.episodes, args.seed)
+    if args.json:
+        print(json.dumps(result["summary"]))
+    else:
+        print(f"{env_id}, {args.episodes} episodes from seed {args.seed} (mean +- 95% CI):")
+        print(format_summary(Path(args.model).name, result["summary"]))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="teleop-gym", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -164,6 +201,24 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--controller", default="mif")
     p.add_argument("--config", help="a simulation config YAML")
     p.set_defaults(func=_conditions)
+    p = sub.add_parser("train", help="train an SB3 policy from a configs/train/ YAML")
+    p.add_argument("config", help="a training YAML (configs/train/)")
+    p.add_argument("--out", help="output folder (default: runs/<config name>)")
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoints")
+    p.add_argument("--timesteps", type=_positive_int, help="override the file's timesteps")
+    p.add_argument("--seeds", type=int, nargs="+", help="override the file's seeds")
+    p.set_defaults(func=_train)
+    p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
+    p.add_argument(
+        "model",
+        help="a model .zip, or zero, random, constant:a0,..., human:PRESET, no_assist, full_assist",
+    )
+    p.add_argument("--env", help="environment id (default: the model card's)")
+    p.add_argument("--config", help="an environment config YAML (default: the card's)")
+    p.add_argument("--episodes", type=_positive_int, default=50)
+    p.add_argument("--seed", type=int, default=0, help="episode k resets with seed + k")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=_evaluate)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -66,6 +66,7 @@ NULLABLE = {
     "target_system.damping": "number",  # [N s/m] null: the controller's default
     "coupling.stiffness": "number",  # [N/m] null: the scene's
     "coupling.damping": "number",  # [N s/m]
+    "reward.alive": "number",  # null: the sum of the cost terms' weights
     "center": "point",  # [m] a scene shape's centre; null: placed on the contour
 }
 

@@ -4,7 +4,7 @@ Every figure is a median over ``repeats`` runs in this one process, with pre-dra
 actions (a gymnasium ``Box.sample()`` costs about as much as a cheap step) and one
 warm-up step first (compilation excluded):
 
-- single-environment steps per second of ContourFollowing-v1 for each controller
+- single-environment steps per second of ContourFollowing-v2 for each controller
   in free space, in the spring field and in each pymunk scene (1 ms tick, 20 ms step);
 - ticks per second of the bare simulator (``teleop_gym.bench.loop_speed``);
 - aggregate steps per second of ``gym.make_vec`` (sync) at N = 1, 16, 64 (256 with
@@ -24,7 +24,7 @@ import warnings
 
 import numpy as np
 
-ENV_ID = "TeleopGym/ContourFollowing-v1"
+ENV_ID = "TeleopGym/ContourFollowing-v2"
 CONTROLLERS = ("mif", "umif", "spsd")
 
 
@@ -49,7 +49,7 @@ def _actions(count: int, size: int, scale: float = 0.3) -> np.ndarray:
 
 
 def env_speeds(controllers=CONTROLLERS, worlds=None, steps: int = 1000, repeats: int = 3) -> dict:
-    """{controller/world: steps per second} of ContourFollowing-v1."""
+    """{controller/world: steps per second} of ContourFollowing-v2."""
     import gymnasium as gym
 
     from teleop_gym.world import world_names
@@ -154,7 +154,7 @@ def measure(
 
 
 def print_result(result: dict) -> None:
-    print("ContourFollowing-v1 steps per second (20 ticks of 1 ms a step):")
+    print("ContourFollowing-v2 steps per second (20 ticks of 1 ms a step):")
     for cell, rate in result["env_steps_per_second"].items():
         print(f"  {cell:24s} {rate:10,.0f}")
     print("bare simulator ticks per second:")

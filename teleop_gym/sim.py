@@ -112,9 +112,8 @@ class Simulation:
         self.passivity = np.zeros(3)
         if self.target_start == "aligned":  # docs/model.md 5a: e1(t0) = e1'(t0) = e2(t0) = 0
             xm, xm_dot = self.master_position(), self.master_velocity()
-            field = self.controller.field_assist.field
             xi0 = xm
-            eta0 = xm_dot - self.gamma * field(xm)  # the gamma in force now
+            eta0 = xm_dot - self.field_velocity(xm)  # the field and gains in force now
         else:
             xi0, eta0 = self.xi0, self.eta0
         self.cstate = self.controller.initial_state(xi0, eta0, self.y)
@@ -152,6 +151,15 @@ class Simulation:
 
     def set_gamma(self, gamma: float) -> None:
         self.controller.set_gamma(self.params, gamma)
+
+    def set_field_gains(self, normal: float, tangential: float) -> None:
+        """Scale the velocity field's pull onto the contour (``normal`` in [0, 1]) and
+        its drive along it (``tangential`` in [-1, 1], negative: the other way round)."""
+        self.controller.set_field_gains(self.params, normal, tangential)
+
+    def field_velocity(self, p) -> np.ndarray:
+        """gamma phi(p) [m/s]: the velocity field in force (its gains as set) at p."""
+        return self.controller.field_velocity(self.params, p)
 
     def set_target_force(self, force) -> None:
         """An additive force [N] on the target system's input (an assistant's lever)."""

@@ -94,10 +94,14 @@ class VelocityField:
     direction: float = 1.0  # +1 counter-clockwise for the circle, -1 clockwise
 
     def __post_init__(self):
-        for name in ("k_o", "eps", "c_o", "mu"):
+        for name in ("eps", "mu"):
             value = getattr(self, name)
             if not np.isfinite(value) or value <= 0:
                 raise ValueError(f"velocity field {name} must be positive, got {value!r}")
+        for name in ("k_o", "c_o"):  # zero switches a part off (a fixture: c_o = 0)
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise ValueError(f"velocity field {name} must be >= 0, got {value!r}")
         if self.direction not in (1, -1, 1.0, -1.0):
             raise ValueError(f"velocity field direction must be +1 or -1, got {self.direction!r}")
 

@@ -14,14 +14,9 @@ from teleop_gym.config import ConfigError
 
 CONTROLLERS = ["mif", "umif", "spsd"]
 CASES = [(env_id, c) for env_id in teleop_gym.ENV_IDS for c in CONTROLLERS]
-# Gymnasium's checker warnings we accept, each for a documented reason:
-WHITELIST = (
-    # The observation holds physical signals (positions, velocities, forces, progress in
-    # laps) with no hard bound; the Box is (-inf, inf) on purpose, so the checker's two
-    # "minimum value is -infinity" / "maximum value is infinity" notes are expected.
-    "observation space minimum value is -infinity",
-    "observation space maximum value is infinity",
-)
+# Gymnasium's checker warnings we accept for the current ids: none (their observations
+# are bounded in [-1, 1]; the first release's unbounded Box drew two notes)
+WHITELIST = ()
 
 
 def make(env_id, controller, **kwargs):
@@ -51,11 +46,15 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
     assert len(teleop_gym.ENV_IDS) == len(set(teleop_gym.ENV_IDS)) >= 5
     teleop_gym.register_envs()
     teleop_gym.register_envs()
+    names = {env_id.rsplit("-", 1)[0] for env_id in teleop_gym.ENV_IDS}
+    assert len(names) == len(teleop_gym.ENV_IDS)  # one current version of each
     for env_id in teleop_gym.ENV_IDS:
-        assert env_id.startswith("TeleopGym/") and env_id[-3:] in ("-v0", "-v1")
+        assert env_id.startswith("TeleopGym/") and env_id[-3:] in ("-v0", "-v1", "-v2")
         assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
+        assert env_id not in teleop_gym.LEGACY_ENV_IDS
     for env_id in teleop_gym.LEGACY_ENV_IDS:
-        assert env_id.endswith("-v0") and gym.spec(env_id).max_episode_steps == 1000
+        first_release = env_id.endswith("-v0") and "Paper" not in env_id
+        assert gym.spec(env_id).max_episode_steps == (1000 if first_release else None)
 
 
 def warnings_of(check, env, **kwargs) -> list:
@@ -296,25 +295,6 @@ def test_human_render_mode_runs_headless(monkeypatch):
     env.reset(seed=0)
     env.step(np.zeros(2, dtype=np.float32))
     env.close()
-
-
-@pytest.mark.slow
-def test_a_short_ppo_run_learns_and_saves(tmp_path):
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location(
-        "train_ppo", Path(__file__).parents[1] / "agents" / "train_ppo.py"
-    )
-    train_ppo = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(train_ppo)
-    out = tmp_path / "ppo.zip"
-    model = train_ppo.train("TeleopGym/ContourFollowingAssisted-v0", 2048, out)
-    assert out.is_file() and out.stat().st_size > 1000
-    env = gym.make("TeleopGym/ContourFollowingAssisted-v0")
-    obs, _ = env.reset(seed=0)
-    action, _ = model.predict(obs, deterministic=True)
-    assert env.action_space.contains(action)
 
 
 @pytest.mark.parametrize(

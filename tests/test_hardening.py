@@ -224,10 +224,11 @@ def test_the_seed_draws_the_start_in_every_learning_id():
         other, _ = env.reset(seed=1)
         again, _ = env.reset(seed=0)
         assert np.array_equal(first, again)
-        assert np.array_equal(first, other) == (env_id == "TeleopGym/ContourFollowingPaper-v0")
+        assert np.array_equal(first, other) == ("Paper" in env_id)  # the paper's start
     for env_id in teleop_gym.LEGACY_ENV_IDS:  # the first release kept a fixed start
         env = gym.make(env_id)
-        assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0])
+        fixed = env_id.endswith("-v0")
+        assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0]) == fixed
 
 
 # 11. the environment owns its time limit, so no TimeLimit can end it without a reason

@@ -64,7 +64,7 @@ def configurations(draw):
 
 
 actions = st.lists(
-    st.lists(st.one_of(st.floats(-1.5, 1.5), st.sampled_from([-1.0, 1.0])), min_size=3, max_size=3),
+    st.lists(st.one_of(st.floats(-1.5, 1.5), st.sampled_from([-1.0, 1.0])), min_size=4, max_size=4),
     min_size=1,
     max_size=12,
 )
@@ -97,6 +97,10 @@ def test_drawn_configs_and_actions_never_give_nan(env_id, config, steps, seed):
                 np.asarray(action[:size], np.float32)
             )
             assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+            assert env.observation_space.contains(obs), obs  # bounded: [-1, 1]
+            for key, value in info["reward_terms"].items():
+                if key not in ("progress", "failure"):  # every cost term in [-1, 0]
+                    assert -1.0 <= value <= 0.0, (key, value)
             if terminated or truncated:
                 assert info["termination_reason"]
                 break

@@ -35,7 +35,7 @@ from teleop_gym.controllers.layout import (
     S_TARGET,
     STATE_SIZE,
 )
-from teleop_gym.velocity_field import VelocityField
+from teleop_gym.velocity_field import C_O, DIRECTION, K_O, VelocityField, velocity_field
 
 
 class ConditionWarning(UserWarning):
@@ -191,6 +191,24 @@ class Controller:
     def set_gamma(params: np.ndarray, gamma: float) -> None:
         """Blend the velocity field with ``gamma`` in [0, 1] from the next tick on."""
         params[P_GAMMA] = gamma
+
+    def set_field_gains(self, params: np.ndarray, normal: float, tangential: float) -> None:
+        """Scale the field's parts from the next tick on: ``normal`` in [0, 1] on its
+        pull onto the contour (k_o), ``tangential`` in [-1, 1] on its drive along it
+        (c_o, the sign reversing the sense); gamma = 1 unless both are zero."""
+        field = self.field_assist.field
+        params[P_FIELD + K_O] = field.k_o * normal
+        params[P_FIELD + C_O] = field.c_o * abs(tangential)
+        params[P_FIELD + DIRECTION] = field.direction * (-1.0 if tangential < 0 else 1.0)
+        params[P_GAMMA] = 1.0 if (normal != 0.0 or tangential != 0.0) else 0.0
+
+    @staticmethod
+    def field_velocity(params: np.ndarray, p) -> np.ndarray:
+        """gamma phi(p) [m/s] with the field vector and gamma of ``params``."""
+        if params[P_GAMMA] == 0.0:
+            return np.zeros(2)
+        field = params[P_FIELD : P_FIELD + 10]
+        return params[P_GAMMA] * velocity_field(field, np.asarray(p, dtype=np.float64))
 
     @staticmethod
     def gamma(params: np.ndarray) -> float:

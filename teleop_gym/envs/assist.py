@@ -1,53 +1,70 @@
-"""AssistedContour: the agent is the assist (shared autonomy)."""
+"""AssistedContour and AssistedIntent: the agent is the assist (shared autonomy)."""
 
 from __future__ import annotations
 
 from teleop_gym.envs.base import TeleopEnv, base_config
 from teleop_gym.envs.roles import AssistantRole
 
+HUMAN_PRESETS = ["expert", "novice", "fatigued"]  # the default training set
+
 
 class AssistedContourEnv(TeleopEnv):
-    """A scripted human operator holds the master; the agent shapes the assistance.
+    """A scripted human holds the master and traces the contour; the agent assists.
 
-    The operator (``operator.type``: ``pursuit``, a human model with reaction delay,
-    neuromuscular lag, tremor and a force limit; or the paper's open-loop force)
-    supplies F_H every step. The agent blends the velocity-field assist of [TMDB]
-    and adds a correction to the target system's input, the two levers a
-    shared-autonomy scheme has over an admittance-type teleoperator.
+    The human (``operator.type: human``, docs/operators.md) has an intent of its own: a
+    preferred pace (the task pace within its preset's spread), reaction delay, lag,
+    tremor, noise, lapses and intent changes. Each episode draws its preset from
+    ``human_presets`` (default expert, novice, fatigued) with the seed. The agent sees
+    what an assist on the device sees: both devices' states relative to the task, the
+    forces the controller measures or estimates, the contour, and its own levers. It
+    does not see the human's intent.
 
     ## Action space
-    ``Box(-1, 1, (3,), float32)``:
+    ``Box(-1, 1, (4,), float32)``, four levers, each rate-limited (``assist_rates``:
+    gains 2 per second, force 25 N/s):
 
     | index | lever | mapping |
     |---|---|---|
-    | 0 | assist gain gamma on the velocity field (docs/model.md 3b) | ``gamma = (a0 + 1) / 2`` in [0, 1] |
-    | 1-2 | additive force on the target system's input | ``max_correction_force * a[1:3]`` [N] (5 N) |
+    | 0 | the velocity field's pull onto the contour (docs/model.md 3a) | normal gain ``(a0 + 1) / 2`` in [0, 1] |
+    | 1 | the field's drive along the contour | tangential gain ``a1`` in [-1, 1], + along the task's direction |
+    | 2-3 | an additive force on the target system's input | ``max_correction_force * a[2:4]`` [N] (5 N) |
 
-    NaN or infinite actions raise ``ValueError``; actions outside the box are
-    clipped and counted.
+    The levers start at zero (no assist) and move at most their rate per second
+    toward the action, so a switch reaches the target system as a ramp.
 
     ## Observation space
-    ``Box(-inf, inf, (25,), float32)``: indices 0-19 as in ContourFollowing-v1, then
+    ``Box(-1, 1, (21,), float32)``: indices 0-14 as ContourFollowing-v2 (the lead over
+    the *task's* pace: the human's own is hidden), then
 
-    | index | component | unit | scale |
-    |---|---|---|---|
-    | 20-21 | the operator's F_H as the controller knows it: measured (MIF, SP-SD+), estimated ``Fhat_1:2 + Fhat_3:4`` (UMIF) | N | 10 N |
-    | 22-24 | previous action | 1 | 1 |
+    | index | component | scale |
+    |---|---|---|
+    | 15-16 | F_H as the controller knows it (measured; UMIF: estimated) | tanh(F / 10 N) |
+    | 17-20 | the levers in force: normal, tangential, target force / max_correction_force | 1 |
 
     ## Reward
-    ``progress``, ``contour_error``, ``coordination`` and ``failure`` as in
-    ContourFollowing-v1 (weights 1, 1, 0.1, 20), plus ``human_effort``:
-    ``-(|F_H| / max_hand_force)^2`` (weight 0.2: the operator should not have to
-    fight the assist) and ``assist_effort``: ``-(gamma^2 + |u / max_correction_force|^2) / 2``
-    (weight 0.05: help no more than needed).
+    The task is the human's: ``progress`` and ``speed`` along the human's direction at
+    its pace (docs/envs/rewards.md), ``contour_error``, ``coordination`` and
+    ``failure`` as ContourFollowing-v2 (weights 0.5, 5, 1, 0.2, 1), ``alive`` (1 a
+    step, weighted by the sum of the cost weights, 8.35), plus
+
+    - ``human_effort``: ``-min(mean |F_H|^2 / max_hand_force^2, 1)`` over the step's ticks (weight 0.5);
+    - ``disagreement``: ``-min(|xs' - v_intent| / pace, 2) / 2``, v_intent the human's
+      intended velocity (its pace along its direction, zero while it pauses; weight 0.5);
+    - ``lever_rate``: ``-mean((lever change / its rate limit)^2)`` (weight 0.05);
+    - ``field_jolt``: ``-min(|change of gamma phi(xi_d)| / (0.1 pace), 1)``, the step
+      the field's levers put into the target system's velocity (weight 0.1).
 
     ## Episode end and info
-    As ContourFollowing-v1; ``info`` also carries ``gamma`` and ``target_force``.
+    As ContourFollowing-v2; ``info`` also carries ``levers`` and ``gamma``
+    (1 while a field lever is on).
 
     ## Version history
-    - v1: ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a
-      normal offset within 2 cm); no registered TimeLimit (the episode ends at
-      ``episode_length``); a step after any end raises until ``reset``.
+    - v2: the human operator with a preset drawn per episode; the field's two parts
+      as separate levers and rate limits on every lever (v1's gamma stepped into the
+      target system: 5 -> 205 N m at a 3.5 mm offset); the assist no longer knows more
+      than a device does; the reward counts the human's effort and intent; the
+      redesigned task of ContourFollowing-v2.
+    - v1: the start drawn from the seed (still registered).
     - v0: first release (a fixed start), still registered.
 
     The full page: docs/envs/.
@@ -58,16 +75,49 @@ class AssistedContourEnv(TeleopEnv):
     @classmethod
     def default_config(cls) -> dict:
         config = base_config()
+        config["velocity_field"]["gamma"] = 1.0  # the field's parts are the levers
         config["max_correction_force"] = 5.0  # [N]
-        config["operator"]["type"] = "pursuit"
+        config["assist_rates"] = {"gain": 2.0, "force": 25.0}  # [1/s], [N/s]
+        config["operator"]["type"] = "human"
+        config["human_presets"] = list(HUMAN_PRESETS)
         config["reward"] = {
-            "progress": 1.0,
+            "progress": 0.5,
+            "alive": None,  # null: the sum of the cost weights (6.3 operator, 8.35 assist)
+            "speed": 5.0,
             "contour_error": 1.0,
-            "coordination": 0.1,
-            "failure": 20.0,
-            "human_effort": 0.2,
-            "assist_effort": 0.05,
-            "contour_error_scale": 0.05,
-            "coordination_scale": 0.01,
+            "coordination": 0.2,
+            "failure": 1.0,
+            "human_effort": 0.5,
+            "disagreement": 0.5,
+            "lever_rate": 0.05,
+            "field_jolt": 0.1,
+            "contour_error_scale": 0.01,  # [m]
+            "coordination_scale": 0.005,  # [m]
         }
+        return config
+
+
+class AssistedIntentEnv(AssistedContourEnv):
+    """AssistedContour where the assist must infer what the human means to do.
+
+    Each episode the human's direction round the contour (either, with equal
+    probability) and its pace (the task pace within +-40 %) are drawn and hidden; the
+    observation is AssistedContour-v2's, so the assist can only infer the intent
+    from the hand force and the motion. A drive along the contour in the wrong
+    direction fights the human; the right one, at the right pace, carries it.
+
+    Spaces, reward and ends as AssistedContour-v2 (the task is the human's).
+    Defaults: ``operator.human.reverse_start`` 0.5, ``operator.human.pace_spread`` 0.4.
+
+    ## Version history
+    - v0: first release.
+
+    The full page: docs/envs/.
+    """
+
+    @classmethod
+    def default_config(cls) -> dict:
+        config = super().default_config()
+        config["operator"]["human"]["reverse_start"] = 0.5
+        config["operator"]["human"]["pace_spread"] = 0.4
         return config

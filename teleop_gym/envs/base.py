@@ -15,13 +15,13 @@ No physics lives here.  The configuration is the simulation schema of
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 from teleop_gym.build import (
+    build_operator,
     build_resolved,
     check_config,
     contour_start_joints,
@@ -31,11 +31,8 @@ from teleop_gym.build import (
 )
 from teleop_gym.config import ConfigError, load_yaml, merge, require, upgrade
 from teleop_gym.contours import contour_point
-from teleop_gym.envs.roles import FORCE_SCALE, Role
+from teleop_gym.envs.roles import Role
 from teleop_gym.envs.task import EpisodeTask
-
-POSITION_SCALE = 1.0  # [m]
-VELOCITY_SCALE = 1.0  # [m/s]
 
 
 def base_config() -> dict:
@@ -50,6 +47,7 @@ def base_config() -> dict:
             "gains": {"umif": {"target_input": "estimated_forces"}},
             "operator": {"type": "none"},
             "world": {"type": "free"},
+            "episode_length": 30.0,  # [s]: more than a lap of the paper circle at the pace
         },
     )
     config["target_system"]["damping"] = None  # null: the controller's default
@@ -66,6 +64,7 @@ class TeleopEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
     role_class: type[Role] = Role
+    task_class = EpisodeTask
 
     @classmethod
     def default_config(cls) -> dict:
@@ -103,6 +102,23 @@ class TeleopEnv(gym.Env):
         for key, value in c["reward"].items():
             if key.endswith("_scale"):
                 require(value > 0, f"reward.{key}", value, "> 0 (a scale divides the term)")
+        if "human_presets" in c:
+            from teleop_gym.resources import config_names
+
+            presets = c["human_presets"]
+            known = config_names("operators")
+            require(
+                isinstance(presets, list) and all(p in known for p in presets),
+                "human_presets",
+                presets,
+                f"a list of presets of configs/operators/: {known} (empty: operator.human as given)",
+            )
+            require(
+                not presets or c["operator"]["type"] == "human",
+                "human_presets",
+                presets,
+                f"[] unless operator.type is 'human' (it is {c['operator']['type']!r})",
+            )
         if "max_correction_force" in c:
             require(
                 c["max_correction_force"] > 0,
@@ -162,10 +178,20 @@ class TeleopEnv(gym.Env):
         self._check(config)
         sim = build_resolved(config, warn=False)
         self._check_starts(config, sim)
-        task = EpisodeTask(sim, config)
+        task = self.task_class(sim, config)
         role = self.role_class(config)
+        humans = {}  # one operator per preset, drawn per episode at reset
+        for name in config.get("human_presets") or ():
+            humans[name] = build_operator(
+                merge(config, {"operator": {"human": {"preset": name}}}, "human_presets")
+            )
         ticks_per_step = int(round(config["dt_agent"] / config["dt_control"]))
         self.config, self.sim, self.episode_task, self.role = config, sim, task, role
+        self.humans = humans
+        self.reward_weights = dict(config["reward"])
+        if hasattr(task, "resolve_weights"):
+            self.reward_weights = task.resolve_weights(config["reward"])
+        self.human_preset = config["operator"].get("human", {}).get("preset") if humans else None
         self.ticks_per_step = ticks_per_step
         self.max_steps = int(round(config["episode_length"] / config["dt_agent"]))
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / config["dt_agent"]))}
@@ -173,7 +199,11 @@ class TeleopEnv(gym.Env):
         self.action_size = role.action_size
         self.action_space = gym.spaces.Box(-1.0, 1.0, (role.action_size,), np.float32)
         size = len(self.observation_names())
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (size,), np.float32)
+        low, high = self.observation_bounds
+        self.observation_space = gym.spaces.Box(low, high, (size,), np.float32)
+        self.hand_columns = sim.signal_index("FH")
+        self.slave_velocity_columns = sim.signal_index("xs_dot")
+        self.target_columns = sim.signal_index("xid")
 
     @property
     def world(self):
@@ -222,14 +252,20 @@ class TeleopEnv(gym.Env):
         sim.set_gamma(self.config["velocity_field"]["gamma"])
         sim.set_target_force(np.zeros(2))
         sim.set_hand_force(np.zeros(2))
+        if self.humans:  # this episode's human
+            names = list(self.humans)
+            self.human_preset = names[int(self.np_random.integers(len(names)))]
+            sim.operator = self.humans[self.human_preset]
+        self.role.reset(self)  # its levers in force before the target system starts
         sim.reset(self._start_joints(), rng=self.np_random)
-        self.role.reset(self)
+        self.role.start(self)
+        self.episode_task.reset(*self.role.intent(self))
         self.steps = 0
         self.previous_action = np.zeros(self.action_size)
         self.clipped_actions = 0
-        self.episode_task.reset()
         self._ended = None
-        observation = self._observation(self.last_row)
+        self.last_features = self.episode_task.features(self.last_row)
+        observation = self._observation(self.last_row, self.last_features)
         if self.render_mode == "human":
             self.render()
         return observation, self._info({})
@@ -257,15 +293,19 @@ class TeleopEnv(gym.Env):
         done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
         rows = self.step_rows = self._log[:done]
         task = self.episode_task
-        features = task.features(self.last_row)
+        features = self.last_features = task.features(self.last_row)
         arc = task.advance(rows, self.last_row, features)  # progress and metrics
         self.steps += 1
         reason = task.termination(rows, features[0])
         terminated = reason is not None
         truncated = not terminated and self.steps >= self.max_steps
         terms = self.role.terms(self, a, task.terms(arc, features[0], rows, terminated))
-        weights = self.config["reward"]
+        weights = self.reward_weights
+        if terminated and hasattr(task, "failure"):
+            terms["failure"] = task.failure(terms, weights, self.steps)
         reward = float(sum(weights[k] * v for k, v in terms.items()))
+        if hasattr(task, "set_intent"):  # a human may have changed its mind
+            task.set_intent(*self.role.intent(self))
         task.metrics["score"] += reward
         self.previous_action = a
         extra = {
@@ -305,65 +345,32 @@ class TeleopEnv(gym.Env):
             info["controller_signals"] = {name: float(row[sim.column[name]]) for name in signals}
         if not self.world.static:
             info["world"] = self.world.info()
+        if self.humans:
+            info["human_preset"] = self.human_preset
         info.update(self.role.info())
         info.update(extra)
         return info
 
     # -- observation ------------------------------------------------------------------
+    observation_bounds = (-1.0, 1.0)  # every entry is squashed or clipped into [-1, 1]
+
     def observation_names(self) -> list[str]:
-        return [
-            "xm_x",
-            "xm_y",
-            "xm_dot_x",
-            "xm_dot_y",
-            "xs_x",
-            "xs_y",
-            "xs_dot_x",
-            "xs_dot_y",
-            "xid_x",
-            "xid_y",
-            "xid_dot_x",
-            "xid_dot_y",
-            "contour_distance",
-            "tangent_x",
-            "tangent_y",
-            "phase_cos",
-            "phase_sin",
-            "progress",
-            "FE_x",
-            "FE_y",
-        ] + self.role.observation_names()
+        return list(self.task_class.observation_names) + self.role.observation_names()
 
     def task_observation(self, row, features=None) -> np.ndarray:
-        """The observation's task part (indices 0-19 of every id) at a log row."""
-        return np.concatenate(
-            [np.asarray(p, dtype=np.float64) for p in self._task_parts(row, features)]
-        ).astype(np.float32)
-
-    def _task_parts(self, row, features=None) -> list:
-        sim = self.sim
+        """The observation's task part (docs/envs/) at a log row."""
         if features is None:
             features = self.episode_task.features(row)
-        distance, tangent, phase = features
-        _, environment_force = sim.observed_forces(row)
-        return [
-            sim.signal(row, "xm") / POSITION_SCALE,
-            sim.signal(row, "xm_dot") / VELOCITY_SCALE,
-            sim.signal(row, "xs") / POSITION_SCALE,
-            sim.signal(row, "xs_dot") / VELOCITY_SCALE,
-            sim.signal(row, "xid") / POSITION_SCALE,
-            sim.signal(row, "xid_dot") / VELOCITY_SCALE,
-            [distance / self.config["reward"]["contour_error_scale"]],
-            tangent,
-            [math.cos(phase), math.sin(phase)],
-            [self.episode_task.metrics["progress_laps"]],
-            environment_force / FORCE_SCALE,
-        ]
+        return self.episode_task.observation(row, features, self.sim.t).astype(np.float32)
 
     def _observation(self, row, features=None) -> np.ndarray:
         """The observation at a log row; ``features`` are the slave's contour features."""
-        parts = self._task_parts(row, features) + self.role.observation(self, row)
-        return np.concatenate([np.asarray(p, dtype=np.float64) for p in parts]).astype(np.float32)
+        if features is None:
+            features = self.episode_task.features(row)
+        parts = [self.episode_task.observation(row, features, self.sim.t)]
+        parts += self.role.observation(self, row)
+        observation = np.concatenate([np.asarray(p, dtype=np.float64) for p in parts])
+        return np.clip(observation, -1.0, 1.0).astype(np.float32)
 
     # -- rendering ------------------------------------------------------------------------
     def render(self):

@@ -7,67 +7,77 @@ from teleop_gym.envs.roles import OperatorRole
 
 
 class ContourFollowingEnv(TeleopEnv):
-    """The agent's hand force on the master makes the slave trace a contour.
+    """The agent's hand force on the master makes the slave trace a contour at a pace.
 
     The sampled-data teleoperator (controller at ``dt_control`` = 1 ms, RK4 plant)
     runs ``dt_agent / dt_control`` ticks per step with the agent's force held.  The
     slave must trace the task contour (default: the paper circle, r = 1 m about the
-    base, counter-clockwise like its velocity field) at ``contour.pace`` in the
-    chosen world.  The target system starts aligned with the master and the slave
-    on the master (docs/model.md 5a), so no controller starts with a transient.
+    base, counter-clockwise) at ``contour.pace`` (0.25 m/s) in the chosen world.
+    ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a normal
+    offset within 2 cm); the target system starts aligned with the master.
 
     ## Action space
     ``Box(-1, 1, (2,), float32)``: the hand force ``F_H = max_hand_force * a`` [N]
-    (default 10 N) on the master, in the base frame. A NaN or infinite action raises
+    (default 10 N) on the master, in the base frame.  A NaN or infinite action raises
     ``ValueError``; an action outside the box is clipped and counted
     (``info["clipped_actions"]``).
 
     ## Observation space
-    ``Box(-inf, inf, (22,), float32)``:
+    ``Box(-1, 1, (17,), float32)``, every entry squashed (tanh) or bounded:
 
-    | index | component | unit | scale |
-    |---|---|---|---|
-    | 0-1 | master end-effector position xm | m | 1 m |
-    | 2-3 | master velocity xm' | m/s | 1 m/s |
-    | 4-5 | slave end-effector position xs | m | 1 m |
-    | 6-7 | slave velocity xs' | m/s | 1 m/s |
-    | 8-9 | target system position xi_d (master part) | m | 1 m |
-    | 10-11 | target system velocity xi_d' | m/s | 1 m/s |
-    | 12 | slave's signed distance to the contour (+ outside) | m | reward.contour_error_scale (0.05 m) |
-    | 13-14 | unit tangent of the contour at the slave, along the task direction | 1 | 1 |
-    | 15-16 | cos, sin of the slave's polar angle about the contour centre | 1 | 1 |
-    | 17 | progress along the contour since reset | laps | 1 |
-    | 18-19 | F_E as the controller knows it: measured (MIF, SP-SD+), the observer's estimate -Fhat_3:4 (UMIF) | N | 10 N |
-    | 20-21 | previous action | 1 | 1 |
+    | index | component | scale |
+    |---|---|---|
+    | 0 | slave's signed distance to the contour (+ outside) | tanh(d / 0.05 m) |
+    | 1-2 | unit tangent of the contour at the slave, along the task direction | 1 |
+    | 3-4 | cos, sin of the slave's polar angle about the contour centre | 1 |
+    | 5-6 | slave velocity along the tangent and the outward normal | tanh(v / (2 pace)) |
+    | 7-8 | coordination error xs - xm | tanh(e / 0.01 m) |
+    | 9-10 | tracking error xi_d - xm (the target system ahead of the master) | tanh(e / 0.01 m) |
+    | 11-12 | F_E as the controller knows it: measured (MIF, SP-SD+), estimated (UMIF) | tanh(F / 10 N) |
+    | 13 | lead over the pace: (arc along the task direction - pace t) | tanh(lead / (pace 1 s)) |
+    | 14 | time left of the episode | 1 - t / episode_length |
+    | 15-16 | previous action | 1 |
 
     ## Reward
-    ``sum_k reward[k] * term_k`` with the terms in ``info["reward_terms"]``:
+    ``sum_k reward[k] * term_k``, the terms in ``info["reward_terms"]``, every cost
+    term in [-1, 0] (docs/envs/rewards.md):
 
-    - ``progress``: arc length gained along the task direction over the step, over
-      ``pace * dt_agent``, clipped to [-1, 1] (weight 1);
-    - ``contour_error``: ``-|d| / contour_error_scale``, d the slave's distance (weight 1);
-    - ``effort``: ``-|a|^2 / 2`` (weight 0.05);
-    - ``coordination``: ``-max |e12| / coordination_scale`` over the step's ticks (weight 0.1);
-    - ``failure``: -1 on a terminating failure (weight 20).
+    - ``progress``: the change over the step of the potential ``Phi(s) = clip(s, -G, G)
+      / (pace dt_agent)``, s the arc along the task direction, G the arc of the pace
+      over the episode (1 per step at the pace; weight 0.5);
+    - ``speed``: ``-min(((v - pace) / pace)^2, 1)``, v the step's arc over dt_agent
+      (weight 5: with progress, the best speed is 1 + 0.5 / (2 * 5) = 1.05 times the pace);
+    - ``contour_error``: ``-min(|d| / 0.01 m, 1)`` (weight 1);
+    - ``effort``: ``-|a|^2 / 2`` (weight 0.1);
+    - ``coordination``: ``-min(max |xs - xm| / 0.005 m, 1)`` over the step's ticks (weight 0.2);
+    - ``alive``: 1 a step, weighted by the sum of the cost weights (5 + 1 + 0.1 + 0.2 =
+      6.3), so that no step's reward is negative but by going backwards;
+    - ``failure`` (a terminating failure): ``-(Phi(G) - Phi(s))``, the progress still to
+      earn; with the ``alive`` of every step left forfeited, pushing out of the task is
+      worse than any way of staying in it.
 
     ## Episode end
-    Terminated, with ``info["termination_reason"]``: ``workspace_boundary`` (an arm
-    near its singularity), ``non_finite``, ``runaway``, ``target_unreachable``
-    (SP-SD+), ``contact_force_limit`` (|F_E| above ``termination.max_contact_force``,
-    50 N), ``left_contour`` (distance above ``termination.max_contour_error``,
-    0.5 m). Truncated at ``episode_length`` (20 s, 1000 steps), reason ``time_limit``;
-    the environment owns its time limit (no TimeLimit wrapper in the registration).
+    Terminated, with ``info["termination_reason"]``: ``workspace_boundary``,
+    ``non_finite``, ``runaway``, ``target_unreachable`` (SP-SD+),
+    ``contact_force_limit`` (|F_E| > 50 N), ``left_contour`` (|d| > 0.5 m).
+    Truncated at ``episode_length`` (30 s, 1500 steps: 1.19 laps of the paper circle at
+    the pace), reason ``time_limit``; no TimeLimit wrapper in the registration.
 
     ## Info
     ``t``, ``metrics`` (arc length, laps, contour error max and RMS, tracking and
     coordination error max, passivity integral and its minimum, peak joint torques,
-    peak contact force, score), ``F_H``, ``F_E``, ``controller_signals`` (UMIF ``Fhat_1..4``, SP-SD+ ``limited``), ``world`` (pymunk
-    scenes: proxy, contact force, penetration), ``reward_terms``, ``reward_weights``.
+    peak contact force, score = the return so far), ``F_H``, ``F_E``,
+    ``controller_signals``, ``world`` (pymunk scenes), ``reward_terms``,
+    ``reward_weights``.
 
     ## Version history
-    - v1: ``reset(seed=...)`` draws the start (a phase anywhere on the contour, a
-      normal offset within 2 cm); no registered TimeLimit (the episode ends at
-      ``episode_length``); a step after any end raises until ``reset``.
+    - v2: the redesigned task: potential-based progress and a speed term about the
+      pace, a failure that never pays, 30 s episodes, bounded observations of
+      differences (no duplicated positions, no unbounded counter), every cost term in
+      [-1, 0].  ContourFollowingAssisted-v2's field only pulls onto the contour (a
+      virtual fixture; v1's full field solved the task with the zero action);
+      ContourFollowingPaper-v1 is this task in the paper's setting (v0: the first's).
+    - v1: the start drawn from the seed; no registered TimeLimit (still registered).
     - v0: first release (a fixed start), still registered.
 
     The full page: docs/envs/.
@@ -79,12 +89,14 @@ class ContourFollowingEnv(TeleopEnv):
     def default_config(cls) -> dict:
         config = base_config()
         config["reward"] = {
-            "progress": 1.0,
+            "progress": 0.5,
+            "alive": None,  # null: the sum of the cost weights (6.3 operator, 8.35 assist)
+            "speed": 5.0,
             "contour_error": 1.0,
-            "effort": 0.05,
-            "coordination": 0.1,
-            "failure": 20.0,
-            "contour_error_scale": 0.05,
-            "coordination_scale": 0.01,
+            "effort": 0.1,
+            "coordination": 0.2,
+            "failure": 1.0,
+            "contour_error_scale": 0.01,  # [m]
+            "coordination_scale": 0.005,  # [m]
         }
         return config

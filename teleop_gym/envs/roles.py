@@ -1,19 +1,20 @@
 """The agent's role in the loop: what its action is, how it reaches the plant, what
-it sees beyond the task, and the reward terms of its own.
+it sees beyond the task, the intent the task is scored on, and its own reward terms.
 
 - :class:`OperatorRole`: the agent is the operator; its action is the hand force.
-- :class:`AssistantRole`: the agent is an assistant to a scripted operator (shared
-  autonomy); its action blends the velocity field and adds a force to the target
-  system's input, the two levers an assistant has over an admittance teleoperator.
+- :class:`AssistantRole`: the agent assists a scripted human (shared autonomy); its
+  levers are the velocity field's two parts (the pull onto the contour and the drive
+  along it) and a force on the target system's input, each rate-limited.
+
+Every role term lies in [-1, 0] (docs/envs/rewards.md).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from teleop_gym.envs.task import FORCE_SCALE
 from teleop_gym.plant import H_LIMIT, hand_force
-
-FORCE_SCALE = 10.0  # [N] observation scale of forces
 
 
 class Role:
@@ -25,7 +26,14 @@ class Role:
         self.config = config
 
     def reset(self, env) -> None:
-        pass
+        """Before the simulator's reset: the role's levers as the episode starts."""
+
+    def start(self, env) -> None:
+        """After the simulator's reset (the operator drawn, the arms placed)."""
+
+    def intent(self, env) -> tuple[float, float]:
+        """(direction, pace) the task is scored on: the task's own."""
+        return float(env.task.direction), float(env.task.pace)
 
     def apply(self, action: np.ndarray, env) -> None:
         raise NotImplementedError
@@ -54,30 +62,75 @@ class OperatorRole(Role):
         terms = dict(task_terms)
         return {
             "progress": terms.pop("progress"),
+            "speed": terms.pop("speed"),
             "contour_error": terms.pop("contour_error"),
             "effort": -0.5 * float(action @ action),
             **terms,
         }
 
 
-class AssistantRole(Role):
-    """The operator of ``config["operator"]`` holds the master; the agent's action is
-    ``(gamma lever, target force)``."""
+def _limited(current: float, command: float, step: float) -> float:
+    return current + min(max(command - current, -step), step)
 
-    action_size = 3
+
+class AssistantRole(Role):
+    """The operator of ``config["operator"]`` (a human with a preset drawn per episode
+    from ``human_presets``) holds the master; the agent's action is
+    ``(normal gain, tangential gain, target force x, y)``, each lever rate-limited."""
+
+    action_size = 4
+
+    def __init__(self, config: dict):
+        super().__init__(config)
+        rates = config["assist_rates"]
+        self.gain_step = rates["gain"] * config["dt_agent"]  # per step
+        self.force_step = rates["force"] * config["dt_agent"]  # [N] per step
 
     def reset(self, env) -> None:
-        # the simulator reset the operator with the episode's generator
-        self.gamma = float(self.config["velocity_field"]["gamma"])
-        self.target_force = np.zeros(2)
+        self.levers = np.zeros(4)  # normal, tangential, u_x, u_y [N]: no assist at the start
+        self.change = np.zeros(4)
         self.hand_force = np.zeros(2)
+        self._apply_levers(env)
+
+    def start(self, env) -> None:
+        self.field = env.sim.field_velocity(env.sim.target_position())
+
+    def intent(self, env) -> tuple[float, float]:
+        """The human's own (direction, pace); an operator without one: the task's."""
+        operator = env.sim.operator
+        direction = getattr(operator, "direction", None)
+        pace = getattr(operator, "pace", None)
+        if direction is None or pace is None:
+            return super().intent(env)
+        return float(direction), float(pace)
+
+    def intended_velocity(self, env, tangent) -> np.ndarray:
+        """What the human means the slave to do now: along the contour at its pace in
+        its direction, or stand still while it pauses."""
+        operator = env.sim.operator
+        if env.sim.t < getattr(operator, "pause_until", -1.0):
+            return np.zeros(2)
+        direction, pace = self.intent(env)
+        return pace * direction * env.task.direction * np.asarray(tangent)
+
+    def _apply_levers(self, env) -> None:
+        sim = env.sim
+        sim.set_field_gains(self.levers[0], self.levers[1])  # + along the task's direction
+        sim.set_target_force(self.levers[2:4])
 
     def apply(self, action, env) -> None:
         sim = env.sim
-        self.gamma = 0.5 * (float(action[0]) + 1.0)
-        self.target_force = self.config["max_correction_force"] * action[1:3]
-        sim.set_gamma(self.gamma)
-        sim.set_target_force(self.target_force)
+        command = (
+            0.5 * (float(action[0]) + 1.0),
+            float(action[1]),
+            self.config["max_correction_force"] * float(action[2]),
+            self.config["max_correction_force"] * float(action[3]),
+        )
+        steps = (self.gain_step, self.gain_step, self.force_step, self.force_step)
+        before = self.levers.copy()
+        self.levers = np.array([_limited(c, m, s) for c, m, s in zip(before, command, steps)])
+        self.change = (self.levers - before) / np.array(steps)  # each in [-1, 1]
+        self._apply_levers(env)
         operator = sim.operator
         limit = self.config["max_hand_force"]
         if operator.static:  # an open-loop force acts continuously, as in a reproduction
@@ -102,26 +155,44 @@ class AssistantRole(Role):
         self.hand_force = force
 
     def observation_names(self) -> list[str]:
-        return ["FH_x", "FH_y", "action_gamma", "action_u_x", "action_u_y"]
+        return ["FH_x", "FH_y", "lever_normal", "lever_tangential", "lever_u_x", "lever_u_y"]
 
     def observation(self, env, row) -> list:
         hand, _ = env.sim.observed_forces(row)
-        return [hand / FORCE_SCALE, env.previous_action]
+        levers = self.levers / np.array([1.0, 1.0, *[self.config["max_correction_force"]] * 2])
+        return [np.tanh(hand / FORCE_SCALE), levers]
 
     def terms(self, env, action, task_terms) -> dict:
         limit = self.config["max_hand_force"]
+        sim, rows = env.sim, env.step_rows
         if self.hand_force is not None:
-            effort = (float(np.linalg.norm(self.hand_force)) / limit) ** 2
+            effort = float(self.hand_force @ self.hand_force) / limit**2
         else:  # the mean over the step's ticks of the hand force the plant received
-            rows = env.step_rows
-            hand = rows[:, env.sim.signal_index("FH")] if len(rows) else np.zeros((1, 2))
-            effort = float(np.mean(np.sum(hand**2, axis=1))) / limit**2
-        correction = self.target_force / self.config["max_correction_force"]
+            hand = rows[:, env.hand_columns] if len(rows) else np.zeros((1, 2))
+            effort = float(np.mean(np.einsum("ij,ij->i", hand, hand))) / limit**2
+        # disagreement: the slave's motion against what the human means it to do
+        distance, tangent, _ = env.last_features
+        _, pace = self.intent(env)
+        velocity = env.last_row[env.slave_velocity_columns]
+        miss = float(np.linalg.norm(velocity - self.intended_velocity(env, tangent))) / pace
+        # the levers' transient: the change of the field's velocity at the target
+        field = env.sim.field_velocity(env.last_row[env.target_columns])
+        jolt = float(np.linalg.norm(field - self.field)) / (0.1 * env.task.pace)
+        self.field = field
         return {
             **task_terms,
-            "human_effort": -effort,
-            "assist_effort": -0.5 * (self.gamma**2 + float(correction @ correction)),
+            "human_effort": -min(effort, 1.0),
+            "disagreement": -min(miss, 2.0) / 2.0,
+            "lever_rate": -float(np.mean(self.change**2)),
+            "field_jolt": -min(jolt, 1.0),
         }
 
     def info(self) -> dict:
-        return {"gamma": self.gamma, "target_force": self.target_force.copy()}
+        return {
+            "levers": {
+                "normal": float(self.levers[0]),
+                "tangential": float(self.levers[1]),
+                "target_force": self.levers[2:4].copy(),
+            },
+            "gamma": float(self.levers[0] != 0.0 or self.levers[1] != 0.0),
+        }

@@ -1,9 +1,28 @@
-"""The contour-following task of an episode: features, progress, terms, ends, metrics.
+"""The contour-following task of an episode (ids -v2 and AssistedIntent-v0).
 
 The geometry (contour, direction, pace, closest points) is
-:class:`teleop_gym.task.ContourTask`; this adds what an episode needs: the
-reward terms every role shares, the termination checks and the running metrics,
-all read from the ticks' log through the simulator's named columns.
+:class:`teleop_gym.task.ContourTask`; this adds what an episode needs, read from the
+ticks' log through the simulator's named columns (docs/envs/rewards.md):
+
+- **progress** is potential-based: the difference over the step of
+  ``Phi(s) = clip(s, -G, G) / (pace dt_agent)``, with ``s`` the arc travelled along
+  the intended direction since reset and ``G = pace * episode_length``, the arc the
+  pace covers in an episode (one step at the pace earns 1).  Its sum is the net arc,
+  so going back and forth earns nothing, and nothing is earned past ``G``;
+- **speed** tracks the pace: ``-min(((v - pace) / pace)^2, 1)``, ``v`` the step's
+  arc over ``dt_agent``; with weights w_p, w_s the best speed is
+  ``pace (1 + w_p / (2 w_s))`` (1.05 pace for the defaults 0.5, 5);
+- **contour_error** ``-min(|d| / contour_error_scale, 1)`` and **coordination**
+  ``-min(max |xs - xm| / coordination_scale, 1)``: every cost term lies in [-1, 0];
+- **alive**: 1 a step, weighted by the sum of the cost terms' weights (by default),
+  so that a step's reward is never negative but by going backwards: ending the
+  episode forfeits every step left, however poor;
+- **failure** (a terminating failure only) costs the progress still to earn,
+  ``Phi(G) - Phi(s)`` (at least its weighted worth): with ``alive``, quitting never
+  beats staying.
+
+The intent (direction and pace) is the task's for an operator agent and the human's
+for an assistant (the role says which).
 """
 
 from __future__ import annotations
@@ -14,20 +33,60 @@ import numpy as np
 
 from teleop_gym.sim import Simulation
 
+FORCE_SCALE = 10.0  # [N] observation scale of forces
+DISTANCE_SCALE = 0.05  # [m] observation scale of the contour distance
+ERROR_SCALE = 0.01  # [m] observation scale of the coordination and tracking errors
+SCHEDULE_SCALE = 1.0  # [s] observation scale of the lead over the pace, in seconds at the pace
+COST_TERMS = ("speed", "contour_error", "coordination")  # the task's terms in [-1, 0]
+
+
+def _squash(x, scale):
+    return np.tanh(np.asarray(x, dtype=np.float64) / scale)
+
 
 class EpisodeTask:
-    """Trace the contour at the pace, in the world, within the termination limits."""
+    """Trace the contour at the intended pace, in the world, within the limits."""
+
+    observation_names = (
+        "contour_distance",
+        "tangent_x",
+        "tangent_y",
+        "phase_cos",
+        "phase_sin",
+        "slave_speed_tangential",
+        "slave_speed_normal",
+        "coordination_error_x",
+        "coordination_error_y",
+        "tracking_error_x",
+        "tracking_error_y",
+        "FE_x",
+        "FE_y",
+        "schedule",
+        "time_left",
+    )
 
     def __init__(self, sim: Simulation, config: dict):
         self.sim, self.config = sim, config
-        self.contour = sim.task  # the geometry
-        self.pace_step = sim.task.pace * config["dt_agent"]  # [m] arc at the pace per step
+        self.contour = sim.task  # the geometry (its direction and pace are the task's)
+        self.dt = config["dt_agent"]
+        self.max_steps = int(round(config["episode_length"] / self.dt))
         self.perimeter = sim.task.perimeter()
-        self.index = {k: sim.signal_index(k) for k in ("xs", "e11", "e12", "FE", "tau_m", "tau_s")}
-        self.passivity = sim.column["P"]
+        c = sim.column
+        self.cols = {
+            k: [c[f"{k}_x"], c[f"{k}_y"]] for k in ("xm", "xs", "xs_dot", "xid", "e12", "FE")
+        }
+        self.cols_e11 = [c["e11_x"], c["e11_y"]]
+        self.cols_tau = [c["tau_m1"], c["tau_m2"], c["tau_s1"], c["tau_s2"]]
+        self.passivity = c["P"]
 
-    def reset(self) -> None:
+    def reset(self, direction: float, pace: float) -> None:
+        """A new episode with the intent ``direction`` (+1 counter-clockwise), ``pace``."""
         self.position = self.sim.slave_position()
+        self.direction, self.pace = float(direction), float(pace)
+        self.pace_step = self.pace * self.dt  # [m] the arc of one step at the pace
+        self.goal = self.pace * self.config["episode_length"]  # G [m]
+        self.arc = 0.0  # s [m] along the intent
+        self.nominal_arc = 0.0  # [m] along the task's direction (what the motion shows)
         self.metrics = {
             "arc_length_m": 0.0,
             "progress_laps": 0.0,
@@ -43,27 +102,41 @@ class EpisodeTask:
             "score": 0.0,
         }
 
-    def features(self, row) -> tuple[float, np.ndarray, float]:
-        """(signed distance [m], unit tangent, phase [rad]) of the slave at a log row."""
-        return self.contour.features(row[self.index["xs"]])
+    def set_intent(self, direction: float, pace: float) -> None:
+        """The intent in force from now on (a human may reverse or change pace)."""
+        self.direction, self.pace = float(direction), float(pace)
+        self.pace_step = self.pace * self.dt
 
-    def advance(self, rows: np.ndarray, last: np.ndarray, features) -> float:
-        """Update the metrics with a step's ticks; returns the arc gained [m]."""
-        distance = features[0]
-        self._update_metrics(rows, distance)
-        new_position = last[self.index["xs"]].copy()
-        arc = self.contour.arc_progress(self.position, new_position)
-        self.position = new_position
-        self.metrics["arc_length_m"] += arc
-        self.metrics["progress_laps"] = self.metrics["arc_length_m"] / self.perimeter
-        return arc
+    def potential(self, arc: float) -> float:
+        return min(max(arc, -self.goal), self.goal) / self.pace_step
+
+    def features(self, row) -> tuple[float, np.ndarray, float]:
+        """(signed distance [m], unit tangent along the task's direction, phase [rad])."""
+        return self.contour.features(row[self.cols["xs"]])
+
+    def advance(self, rows: np.ndarray, last: np.ndarray, features) -> tuple[float, float]:
+        """Update the metrics with a step's ticks; returns (arc gained along the intent
+        [m], the potential's change)."""
+        self._update_metrics(rows, features[0])
+        new_position = last[self.cols["xs"]]
+        nominal = self.contour.arc_progress(self.position, new_position)
+        self.position = new_position.copy()
+        self.nominal_arc += nominal
+        arc = nominal * self.direction * self.contour.direction
+        before = self.potential(self.arc)
+        self.arc += arc
+        m = self.metrics
+        m["arc_length_m"] = self.arc
+        m["progress_laps"] = self.arc / self.perimeter
+        return arc, self.potential(self.arc) - before
 
     def termination(self, rows, distance) -> str | None:
         if self.sim.status != 0:
             return self.sim.reason
         limits = self.config["termination"]
-        contact = np.linalg.norm(rows[:, self.index["FE"]], axis=1).max() if len(rows) else 0.0
-        if not (np.isfinite(contact) and np.isfinite(distance)):
+        fe = rows[:, self.cols["FE"]]
+        contact = math.sqrt(float(np.max(np.einsum("ij,ij->i", fe, fe)))) if len(rows) else 0.0
+        if not (math.isfinite(contact) and math.isfinite(distance)):
             return "non_finite"
         if contact > limits["max_contact_force"]:
             return "contact_force_limit"
@@ -71,42 +144,87 @@ class EpisodeTask:
             return "left_contour"
         return None
 
-    def terms(self, arc, distance, rows, terminated) -> dict:
-        """The terms every role shares: progress at the pace, contour error,
-        coordination error over the step's ticks, failure."""
+    def terms(self, arc_and_gain, distance, rows, terminated) -> dict:
+        """The terms every role shares (the failure term is set by :meth:`failure`)."""
+        arc, gain = arc_and_gain
         r = self.config["reward"]
-        e12 = rows[:, self.index["e12"]]
-        coordination = float(np.linalg.norm(e12, axis=1).max()) if len(rows) else 0.0
+        e12 = rows[:, self.cols["e12"]]
+        coordination = (
+            math.sqrt(float(np.max(np.einsum("ij,ij->i", e12, e12)))) if len(rows) else 0.0
+        )
+        speed = arc / self.dt
         return {
-            "progress": float(np.clip(arc / self.pace_step, -1.0, 1.0)),
-            "contour_error": -abs(distance) / r["contour_error_scale"],
-            "coordination": -coordination / r["coordination_scale"],
-            "failure": -1.0 if terminated else 0.0,
+            "progress": gain,
+            "alive": 1.0,
+            "speed": -min(((speed - self.pace) / self.pace) ** 2, 1.0),
+            "contour_error": -min(abs(distance) / r["contour_error_scale"], 1.0),
+            "coordination": -min(coordination / r["coordination_scale"], 1.0),
+            "failure": 0.0,
         }
 
+    def failure(self, terms: dict, weights: dict, steps_done: int) -> float:
+        """The failure term: the progress still to earn (the potential left to ``G``).
+        The steps left would each have earned ``alive`` (at least the sum of the cost
+        weights) on top, so quitting forfeits more than any way of staying could lose."""
+        return -(self.potential(self.goal) - self.potential(self.arc))
+
+    @staticmethod
+    def resolve_weights(weights: dict) -> dict:
+        """The reward weights with ``alive`` resolved: null gives the sum of the cost
+        terms' weights, so that no step's reward but by progress is negative."""
+        resolved = dict(weights)
+        if resolved.get("alive") is None:
+            resolved["alive"] = sum(
+                v
+                for k, v in weights.items()
+                if not k.endswith("_scale") and k not in ("progress", "alive", "failure")
+            )
+        return resolved
+
+    def observation(self, row, features, t: float) -> np.ndarray:
+        """The task part of every id's observation (15 entries, each in [-1, 1])."""
+        distance, tangent, phase = features
+        sim, cols = self.sim, self.cols
+        outward = np.array([tangent[1], -tangent[0]]) * self.contour.direction
+        velocity = row[cols["xs_dot"]]
+        xm = row[cols["xm"]]
+        e12 = row[cols["xs"]] - xm
+        e11 = row[cols["xid"]] - xm
+        _, fe = sim.observed_forces(row)
+        pace = self.contour.pace  # the task's (an assistant does not know the human's)
+        lead = (self.nominal_arc - pace * t) / (pace * SCHEDULE_SCALE)
+        out = np.empty(15)
+        out[0] = math.tanh(distance / DISTANCE_SCALE)
+        out[1:3] = tangent
+        out[3], out[4] = math.cos(phase), math.sin(phase)
+        out[5] = math.tanh(float(velocity @ tangent) / (2.0 * pace))
+        out[6] = math.tanh(float(velocity @ outward) / (2.0 * pace))
+        out[7:9] = _squash(e12, ERROR_SCALE)
+        out[9:11] = _squash(e11, ERROR_SCALE)
+        out[11:13] = _squash(fe, FORCE_SCALE)
+        out[13] = math.tanh(lead)
+        out[14] = max(0.0, 1.0 - t / self.config["episode_length"])
+        return out
+
     def _update_metrics(self, rows, distance: float) -> None:
-        m, i = self.metrics, self.index
+        m, c = self.metrics, self.cols
         m["contour_error_max_m"] = max(m["contour_error_max_m"], abs(distance))
         m["contour_error_sq_sum"] += distance**2
         if not len(rows):
             return
-        m["tracking_error_max_m"] = max(
-            m["tracking_error_max_m"], float(np.linalg.norm(rows[:, i["e11"]], axis=1).max())
-        )
-        m["coordination_error_max_m"] = max(
-            m["coordination_error_max_m"], float(np.linalg.norm(rows[:, i["e12"]], axis=1).max())
-        )
+
+        def peak(cols):
+            v = rows[:, cols]
+            return math.sqrt(float(np.max(np.einsum("ij,ij->i", v, v))))
+
+        m["tracking_error_max_m"] = max(m["tracking_error_max_m"], peak(self.cols_e11))
+        m["coordination_error_max_m"] = max(m["coordination_error_max_m"], peak(c["e12"]))
         m["passivity"] = float(rows[-1, self.passivity])
         m["passivity_min"] = min(m["passivity_min"], float(rows[:, self.passivity].min()))
-        m["peak_tau_master_Nm"] = np.maximum(
-            m["peak_tau_master_Nm"], np.abs(rows[:, i["tau_m"]]).max(0)
-        )
-        m["peak_tau_slave_Nm"] = np.maximum(
-            m["peak_tau_slave_Nm"], np.abs(rows[:, i["tau_s"]]).max(0)
-        )
-        m["peak_contact_force_N"] = max(
-            m["peak_contact_force_N"], float(np.linalg.norm(rows[:, i["FE"]], axis=1).max())
-        )
+        tau = np.abs(rows[:, self.cols_tau]).max(0)
+        m["peak_tau_master_Nm"] = np.maximum(m["peak_tau_master_Nm"], tau[0:2])
+        m["peak_tau_slave_Nm"] = np.maximum(m["peak_tau_slave_Nm"], tau[2:4])
+        m["peak_contact_force_N"] = max(m["peak_contact_force_N"], peak(c["FE"]))
 
     def metrics_view(self, steps: int) -> dict:
         m = dict(self.metrics)

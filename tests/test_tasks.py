@@ -1,0 +1,173 @@
+"""The redesigned tasks (docs/envs/rewards.md): quitting never pays, a ratchet earns
+nothing, the assist's levers reach the plant smoothly, the observations are bounded."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym
+from teleop_gym.evaluation import make_policy
+
+SHORT = {"episode_length": 6.0}  # 300 steps
+OPERATOR_IDS = [i for i in teleop_gym.ENV_IDS if "Assisted" not in i or "Following" in i]
+ASSIST_IDS = [i for i in teleop_gym.ENV_IDS if i not in OPERATOR_IDS]
+
+
+def episode_return(env, policy, seed=0):
+    obs, _ = env.reset(seed=seed)
+    total = 0.0
+    while True:
+        action = policy(env.unwrapped, obs)
+        obs, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        if terminated or truncated:
+            return total, info
+
+
+def push_out(env, obs):
+    """Straight away from the contour's centre, as hard as the action allows."""
+    xs = env.sim.slave_position() - env.task.contour.vector[0:2]
+    outward = xs / np.linalg.norm(xs)
+    if env.action_space.shape[0] == 2:
+        return outward.astype(np.float32)
+    return np.array([-1.0, 0.0, *outward], np.float32)  # assist: no field, a force out
+
+
+def test_the_ids_split_into_operators_and_assists():
+    assert "TeleopGym/AssistedIntent-v0" in ASSIST_IDS
+    assert "TeleopGym/ContourFollowingAssisted-v2" in OPERATOR_IDS
+    assert len(OPERATOR_IDS) + len(ASSIST_IDS) == len(teleop_gym.ENV_IDS)
+
+
+@pytest.mark.parametrize("env_id", teleop_gym.ENV_IDS)
+def test_quitting_scores_below_following(env_id):
+    config = dict(SHORT)
+    if env_id in ASSIST_IDS:
+        config["max_correction_force"] = 60.0  # strong enough to tear the human off
+        follow = make_policy("no_assist", gym.make(env_id).unwrapped)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = gym.make(env_id, config=config)
+        if env_id in OPERATOR_IDS:
+            follow = make_policy("human:expert", env.unwrapped)
+        quit_return, quit_info = episode_return(env, push_out)
+        follow_return, follow_info = episode_return(
+            env, lambda e, o: follow.predict(o, deterministic=True)[0]
+        )
+    assert follow_info["termination_reason"] == "time_limit"
+    assert quit_return < follow_return
+    if quit_info["termination_reason"] != "time_limit":  # it quit: it lost what was left
+        assert quit_info["reward_terms"]["failure"] < 0
+    weights = env.unwrapped.reward_weights
+    costs = sum(
+        v
+        for k, v in weights.items()
+        if k not in ("progress", "alive", "failure") and not k.endswith("_scale")
+    )
+    assert weights["alive"] == pytest.approx(costs)  # no step but backwards is negative
+
+
+def test_a_ratchet_earns_less_progress_than_honest_following():
+    env = gym.make("TeleopGym/ContourFollowing-v2").unwrapped
+    env.reset(seed=0)
+    task = env.episode_task
+    radius, pace, dt = 1.0, env.task.pace, env.config["dt_agent"]
+    step = pace * dt / radius  # [rad] of one step at the pace
+    column = env.sim.column
+
+    def progress(phases):
+        task.reset(env.task.direction, pace)
+        task.position = np.array([np.cos(phases[0]), np.sin(phases[0])]) * radius
+        gained, speed = 0.0, 0.0
+        for phase in phases[1:]:
+            row = np.zeros(env.sim.log_width)
+            row[[column["xs_x"], column["xs_y"]]] = np.array([np.cos(phase), np.sin(phase)])
+            terms = task.terms(
+                task.advance(row[None][:0], row, (0.0, None, 0.0)), 0.0, row[None], False
+            )
+            gained += terms["progress"]
+            speed += terms["speed"]
+        return gained, speed
+
+    honest = np.arange(41) * step
+    ratchet = [0.0]
+    while len(ratchet) < 41:  # three steps forward at the pace, one back at three times it
+        for delta in (step, step, step, -3 * step):
+            ratchet.append(ratchet[-1] + delta)
+    honest_gain, honest_speed = progress(honest)
+    ratchet_gain, ratchet_speed = progress(np.array(ratchet[:41]))
+    assert honest_gain == pytest.approx(40.0, rel=1e-3)  # one per step at the pace
+    assert abs(ratchet_gain) < 1.0  # back and forth nets nothing
+    assert ratchet_speed < honest_speed - 5  # and the speed term sees the back steps
+
+
+# measured over 4 seeds with a 2 cm start offset: MIF <= 10.2 N m, SP-SD+ <= 3.8 N m
+# after the switch, where AssistedContour-v1's gamma step gave 203-246 N m (MIF)
+LEVER_TORQUE_BOUND = 15.0  # [N m], docs/envs/rewards.md
+
+
+@pytest.mark.parametrize("controller", ["mif", "spsd"])
+def test_switching_the_assist_on_causes_no_torque_spike(controller):
+    env = gym.make(
+        "TeleopGym/AssistedContour-v2",
+        config={"controller": controller, "randomize": {"offset": 0.02}},
+    ).unwrapped
+    tau = env.sim.signal_index("tau_m")
+    for seed in range(2):
+        env.reset(seed=seed)
+        peak = 0.0
+        for k in range(40):
+            env.step(np.array([-1, 0, 0, 0] if k < 10 else [1, 1, 0, 0], np.float32))
+            if k >= 10:
+                peak = max(peak, float(np.abs(env.step_rows[:, tau]).max()))
+        assert env.role.levers[0] == 1.0  # the levers got there, in 25 steps
+        assert peak < LEVER_TORQUE_BOUND, peak
+
+
+def test_the_levers_move_at_their_rate():
+    env = gym.make("TeleopGym/AssistedContour-v2").unwrapped
+    env.reset(seed=0)
+    env.step(np.array([1, 1, 1, 1], np.float32))
+    rates, dt = env.config["assist_rates"], env.config["dt_agent"]
+    expected = [rates["gain"] * dt, rates["gain"] * dt, rates["force"] * dt, rates["force"] * dt]
+    np.testing.assert_allclose(env.role.levers, expected)
+    for _ in range(30):
+        *_, info = env.step(np.array([1, 1, 1, 1], np.float32))
+    assert info["levers"]["normal"] == info["levers"]["tangential"] == 1.0
+    np.testing.assert_allclose(info["levers"]["target_force"], [5.0, 5.0])
+
+
+@pytest.mark.parametrize("env_id", teleop_gym.ENV_IDS)
+def test_observations_are_bounded_and_an_episode_holds_a_lap(env_id):
+    env = gym.make(env_id)
+    assert np.all(env.observation_space.low == -1) and np.all(env.observation_space.high == 1)
+    u = env.unwrapped
+    lap_time = u.episode_task.perimeter / u.task.pace
+    assert u.config["episode_length"] >= lap_time
+    obs, _ = env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        obs, *_, terminated, truncated, info = env.step(rng.uniform(-1, 1, env.action_space.shape))
+        assert env.observation_space.contains(obs)
+        if terminated or truncated:
+            break
+
+
+def test_the_assist_does_not_see_the_humans_intent():
+    """Episodes that differ only in the human's hidden direction start with the same
+    observation; the direction shows only in what follows (the hand force, the motion)."""
+    observations = {}
+    for reverse in (0.0, 1.0):
+        env = gym.make(
+            "TeleopGym/AssistedIntent-v0",
+            config={"human_presets": ["expert"], "operator": {"human": {"reverse_start": reverse}}},
+        ).unwrapped
+        first, _ = env.reset(seed=5)
+        later = [env.step(np.zeros(4, np.float32))[0] for _ in range(25)][-1]
+        observations[env.sim.operator.direction] = (first, later)
+    assert set(observations) == {-1.0, 1.0}
+    (a_first, a_later), (b_first, b_later) = observations.values()
+    assert np.array_equal(a_first, b_first)
+    assert not np.allclose(a_later, b_later, atol=0.05)

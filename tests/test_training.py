@@ -1,0 +1,118 @@
+"""teleop-gym train / evaluate: checkpoints that survive a kill, --resume, evaluation
+with confidence intervals, and the package boundary (no torch on import, no top-level
+``agents`` package)."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tomllib
+
+from teleop_gym.config import ConfigError
+from teleop_gym.evaluation import mean_ci, t_quantile_975
+from teleop_gym.training import load_training_config
+
+ROOT = Path(__file__).resolve().parents[1]
+
+TINY = """
+algorithm: PPO
+env: {id: TeleopGym/ContourFollowing-v2, config: {episode_length: 1.0}}
+timesteps: 4096
+seeds: [3]
+hyperparameters: {n_steps: 256, batch_size: 64, n_epochs: 2}
+eval: {every: 1024, episodes: 1, seed: 7}
+checkpoint_every: 256
+"""
+
+
+def cli(*args, **kwargs):
+    return [sys.executable, "-m", "teleop_gym.cli", *args]
+
+
+@pytest.mark.slow
+def test_training_survives_a_kill_resumes_and_evaluates(tmp_path):
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY)
+    out = tmp_path / "run"
+    run = out / "seed_3"
+    process = subprocess.Popen(cli("train", str(config), "--out", str(out)), cwd=tmp_path)
+    deadline = time.time() + 600
+    steps = 0
+    while time.time() < deadline and process.poll() is None:
+        marker = run / "checkpoint.json"
+        if marker.exists():
+            steps = json.loads(marker.read_text())["timesteps"]
+            if steps >= 512:
+                break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert 512 <= steps < 4096, steps  # killed in the middle
+    assert not (run / "model.zip").exists()
+    resumed = subprocess.run(
+        cli("train", str(config), "--out", str(out), "--resume"),
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert resumed.returncode == 0, resumed.stderr
+    assert "resuming at" in resumed.stdout
+    card = json.loads((run / "card.json").read_text())
+    assert card["timesteps"] == 4096 and card["seed"] == 3
+    assert card["env_id"] == "TeleopGym/ContourFollowing-v2"
+    rows = [json.loads(line) for line in (run / "evaluations.jsonl").read_text().splitlines()]
+    assert rows and all("return_ci95" in r for r in rows)
+    evaluated = subprocess.run(
+        cli("evaluate", str(run / "model.zip"), "--episodes", "3", "--json"),
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert evaluated.returncode == 0, evaluated.stderr
+    summary = json.loads(evaluated.stdout)
+    assert summary["episodes"] == 3 and np.isfinite(summary["return_ci95"])
+
+
+def test_a_training_file_with_an_unknown_key_or_a_bad_value_is_refused(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(TINY + "learning_rte: 3\n")
+    with pytest.raises(ConfigError, match="learning_rte"):
+        load_training_config(path)
+    path.write_text(TINY.replace("algorithm: PPO", "algorithm: DQN"))
+    with pytest.raises(ConfigError, match="algorithm = 'DQN'"):
+        load_training_config(path)
+    path.write_text(TINY.replace("seeds: [3]", "seeds: []"))
+    with pytest.raises(ConfigError, match="seeds"):
+        load_training_config(path)
+    path.write_text(TINY.replace("ContourFollowing-v2", "ContourFollowing-v9"))
+    with pytest.raises(ConfigError, match="env.id"):
+        load_training_config(path)
+
+
+def test_every_shipped_training_file_loads():
+    files = sorted((ROOT / "configs" / "train").glob("*.yaml"))
+    assert files
+    for path in files:
+        config = load_training_config(path)
+        assert config["timesteps"] > 0
+
+
+def test_confidence_intervals_follow_students_t():
+    assert t_quantile_975(1) == pytest.approx(12.706)
+    assert t_quantile_975(49) == pytest.approx(2.0096, abs=2e-3)  # tables: 2.0096
+    assert t_quantile_975(1000) == pytest.approx(1.9623, abs=1e-3)
+    mean, half = mean_ci([1.0, 2.0, 3.0])
+    assert mean == 2.0 and half == pytest.approx(4.303 * 1.0 / np.sqrt(3), rel=1e-4)
+
+
+def test_agents_is_not_installed_as_a_top_level_package():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    packages = project["tool"]["setuptools"]["packages"]
+    assert all(p == "teleop_gym" or p.startswith("teleop_gym.") for p in packages)
