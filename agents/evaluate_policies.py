@@ -48,7 +48,7 @@ TASKS = {
 
 def paired(learned: list[dict], baseline: list[dict]) -> tuple[float, float]:
     """Mean and 95% CI half-width of learned - baseline return, paired by seed."""
-    return mean_ci(a["return"] - b["return"] for a, b in zip(learned, baseline))
+    return mean_ci(a["return"] - b["return"] for a, b in zip(learned, baseline, strict=True))
 
 
 def main() -> None:
@@ -90,7 +90,13 @@ def main() -> None:
         entry = {p: r["summary"] for p, r in rows.items()}
         if args.model:
             entry["learned_minus"] = {
-                p: dict(zip(("mean", "ci95"), paired(rows["learned"]["episodes"], r["episodes"])))
+                p: dict(
+                    zip(
+                        ("mean", "ci95"),
+                        paired(rows["learned"]["episodes"], r["episodes"]),
+                        strict=True,
+                    )
+                )
                 for p, r in rows.items()
                 if p != "learned"
             }

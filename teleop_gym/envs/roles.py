@@ -128,7 +128,9 @@ class AssistantRole(Role):
         )
         steps = (self.gain_step, self.gain_step, self.force_step, self.force_step)
         before = self.levers.copy()
-        self.levers = np.array([_limited(c, m, s) for c, m, s in zip(before, command, steps)])
+        self.levers = np.array(
+            [_limited(c, m, s) for c, m, s in zip(before, command, steps, strict=True)]
+        )
         self.change = (self.levers - before) / np.array(steps)  # each in [-1, 1]
         self._apply_levers(env)
         operator = sim.operator
@@ -164,7 +166,7 @@ class AssistantRole(Role):
 
     def terms(self, env, action, task_terms) -> dict:
         limit = self.config["max_hand_force"]
-        sim, rows = env.sim, env.step_rows
+        _sim, rows = env.sim, env.step_rows
         if self.hand_force is not None:
             effort = float(self.hand_force @ self.hand_force) / limit**2
         else:  # the mean over the step's ticks of the hand force the plant received
