@@ -39,8 +39,15 @@ TASKS = {
             "tremor": {"human_presets": ["tremor"]},
             "distracted": {"human_presets": ["distracted"]},
         },
-        "baselines": ["random", "zero", "no_assist", "full_assist", "best_constant"],
-        "held_out_baselines": ["no_assist", "full_assist", "best_constant"],
+        "baselines": [
+            "random",
+            "zero",
+            "no_assist",
+            "full_assist",
+            "best_constant",
+            "scripted_assist",
+        ],
+        "held_out_baselines": ["no_assist", "full_assist", "best_constant", "scripted_assist"],
         "levels": 3,
     },
 }

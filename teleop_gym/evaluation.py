@@ -7,7 +7,8 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
 - ``constant:a0,a1,...``: one action throughout;
 - ``human:PRESET`` (operator ids): the scripted human of that preset as the operator
   (:class:`teleop_gym.operators.drive.OperatorPolicy`);
-- ``no_assist`` / ``full_assist`` (assist ids): the levers off / the whole field on.
+- ``no_assist`` / ``full_assist`` (assist ids): the levers off / the whole field on;
+  ``scripted_assist``: the field's pull, and its drive following the slave's motion.
 
 Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
 same starts, humans and draws.  Torch is imported only to load a model.
@@ -68,6 +69,18 @@ class RandomPolicy:
         return self.rng.uniform(low, high).astype(np.float32), state
 
 
+class ScriptedAssist:
+    """A hand-written assist for the assist ids: the field's full pull onto the contour,
+    and its drive along the contour in the way and at the speed the slave already moves
+    (read from the observation's tangential velocity, index 5), so it follows the human
+    rather than leading it."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        speed = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # v_t / pace
+        drive = float(np.clip(speed, -1.0, 1.0)) if abs(speed) > 0.2 else 0.0
+        return np.array([1.0, drive, 0.0, 0.0], np.float32), state
+
+
 def make_policy(spec, env):
     """A policy for ``env`` from a spec string (module docstring), a path or a model."""
     if hasattr(spec, "predict"):
@@ -83,6 +96,10 @@ def make_policy(spec, env):
             raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
         off = np.array([-1.0, 0.0, 0.0, 0.0]) if spec == "no_assist" else np.array([1, 1, 0, 0])
         return ConstantPolicy(off)
+    if spec == "scripted_assist":
+        if size != 4:
+            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
+        return ScriptedAssist()
     if spec.startswith("constant:"):
         try:
             values = [float(v) for v in spec.split(":", 1)[1].split(",")]
@@ -103,7 +120,7 @@ def make_policy(spec, env):
         return load_model(spec)
     raise ConfigError(
         f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
-        "human:PRESET, no_assist or full_assist"
+        "human:PRESET, no_assist, full_assist or scripted_assist"
     )
 
 

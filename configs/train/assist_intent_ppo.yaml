@@ -17,7 +17,7 @@ hyperparameters:
   gamma: 0.99
   gae_lambda: 0.95
   ent_coef: 0.0
-  policy_kwargs: {net_arch: [128, 128]}
+  policy_kwargs: {net_arch: [128, 128], log_std_init: -1.0}
 eval: {every: 50000, episodes: 5, seed: 100000}
 checkpoint_every: 25000
 threads: 1

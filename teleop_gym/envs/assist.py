@@ -44,8 +44,8 @@ class AssistedContourEnv(TeleopEnv):
     ## Reward
     The task is the human's: ``progress`` and ``speed`` along the human's direction at
     its pace (docs/envs/rewards.md), ``contour_error``, ``coordination`` and
-    ``failure`` as ContourFollowing-v2 (weights 0.5, 5, 1, 0.2, 1), ``alive`` (1 a
-    step, weighted by the sum of the cost weights, 8.35), plus
+    ``failure`` as ContourFollowing-v2 (weights 0.5, 5, 2, 0.2, 1), ``alive`` (1 a
+    step, weighted by the sum of the cost weights, 9.35), plus
 
     - ``human_effort``: ``-min(mean |F_H|^2 / max_hand_force^2, 1)`` over the step's ticks (weight 0.5);
     - ``disagreement``: ``-min(|xs' - v_intent| / pace, 2) / 2``, v_intent the human's
@@ -82,16 +82,16 @@ class AssistedContourEnv(TeleopEnv):
         config["human_presets"] = list(HUMAN_PRESETS)
         config["reward"] = {
             "progress": 0.5,
-            "alive": None,  # null: the sum of the cost weights (6.3 operator, 8.35 assist)
+            "alive": None,  # null: the sum of the cost weights (9.35)
             "speed": 5.0,
-            "contour_error": 1.0,
+            "contour_error": 2.0,
             "coordination": 0.2,
             "failure": 1.0,
             "human_effort": 0.5,
             "disagreement": 0.5,
             "lever_rate": 0.05,
             "field_jolt": 0.1,
-            "contour_error_scale": 0.01,  # [m]
+            "contour_error_scale": 0.5,  # [m] the termination distance
             "coordination_scale": 0.005,  # [m]
         }
         return config

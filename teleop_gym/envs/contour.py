@@ -47,11 +47,12 @@ class ContourFollowingEnv(TeleopEnv):
       over the episode (1 per step at the pace; weight 0.5);
     - ``speed``: ``-min(((v - pace) / pace)^2, 1)``, v the step's arc over dt_agent
       (weight 5: with progress, the best speed is 1 + 0.5 / (2 * 5) = 1.05 times the pace);
-    - ``contour_error``: ``-min(|d| / 0.01 m, 1)`` (weight 1);
+    - ``contour_error``: ``-sqrt(min(|d| / 0.5 m, 1))``, d the slave's distance at the
+      end of the step (weight 2: 0.14 a step at 2.5 mm, 2 at the termination distance);
     - ``effort``: ``-|a|^2 / 2`` (weight 0.1);
     - ``coordination``: ``-min(max |xs - xm| / 0.005 m, 1)`` over the step's ticks (weight 0.2);
-    - ``alive``: 1 a step, weighted by the sum of the cost weights (5 + 1 + 0.1 + 0.2 =
-      6.3), so that no step's reward is negative but by going backwards;
+    - ``alive``: 1 a step, weighted by the sum of the cost weights (5 + 2 + 0.1 + 0.2 =
+      7.3), so that no step's reward is negative but by going backwards;
     - ``failure`` (a terminating failure): ``-(Phi(G) - Phi(s))``, the progress still to
       earn; with the ``alive`` of every step left forfeited, pushing out of the task is
       worse than any way of staying in it.
@@ -90,13 +91,13 @@ class ContourFollowingEnv(TeleopEnv):
         config = base_config()
         config["reward"] = {
             "progress": 0.5,
-            "alive": None,  # null: the sum of the cost weights (6.3 operator, 8.35 assist)
+            "alive": None,  # null: the sum of the cost weights (7.3)
             "speed": 5.0,
-            "contour_error": 1.0,
+            "contour_error": 2.0,
             "effort": 0.1,
             "coordination": 0.2,
             "failure": 1.0,
-            "contour_error_scale": 0.01,  # [m]
+            "contour_error_scale": 0.5,  # [m] the termination distance
             "coordination_scale": 0.005,  # [m]
         }
         return config

@@ -12,8 +12,10 @@ ticks' log through the simulator's named columns (docs/envs/rewards.md):
 - **speed** tracks the pace: ``-min(((v - pace) / pace)^2, 1)``, ``v`` the step's
   arc over ``dt_agent``; with weights w_p, w_s the best speed is
   ``pace (1 + w_p / (2 w_s))`` (1.05 pace for the defaults 0.5, 5);
-- **contour_error** ``-min(|d| / contour_error_scale, 1)`` and **coordination**
-  ``-min(max |xs - xm| / coordination_scale, 1)``: every cost term lies in [-1, 0];
+- **contour_error** ``-sqrt(min(|d| / contour_error_scale, 1))`` (the scale is the
+  termination distance, 0.5 m: a gradient all the way out, steepest near the
+  contour) and **coordination** ``-min(max |xs - xm| / coordination_scale, 1)``:
+  every cost term lies in [-1, 0];
 - **alive**: 1 a step, weighted by the sum of the cost terms' weights (by default),
   so that a step's reward is never negative but by going backwards: ending the
   episode forfeits every step left, however poor;
@@ -157,7 +159,7 @@ class EpisodeTask:
             "progress": gain,
             "alive": 1.0,
             "speed": -min(((speed - self.pace) / self.pace) ** 2, 1.0),
-            "contour_error": -min(abs(distance) / r["contour_error_scale"], 1.0),
+            "contour_error": -math.sqrt(min(abs(distance) / r["contour_error_scale"], 1.0)),
             "coordination": -min(coordination / r["coordination_scale"], 1.0),
             "failure": 0.0,
         }
