@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from teleop_gym._jit import kernel
 from teleop_gym.sim import Simulation
 
 FORCE_SCALE = 10.0  # [N] observation scale of forces
@@ -40,6 +41,30 @@ DISTANCE_SCALE = 0.05  # [m] observation scale of the contour distance
 ERROR_SCALE = 0.01  # [m] observation scale of the coordination and tracking errors
 SCHEDULE_SCALE = 1.0  # [s] observation scale of the lead over the pace, in seconds at the pace
 COST_TERMS = ("speed", "contour_error", "coordination")  # the task's terms in [-1, 0]
+
+
+@kernel
+def step_statistics(rows, fe, e12, e11, tau, passivity):
+    """One pass over a step's log rows: (peak |F_E|, peak |e12|, peak |e11|, the four
+    peak |tau| (master, slave), min P) in a float vector (rows must be non-empty)."""
+    out = np.zeros(8)
+    out[7] = rows[0, passivity]
+    finite = True
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        contact = r[fe[0]] * r[fe[0]] + r[fe[1]] * r[fe[1]]
+        finite = finite and np.isfinite(contact)
+        out[0] = max(out[0], contact)
+        out[1] = max(out[1], r[e12[0]] * r[e12[0]] + r[e12[1]] * r[e12[1]])
+        out[2] = max(out[2], r[e11[0]] * r[e11[0]] + r[e11[1]] * r[e11[1]])
+        for j in range(4):
+            out[3 + j] = max(out[3 + j], abs(r[tau[j]]))
+        out[7] = min(out[7], r[passivity])
+    for j in range(3):
+        out[j] = np.sqrt(out[j])
+    if not finite:  # max() would drop a NaN: the termination check must see it
+        out[0] = np.nan
+    return out
 
 
 def _squash(x, scale):
@@ -79,11 +104,16 @@ class EpisodeTask:
         }
         self.cols_e11 = [c["e11_x"], c["e11_y"]]
         self.cols_tau = [c["tau_m1"], c["tau_m2"], c["tau_s1"], c["tau_s2"]]
+        self.cols_tau4 = np.array(self.cols_tau, dtype=np.int64)  # for step_statistics
+        self.cols_fe = np.array(self.cols["FE"], dtype=np.int64)
+        self.cols_e12 = np.array(self.cols["e12"], dtype=np.int64)
+        self.cols_e11 = np.array(self.cols_e11, dtype=np.int64)
         self.passivity = c["P"]
 
     def reset(self, direction: float, pace: float) -> None:
         """A new episode with the intent ``direction`` (+1 counter-clockwise), ``pace``."""
         self.position = self.sim.slave_position()
+        self.stats = None  # the last step's statistics (step_statistics)
         self.direction, self.pace = float(direction), float(pace)
         self.pace_step = self.pace * self.dt  # [m] the arc of one step at the pace
         self.goal = self.pace * self.config["episode_length"]  # G [m]
@@ -119,6 +149,11 @@ class EpisodeTask:
     def advance(self, rows: np.ndarray, last: np.ndarray, features) -> tuple[float, float]:
         """Update the metrics with a step's ticks; returns (arc gained along the intent
         [m], the potential's change)."""
+        self.stats = None
+        if len(rows):
+            self.stats = step_statistics(
+                rows, self.cols_fe, self.cols_e12, self.cols_e11, self.cols_tau4, self.passivity
+            )
         self._update_metrics(rows, features[0])
         new_position = last[self.cols["xs"]]
         nominal = self.contour.arc_progress(self.position, new_position)
@@ -136,8 +171,7 @@ class EpisodeTask:
         if self.sim.status != 0:
             return self.sim.reason
         limits = self.config["termination"]
-        fe = rows[:, self.cols["FE"]]
-        contact = math.sqrt(float(np.max(np.einsum("ij,ij->i", fe, fe)))) if len(rows) else 0.0
+        contact = float(self.stats[0]) if self.stats is not None else 0.0
         if not (math.isfinite(contact) and math.isfinite(distance)):
             return "non_finite"
         if contact > limits["max_contact_force"]:
@@ -209,24 +243,19 @@ class EpisodeTask:
         return out
 
     def _update_metrics(self, rows, distance: float) -> None:
-        m, c = self.metrics, self.cols
+        m = self.metrics
         m["contour_error_max_m"] = max(m["contour_error_max_m"], abs(distance))
         m["contour_error_sq_sum"] += distance**2
-        if not len(rows):
+        if self.stats is None:
             return
-
-        def peak(cols):
-            v = rows[:, cols]
-            return math.sqrt(float(np.max(np.einsum("ij,ij->i", v, v))))
-
-        m["tracking_error_max_m"] = max(m["tracking_error_max_m"], peak(self.cols_e11))
-        m["coordination_error_max_m"] = max(m["coordination_error_max_m"], peak(c["e12"]))
+        st = self.stats
+        m["tracking_error_max_m"] = max(m["tracking_error_max_m"], float(st[2]))
+        m["coordination_error_max_m"] = max(m["coordination_error_max_m"], float(st[1]))
         m["passivity"] = float(rows[-1, self.passivity])
-        m["passivity_min"] = min(m["passivity_min"], float(rows[:, self.passivity].min()))
-        tau = np.abs(rows[:, self.cols_tau]).max(0)
-        m["peak_tau_master_Nm"] = np.maximum(m["peak_tau_master_Nm"], tau[0:2])
-        m["peak_tau_slave_Nm"] = np.maximum(m["peak_tau_slave_Nm"], tau[2:4])
-        m["peak_contact_force_N"] = max(m["peak_contact_force_N"], peak(c["FE"]))
+        m["passivity_min"] = min(m["passivity_min"], float(st[7]))
+        m["peak_tau_master_Nm"] = np.maximum(m["peak_tau_master_Nm"], st[3:5])
+        m["peak_tau_slave_Nm"] = np.maximum(m["peak_tau_slave_Nm"], st[5:7])
+        m["peak_contact_force_N"] = max(m["peak_contact_force_N"], float(st[0]))
 
     def metrics_view(self, steps: int) -> dict:
         m = dict(self.metrics)
