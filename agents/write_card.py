@@ -1,0 +1,125 @@
+"""Ship a trained policy: copy a run's model into agents/policies/<name>/ with its card.
+
+    python agents/write_card.py runs/operator_ppo/seed_0 operator_ppo \
+        --config configs/train/operator_ppo.yaml --evaluation runs/operator_eval.json \
+        --limits "..."
+
+Writes ``model.zip``, ``card.json`` (what made it), ``evaluations.jsonl`` (its learning
+curve), ``evaluation.json`` (agents/evaluate_policies.py's report) and ``README.md``,
+the model card: config, seed, steps, wall time, the evaluation with 95% confidence
+intervals, the learning curve in numbers and the known limits. Every file is written
+atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+from teleop_gym.training import write_atomically, write_json_atomically
+
+ROOT = Path(__file__).resolve().parent
+
+
+def _cell(summary: dict, key: str, scale: float = 1.0, digits: int = 1) -> str:
+    half = summary.get(f"{key}_ci95", float("nan"))
+    return f"{summary[key] * scale:.{digits}f} ± {half * scale:.{digits}f}"
+
+
+def evaluation_table(report: dict) -> str:
+    lines = []
+    for name, entry in report["sets"].items():
+        lines += [
+            f"**{name}** ({report['episodes']} episodes, seeds 0-{report['episodes'] - 1}):",
+            "",
+            "| policy | return | contour error RMS [mm] | laps | failures | learned - this (paired) |",
+            "|---|---|---|---|---|---|",
+        ]
+        for policy, summary in entry.items():
+            if policy in ("learned_minus", "episodes"):
+                continue
+            diff = entry.get("learned_minus", {}).get(policy)
+            paired = f"{diff['mean']:+.1f} ± {diff['ci95']:.1f}" if diff else ""
+            lines.append(
+                f"| {policy} | {_cell(summary, 'return')} | "
+                f"{_cell(summary, 'contour_error_rms_m', 1e3, 2)} | "
+                f"{_cell(summary, 'progress_laps', 1, 3)} | {summary['failure_rate']:.0%} | {paired} |"
+            )
+        lines.append("")
+    return "\n".join(lines)
+
+
+def curve_table(rows: list[dict]) -> str:
+    lines = [
+        "| steps | wall [min] | return | contour error RMS [mm] | laps |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['timesteps']:,} | {r['wall_time_s'] / 60:.1f} | {_cell(r, 'return')} | "
+            f"{_cell(r, 'contour_error_rms_m', 1e3, 2)} | {_cell(r, 'progress_laps', 1, 3)} |"
+        )
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("run", type=Path, help="a run folder (runs/<name>/seed_<s>)")
+    parser.add_argument("name", help="the policy's folder under agents/policies/")
+    parser.add_argument("--config", type=Path, required=True, help="its training YAML")
+    parser.add_argument("--evaluation", type=Path, required=True)
+    parser.add_argument("--title", default="")
+    parser.add_argument("--limits", default="", help="known limits (markdown)")
+    args = parser.parse_args()
+    out = ROOT / "policies" / args.name
+    card = json.loads((args.run / "card.json").read_text())
+    report = json.loads(args.evaluation.read_text())
+    curve = [json.loads(line) for line in (args.run / "evaluations.jsonl").read_text().splitlines()]
+    write_atomically(out / "model.zip", lambda tmp: shutil.copyfile(args.run / "model.zip", tmp))
+    write_json_atomically(out / "card.json", {**card, "training_config": str(args.config)})
+    write_atomically(
+        out / "evaluations.jsonl",
+        lambda tmp: shutil.copyfile(args.run / "evaluations.jsonl", tmp),
+    )
+    slim = {
+        **report,
+        "sets": {
+            k: {p: v for p, v in e.items() if p != "episodes"} for k, e in report["sets"].items()
+        },
+    }
+    write_json_atomically(out / "evaluation.json", slim)
+    text = f"""# {args.title or args.name}
+
+| | |
+|---|---|
+| environment | `{card["env_id"]}` with `{json.dumps(card["env_config"])}` |
+| algorithm | stable-baselines3 {card["algorithm"]}, `{json.dumps(card["hyperparameters"])}` |
+| training config | `{args.config}` |
+| seed | {card["seed"]} |
+| steps | {card["timesteps"]:,} at the default rate (dt_control 1 ms, dt_agent 20 ms) |
+| wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, another training run on the other core) |
+| best constant action of the sweep | `{report["best_constant"]["action"]}` |
+
+Load: `teleop_gym.training.load_model("agents/policies/{args.name}/model.zip")`;
+evaluate: `teleop-gym evaluate agents/policies/{args.name}/model.zip --episodes 50`;
+the tables below: `python agents/evaluate_policies.py ... --model agents/policies/{args.name}/model.zip`.
+
+## Evaluation (mean ± 95% confidence half-width; the paired column: the learned policy's return minus the baseline's, seed by seed)
+
+{evaluation_table(report)}
+## Learning curve (deterministic policy, 5 episodes from seed 100000 at each point)
+
+{curve_table(curve)}
+
+## Known limits
+
+{args.limits}
+"""
+    write_atomically(out / "README.md", lambda tmp: Path(tmp).write_text(text))
+    print(f"written {out}")
+
+
+if __name__ == "__main__":
+    main()
