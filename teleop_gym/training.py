@@ -34,7 +34,8 @@ TRAIN_DEFAULTS = {
     "env": {"id": "TeleopGym/ContourFollowing-v2", "config": {}},
     "timesteps": 200_000,
     "seeds": [0],
-    "n_envs": 1,  # environments stepped per rollout (in this process)
+    "n_envs": 1,  # environments stepped per rollout
+    "vec_env": "dummy",  # dummy: in this process; subproc: one process each
     "policy": "MlpPolicy",
     "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
     "eval": {"every": 20_000, "episodes": 5, "seed": 100_000},
@@ -77,6 +78,7 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(isinstance(c["hyperparameters"], dict), "hyperparameters", "a mapping")
     need(isinstance(c["env"]["config"], dict), "env.config", "a mapping")
     need(isinstance(c["n_envs"], int) and c["n_envs"] >= 1, "n_envs", "an integer >= 1")
+    need(c["vec_env"] in ("dummy", "subproc"), "vec_env", "dummy or subproc")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
     for key in ("checkpoint_every",):
         need(isinstance(c[key], int) and c[key] > 0, key, "an integer > 0")
@@ -221,7 +223,7 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     torch.set_num_threads(c_threads := config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
@@ -244,7 +246,8 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
 
             return make
 
-        venv = DummyVecEnv([factory(i) for i in range(config["n_envs"])])
+        kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+        venv = kind([factory(i) for i in range(config["n_envs"])])
         venv.seed(seed)
         tensorboard = None
         if config["tensorboard"]:

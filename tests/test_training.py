@@ -80,6 +80,27 @@ def test_training_survives_a_kill_resumes_and_evaluates(tmp_path):
     assert summary["episodes"] == 3 and np.isfinite(summary["return_ci95"])
 
 
+@pytest.mark.slow
+def test_sac_trains_and_saves_a_card(tmp_path):
+    from teleop_gym.training import train
+
+    config = tmp_path / "sac.yaml"
+    config.write_text(
+        TINY.replace("algorithm: PPO", "algorithm: SAC")
+        .replace("timesteps: 4096", "timesteps: 300")
+        .replace(
+            "hyperparameters: {n_steps: 256, batch_size: 64, n_epochs: 2}",
+            "hyperparameters: {learning_starts: 100, batch_size: 32}",
+        )
+    )
+    (path,) = train(load_training_config(config), tmp_path / "run", log=lambda *_: None)
+    card = json.loads((path.parent / "card.json").read_text())
+    assert card["algorithm"] == "SAC" and card["timesteps"] == 300
+    from teleop_gym.training import load_model
+
+    assert type(load_model(path)).__name__ == "SAC"
+
+
 def test_a_training_file_with_an_unknown_key_or_a_bad_value_is_refused(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(TINY + "learning_rte: 3\n")
