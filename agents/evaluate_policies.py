@@ -47,7 +47,7 @@ TASKS = {
             "best_constant",
             "scripted_assist",
         ],
-        "held_out_baselines": ["no_assist", "full_assist", "best_constant", "scripted_assist"],
+        "held_out_baselines": ["no_assist", "best_constant"],
         "levels": 3,
     },
 }
@@ -65,15 +65,22 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--sweep-episodes", type=int, default=3)
     parser.add_argument("--out", type=Path)
+    parser.add_argument(
+        "--reuse", type=Path, help="a report of this script: keep its sweep and baselines"
+    )
     args = parser.parse_args()
     warnings.simplefilter("ignore")
     task = TASKS[args.task]
     env_id = task["env_id"]
     report = {"env_id": env_id, "episodes": args.episodes, "sets": {}}
     started = time.perf_counter()
-    constant, table = best_constant(
-        env_id, task["sets"]["trained"], task["levels"], args.sweep_episodes
-    )
+    old = json.loads(args.reuse.read_text()) if args.reuse else None
+    if old:
+        constant, table = np.array(old["best_constant"]["action"]), old["best_constant"]["sweep"]
+    else:
+        constant, table = best_constant(
+            env_id, task["sets"]["trained"], task["levels"], args.sweep_episodes
+        )
     report["best_constant"] = {"action": constant.tolist(), "sweep": table[:10]}
     print(f"best constant of {len(table)}: {np.round(constant, 2).tolist()} ({table[0][0]:.1f})")
     for name, config in task["sets"].items():
@@ -84,7 +91,11 @@ def main() -> None:
             spec = {"best_constant": "constant:" + ",".join(f"{v:g}" for v in constant)}.get(
                 policy, args.model if policy == "learned" else policy
             )
-            result = evaluate_policy(spec, env_id, config, args.episodes, 0)
+            if old and policy != "learned" and policy in old["sets"][name]["episodes"]:
+                episodes = old["sets"][name]["episodes"][policy]
+                result = {"episodes": episodes, "summary": old["sets"][name][policy]}
+            else:
+                result = evaluate_policy(spec, env_id, config, args.episodes, 0)
             rows[policy] = result
             s = result["summary"]
             print(

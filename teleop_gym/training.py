@@ -36,6 +36,7 @@ TRAIN_DEFAULTS = {
     "seeds": [0],
     "n_envs": 1,  # environments stepped per rollout
     "vec_env": "dummy",  # dummy: in this process; subproc: one process each
+    "normalize_reward": False,  # SB3's VecNormalize on the reward only (the policy never sees it)
     "policy": "MlpPolicy",
     "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
     "eval": {"every": 20_000, "episodes": 5, "seed": 100_000},
@@ -79,6 +80,7 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(isinstance(c["env"]["config"], dict), "env.config", "a mapping")
     need(isinstance(c["n_envs"], int) and c["n_envs"] >= 1, "n_envs", "an integer >= 1")
     need(c["vec_env"] in ("dummy", "subproc"), "vec_env", "dummy or subproc")
+    need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
     for key in ("checkpoint_every",):
         need(isinstance(c[key], int) and c[key] > 0, key, "an integer > 0")
@@ -205,6 +207,9 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
 
         def _checkpoint(self, n):
             save_model_atomically(self.model, run_dir / "checkpoint.zip")
+            venv = self.model.get_env()
+            if hasattr(venv, "ret_rms"):  # the reward normalizer's running statistics
+                write_atomically(run_dir / "reward_normalizer.pkl", venv.save)
             wall = wall_before + time.perf_counter() - self.t0
             write_json_atomically(
                 run_dir / "checkpoint.json",
@@ -223,7 +228,7 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     torch.set_num_threads(c_threads := config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
@@ -248,6 +253,13 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
 
         kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
         venv = kind([factory(i) for i in range(config["n_envs"])])
+        stats = run_dir / "reward_normalizer.pkl"
+        if config["normalize_reward"]:
+            gamma = config["hyperparameters"].get("gamma", 0.99)
+            if resume and stats.exists():
+                venv = VecNormalize.load(str(stats), venv)
+            else:
+                venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
         venv.seed(seed)
         tensorboard = None
         if config["tensorboard"]:

@@ -25,6 +25,7 @@ env: {id: TeleopGym/ContourFollowing-v2, config: {episode_length: 1.0}}
 timesteps: 4096
 seeds: [3]
 hyperparameters: {n_steps: 256, batch_size: 64, n_epochs: 2}
+normalize_reward: true
 eval: {every: 1024, episodes: 1, seed: 7}
 checkpoint_every: 256
 """
@@ -66,6 +67,7 @@ def test_training_survives_a_kill_resumes_and_evaluates(tmp_path):
     card = json.loads((run / "card.json").read_text())
     assert card["timesteps"] == 4096 and card["seed"] == 3
     assert card["env_id"] == "TeleopGym/ContourFollowing-v2"
+    assert (run / "reward_normalizer.pkl").is_file()  # checkpointed with the model
     rows = [json.loads(line) for line in (run / "evaluations.jsonl").read_text().splitlines()]
     assert rows and all("return_ci95" in r for r in rows)
     evaluated = subprocess.run(

@@ -1,0 +1,44 @@
+"""The shipped policies of agents/policies/: each folder holds a model that loads and
+acts in its environment, a card that says what made it, and a model card with its
+evaluation and limits."""
+
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym
+
+POLICIES = Path(__file__).resolve().parents[1] / "agents" / "policies"
+SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir() else []
+
+
+def test_two_policies_are_shipped():
+    names = [p.name for p in SHIPPED]
+    assert "operator_ppo" in names and "assist_intent_ppo" in names, names
+
+
+@pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
+def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
+    from teleop_gym.training import load_model
+
+    card = json.loads((folder / "card.json").read_text())
+    for key in ("algorithm", "env_id", "env_config", "seed", "timesteps", "wall_time_s"):
+        assert key in card, key
+    assert card["env_id"] in teleop_gym.ENV_IDS
+    assert card["wall_time_s"] < 3600  # each run within an hour on 2 cores
+    readme = (folder / "README.md").read_text()
+    for section in ("## Evaluation", "## Learning curve", "## Known limits"):
+        assert section in readme, section
+    report = json.loads((folder / "evaluation.json").read_text())
+    assert report["episodes"] >= 50
+    model = load_model(folder / "model.zip")
+    env = gym.make(card["env_id"], config=card["env_config"])
+    obs, _ = env.reset(seed=0)
+    assert model.observation_space.shape == env.observation_space.shape
+    for _ in range(20):
+        action, _ = model.predict(obs, deterministic=True)
+        assert env.action_space.contains(np.clip(action, -1, 1).astype(np.float32))
+        obs, *_ = env.step(action)
