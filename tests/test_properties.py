@@ -99,7 +99,7 @@ def test_drawn_configs_and_actions_never_give_nan(env_id, config, steps, seed):
             assert np.all(np.isfinite(obs)) and np.isfinite(reward)
             assert env.observation_space.contains(obs), obs  # bounded: [-1, 1]
             for key, value in info["reward_terms"].items():
-                if key not in ("progress", "failure"):  # every cost term in [-1, 0]
+                if key not in ("progress", "alive", "failure"):  # every cost term in [-1, 0]
                     assert -1.0 <= value <= 0.0, (key, value)
             if terminated or truncated:
                 assert info["termination_reason"]
