@@ -1,6 +1,7 @@
 """The shipped policies of agents/policies/: each folder holds a model that loads and
 acts in its environment, a card that says what made it, and a model card with its
-evaluation and limits."""
+evaluation and limits.  (No assist policy yet: none trained so far beats the
+baselines; see agents/policies/README.md.)"""
 
 import json
 from pathlib import Path
@@ -15,9 +16,9 @@ POLICIES = Path(__file__).resolve().parents[1] / "agents" / "policies"
 SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir() else []
 
 
-def test_two_policies_are_shipped():
+def test_the_operator_policy_is_shipped():
     names = [p.name for p in SHIPPED]
-    assert "operator_ppo" in names and "assist_intent_ppo" in names, names
+    assert "operator_ppo" in names, names
 
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
@@ -42,3 +43,17 @@ def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
         action, _ = model.predict(obs, deterministic=True)
         assert env.action_space.contains(np.clip(action, -1, 1).astype(np.float32))
         obs, *_ = env.step(action)
+
+
+@pytest.mark.slow
+def test_the_operator_policy_tracks_closer_than_the_scripted_expert():
+    """Three seeded episodes (the model card has fifty): lower contour error at the pace."""
+    from teleop_gym.evaluation import evaluate_policy
+
+    folder = POLICIES / "operator_ppo"
+    learned = evaluate_policy(str(folder / "model.zip"), "TeleopGym/ContourFollowing-v2", {}, 3, 0)
+    expert = evaluate_policy("human:expert", "TeleopGym/ContourFollowing-v2", {}, 3, 0)
+    for rows in (learned["episodes"], expert["episodes"]):
+        assert all(r["termination_reason"] == "time_limit" for r in rows)
+        assert all(r["progress_laps"] > 1.0 for r in rows)  # a lap at least, at the pace
+    assert learned["summary"]["contour_error_rms_m"] < expert["summary"]["contour_error_rms_m"]
