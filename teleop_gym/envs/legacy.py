@@ -11,10 +11,9 @@ import math
 import numpy as np
 
 from teleop_gym.build import default_config as simulation_config
-from teleop_gym.config import merge
-from teleop_gym.envs.base import TeleopEnv
-from teleop_gym.envs.roles import Role
-from teleop_gym.plant import H_LIMIT, hand_force
+from teleop_gym.envs.base import TeleopEnv, base_config
+from teleop_gym.envs.roles import Role, operator_hand
+from teleop_gym.envs.task import new_metrics
 from teleop_gym.sim import Simulation
 
 FORCE_SCALE = 10.0  # [N] observation scale of forces
@@ -23,25 +22,10 @@ VELOCITY_SCALE = 1.0  # [m/s]
 
 
 def legacy_base_config() -> dict:
-    """The simulation schema with the environments' defaults, and the task keys."""
-    config = simulation_config()
-    config = merge(
-        config,
-        {
-            "initial": {"placement": "contour"},
-            "target_system": {"start": "aligned"},
-            "velocity_field": {"gamma": 0.0},
-            "gains": {"umif": {"target_input": "estimated_forces"}},
-            "operator": {"type": "none"},
-            "world": {"type": "free"},
-        },
-    )
-    config["target_system"]["damping"] = None  # null: the controller's default
-    config["max_hand_force"] = 10.0  # [N]
-    config["termination"] = {"max_contact_force": 50.0, "max_contour_error": 0.5}  # [N], [m]
-    # reset(seed=...) draws the start: a phase within +-start_phase of contour.start_phase
-    # (pi: anywhere) and a normal offset within +-offset
-    config["randomize"] = {"enabled": True, "start_phase": np.pi, "offset": 0.02}  # [rad], [m]
+    """The current environments' base config with the first release's 20 s episodes
+    (the simulation schema's ``episode_length``)."""
+    config = base_config()
+    config["episode_length"] = simulation_config()["episode_length"]
     return config
 
 
@@ -58,20 +42,7 @@ class LegacyEpisodeTask:
 
     def reset(self, *_intent) -> None:
         self.position = self.sim.slave_position()
-        self.metrics = {
-            "arc_length_m": 0.0,
-            "progress_laps": 0.0,
-            "contour_error_max_m": 0.0,
-            "contour_error_sq_sum": 0.0,
-            "tracking_error_max_m": 0.0,
-            "coordination_error_max_m": 0.0,
-            "passivity": 0.0,
-            "passivity_min": 0.0,
-            "peak_tau_master_Nm": np.zeros(2),
-            "peak_tau_slave_Nm": np.zeros(2),
-            "peak_contact_force_N": 0.0,
-            "score": 0.0,
-        }
+        self.metrics = new_metrics()
 
     def features(self, row) -> tuple[float, np.ndarray, float]:
         """(signed distance [m], unit tangent, phase [rad]) of the slave at a log row."""
@@ -178,28 +149,7 @@ class LegacyAssistantRole(Role):
         self.target_force = self.config["max_correction_force"] * action[1:3]
         sim.set_gamma(self.gamma)
         sim.set_target_force(self.target_force)
-        operator = sim.operator
-        limit = self.config["max_hand_force"]
-        if operator.static:  # an open-loop force acts continuously, as in a reproduction
-            vector = operator.hand_vector(None)
-            sim.set_hand(vector)
-            self.hand_force = hand_force(vector, sim.t)
-            return
-        view = sim.operator_view()
-        if operator.needs_observation:  # a policy trained on the task's observation
-            view.observation = env.task_observation(env.last_row)
-        vector = operator.hand_vector(view)
-        if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
-            vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
-            sim.set_hand(vector)
-            self.hand_force = None  # the effort is read from the step's ticks
-            return
-        force = vector[0:2]  # a force held over the step
-        norm = float(np.linalg.norm(force))
-        if norm > limit:
-            force = force * (limit / norm)
-        sim.set_hand_force(force)
-        self.hand_force = force
+        self.hand_force = operator_hand(env, self.config["max_hand_force"])
 
     def observation_names(self) -> list[str]:
         return ["FH_x", "FH_y", "action_gamma", "action_u_x", "action_u_y"]

@@ -69,6 +69,32 @@ class OperatorRole(Role):
         }
 
 
+def operator_hand(env, limit: float):
+    """The scripted operator's hand for this step, set on the plant; returns the force
+    held over the step [N], or None where it acts within the step (a tremor, an arm's
+    impedance: the effort is then read from the step's ticks)."""
+    sim = env.sim
+    operator = sim.operator
+    if operator.static:  # an open-loop force acts continuously, as in a reproduction
+        vector = operator.hand_vector(None)
+        sim.set_hand(vector)
+        return hand_force(vector, sim.t)
+    view = sim.operator_view()
+    if operator.needs_observation:  # a policy trained on the task's observation
+        view.observation = env.task_observation(env.last_row)
+    vector = operator.hand_vector(view)
+    if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
+        vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
+        sim.set_hand(vector)
+        return None
+    force = vector[0:2]  # a force held over the step
+    norm = float(np.linalg.norm(force))
+    if norm > limit:
+        force = force * (limit / norm)
+    sim.set_hand_force(force)
+    return force
+
+
 def _limited(current: float, command: float, step: float) -> float:
     return current + min(max(command - current, -step), step)
 
@@ -119,7 +145,6 @@ class AssistantRole(Role):
         sim.set_target_force(self.levers[2:4])
 
     def apply(self, action, env) -> None:
-        sim = env.sim
         command = (
             0.5 * (float(action[0]) + 1.0),
             float(action[1]),
@@ -133,28 +158,7 @@ class AssistantRole(Role):
         )
         self.change = (self.levers - before) / np.array(steps)  # each in [-1, 1]
         self._apply_levers(env)
-        operator = sim.operator
-        limit = self.config["max_hand_force"]
-        if operator.static:  # an open-loop force acts continuously, as in a reproduction
-            vector = operator.hand_vector(None)
-            sim.set_hand(vector)
-            self.hand_force = hand_force(vector, sim.t)
-            return
-        view = sim.operator_view()
-        if operator.needs_observation:  # a policy trained on the task's observation
-            view.observation = env.task_observation(env.last_row)
-        vector = operator.hand_vector(view)
-        if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
-            vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
-            sim.set_hand(vector)
-            self.hand_force = None  # the effort is read from the step's ticks
-            return
-        force = vector[0:2]  # a force held over the step
-        norm = float(np.linalg.norm(force))
-        if norm > limit:
-            force = force * (limit / norm)
-        sim.set_hand_force(force)
-        self.hand_force = force
+        self.hand_force = operator_hand(env, self.config["max_hand_force"])
 
     def observation_names(self) -> list[str]:
         return ["FH_x", "FH_y", "lever_normal", "lever_tangential", "lever_u_x", "lever_u_y"]

@@ -67,6 +67,24 @@ def step_statistics(rows, fe, e12, e11, tau, passivity):
     return out
 
 
+def new_metrics() -> dict:
+    """The running metrics of an episode at its start (the first release's names)."""
+    return {
+        "arc_length_m": 0.0,
+        "progress_laps": 0.0,
+        "contour_error_max_m": 0.0,
+        "contour_error_sq_sum": 0.0,
+        "tracking_error_max_m": 0.0,
+        "coordination_error_max_m": 0.0,
+        "passivity": 0.0,
+        "passivity_min": 0.0,
+        "peak_tau_master_Nm": np.zeros(2),
+        "peak_tau_slave_Nm": np.zeros(2),
+        "peak_contact_force_N": 0.0,
+        "score": 0.0,
+    }
+
+
 def _squash(x, scale):
     return np.tanh(np.asarray(x, dtype=np.float64) / scale)
 
@@ -119,20 +137,7 @@ class EpisodeTask:
         self.goal = self.pace * self.config["episode_length"]  # G [m]
         self.arc = 0.0  # s [m] along the intent
         self.nominal_arc = 0.0  # [m] along the task's direction (what the motion shows)
-        self.metrics = {
-            "arc_length_m": 0.0,
-            "progress_laps": 0.0,
-            "contour_error_max_m": 0.0,
-            "contour_error_sq_sum": 0.0,
-            "tracking_error_max_m": 0.0,
-            "coordination_error_max_m": 0.0,
-            "passivity": 0.0,
-            "passivity_min": 0.0,
-            "peak_tau_master_Nm": np.zeros(2),
-            "peak_tau_slave_Nm": np.zeros(2),
-            "peak_contact_force_N": 0.0,
-            "score": 0.0,
-        }
+        self.metrics = new_metrics()
 
     def set_intent(self, direction: float, pace: float) -> None:
         """The intent in force from now on (a human may reverse or change pace)."""
