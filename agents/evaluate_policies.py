@@ -33,7 +33,7 @@ TASKS = {
         "levels": 5,
     },
     "assist": {
-        "env_id": "TeleopGym/AssistedIntent-v0",
+        "env_id": "TeleopGym/AssistedIntent-v1",
         "sets": {
             "trained": {"human_presets": ["expert", "novice", "fatigued"]},
             "tremor": {"human_presets": ["tremor"]},

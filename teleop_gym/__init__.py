@@ -25,6 +25,8 @@ _PAPER = {
 }
 _GROOVE = {"world": {"type": "groove"}, "randomize": {"offset": 0.005}}  # inside the clearance
 _FIXTURE = {"velocity_field": {"gamma": 1.0, "tangential": 0.0}}  # pulls onto the path only
+# a heavy, viscous remote (B_T = 40 N s/m): the pace alone costs the human 10 N
+_HEAVY = {"target_system": {"damping": 40.0}}
 
 # id -> (entry point, preset merged under the user's config): the current versions
 ENVIRONMENTS: dict[str, tuple[str, dict]] = {
@@ -40,11 +42,14 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowingGroove-v2": (_CONTOUR, _GROOVE),
     # the agent is the assist; a scripted human (a preset per episode) holds the master
     "TeleopGym/AssistedContour-v2": (_ASSIST, {}),
-    # the assist must infer the human's hidden direction and pace
-    "TeleopGym/AssistedIntent-v0": (_INTENT, {}),
+    # the assist must infer the human's hidden direction and pace, on a heavy device:
+    # the human cannot keep the pace alone, a drive the wrong way fights it (the
+    # shipped assist policy's task)
+    "TeleopGym/AssistedIntent-v1": (_INTENT, _HEAVY),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
-# v1 (the start drawn from the seed), both with the first release's task
+# v1 (the start drawn from the seed), both with the first release's task, and
+# AssistedIntent-v0 (the current task on the light device)
 LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowing-v0": (_CONTOUR_V1, _FIXED_START),
     "TeleopGym/ContourFollowingAssisted-v0": (
@@ -61,6 +66,8 @@ LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowingAssisted-v1": (_CONTOUR_V1, {"velocity_field": {"gamma": 1.0}}),
     "TeleopGym/ContourFollowingGroove-v1": (_CONTOUR_V1, _GROOVE),
     "TeleopGym/AssistedContour-v1": (_ASSIST_V1, {}),
+    # the current task on the light device (the MIF default target damping)
+    "TeleopGym/AssistedIntent-v0": (_INTENT, {}),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)  # the current versions
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)
@@ -68,7 +75,9 @@ LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)
 # (with a termination_reason); a registered TimeLimit could only disagree with it,
 # since Gymnasium hides the limit from the environment. The first release had one.
 LEGACY_MAX_EPISODE_STEPS = 1000  # 20 s at the default 20 ms agent period
-_TIME_LIMITED = tuple(i for i in LEGACY_ENVIRONMENTS if i.endswith("-v0") and "Paper" not in i)
+_TIME_LIMITED = tuple(
+    i for i in LEGACY_ENVIRONMENTS if i.endswith("-v0") and not ("Paper" in i or "Intent" in i)
+)
 
 
 def register_envs() -> None:

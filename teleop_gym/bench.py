@@ -1,122 +1,290 @@
-"""Benchmarks printed by ``teleop-gym bench``: the loop, the environments, the worlds.
+"""``teleop-gym bench SUITE --out DIR``: a benchmark suite's scored episodes.
 
-Timings use pre-drawn actions (a gymnasium ``Box.sample()`` costs about as much
-as a cheap step) and exclude compilation (one warm-up call first).
+Each episode of the suite (:mod:`teleop_gym.suites`) becomes one JSON line of
+``DIR/results.jsonl``: its suite, group, env id, controller, assist, operator, world
+and seed, the score version, every metric of :mod:`teleop_gym.scoring` and the
+score. Rows are appended in the suite's order, each with one write and an fsync, so a
+killed run resumes where it stopped (the rows already there are skipped; a line cut
+off mid-write is dropped) and the file is the same with any ``--jobs`` and either
+backend (``local``: worker processes; ``ray``: Ray tasks, on a local instance or a
+cluster). At the end: ``DIR/summary.csv`` and ``DIR/summary.md`` (mean and 95%
+confidence interval per cell) and the plots (docs/benchmarks.md).
 """
 
 from __future__ import annotations
 
+import json
+import math
+import os
+import sys
 import time
+import warnings
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
-CONTROLLERS = ("mif", "umif", "spsd")
+from teleop_gym.config import ConfigError
+from teleop_gym.suites import AXES, Episode, episodes, load_suite
+
+ROW_FIELDS = ("suite", "group", "env_id", *AXES, "seed")
+SUMMARY_METRICS = (  # (metric, scale to the unit shown, unit)
+    ("score", 1.0, ""),
+    ("contour_error_rms_m", 1e3, "mm"),
+    ("coordination_error_rms_m", 1e3, "mm"),
+    ("pace_fraction", 1.0, ""),
+    ("effort_per_second_N2", 1.0, "N^2"),
+)
 
 
-def loop_speed(controllers=CONTROLLERS, ticks: int = 20000, repeat: int = 3) -> dict:
-    """Ticks per second of the bare compiled loop, in free space on the contour."""
-    from teleop_gym.build import build
-
-    rows = {}
-    for controller in controllers:
-        config = {
-            "controller": controller,
-            "target_system": {"start": "aligned", "damping": 2.0},
-            "initial": {"slave_q": [np.pi / 3, np.pi / 2]},
-            "gains": {"umif": {"target_input": "estimated_forces"}},
-        }
-        sim = build(config, warn=False)
-        log = sim.new_log(ticks)
-        sim.advance(min(10, ticks), log)  # compile and warm up
-        best = float("inf")
-        for _ in range(repeat):
-            sim.reset()
-            started = time.perf_counter()
-            done = sim.advance(ticks, log)
-            best = min(best, (time.perf_counter() - started) / max(done, 1))
-        rows[controller] = {
-            "ticks_per_second": 1.0 / best,
-            "us_per_tick": best * 1e6,
-            "realtime_factor": sim.dt / best,
-        }
-    return rows
+# -- one episode -------------------------------------------------------------------
+def _repository_root() -> Path:
+    return Path(__file__).resolve().parents[1]
 
 
-def env_speed(env_ids=None, controllers=CONTROLLERS, steps: int = 2000) -> dict:
-    """Environment steps per second with random pre-drawn actions."""
-    import gymnasium as gym
-
-    import teleop_gym
-
-    rows = {}
-    for env_id in env_ids or teleop_gym.ENV_IDS:
-        for controller in controllers:
-            env = gym.make(env_id, config={"controller": controller})
-            rng = np.random.default_rng(0)
-            actions = rng.uniform(-0.3, 0.3, (steps, env.action_space.shape[0]))
-            actions = actions.astype(np.float32)
-            env.reset(seed=0)
-            env.step(actions[0])
-            started = time.perf_counter()
-            for a in actions:
-                _, _, terminated, truncated, _ = env.step(a)
-                if terminated or truncated:
-                    env.reset()
-            elapsed = time.perf_counter() - started
-            rows[f"{env_id}[{controller}]"] = {"steps_per_second": steps / elapsed}
-    return rows
+def policy_path(spec: str) -> str:
+    """``policy:NAME`` is a shipped policy, ``agents/policies/NAME/model.zip`` of the
+    repository (or of the current folder); anything else is passed through."""
+    if not spec.startswith("policy:"):
+        return spec
+    name = spec.split(":", 1)[1]
+    for root in (Path.cwd(), _repository_root()):
+        path = root / "agents" / "policies" / name / "model.zip"
+        if path.is_file():
+            return str(path)
+    raise ConfigError(
+        f"policy {spec!r}: no agents/policies/{name}/model.zip here or in {_repository_root()}"
+    )
 
 
-WORLD_PUSH = {  # scene -> the hand's direction of push from the top of the circle
-    "wall": (0.0, 1.0),  # into the wall
-    "groove": (0.0, 1.0),  # into the outer wall
-    "obstacles": (-0.88, -0.47),  # toward the disc at 135 degrees (inside the circle)
-    "puck": (-0.986, -0.165),  # toward the puck at 1.9 rad, then pushing it
-}
+@lru_cache(maxsize=8)
+def _model(path: str):
+    import torch
+
+    from teleop_gym.training import load_model
+
+    torch.set_num_threads(1)
+    return load_model(path)
 
 
-def world_costs(seconds: float = 6.0, force: float = 5.0) -> dict:
-    """Per scene: cost per tick, force ripple and penetration while pushing (MIF)."""
+def _policy(spec: str, env):
+    from teleop_gym.evaluation import make_policy
+
+    path = policy_path(spec)
+    return _model(path) if path.endswith(".zip") else make_policy(path, env)
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def _run_env_episode(episode: Episode) -> dict:
     import gymnasium as gym
 
     import teleop_gym  # noqa: F401
+    from teleop_gym.evaluation import RandomPolicy
+    from teleop_gym.scoring import EpisodeScore
 
-    rows = {}
-    for world in ("free", "paper_spring", *WORLD_PUSH):
-        env = gym.make(
-            "TeleopGym/ContourFollowing-v2",
-            config={
-                "world": {"type": world},
-                "termination": {"max_contour_error": 2.0},
-                "randomize": {"enabled": False},  # push from the top of the circle
-            },
-        ).unwrapped
-        env.reset(seed=0)
-        direction = np.asarray(WORLD_PUSH.get(world, (0.0, 0.0)))
-        action = direction * force / env.config["max_hand_force"]
-        steps = int(seconds / env.config["dt_agent"])
-        magnitudes = []
-        started = time.perf_counter()
-        for _ in range(steps):
-            _, _, terminated, _, info = env.step(action)
-            magnitudes.append(np.linalg.norm(info["F_E"]))
-            if terminated:
-                break
-        elapsed = time.perf_counter() - started
-        late = np.array(magnitudes[len(magnitudes) // 2 :])
-        row = {
-            "us_per_tick": elapsed / (len(magnitudes) * env.ticks_per_step) * 1e6,
-            "mean_F_E_N": float(late.mean()),
-            "ripple_pp_N": float(np.ptp(late)),
-        }
-        if not env.world.static:
-            row["max_penetration_m"] = env.world.max_penetration
-        rows[world] = row
-    return rows
+    env = EpisodeScore(gym.make(episode.env_id, config=episode.config))
+    policy = _policy(episode.policy, env.unwrapped)
+    if isinstance(policy, RandomPolicy):
+        policy.rng = np.random.default_rng(episode.seed)
+    observation, info = env.reset(seed=episode.seed)
+    total, steps = 0.0, 0
+    while True:
+        action, _ = policy.predict(observation, deterministic=True)
+        observation, reward, terminated, truncated, info = env.step(action)
+        total += float(reward)
+        steps += 1
+        if terminated or truncated:
+            break
+    env.close()
+    extra = {"return": total, "steps": steps}
+    if "human_preset" in info:
+        extra["human_preset"] = info["human_preset"]
+    return {**extra, **info["episode_score"]}
 
 
-def print_rows(title: str, rows: dict) -> None:
-    print(title)
-    for name, row in rows.items():
-        values = "  ".join(f"{k} = {v:,.4g}" for k, v in row.items())
-        print(f"  {name:48s} {values}")
+def _run_reproduction(episode: Episode) -> dict:
+    from teleop_gym.build import build_resolved, resolve_config
+    from teleop_gym.reproduce import load_reproduction
+    from teleop_gym.scoring import run_metrics
+
+    _, spec = load_reproduction(episode.run)
+    config = resolve_config(spec["simulation"])
+    result = build_resolved(config, warn=False).run(config["episode_length"])
+    return {"steps": len(result.log), **run_metrics(result, config)}
+
+
+def run_episode(episode: Episode) -> dict:
+    """The row of one episode (the function every backend calls)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        if episode.kind == "reproduction":
+            body = _run_reproduction(episode)
+        else:
+            body = _run_env_episode(episode)
+    row = {
+        "suite": episode.suite,
+        "group": episode.group,
+        "env_id": episode.env_id,
+        **episode.labels,
+        "seed": episode.seed,
+        "policy": episode.policy if episode.kind == "episodes" else "",
+        **body,
+        "warnings": sorted({str(w.message).splitlines()[0] for w in caught}),
+    }
+    return _jsonable(row)
+
+
+# -- the results file --------------------------------------------------------------
+def row_key(row: dict) -> tuple:
+    return (row["group"], row["env_id"], *(row[a] for a in AXES), row["seed"])
+
+
+def read_rows(path: Path) -> list[dict]:
+    """The rows of ``results.jsonl``; a last line cut off mid-write is truncated away."""
+    if not path.exists():
+        return []
+    data = path.read_bytes()
+    end = data.rfind(b"\n") + 1
+    if end != len(data):  # killed within a write: drop the fragment
+        with open(path, "r+b") as f:
+            f.truncate(end)
+        data = data[:end]
+    return [json.loads(line) for line in data.decode().splitlines() if line.strip()]
+
+
+def append_row(path: Path, row: dict) -> None:
+    """One JSON line, written with a single ``write`` on an O_APPEND descriptor, then
+    fsynced: a reader sees whole rows, a kill leaves at most one cut-off line."""
+    line = (json.dumps(row, allow_nan=False) + "\n").encode()
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        os.write(fd, line)
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+# -- backends ----------------------------------------------------------------------
+def _local(todo: list[Episode], jobs: int):
+    if jobs == 1:
+        for episode in todo:
+            yield run_episode(episode)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: no forked copy of torch's or numba's threads
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+        futures = [pool.submit(run_episode, e) for e in todo]
+        try:
+            for future in futures:  # in the suite's order
+                yield future.result()
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+
+
+def _ray(todo: list[Episode], jobs: int, address: str | None):
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(
+            "--backend ray needs Ray: pip install 'teleop-gym[ray]' (or pip install ray)"
+        ) from None
+    started = not ray.is_initialized()
+    if started:
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
+    try:
+        task = ray.remote(num_cpus=1)(run_episode)
+        refs = [task.remote(e) for e in todo]
+        for ref in refs:  # in the suite's order
+            yield ray.get(ref)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+class Progress:
+    """A progress bar on stderr with the rate and the time left."""
+
+    def __init__(self, total: int, done: int, stream=sys.stderr, enabled: bool = True):
+        self.total, self.done, self.stream, self.enabled = total, done, stream, enabled
+        self.started, self.first, self.last = time.perf_counter(), done, 0.0
+
+    def update(self, label: str = "") -> None:
+        self.done += 1
+        now = time.perf_counter()
+        if not self.enabled or (now - self.last < 0.5 and self.done < self.total):
+            return
+        self.last = now
+        rate = (self.done - self.first) / max(now - self.started, 1e-9)
+        left = (self.total - self.done) / rate if rate > 0 else float("inf")
+        filled = int(30 * self.done / max(self.total, 1))
+        self.stream.write(
+            f"\r[{'#' * filled}{' ' * (30 - filled)}] {self.done}/{self.total} episodes, "
+            f"{rate:.2f}/s, {left / 60:.1f} min left  {label[:40]:<40}"
+        )
+        if self.done == self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def run_suite(
+    suite: str | Path,
+    out: str | Path,
+    jobs: int = 1,
+    backend: str = "local",
+    address: str | None = None,
+    plots: bool = True,
+    progress: bool = True,
+    limit: int | None = None,
+) -> str:
+    """Run (or resume) a suite into ``out``; returns the summary table (markdown).
+    ``limit``: stop after that many new rows (tests of the resume)."""
+    from teleop_gym.benchreport import write_reports
+
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ConfigError(f"jobs = {jobs!r}: expected a whole number >= 1")
+    name, data = load_suite(suite)
+    specs = episodes(name, data)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = out / "results.jsonl"
+    rows = read_rows(results)
+    other = sorted({r["suite"] for r in rows} - {name})
+    if other:
+        raise ConfigError(f"{results} holds rows of suite(s) {other}, not {name!r}")
+    done = {row_key(r) for r in rows}
+    todo = [e for e in specs if e.key not in done]
+    bar = Progress(len(specs), len(specs) - len(todo), enabled=progress)
+    if limit is not None:
+        todo = todo[:limit]
+    started = time.perf_counter()
+    runner = _local(todo, jobs) if backend == "local" else _ray(todo, jobs, address)
+    for episode, row in zip(todo, runner, strict=False):
+        append_row(results, row)
+        bar.update(f"{episode.group} {' '.join(str(v) for v in episode.labels.values())}")
+    wall = time.perf_counter() - started
+    rows = read_rows(results)
+    text = write_reports(name, rows, out, plots=plots)
+    return f"{text}\n{len(todo)} episode(s) run in {wall:.1f} s ({backend}, --jobs {jobs}); {out}/"

@@ -61,33 +61,35 @@ def _reproduce(args) -> int:
     return 0
 
 
-def _bench(args) -> int:
-    from teleop_gym import bench
+def _timings(args) -> dict:
+    from teleop_gym import timings
 
     results = {}
-    args.what = args.what or ["loop", "envs", "worlds"]
     unknown = sorted(set(args.what) - {"loop", "envs", "worlds"})
     if unknown:
-        raise ValueError(f"unknown benchmark(s) {unknown}; allowed: loop, envs, worlds")
+        raise ValueError(f"unknown timing(s) {unknown}; allowed: loop, envs, worlds")
     if "loop" in args.what:
-        results["loop"] = bench.loop_speed(args.controllers, args.ticks)
-        bench.print_rows("bare loop (compiled), free space:", results["loop"])
+        results["loop"] = timings.loop_speed(args.controllers, args.ticks)
+        timings.print_rows("bare loop (compiled), free space:", results["loop"])
     if "envs" in args.what:
-        results["envs"] = bench.env_speed(controllers=args.controllers)
-        bench.print_rows("environment steps (20 ticks each), random actions:", results["envs"])
+        results["envs"] = timings.env_speed(controllers=args.controllers)
+        timings.print_rows("environment steps (20 ticks each), random actions:", results["envs"])
     if "worlds" in args.what:
-        results["worlds"] = bench.world_costs()
-        bench.print_rows(
+        results["worlds"] = timings.world_costs()
+        timings.print_rows(
             "worlds, MIF, pushing with 5 N (ripple over the last 3 s):", results["worlds"]
         )
-    if args.json:
-        print(json.dumps(results))
-    return 0
+    return results
 
 
 def _perf(args) -> int:
     from teleop_gym import perf
 
+    if args.what:  # the older, separate timings
+        result = _timings(args)
+        if args.json:
+            print(json.dumps(result))
+        return 0
     result = perf.measure(
         steps=args.steps,
         repeats=args.repeats,
@@ -99,6 +101,21 @@ def _perf(args) -> int:
         print(json.dumps(result))
     else:
         perf.print_result(result)
+    return 0
+
+
+def _bench(args) -> int:
+    from teleop_gym import bench
+
+    summary = bench.run_suite(
+        args.suite,
+        args.out,
+        jobs=args.jobs,
+        backend=args.backend,
+        address=args.address,
+        plots=not args.no_plots,
+    )
+    print(summary)
     return 0
 
 
@@ -176,18 +193,24 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="out", help="output folder (default: out)")
     p.set_defaults(func=_reproduce)
     p = sub.add_parser("perf", help="the speed benchmark (medians in one process)")
+    p.add_argument(
+        "what", nargs="*", help="only the older timings: any of loop, envs, worlds (default: perf)"
+    )
     p.add_argument("--steps", type=_positive_int, default=1000, help="steps per timing")
     p.add_argument("--repeats", type=_positive_int, default=3)
     p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
     p.add_argument("--worlds", nargs="+", help="default: every world")
     p.add_argument("--vector-sizes", nargs="+", type=_positive_int, default=[1, 16, 64])
+    p.add_argument("--ticks", type=_positive_int, default=20000, help="ticks per loop timing")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_perf)
-    p = sub.add_parser("bench", help="speed of the loop, the environments, the worlds")
-    p.add_argument("what", nargs="*", help="any of loop, envs, worlds (default: all three)")
-    p.add_argument("--controllers", nargs="+", default=["mif", "umif", "spsd"])
-    p.add_argument("--ticks", type=_positive_int, default=20000, help="ticks per timing (>= 1)")
-    p.add_argument("--json", action="store_true")
+    p = sub.add_parser("bench", help="run a benchmark suite: scored episodes, summary, plots")
+    p.add_argument("suite", help="smoke, paper, operators, policies, or a suite YAML path")
+    p.add_argument("--out", required=True, type=_writable_folder, help="results folder")
+    p.add_argument("--jobs", type=_positive_int, default=1, help="parallel episodes")
+    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument("--address", help="a Ray cluster's address (default: a local instance)")
+    p.add_argument("--no-plots", action="store_true", help="skip the matplotlib figures")
     p.set_defaults(func=_bench)
     p = sub.add_parser("play", help="drive the master with the mouse in a pygame window")
     p.add_argument("--controller", default="mif")

@@ -6,7 +6,7 @@ warm-up step first (compilation excluded):
 
 - single-environment steps per second of ContourFollowing-v2 for each controller
   in free space, in the spring field and in each pymunk scene (1 ms tick, 20 ms step);
-- ticks per second of the bare simulator (``teleop_gym.bench.loop_speed``);
+- ticks per second of the bare simulator (``teleop_gym.timings.loop_speed``);
 - aggregate steps per second of ``gym.make_vec`` (sync) at N = 1, 16, 64 (256 with
   ``vector_sizes``), and the speed-up at 64 over the single environment;
 - the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
@@ -131,7 +131,7 @@ def measure(
     loop_ticks: int = 20000,
 ) -> dict:
     """Every figure of the module docstring, as one flat-ish dict."""
-    from teleop_gym.bench import loop_speed
+    from teleop_gym.timings import loop_speed
 
     result = {"env_steps_per_second": env_speeds(controllers, worlds, steps, repeats)}
     result["loop_ticks_per_second"] = {

@@ -49,6 +49,7 @@ def play(
 
     import teleop_gym  # noqa: F401
     from teleop_gym.reproduce import write_csv
+    from teleop_gym.scoring import env_episode_metrics
 
     env = gym.make(
         "TeleopGym/AssistedContour-v1",
@@ -78,17 +79,21 @@ def play(
         return state["cursor"]
 
     env.sim.operator.pointer = pointer
-    rows = []
+    rows, assist_off = [], True
     while not state["quit"]:
         obs, reward, terminated, truncated, info = env.step(act(obs))
         rows.append(env.step_rows.copy())
+        assist_off = assist_off and env.sim.gamma == 0.0
         if terminated or truncated:
             break
     env.close()
     log = np.concatenate(rows) if rows else np.zeros((0, env.sim.log_width))
     write_csv(Path(out), env.sim.columns, log)
     metrics = dict(info["metrics"])
-    metrics["termination_reason"] = info.get("termination_reason", "quit")
+    reason = info.get("termination_reason", "quit")
+    metrics["termination_reason"] = reason
+    if len(log):  # the benchmark's metrics and score, by the function every episode uses
+        metrics["episode_score"] = env_episode_metrics(env, log, reason, assist_off)
     return metrics
 
 

@@ -24,6 +24,7 @@ from teleop_gym.build import build_contour, build_resolved, resolve_config
 from teleop_gym.config import ConfigError, load_yaml, merge, upgrade
 from teleop_gym.controllers import CONTROLLERS
 from teleop_gym.resources import config_dir
+from teleop_gym.scoring import run_metrics
 from teleop_gym.sim import RunResult
 
 TRAJECTORY_COLUMNS = (
@@ -79,6 +80,7 @@ def load_reproduction(name_or_path: str) -> tuple[str, dict]:
 # -- writing ---------------------------------------------------------------------------
 def write_atomic(path: Path, text: str) -> None:
     handle, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    os.chmod(tmp, 0o644)  # mkstemp makes it private; results are for everyone
     try:
         with os.fdopen(handle, "w") as stream:
             stream.write(text)
@@ -188,6 +190,7 @@ def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
         "controller": controller,
         "wall_time_s": wall,
         "main": teleoperator_metrics(main, controller),
+        "episode_score": run_metrics(main, configs["main"]),  # docs/scoring.md
         "runs": {
             k: teleoperator_metrics(v, configs[k]["controller"])
             for k, v in results.items()

@@ -72,6 +72,7 @@ def episode_metrics(
     torque_bounds=None,
     assist_off: bool | None = None,
     stride: int | None = None,
+    intent=None,
 ) -> dict:
     """The metrics of docs/scoring.md for one episode's log.
 
@@ -79,7 +80,9 @@ def episode_metrics(
     :class:`~teleop_gym.task.ContourTask`; ``torque_bounds`` [N m] per joint, or None
     where the arms have none; ``assist_off``: whether the velocity field was off all
     episode (then the passivity integral must stay bounded below); ``stride``: the
-    contour error is evaluated every ``stride`` ticks (default: at 100 Hz).
+    contour error is evaluated every ``stride`` ticks (default: at 100 Hz); ``intent``:
+    per tick, the (direction, pace) the progress counts along (an assisted human's
+    own, which may reverse), default the task's.
     """
     log = np.asarray(log, dtype=np.float64)
     column = {name: i for i, name in enumerate(columns)}
@@ -95,6 +98,11 @@ def episode_metrics(
     arc = np.array(
         [task.arc_progress(a, b) for a, b in zip(sampled[:-1], sampled[1:], strict=True)]
     )
+    pace = task.pace
+    if intent is not None and ticks:
+        intent = np.asarray(intent, dtype=np.float64).reshape(ticks, 2)
+        arc = arc * (intent[index[1:], 0] * task.direction)  # + along the intent
+        pace = float(np.mean(intent[:, 1]))
     travelled = np.concatenate([[0.0], np.cumsum(arc)]) if len(sampled) else np.zeros(1)
     perimeter = task.perimeter()
     lap = np.nonzero(travelled >= perimeter)[0]
@@ -116,7 +124,7 @@ def episode_metrics(
         "coordination_error_rms_m": rms(e12),
         "tracking_error_rms_m": rms(e11),
         "progress_laps": float(travelled[-1] / perimeter),
-        "pace_fraction": float(travelled[-1] / (task.pace * duration)) if duration else 0.0,
+        "pace_fraction": float(travelled[-1] / (pace * duration)) if duration else 0.0,
         "lap_time_s": float(index[lap[0]] * dt) if len(lap) else None,
         "effort_N2s": float(np.sum(hand**2) * dt),
         "contact_force_peak_N": float(contact.max()) if ticks else 0.0,
@@ -158,6 +166,58 @@ def score(metrics: dict, config: dict | None = None) -> float:
     return 100.0 * math.exp(-exponent)
 
 
+def _torque_bounds(controller):
+    gains = getattr(controller, "gains", None)
+    return gains.get("torque_bounds") if isinstance(gains, dict) else None
+
+
+def env_episode_metrics(env, log, reason: str, assist_off: bool, config=None, intent=None) -> dict:
+    """Metrics and score of an environment's episode from its ticks (``log``); the
+    function :class:`EpisodeScore` and ``teleop-gym play`` call. ``intent``: per tick,
+    the (direction, pace) its role scores the task along (an assisted human's own)."""
+    base = env.unwrapped
+    sim = base.sim
+    metrics = episode_metrics(
+        log,
+        sim.columns,
+        base.task,
+        sim.dt,
+        reason,
+        _torque_bounds(sim.controller),
+        assist_off,
+        intent=intent,
+    )
+    metrics["score"] = score(metrics, config)
+    return metrics
+
+
+def run_metrics(result, config: dict, score_settings=None) -> dict:
+    """Metrics and score of a simulator run (a reproduction's
+    :class:`~teleop_gym.sim.RunResult`) on the contour task of its resolved ``config``."""
+    from teleop_gym.build import build_task
+
+    bounds = config["gains"].get(config["controller"], {}).get("torque_bounds")
+    metrics = episode_metrics(
+        result.log,
+        result.column_names,
+        build_task(config),
+        config["dt_control"],
+        result.reason,
+        bounds,
+        config["velocity_field"]["gamma"] == 0.0,
+    )
+    metrics["score"] = score(metrics, score_settings)
+    return metrics
+
+
+def _field_off(sim) -> bool:
+    """Whether no velocity field acts: gamma 0, or both of its gains 0."""
+    if sim.gamma == 0.0:
+        return True
+    probe = sim.field_velocity(sim.target_position())
+    return bool(probe[0] == 0.0 and probe[1] == 0.0)
+
+
 class EpisodeScore(gym.Wrapper):
     """Puts the episode's metrics and score in ``info["episode_score"]`` when it ends
     (not ``info["episode"]``, which RecordEpisodeStatistics and SB3's Monitor write).
@@ -171,7 +231,7 @@ class EpisodeScore(gym.Wrapper):
         self._rows: list[np.ndarray] = []
 
     def reset(self, **kwargs):
-        self._rows = []
+        self._rows, self._intent = [], []
         self._assist_off = True
         return super().reset(**kwargs)
 
@@ -179,21 +239,17 @@ class EpisodeScore(gym.Wrapper):
         observation, reward, terminated, truncated, info = super().step(action)
         base = self.env.unwrapped
         self._rows.append(base.step_rows.copy())
-        self._assist_off = self._assist_off and base.sim.gamma == 0.0
+        role = getattr(base, "role", None)
+        if role is not None:  # the intent the step was scored on, for each of its ticks
+            self._intent.append(np.tile(role.intent(base), (len(base.step_rows), 1)))
+        self._assist_off = self._assist_off and _field_off(base.sim)
         if terminated or truncated:
-            sim = base.sim
-            bounds = None
-            if hasattr(sim.controller, "gains") and "torque_bounds" in sim.controller.gains:
-                bounds = sim.controller.gains["torque_bounds"]
-            metrics = episode_metrics(
+            info["episode_score"] = env_episode_metrics(
+                base,
                 np.concatenate(self._rows),
-                sim.columns,
-                base.task,
-                sim.dt,
                 info.get("termination_reason", "time_limit"),
-                bounds,
                 self._assist_off,
+                self.score_config,
+                np.concatenate(self._intent) if self._intent else None,
             )
-            metrics["score"] = score(metrics, self.score_config)
-            info["episode_score"] = metrics
         return observation, reward, terminated, truncated, info

@@ -53,7 +53,7 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
         assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
         assert env_id not in teleop_gym.LEGACY_ENV_IDS
     for env_id in teleop_gym.LEGACY_ENV_IDS:
-        first_release = env_id.endswith("-v0") and "Paper" not in env_id
+        first_release = env_id.endswith("-v0") and not ("Paper" in env_id or "Intent" in env_id)
         assert gym.spec(env_id).max_episode_steps == (1000 if first_release else None)
 
 

@@ -36,13 +36,13 @@ def test_a_short_or_wrong_log_is_refused_at_the_boundary():
 
 
 @pytest.mark.parametrize("ticks, code", [("0", 2), ("-5", 2), ("5", 0)])
-def test_bench_loop_ticks_are_checked(ticks, code):
+def test_perf_loop_ticks_are_checked(ticks, code):
     run = subprocess.run(
         [
             sys.executable,
             "-m",
             "teleop_gym.cli",
-            "bench",
+            "perf",
             "loop",
             "--controllers",
             "mif",
@@ -227,7 +227,7 @@ def test_the_seed_draws_the_start_in_every_learning_id():
         assert np.array_equal(first, other) == ("Paper" in env_id)  # the paper's start
     for env_id in teleop_gym.LEGACY_ENV_IDS:  # the first release kept a fixed start
         env = gym.make(env_id)
-        fixed = env_id.endswith("-v0")
+        fixed = env_id.endswith("-v0") and "Intent" not in env_id  # Intent-v0: v2's task
         assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0]) == fixed
 
 

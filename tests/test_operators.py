@@ -226,6 +226,8 @@ def test_the_mouse_drives_the_master_headless(tmp_path):
     out = tmp_path / "play.csv"
     metrics = play(seconds=2.0, out=out, render_mode="rgb_array", events=events)
     assert metrics["termination_reason"] == "time_limit"
+    scored = metrics["episode_score"]  # the benchmark's metrics, as for any episode
+    assert scored["duration_s"] == pytest.approx(2.0) and 0.0 <= scored["score"] <= 100.0
     lines = out.read_text().splitlines()
     assert lines[0].startswith("t,xm_x") and len(lines) == 2001
     hand = np.loadtxt(out, delimiter=",", skiprows=1)[:, 25:27]

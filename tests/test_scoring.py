@@ -103,3 +103,30 @@ def test_the_wrapper_scores_every_episode_it_sees():
     assert m["contour_error_rms_m"] == pytest.approx(
         info["metrics"]["contour_error_rms_m"], rel=0.5
     )
+
+
+def test_progress_counts_along_the_intent_when_one_is_given():
+    log = handmade()
+    plain = episode_metrics(log, BASE_COLUMNS, TASK, DT)
+    ticks = len(log)
+    back = episode_metrics(log, BASE_COLUMNS, TASK, DT, intent=np.tile((-1.0, 0.25), (ticks, 1)))
+    assert back["pace_fraction"] == pytest.approx(-plain["pace_fraction"])
+    assert back["progress_laps"] == pytest.approx(-plain["progress_laps"])
+    slow = episode_metrics(log, BASE_COLUMNS, TASK, DT, intent=np.tile((1.0, 0.125), (ticks, 1)))
+    assert slow["pace_fraction"] == pytest.approx(2.0 * plain["pace_fraction"])
+
+
+def test_an_assisted_human_going_the_other_way_is_scored_along_its_own_way():
+    env = EpisodeScore(gym.make("TeleopGym/AssistedIntent-v1", config={"episode_length": 3.0}))
+    reversed_seen = False
+    for seed in range(6):
+        env.reset(seed=seed)
+        base = env.unwrapped
+        reverse = base.sim.operator.direction != base.task.direction
+        while True:  # no assist: the human alone, on the heavy device
+            *_, terminated, truncated, info = env.step(np.array([-1.0, 0.0, 0.0, 0.0]))
+            if terminated or truncated:
+                break
+        assert info["episode_score"]["pace_fraction"] > 0.3, (seed, reverse)
+        reversed_seen |= reverse
+    assert reversed_seen

@@ -36,7 +36,7 @@ def push_out(env, obs):
 
 
 def test_the_ids_split_into_operators_and_assists():
-    assert "TeleopGym/AssistedIntent-v0" in ASSIST_IDS
+    assert "TeleopGym/AssistedIntent-v1" in ASSIST_IDS
     assert "TeleopGym/ContourFollowingAssisted-v2" in OPERATOR_IDS
     assert len(OPERATOR_IDS) + len(ASSIST_IDS) == len(teleop_gym.ENV_IDS)
 
@@ -161,7 +161,7 @@ def test_the_assist_does_not_see_the_humans_intent():
     observations = {}
     for reverse in (0.0, 1.0):
         env = gym.make(
-            "TeleopGym/AssistedIntent-v0",
+            "TeleopGym/AssistedIntent-v1",
             config={"human_presets": ["expert"], "operator": {"human": {"reverse_start": reverse}}},
         ).unwrapped
         first, _ = env.reset(seed=5)

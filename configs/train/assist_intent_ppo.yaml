@@ -1,15 +1,16 @@
 # The shipped assist policy (agents/policies/assist_intent_ppo/): PPO on
-# AssistedIntent-v0, the human's direction and pace hidden, presets expert, novice
+# AssistedIntent-v1 (a heavy device), the human's direction and pace hidden, presets expert, novice
 # and fatigued drawn per episode (tremor and distracted are kept for evaluation).
-description: "assist policy: PPO on AssistedIntent-v0 (expert, novice, fatigued)"
+description: "assist policy: PPO on AssistedIntent-v1 (expert, novice, fatigued)"
 algorithm: PPO
 env:
-  id: TeleopGym/AssistedIntent-v0
+  id: TeleopGym/AssistedIntent-v1
   config:
     human_presets: [expert, novice, fatigued]
-timesteps: 500000
+timesteps: 800000
 seeds: [0]
 n_envs: 1
+normalize_reward: true
 hyperparameters:
   n_steps: 2048
   batch_size: 256

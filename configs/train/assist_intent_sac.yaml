@@ -1,11 +1,11 @@
 # The shipped assist policy (agents/policies/assist_intent_sac/): SAC on
-# AssistedIntent-v0, the human's direction and pace drawn and hidden, presets expert,
+# AssistedIntent-v1, the human's direction and pace drawn and hidden, presets expert,
 # novice and fatigued drawn per episode (tremor and distracted kept for evaluation).
 # (PPO, configs/train/assist_intent_ppo.yaml, stayed flat over 150k steps.)
-description: "assist policy: SAC on AssistedIntent-v0 (expert, novice, fatigued)"
+description: "assist policy: SAC on AssistedIntent-v1 (expert, novice, fatigued)"
 algorithm: SAC
 env:
-  id: TeleopGym/AssistedIntent-v0
+  id: TeleopGym/AssistedIntent-v1
   config:
     human_presets: [expert, novice, fatigued]
 timesteps: 100000

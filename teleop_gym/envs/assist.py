@@ -110,7 +110,13 @@ class AssistedIntentEnv(AssistedContourEnv):
     Defaults: ``operator.human.reverse_start`` 0.5, ``operator.human.pace_spread`` 0.4.
 
     ## Version history
-    - v0: first release.
+    - v1: a heavy device, target damping ``target_system.damping`` 40 N s/m (v0: the
+      MIF default): the pace alone takes 10 N, more than a novice or a tired human
+      holds, so the human alone lags and tires, and a drive along the contour the
+      wrong way fights it. On v0 the human did the task alone and no assist had much
+      to add (the full field, the zero action and a scripted assist were within
+      0.3 % of each other).
+    - v0: first release (still registered).
 
     The full page: docs/envs/.
     """

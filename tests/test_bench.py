@@ -1,0 +1,211 @@
+"""Benchmark suites: validation, the rows, resuming after a kill, the backends agree."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from teleop_gym.bench import append_row, policy_path, read_rows, run_suite
+from teleop_gym.benchreport import summary, summary_markdown
+from teleop_gym.config import ConfigError
+from teleop_gym.evaluation import mean_ci
+from teleop_gym.scoring import SCORE_VERSION
+from teleop_gym.suites import episodes, load_suite, suite_names
+
+SMALL = """
+version: 1
+groups:
+  - name: g
+    env: TeleopGym/ContourFollowing-v2
+    config: {episode_length: 0.4}
+    seeds: 2
+    axes:
+      controller: [mif, spsd]
+      operator: [expert]
+"""
+
+
+def write(tmp_path, text, name="suite.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_the_shipped_suites_load_and_expand():
+    assert {"smoke", "paper", "operators", "policies"} <= set(suite_names())
+    sizes = {name: len(episodes(*load_suite(name))) for name in suite_names()}
+    # controllers x assist x operators x worlds x seeds
+    assert sizes["operators"] == 3 * 3 * 7 * 2 * 5
+    for e in episodes(*load_suite("operators")):
+        assert set(e.labels) == {"controller", "assist", "operator", "world"}
+    paper = episodes(*load_suite("paper"))
+    assert len({e.key for e in paper}) == len(paper) == 5
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (("version: 1", "version: 1\nsize: 3"), r"unknown key\(s\) \['size'\]"),
+        (("    seeds: 2", "    seeds: 2\n    repeat: 4"), r"unknown key\(s\) \['repeat'\]"),
+        (("      operator: [expert]", "      pilot: [laggy]"), r"unknown key\(s\) \['pilot'\]"),
+        (("seeds: 2", "seeds: -1"), "seeds = -1"),
+        (("seeds: 2", "seeds: [1, 1]"), "distinct"),
+        (("seeds: 2", "seeds: 2.5"), "seeds = 2.5"),
+        (("ContourFollowing-v2", "ContourFollowing-v9"), "ContourFollowing-v9"),
+        (("[mif, spsd]", "{off: {policy: zero}}"), "quote them"),
+        (("[mif, spsd]", "{a: {policy: zero, gain: 2}}"), r"unknown key\(s\) \['gain'\]"),
+        (("version: 1", "version: 7"), "version = 7"),
+    ],
+)
+def test_a_bad_suite_fails_naming_the_key_or_value(tmp_path, change, message):
+    path = write(tmp_path, SMALL.replace(*change))
+    with pytest.raises(ConfigError, match=message):
+        episodes(*load_suite(path))
+
+
+def test_unknown_suites_policies_and_runs_are_named(tmp_path):
+    with pytest.raises(ConfigError, match="unknown suite 'nope'; known:"):
+        load_suite("nope")
+    with pytest.raises(ConfigError, match="agents/policies/nope/model.zip"):
+        policy_path("policy:nope")
+    tracking = "version: 1\ngroups:\n  - {name: p, kind: reproduction, runs: [spsd]}\n"
+    with pytest.raises(ConfigError, match="teleoperator reproductions"):
+        load_suite(write(tmp_path, tracking))
+    with pytest.raises(ConfigError, match="backend 'spark'"):
+        run_suite(write(tmp_path, SMALL), tmp_path / "o", backend="spark")
+
+
+def test_every_row_names_its_cell_and_carries_metrics_and_score(tmp_path):
+    run_suite(write(tmp_path, SMALL), tmp_path / "out", progress=False, plots=False)
+    rows = read_rows(tmp_path / "out" / "results.jsonl")
+    assert [(r["controller"], r["seed"]) for r in rows] == [
+        ("mif", 0),
+        ("mif", 1),
+        ("spsd", 0),
+        ("spsd", 1),
+    ]
+    for r in rows:
+        assert r["suite"] == "suite" and r["env_id"] == "TeleopGym/ContourFollowing-v2"
+        assert r["operator"] == "expert" and r["world"] == "free" and r["policy"] == "human:expert"
+        assert r["score_version"] == SCORE_VERSION and 0.0 <= r["score"] <= 100.0
+        assert r["steps"] == 20 and r["termination_reason"] == "time_limit"
+        for key in ("contour_error_rms_m", "coordination_error_rms_m", "effort_N2s"):
+            assert np.isfinite(r[key]) and np.isfinite(r["chatter_rms_N"])
+    assert rows[2]["torque_bound_fraction"] is not None  # SP-SD+ has torque bounds
+    assert rows[0]["torque_bound_fraction"] is None
+    csv = (tmp_path / "out" / "summary.csv").read_text().splitlines()
+    assert len(csv) == 3 and csv[0].startswith("suite,group,env_id,controller")
+
+
+def test_the_summary_is_the_mean_and_t_interval_of_each_cell():
+    rows = [
+        {
+            "suite": "s",
+            "group": "g",
+            "env_id": "E",
+            "controller": c,
+            "assist": "off",
+            "operator": "o",
+            "world": "free",
+            "seed": k,
+            "score": 10.0 * k + (c == "b"),
+            "contour_error_rms_m": 0.001 * (k + 1),
+            "coordination_error_rms_m": 0.0,
+            "pace_fraction": 1.0,
+            "effort_per_second_N2": 2.0,
+            "termination_reason": "time_limit" if k else "left_contour",
+        }
+        for c in ("a", "b")
+        for k in range(3)
+    ]
+    table = summary(rows)
+    assert [t["controller"] for t in table] == ["a", "b"]
+    mean, ci = mean_ci([0.0, 10.0, 20.0])
+    assert table[0]["score"] == pytest.approx(mean) and table[0]["score_ci95"] == pytest.approx(ci)
+    assert table[1]["score"] == pytest.approx(mean + 1)
+    assert table[0]["contour_error_rms_m"] == pytest.approx(2.0)  # in mm
+    assert table[0]["failure_rate"] == pytest.approx(1 / 3)
+    text = summary_markdown("s", table)
+    assert f"| g | a | off | o | free | 3 | {mean:.1f} +- {ci:.1f} |" in text
+
+
+def test_a_cut_off_line_is_dropped_and_rows_append_whole(tmp_path):
+    path = tmp_path / "results.jsonl"
+    append_row(path, {"a": 1})
+    with open(path, "a") as f:
+        f.write('{"a": 2, "b"')  # killed within a write
+    assert read_rows(path) == [{"a": 1}]
+    append_row(path, {"a": 3})
+    assert read_rows(path) == [{"a": 1}, {"a": 3}]
+    with pytest.raises(ValueError):
+        append_row(path, {"a": float("nan")})
+
+
+def test_a_resumed_run_equals_an_uninterrupted_one(tmp_path):
+    suite = write(tmp_path, SMALL)
+    run_suite(suite, tmp_path / "whole", progress=False, plots=False)
+    run_suite(suite, tmp_path / "part", progress=False, plots=False, limit=1)
+    with open(tmp_path / "part" / "results.jsonl", "a") as f:
+        f.write('{"suite": "suite", "gro')  # and the kill came mid-write
+    text = run_suite(suite, tmp_path / "part", progress=False, plots=False)
+    assert "3 episode(s) run" in text
+    whole = (tmp_path / "whole" / "results.jsonl").read_bytes()
+    assert (tmp_path / "part" / "results.jsonl").read_bytes() == whole
+    assert "0 episode(s) run" in run_suite(suite, tmp_path / "part", progress=False, plots=False)
+    assert (tmp_path / "part" / "results.jsonl").read_bytes() == whole
+
+
+def test_rows_of_another_suite_are_refused(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.jsonl").write_text(json.dumps({"suite": "other"}) + "\n")
+    with pytest.raises(ConfigError, match=r"rows of suite\(s\) \['other'\]"):
+        run_suite(write(tmp_path, SMALL), out, progress=False, plots=False)
+
+
+@pytest.mark.slow
+def test_a_killed_bench_resumes_to_the_same_file(tmp_path):
+    """SIGKILL a real ``teleop-gym bench smoke`` run after its first rows, resume it."""
+    run_suite("smoke", tmp_path / "whole", progress=False, plots=False)
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "teleop_gym.cli", "bench", "smoke", "--out", str(out)]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    results = out / "results.jsonl"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if results.exists() and results.read_text().count("\n") >= 2:
+            break
+        time.sleep(0.05)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    kept = len(read_rows(results))
+    assert 2 <= kept < 8, kept  # it was killed mid-suite
+    run_suite("smoke", out, progress=False, plots=False)
+    assert results.read_bytes() == (tmp_path / "whole" / "results.jsonl").read_bytes()
+
+
+@pytest.mark.slow
+def test_jobs_and_the_ray_backend_agree_row_for_row(tmp_path):
+    """--jobs 1, --jobs 2 and Ray (a local instance with two workers) on ``smoke``."""
+    import ray  # the test extra installs it: CI runs this
+
+    outputs = {}
+    for label, kwargs in {
+        "jobs1": {"jobs": 1},
+        "jobs2": {"jobs": 2},
+        "ray": {"jobs": 2, "backend": "ray"},
+    }.items():
+        run_suite("smoke", tmp_path / label, progress=False, plots=label == "jobs2", **kwargs)
+        outputs[label] = (tmp_path / label / "results.jsonl").read_bytes()
+    assert not ray.is_initialized()  # the instance it started is shut down
+    assert outputs["jobs2"] == outputs["jobs1"]
+    assert outputs["ray"] == outputs["jobs1"]
+    assert len(outputs["jobs1"].splitlines()) == 8
+    for figure in ("score_by_controller_assist.png", "contour_error_distribution.png"):
+        assert (tmp_path / "jobs2" / figure).stat().st_size > 10_000
