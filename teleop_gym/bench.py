@@ -19,6 +19,7 @@ import os
 import sys
 import time
 import warnings
+from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -96,7 +97,7 @@ def _run_env_episode(episode: Episode) -> dict:
     from teleop_gym.scoring import EpisodeScore
 
     env = EpisodeScore(gym.make(episode.env_id, config=episode.config))
-    policy = _policy(episode.policy, env.unwrapped)
+    policy = _policy(episode.source or episode.policy, env.unwrapped)
     if isinstance(policy, RandomPolicy):
         policy.rng = np.random.default_rng(episode.seed)
     observation, info = env.reset(seed=episode.seed)
@@ -266,7 +267,9 @@ def run_suite(
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ConfigError(f"jobs = {jobs!r}: expected a whole number >= 1")
     name, data = load_suite(suite)
-    specs = episodes(name, data)
+    # shipped policies resolved here, so that a worker on any machine or in any folder
+    # loads the same file (a row keeps the suite's name for it)
+    specs = [replace(e, source=policy_path(e.policy)) for e in episodes(name, data)]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.jsonl"

@@ -92,10 +92,40 @@ def summary_markdown(name: str, table: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def pivot_markdown(rows: list[dict], metric: str = "score", digits: int = 1) -> str:
+    """A compact view: ``metric`` per operator (rows) and controller x assist (columns),
+    mean +- 95% CI over every group, world and seed of the cell."""
+    columns = list(dict.fromkeys((r["controller"], r["assist"]) for r in rows))
+    operators = list(dict.fromkeys(r["operator"] for r in rows))
+    head = ["operator", *(f"{c} / {a}" for c, a in columns)]
+    lines = [
+        f"### {metric} per operator, controller / assist (over worlds and seeds)",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
+    for operator in operators:
+        cellv = [str(operator)]
+        for controller, assist in columns:
+            values = [
+                r[metric]
+                for r in rows
+                if (r["operator"], r["controller"], r["assist"]) == (operator, controller, assist)
+                and r.get(metric) is not None
+            ]
+            mean, ci = mean_ci(values)
+            text = _number(mean, digits) if values else ""
+            if values and np.isfinite(ci):
+                text += f" +- {_number(ci, digits)}"
+            cellv.append(text)
+        lines.append("| " + " | ".join(cellv) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def write_reports(name: str, rows: list[dict], out: Path, plots: bool = True) -> str:
     table = summary(rows)
     write_atomic(out / "summary.csv", summary_csv(table))
-    text = summary_markdown(name, table)
+    text = summary_markdown(name, table) + "\n" + pivot_markdown(rows)
     write_atomic(out / "summary.md", text)
     if plots and rows:
         from teleop_gym import plots as figures

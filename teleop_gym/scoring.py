@@ -202,7 +202,7 @@ def run_metrics(result, config: dict, score_settings=None) -> dict:
         result.column_names,
         build_task(config),
         config["dt_control"],
-        result.reason,
+        "time_limit" if result.reason == "ok" else result.reason,  # ran its full length
         bounds,
         config["velocity_field"]["gamma"] == 0.0,
     )

@@ -40,6 +40,7 @@ class Episode:
     config: dict = field(default_factory=dict)
     policy: str = "zero"
     run: str = ""  # a reproduction's name
+    source: str = ""  # the policy as resolved where the suite was read (a model's path)
 
     @property
     def key(self) -> tuple:

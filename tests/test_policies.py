@@ -1,7 +1,6 @@
 """The shipped policies of agents/policies/: each folder holds a model that loads and
 acts in its environment, a card that says what made it, and a model card with its
-evaluation and limits.  (No assist policy yet: none trained so far beats the
-baselines; see agents/policies/README.md.)"""
+evaluation and limits."""
 
 import json
 from pathlib import Path
@@ -16,9 +15,9 @@ POLICIES = Path(__file__).resolve().parents[1] / "agents" / "policies"
 SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir() else []
 
 
-def test_the_operator_policy_is_shipped():
+def test_the_operator_and_assist_policies_are_shipped():
     names = [p.name for p in SHIPPED]
-    assert "operator_ppo" in names, names
+    assert {"operator_ppo", "assist_intent_ppo"} <= set(names), names
 
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
@@ -57,3 +56,18 @@ def test_the_operator_policy_tracks_closer_than_the_scripted_expert():
         assert all(r["termination_reason"] == "time_limit" for r in rows)
         assert all(r["progress_laps"] > 1.0 for r in rows)  # a lap at least, at the pace
     assert learned["summary"]["contour_error_rms_m"] < expert["summary"]["contour_error_rms_m"]
+
+
+@pytest.mark.slow
+def test_the_assist_policy_beats_no_assist_and_the_full_field():
+    """Three seeded episodes of AssistedIntent-v1 (the model card has fifty per preset
+    set): a higher return than no assist and than the full field, for every seed."""
+    from teleop_gym.evaluation import evaluate_policy
+
+    folder = POLICIES / "assist_intent_ppo"
+    env_id, config = "TeleopGym/AssistedIntent-v1", {}
+    learned = evaluate_policy(str(folder / "model.zip"), env_id, config, 3, 0)["episodes"]
+    for baseline in ("no_assist", "full_assist"):
+        rows = evaluate_policy(baseline, env_id, config, 3, 0)["episodes"]
+        for a, b in zip(learned, rows, strict=True):
+            assert a["return"] > b["return"], (baseline, a["seed"], a["return"], b["return"])
