@@ -72,6 +72,11 @@ def main() -> None:
     parser.add_argument("--evaluation", type=Path, required=True)
     parser.add_argument("--title", default="")
     parser.add_argument("--limits", default="", help="known limits (markdown)")
+    parser.add_argument(
+        "--load",
+        default="another training run on the other core",
+        help="what else ran on the machine during training",
+    )
     args = parser.parse_args()
     out = ROOT / "policies" / args.name
     card = json.loads((args.run / "card.json").read_text())
@@ -99,7 +104,7 @@ def main() -> None:
 | training config | `{args.config}` |
 | seed | {card["seed"]} |
 | steps | {card["timesteps"]:,} at the default rate (dt_control 1 ms, dt_agent 20 ms) |
-| wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, another training run on the other core) |
+| wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, {args.load}) |
 | best constant action of the sweep | `{report["best_constant"]["action"]}` |
 
 Load: `teleop_gym.training.load_model("agents/policies/{args.name}/model.zip")`;
