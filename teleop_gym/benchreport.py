@@ -93,33 +93,38 @@ def summary_markdown(name: str, table: list[dict]) -> str:
 
 
 def pivot_markdown(rows: list[dict], metric: str = "score", digits: int = 1) -> str:
-    """A compact view: ``metric`` per operator (rows) and controller x assist (columns),
-    mean +- 95% CI over every group, world and seed of the cell."""
-    columns = list(dict.fromkeys((r["controller"], r["assist"]) for r in rows))
-    operators = list(dict.fromkeys(r["operator"] for r in rows))
-    head = ["operator", *(f"{c} / {a}" for c, a in columns)]
-    lines = [
-        f"### {metric} per operator, controller / assist (over worlds and seeds)",
-        "",
-        "| " + " | ".join(head) + " |",
-        "|" + "---|" * len(head),
-    ]
-    for operator in operators:
-        cellv = [str(operator)]
-        for controller, assist in columns:
-            values = [
-                r[metric]
-                for r in rows
-                if (r["operator"], r["controller"], r["assist"]) == (operator, controller, assist)
-                and r.get(metric) is not None
-            ]
-            mean, ci = mean_ci(values)
-            text = _number(mean, digits) if values else ""
-            if values and np.isfinite(ci):
-                text += f" +- {_number(ci, digits)}"
-            cellv.append(text)
-        lines.append("| " + " | ".join(cellv) + " |")
-    return "\n".join(lines) + "\n"
+    """A compact view per group: ``metric`` per operator (rows) and controller x assist
+    (columns), mean +- 95% CI over every world and seed of the cell."""
+    parts = []
+    for group in dict.fromkeys(r["group"] for r in rows):
+        members = [r for r in rows if r["group"] == group]
+        columns = list(dict.fromkeys((r["controller"], r["assist"]) for r in members))
+        operators = list(dict.fromkeys(r["operator"] for r in members))
+        head = ["operator", *(f"{c} / {a}" for c, a in columns)]
+        lines = [
+            f"### {group}: {metric} per operator, controller / assist (over worlds and seeds)",
+            "",
+            "| " + " | ".join(head) + " |",
+            "|" + "---|" * len(head),
+        ]
+        for operator in operators:
+            cellv = [str(operator)]
+            for controller, assist in columns:
+                values = [
+                    r[metric]
+                    for r in members
+                    if (r["operator"], r["controller"], r["assist"])
+                    == (operator, controller, assist)
+                    and r.get(metric) is not None
+                ]
+                mean, ci = mean_ci(values)
+                text = _number(mean, digits) if values else ""
+                if values and np.isfinite(ci):
+                    text += f" +- {_number(ci, digits)}"
+                cellv.append(text)
+            lines.append("| " + " | ".join(cellv) + " |")
+        parts.append("\n".join(lines) + "\n")
+    return "\n".join(parts)
 
 
 def write_reports(name: str, rows: list[dict], out: Path, plots: bool = True) -> str:

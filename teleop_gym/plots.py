@@ -181,7 +181,7 @@ def bench_error_figure(rows: list[dict], path: Path, suite: str) -> None:
     fig, axes = plt.subplots(
         len(controllers),
         1,
-        figsize=(max(6.4, 0.9 * len(operators) * len(assists)), 2.6 * len(controllers)),
+        figsize=(min(14.0, max(6.4, 0.9 * len(operators) * len(assists))), 2.6 * len(controllers)),
         squeeze=False,
     )
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -206,9 +206,9 @@ def bench_error_figure(rows: list[dict], path: Path, suite: str) -> None:
                     box.set_facecolor(colors[j % len(colors)])
                 ax.plot([], [], "s", color=colors[j % len(colors)], label=str(assist))
         ax.set_yscale("log")
+        ax.yaxis.set_major_locator(ticker.LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.yaxis.set_major_formatter(ticker.FormatStrFormatter("%g"))
-        ax.yaxis.set_minor_formatter(ticker.FormatStrFormatter("%g"))
-        ax.tick_params(axis="y", which="minor", labelsize=7)
+        ax.yaxis.set_minor_formatter(ticker.NullFormatter())
         ax.set_xticks(np.arange(len(operators)), [str(o) for o in operators], fontsize=8)
         ax.set_ylabel(f"{controller}\ncontour RMS [mm]")
         ax.grid(axis="y", alpha=0.3, which="both")
