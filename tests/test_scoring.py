@@ -5,6 +5,8 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import teleop_gym  # noqa: F401
 from teleop_gym.contours import make_contour
@@ -130,3 +132,25 @@ def test_an_assisted_human_going_the_other_way_is_scored_along_its_own_way():
         assert info["episode_score"]["pace_fraction"] > 0.3, (seed, reverse)
         reversed_seen |= reverse
     assert reversed_seen
+
+
+TERMS = tuple(score_config()["terms"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    base=st.lists(st.floats(0.0, 1.0), min_size=len(TERMS), max_size=len(TERMS)),
+    term=st.sampled_from(TERMS),
+    worse=st.floats(1e-6, 10.0),
+)
+def test_the_score_falls_as_any_term_worsens_and_stays_in_0_100(base, term, worse):
+    """Score monotonicity: each term's value (an error, a deviation, an effort) made
+    larger never raises the score; every score lies in [0, 100]."""
+    config = score_config()
+    scales = {name: config["terms"][name]["scale"] for name in TERMS}
+    metrics = {name: v * scales[name] for name, v in zip(TERMS, base, strict=True)}
+    metrics["termination_reason"] = "time_limit"
+    before = score(metrics, config)
+    metrics[term] += worse * scales[term]
+    after = score(metrics, config)
+    assert 0.0 <= after < before <= 100.0
