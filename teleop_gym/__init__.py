@@ -7,6 +7,8 @@ stable-baselines3, pygame, matplotlib) are imported only where they are used.
 
 from __future__ import annotations
 
+import functools
+
 __version__ = "0.1.0"
 
 _CONTOUR = "teleop_gym.envs:ContourFollowingEnv"
@@ -80,6 +82,14 @@ _TIME_LIMITED = tuple(
 )
 
 
+def _make_vector_env(env_id: str, num_envs: int = 1, **kwargs):
+    """``gym.make_vec(env_id, n, vectorization_mode="vector_entry_point")``: the native
+    vector environment (imported only then)."""
+    from teleop_gym.envs.vector import TeleopVectorEnv
+
+    return TeleopVectorEnv(env_id, num_envs, **kwargs)
+
+
 def register_envs() -> None:
     """Register every id of :data:`ENV_IDS` and :data:`LEGACY_ENV_IDS` with Gymnasium;
     calling it again is a no-op."""
@@ -93,6 +103,9 @@ def register_envs() -> None:
             entry_point=entry_point,
             max_episode_steps=LEGACY_MAX_EPISODE_STEPS if env_id in _TIME_LIMITED else None,
             kwargs={"preset": preset},
+            vector_entry_point=(  # a partial, not a closure: a spec must pickle
+                functools.partial(_make_vector_env, env_id) if env_id in ENVIRONMENTS else None
+            ),
         )
 
 

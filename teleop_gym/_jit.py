@@ -56,6 +56,13 @@ def _cache_location():
         numba.config.CACHE_DIR = previous
 
 
+def parallel_kernel(function, *, cache: bool = True):
+    """Compile ``function`` with numba's ``parallel=True`` (its ``prange`` loops run on
+    every core), cached like :func:`kernel`."""
+    with _cache_location():
+        return njit(cache=cache, parallel=True)(function)
+
+
 def kernel(function=None, *, cache: bool = True, inline: bool = False):
     """Compile ``function`` as a (cached) no-Python numba kernel.
 

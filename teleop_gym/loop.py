@@ -33,8 +33,9 @@ from __future__ import annotations
 import types
 
 import numpy as np
+from numba import prange
 
-from teleop_gym._jit import kernel
+from teleop_gym._jit import kernel, parallel_kernel
 from teleop_gym.arms import arm_trig, fk_trig, jacobian_trig
 from teleop_gym.linalg import inverse2, transpose_matvec
 from teleop_gym.plant import check_vectors, forces_trig, plant_step
@@ -313,6 +314,65 @@ def make_loop(tick, name: str, cache: bool = True):
     bound.__doc__ = _loop.__doc__
     bound.__module__ = __name__
     return kernel(bound, cache=cache)
+
+
+def _batch(
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    t0,
+    dt,
+    substeps,
+    hand,
+    force_law,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    logs,
+    meas,
+    out,
+    done,
+    status,
+):
+    """The loop of ``count`` ticks for every simulation i of a batch (row i of each
+    stacked array), the simulations on as many threads as there are cores; (ticks
+    done, status) into ``done[i]``, ``status[i]``. Each row runs exactly the single
+    simulation's loop, so a batch equals its simulations run one by one."""
+    for i in prange(y.shape[0]):
+        done[i], status[i] = loop(  # noqa: F821 (bound by make_batch_loop)
+            params[i],
+            cstate[i],
+            arm_master,
+            arm_slave,
+            y[i],
+            t0[i],
+            dt,
+            substeps,
+            hand[i],
+            force_law[i],
+            force_scaling,
+            singularity_margin,
+            max_joint_speed,
+            passivity[i],
+            count,
+            logs[i],
+            meas[i],
+            out[i],
+        )
+
+
+def make_batch_loop(loop, name: str, cache: bool = True):
+    """:func:`_batch` compiled with a controller's ``loop`` bound (as :func:`make_loop`
+    binds a tick), for the native vector environment."""
+    bound = types.FunctionType(_batch.__code__, {**_batch.__globals__, "loop": loop}, name)
+    bound.__qualname__ = name
+    bound.__doc__ = _batch.__doc__
+    bound.__module__ = __name__
+    return parallel_kernel(bound, cache=cache)
 
 
 @kernel

@@ -7,8 +7,10 @@ warm-up step first (compilation excluded):
 - single-environment steps per second of ContourFollowing-v2 for each controller
   in free space, in the spring field and in each pymunk scene (1 ms tick, 20 ms step);
 - ticks per second of the bare simulator (``teleop_gym.timings.loop_speed``);
-- aggregate steps per second of ``gym.make_vec`` (sync) at N = 1, 16, 64 (256 with
-  ``vector_sizes``), and the speed-up at 64 over the single environment;
+- aggregate steps per second of the native vector environment (``gym.make_vec`` in
+  ``vector_entry_point`` mode) at N = 1, 16, 64 (256 with ``vector_sizes``), of
+  Gymnasium's SyncVectorEnv at 64 for reference, and ``vector_speedup_64``: native
+  at 64 over one ``gym.make`` environment (MIF, free space);
 - the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
 - where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
   run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``.
@@ -72,13 +74,16 @@ def env_speeds(controllers=CONTROLLERS, worlds=None, steps: int = 1000, repeats:
     return rows
 
 
-def vector_speeds(sizes=(1, 16, 64), steps: int = 200, repeats: int = 3) -> dict:
-    """{N: aggregate steps per second} of gym.make_vec(ENV_ID, N, sync)."""
+def vector_speeds(
+    sizes=(1, 16, 64), steps: int = 200, repeats: int = 3, mode: str = "vector_entry_point"
+) -> dict:
+    """{N: aggregate steps per second} of gym.make_vec(ENV_ID, N, mode): the native
+    vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv)."""
     import gymnasium as gym
 
     rows = {}
     for n in sizes:
-        envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync")
+        envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode=mode)
         actions = _actions(steps * n, 2).reshape(steps, n, 2)
         envs.reset(seed=0)
         envs.step(actions[0])
@@ -139,6 +144,9 @@ def measure(
     }
     vector = vector_speeds(vector_sizes, max(20, steps // 5), repeats)
     result["vector_steps_per_second"] = {str(k): v for k, v in vector.items()}
+    if 64 in vector_sizes:
+        sync = vector_speeds((64,), max(20, steps // 5), repeats, mode="sync")
+        result["vector_sync_steps_per_second"] = {"64": sync[64]}
     result["import_s"] = _subprocess_time(IMPORT, repeats)
     result["warm_make_s"] = _subprocess_time(MAKE, repeats)
     reacher = reacher_speed(max(steps, 1000), repeats)
@@ -148,8 +156,13 @@ def measure(
         for key, cell in (("mif_spring", "mif/paper_spring"), ("groove", "mif/groove")):
             if cell in single:
                 result[f"ratio_vs_reacher_{key}"] = single[cell] / reacher
-    if 64 in vector and "1" in result["vector_steps_per_second"]:
-        result["vector_speedup_64"] = vector[64] / vector[1]
+    if 64 in vector:  # against one environment of the same id, made by gym.make
+        one = single.get("mif/free")
+        if one is None:
+            import gymnasium as gym
+
+            one = _steps_per_second(gym.make(ENV_ID), _actions(steps, 2), repeats)
+        result["vector_speedup_64"] = vector[64] / one
     return result
 
 
@@ -160,9 +173,11 @@ def print_result(result: dict) -> None:
     print("bare simulator ticks per second:")
     for controller, rate in result["loop_ticks_per_second"].items():
         print(f"  {controller:24s} {rate:10,.0f}")
-    print("gym.make_vec (sync), aggregate steps per second:")
+    print("gym.make_vec (the native vector env), aggregate steps per second:")
     for n, rate in result["vector_steps_per_second"].items():
         print(f"  N = {n:20s} {rate:10,.0f}")
+    for n, rate in result.get("vector_sync_steps_per_second", {}).items():
+        print(f"  N = {n} (sync, for reference) {rate:10,.0f}")
     print(
         f"import teleop_gym: {result['import_s']:.3f} s; warm gym.make + reset: "
         f"{result['warm_make_s']:.3f} s"

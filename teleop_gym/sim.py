@@ -256,6 +256,11 @@ class Simulation:
             self.last_row = log[done - 1].copy()
         return done
 
+    def _finish_run(self, done: int, status: int) -> None:
+        self.ticks += done
+        self.t = self.ticks * self.dt
+        self.status = int(status)
+
     def _run(self, count: int, log: np.ndarray) -> int:
         done, status = self.controller.loop(
             self.params,
@@ -277,9 +282,7 @@ class Simulation:
             self._meas,
             self._out,
         )
-        self.ticks += done
-        self.t = self.ticks * self.dt
-        self.status = int(status)
+        self._finish_run(int(done), int(status))
         return int(done)
 
     def operator_view(self):
@@ -341,3 +344,92 @@ class RunResult:
     @property
     def t(self) -> np.ndarray:
         return self.log[:, 0]
+
+
+_BATCH_LOOPS: dict = {}
+_SHARED = ("dt", "substeps", "force_scaling", "singularity_margin", "max_joint_speed")
+
+
+def batchable(sims) -> bool:
+    """Whether :func:`advance_batch` can step these simulations in one call: one
+    controller, static worlds (the pymunk scenes react every tick), the same clocks,
+    arms and limits."""
+    first = sims[0]
+    return all(
+        s.world.static
+        and s.controller.loop is first.controller.loop
+        and s.log_width == first.log_width
+        and s.params.shape == first.params.shape
+        and s.cstate.shape == first.cstate.shape
+        and all(getattr(s, k) == getattr(first, k) for k in _SHARED)
+        and all(
+            np.array_equal(a, b) for a, b in zip(s._arm_vectors, first._arm_vectors, strict=True)
+        )
+        for s in sims
+    )
+
+
+def advance_batch(sims, count: int, logs) -> list[int]:
+    """``sims[i].advance(count, logs[i])`` for every i, in one compiled call whose
+    simulations run on every core (:func:`batchable` ones; the result is the same as
+    advancing them one by one, bit for bit). Returns the ticks each one did."""
+    from teleop_gym.loop import make_batch_loop
+
+    for sim, log in zip(sims, logs, strict=True):
+        sim._check_count(count)
+        sim._check_log(count, log)
+    live = [i for i, s in enumerate(sims) if s.status == STATUS_OK and count > 0]
+    done = [0] * len(sims)
+    if not live:
+        return done
+    group = [sims[i] for i in live]
+    first = group[0]
+    loop = first.controller.loop
+    batch = _BATCH_LOOPS.get(loop)
+    if batch is None:
+        name = getattr(getattr(loop, "py_func", loop), "__name__", "loop") + "_batch"
+        batch = _BATCH_LOOPS[loop] = make_batch_loop(loop, name)
+    for sim in group:
+        sim.force_law[:] = sim.world.force_law()
+    stack = {
+        key: np.stack([getattr(s, key) for s in group])
+        for key in ("params", "cstate", "y", "hand", "force_law", "passivity")
+    }
+    meas = np.stack([s._meas for s in group])
+    out = np.stack([s._out for s in group])
+    rows = np.empty((len(group), count, first.log_width))
+    ticks = np.zeros(len(group), np.int64)
+    status = np.zeros(len(group), np.int64)
+    batch(
+        stack["params"],
+        stack["cstate"],
+        first._arm_vectors[0],
+        first._arm_vectors[1],
+        stack["y"],
+        np.array([s.t for s in group], dtype=np.float64),
+        first.dt,
+        first.substeps,
+        stack["hand"],
+        stack["force_law"],
+        first.force_scaling,
+        first.singularity_margin,
+        first.max_joint_speed,
+        stack["passivity"],
+        count,
+        rows,
+        meas,
+        out,
+        ticks,
+        status,
+    )
+    for j, (i, sim) in enumerate(zip(live, group, strict=True)):
+        for key in stack:
+            getattr(sim, key)[:] = stack[key][j]
+        sim._meas[:], sim._out[:] = meas[j], out[j]
+        n = int(ticks[j])
+        logs[i][:n] = rows[j, :n]
+        sim._finish_run(n, int(status[j]))
+        if n:
+            sim.last_row = logs[i][n - 1].copy()
+        done[i] = n
+    return done

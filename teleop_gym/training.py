@@ -35,7 +35,7 @@ TRAIN_DEFAULTS = {
     "timesteps": 200_000,
     "seeds": [0],
     "n_envs": 1,  # environments stepped per rollout
-    "vec_env": "dummy",  # dummy: in this process; subproc: one process each
+    "vec_env": "dummy",  # dummy: in this process; subproc: one process each; native: one batch
     "normalize_reward": False,  # SB3's VecNormalize on the reward only (the policy never sees it)
     "policy": "MlpPolicy",
     "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
@@ -79,7 +79,7 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(isinstance(c["hyperparameters"], dict), "hyperparameters", "a mapping")
     need(isinstance(c["env"]["config"], dict), "env.config", "a mapping")
     need(isinstance(c["n_envs"], int) and c["n_envs"] >= 1, "n_envs", "an integer >= 1")
-    need(c["vec_env"] in ("dummy", "subproc"), "vec_env", "dummy or subproc")
+    need(c["vec_env"] in ("dummy", "subproc", "native"), "vec_env", "dummy, subproc or native")
     need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
     for key in ("checkpoint_every",):
@@ -251,8 +251,15 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
 
             return make
 
-        kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
-        venv = kind([factory(i) for i in range(config["n_envs"])])
+        if config["vec_env"] == "native":  # the native vector env (docs/training.md)
+            from teleop_gym.sb3vec import make_sb3_vec_env
+
+            venv = make_sb3_vec_env(
+                config["env"]["id"], config["n_envs"], config["env"]["config"], seed * 1000
+            )
+        else:
+            kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+            venv = kind([factory(i) for i in range(config["n_envs"])])
         stats = run_dir / "reward_normalizer.pkl"
         if config["normalize_reward"]:
             gamma = config["hyperparameters"].get("gamma", 0.99)

@@ -284,13 +284,22 @@ class TeleopEnv(gym.Env):
         return clipped
 
     def step(self, action):
+        a = self._begin_step(action)
+        done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
+        return self._end_step(a, done)
+
+    def _begin_step(self, action) -> np.ndarray:
+        """The first part of a step: the checked action's levers reach the plant."""
         if self._ended is not None:
             raise RuntimeError(
                 f"step() after the episode ended ({self._ended}): call reset() first"
             )
         a = self._check_action(action)
         self.role.apply(a, self)  # the agent's lever reaches the plant
-        done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
+        return a
+
+    def _end_step(self, a: np.ndarray, done: int):
+        """The rest of a step, after the simulator ran ``done`` ticks into ``_log``."""
         rows = self.step_rows = self._log[:done]
         task = self.episode_task
         features = self.last_features = task.features(self.last_row)
