@@ -28,15 +28,6 @@ import numpy as np
 from teleop_gym.config import ConfigError
 from teleop_gym.suites import AXES, Episode, episodes, load_suite
 
-ROW_FIELDS = ("suite", "group", "env_id", *AXES, "seed")
-SUMMARY_METRICS = (  # (metric, scale to the unit shown, unit)
-    ("score", 1.0, ""),
-    ("contour_error_rms_m", 1e3, "mm"),
-    ("coordination_error_rms_m", 1e3, "mm"),
-    ("pace_fraction", 1.0, ""),
-    ("effort_per_second_N2", 1.0, "N^2"),
-)
-
 
 # -- one episode -------------------------------------------------------------------
 def _repository_root() -> Path:
