@@ -123,6 +123,10 @@ class TeleopVectorEnv(VectorEnv):
             observations.append(observation)
             infos.append(info)
         self._autoreset[:] = False
+        if options:  # a config in the options may have changed a controller or a world
+            from teleop_gym.sim import batchable
+
+            self._batched = batchable([e.sim for e in self.envs])
         return np.stack(observations), infos
 
     def step_each(self, actions):
