@@ -125,3 +125,13 @@ def test_sb3_trains_on_the_native_vector_env():
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0)
     model.learn(512)
     assert model.num_timesteps >= 512
+
+
+def test_a_reset_that_changes_the_world_changes_how_it_advances():
+    vector = TeleopVectorEnv("TeleopGym/ContourFollowing-v2", 2, config={"episode_length": 0.2})
+    vector.reset(seed=0)
+    assert vector.batched
+    vector.reset(seed=0, options={"config": {"world": {"type": "groove"}}})
+    assert not vector.batched  # a pymunk scene reacts every tick: advanced one by one
+    observations, *_ = vector.step(np.zeros((2, 2), np.float32))
+    assert np.all(np.isfinite(observations))
