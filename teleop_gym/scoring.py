@@ -210,14 +210,6 @@ def run_metrics(result, config: dict, score_settings=None) -> dict:
     return metrics
 
 
-def _field_off(sim) -> bool:
-    """Whether no velocity field acts: gamma 0, or both of its gains 0."""
-    if sim.gamma == 0.0:
-        return True
-    probe = sim.field_velocity(sim.target_position())
-    return bool(probe[0] == 0.0 and probe[1] == 0.0)
-
-
 class EpisodeScore(gym.Wrapper):
     """Puts the episode's metrics and score in ``info["episode_score"]`` when it ends
     (not ``info["episode"]``, which RecordEpisodeStatistics and SB3's Monitor write).
@@ -242,7 +234,8 @@ class EpisodeScore(gym.Wrapper):
         role = getattr(base, "role", None)
         if role is not None:  # the intent the step was scored on, for each of its ticks
             self._intent.append(np.tile(role.intent(base), (len(base.step_rows), 1)))
-        self._assist_off = self._assist_off and _field_off(base.sim)
+        # gamma is 0 while no field acts (the assist ids' levers both at zero, too)
+        self._assist_off = self._assist_off and base.sim.gamma == 0.0
         if terminated or truncated:
             info["episode_score"] = env_episode_metrics(
                 base,
