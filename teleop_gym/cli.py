@@ -1,4 +1,5 @@
-"""The ``teleop-gym`` command: reproduce the papers, measure the loop, check conditions."""
+"""The ``teleop-gym`` command: reproduce the papers, run benchmark suites, train and
+evaluate policies, measure speed, play, check conditions."""
 
 from __future__ import annotations
 
