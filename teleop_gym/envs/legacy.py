@@ -1,7 +1,7 @@
 """The first release's task (ids -v0 and -v1), kept unchanged so that their episodes
 stay the same: a clipped progress term, a fixed failure penalty, unbounded
 observations with near-duplicate positions (see each class's version history).
-The current ids (-v2, AssistedIntent-v0) are in contour.py and assist.py.
+The current ids (-v2, AssistedIntent-v1) are in contour.py and assist.py.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The contour-following task of an episode (ids -v2 and AssistedIntent-v0).
+"""The contour-following task of an episode (ids -v2 and AssistedIntent-v0, -v1).
 
 The geometry (contour, direction, pace, closest points) is
 :class:`teleop_gym.task.ContourTask`; this adds what an episode needs, read from the
