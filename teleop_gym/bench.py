@@ -14,7 +14,6 @@ confidence interval per cell) and the plots (docs/benchmarks.md).
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 import time
@@ -26,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.config import ConfigError
+from teleop_gym.reproduce import jsonable
 from teleop_gym.suites import AXES, Episode, episodes, load_suite
 
 
@@ -64,20 +64,6 @@ def _policy(spec: str, env):
 
     path = policy_path(spec)
     return _model(path) if path.endswith(".zip") else make_policy(path, env)
-
-
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
 
 
 def _run_env_episode(episode: Episode) -> dict:
@@ -136,7 +122,7 @@ def run_episode(episode: Episode) -> dict:
         **body,
         "warnings": sorted({str(w.message).splitlines()[0] for w in caught}),
     }
-    return _jsonable(row)
+    return jsonable(row)
 
 
 # -- the results file --------------------------------------------------------------

@@ -96,20 +96,23 @@ def write_csv(path: Path, header, rows: np.ndarray) -> None:
     write_atomic(path, "\n".join(lines) + "\n")
 
 
-def _jsonable(value):
+def jsonable(value):
+    """``value`` with numpy scalars and arrays as Python ones, non-finite floats as None."""
     if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
+        return {k: jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple, np.ndarray)):
-        return [_jsonable(v) for v in value]
+        return [jsonable(v) for v in value]
     if isinstance(value, (np.floating, float)):
         return None if not np.isfinite(value) else float(value)
     if isinstance(value, np.integer):
         return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
     return value
 
 
 def write_json(path: Path, data: dict) -> None:
-    write_atomic(path, json.dumps(_jsonable(data), indent=2) + "\n")
+    write_atomic(path, json.dumps(jsonable(data), indent=2) + "\n")
 
 
 # -- metrics ---------------------------------------------------------------------------
