@@ -60,7 +60,7 @@ def parallel_kernel(function, *, cache: bool = True):
     """Compile ``function`` with numba's ``parallel=True`` (its ``prange`` loops run on
     every core), cached like :func:`kernel`."""
     with _cache_location():
-        return njit(cache=cache, parallel=True)(function)
+        return njit(cache=cache, parallel=True, error_model="numpy")(function)
 
 
 def kernel(function=None, *, cache: bool = True, inline: bool = False):
@@ -73,4 +73,6 @@ def kernel(function=None, *, cache: bool = True, inline: bool = False):
     if function is None:
         return lambda f: kernel(f, cache=cache, inline=inline)
     with _cache_location():
-        return njit(cache=cache, inline="always" if inline else "never")(function)
+        return njit(cache=cache, inline="always" if inline else "never", error_model="numpy")(
+            function
+        )

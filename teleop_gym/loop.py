@@ -38,7 +38,7 @@ from numba import prange
 from teleop_gym._jit import kernel, parallel_kernel
 from teleop_gym.arms import arm_trig, fk_trig, jacobian_trig
 from teleop_gym.linalg import inverse2, transpose_matvec
-from teleop_gym.plant import check_vectors, forces_trig, plant_step
+from teleop_gym.plant import PLANT_WORK_SIZE, check_vectors, forces_trig, plant_step_into
 
 # -- the controller's output vector, written every tick --------------------------------
 O_TAU_MASTER, O_TAU_SLAVE, O_T1, O_T2 = 0, 2, 4, 6
@@ -53,7 +53,8 @@ M_XM, M_XM_DOT, M_XS, M_XS_DOT = 0, 2, 4, 6  # task-space positions [m], velocit
 M_JM, M_JS = 8, 12  # the arms' Jacobians, row-major 2x2
 M_FH, M_FE = 16, 18  # the physical F_H, F_E [N]
 M_F_MASTER, M_F_SLAVE = 20, 22  # what each arm receives (the paper's scaling, if any)
-MEAS_SIZE = 24
+M_WORK = 24  # the loop's own work space: the next state (8), the RK4 stages
+MEAS_SIZE = M_WORK + 8 + PLANT_WORK_SIZE
 
 STATUS_OK, STATUS_SINGULAR, STATUS_NONFINITE, STATUS_UNREACHABLE, STATUS_RUNAWAY = 0, 1, 2, 3, 4
 STATUS_REASONS = {
@@ -187,48 +188,61 @@ def finish_tick(
         return status
     if not _all_finite(out):
         return STATUS_NONFINITE
-    tau_m = out[O_TAU_MASTER : O_TAU_MASTER + 2].copy()
-    tau_s = out[O_TAU_SLAVE : O_TAU_SLAVE + 2].copy()
-    xm_dot, xs_dot = meas[M_XM_DOT : M_XM_DOT + 2], meas[M_XS_DOT : M_XS_DOT + 2]
-    f_master, f_slave = meas[M_F_MASTER : M_F_MASTER + 2], meas[M_F_SLAVE : M_F_SLAVE + 2]
-    power = xm_dot[0] * f_master[0] + xm_dot[1] * f_master[1]
-    power += xs_dot[0] * f_slave[0] + xs_dot[1] * f_slave[1]
+    # element by element, into preallocated rows: the hot path allocates nothing
+    power = meas[M_XM_DOT] * meas[M_F_MASTER] + meas[M_XM_DOT + 1] * meas[M_F_MASTER + 1]
+    power += meas[M_XS_DOT] * meas[M_F_SLAVE] + meas[M_XS_DOT + 1] * meas[M_F_SLAVE + 1]
     if passivity[2] > 0.0:
         passivity[0] += 0.5 * dt * (passivity[1] + power)
     passivity[1] = power
     passivity[2] = 1.0
     row = log[k]
     row[L_T] = t
-    row[L_XM : L_XM + 2] = meas[M_XM : M_XM + 2]
-    row[L_XM_DOT : L_XM_DOT + 2] = xm_dot
-    row[L_XS : L_XS + 2] = meas[M_XS : M_XS + 2]
-    row[L_XS_DOT : L_XS_DOT + 2] = xs_dot
-    row[L_XID : L_XID + 2] = out[O_XI_D : O_XI_D + 2]
-    row[L_XID_DOT : L_XID_DOT + 2] = out[O_XI_D_DOT : O_XI_D_DOT + 2]
-    row[L_E11 : L_E11 + 2] = out[O_E11 : O_E11 + 2]
-    row[L_E12 : L_E12 + 2] = out[O_E12 : O_E12 + 2]
-    row[L_T1 : L_T1 + 2] = out[O_T1 : O_T1 + 2]
-    row[L_T2 : L_T2 + 2] = out[O_T2 : O_T2 + 2]
-    row[L_TAU_M : L_TAU_M + 2] = tau_m
-    row[L_TAU_S : L_TAU_S + 2] = tau_s
-    row[L_FH : L_FH + 2] = meas[M_FH : M_FH + 2]
-    row[L_FE : L_FE + 2] = meas[M_FE : M_FE + 2]
-    row[L_FBAR : L_FBAR + 2] = f_master + f_slave
-    row[L_FBAR + 2 : L_FBAR + 4] = -f_slave
+    for i in range(2):
+        row[L_XM + i] = meas[M_XM + i]
+        row[L_XM_DOT + i] = meas[M_XM_DOT + i]
+        row[L_XS + i] = meas[M_XS + i]
+        row[L_XS_DOT + i] = meas[M_XS_DOT + i]
+        row[L_XID + i] = out[O_XI_D + i]
+        row[L_XID_DOT + i] = out[O_XI_D_DOT + i]
+        row[L_E11 + i] = out[O_E11 + i]
+        row[L_E12 + i] = out[O_E12 + i]
+        row[L_T1 + i] = out[O_T1 + i]
+        row[L_T2 + i] = out[O_T2 + i]
+        row[L_TAU_M + i] = out[O_TAU_MASTER + i]
+        row[L_TAU_S + i] = out[O_TAU_SLAVE + i]
+        row[L_FH + i] = meas[M_FH + i]
+        row[L_FE + i] = meas[M_FE + i]
+        row[L_FBAR + i] = meas[M_F_MASTER + i] + meas[M_F_SLAVE + i]
+        row[L_FBAR + 2 + i] = -meas[M_F_SLAVE + i]
+        row[L_QM + i] = y[i]
+        row[L_QS + i] = y[4 + i]
     row[L_P] = passivity[0]
-    row[L_QM : L_QM + 2] = y[0:2]
-    row[L_QS : L_QS + 2] = y[4:6]
     for i in range(log.shape[1] - BASE_WIDTH):
         row[BASE_WIDTH + i] = out[O_EXTRA + i]
-    z = plant_step(
-        y, t, dt, substeps, arm_master, arm_slave, tau_m, tau_s, hand, force_law, force_scaling
+    z = meas[M_WORK : M_WORK + 8]  # the next state, computed beside y
+    for i in range(8):
+        z[i] = y[i]
+    plant_step_into(
+        z,
+        t,
+        dt,
+        substeps,
+        arm_master,
+        arm_slave,
+        out[O_TAU_MASTER : O_TAU_MASTER + 2],
+        out[O_TAU_SLAVE : O_TAU_SLAVE + 2],
+        hand,
+        force_law,
+        force_scaling,
+        meas[M_WORK + 8 : M_WORK + 8 + PLANT_WORK_SIZE],
     )
     if not _all_finite(z):
         return STATUS_NONFINITE
     for i in (2, 3, 6, 7):
         if abs(z[i]) > max_joint_speed:
             return STATUS_RUNAWAY
-    y[:] = z
+    for i in range(8):
+        y[i] = z[i]
     return STATUS_OK
 
 

@@ -173,16 +173,50 @@ def plant_step(
     force_law,
     force_scaling,
 ):
-    """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold).
+    """The state after ``dt`` of fixed-step RK4 with the torques held (zero-order hold)."""
+    z = y.copy()
+    plant_step_into(
+        z,
+        t,
+        dt,
+        substeps,
+        arm_master,
+        arm_slave,
+        tau_master,
+        tau_slave,
+        hand,
+        force_law,
+        force_scaling,
+        np.empty(PLANT_WORK_SIZE),
+    )
+    return z
 
-    Six work vectors a call, the stages written in place (the same arithmetic, in the
-    same order, as ``z + 0.5 h k1`` ... ``z + h/6 (k1 + 2 k2 + 2 k3 + k4)``)."""
+
+PLANT_WORK_SIZE = 40  # five stage vectors of 8
+
+
+@kernel
+def plant_step_into(
+    z,
+    t,
+    dt,
+    substeps,
+    arm_master,
+    arm_slave,
+    tau_master,
+    tau_slave,
+    hand,
+    force_law,
+    force_scaling,
+    work,
+):
+    """:func:`plant_step` in place on ``z``, the stages in ``work`` (PLANT_WORK_SIZE):
+    the loop's hot path allocates nothing (the same arithmetic, in the same order, as
+    ``z + 0.5 h k1`` ... ``z + h/6 (k1 + 2 k2 + 2 k3 + k4)``)."""
     check_vectors(hand, force_law)
     am, sl, tm, ts = arm_master, arm_slave, tau_master, tau_slave
     h = dt / substeps
-    z = y.copy()
-    w = np.empty(8)
-    k1, k2, k3, k4 = np.empty(8), np.empty(8), np.empty(8), np.empty(8)
+    w, k1, k2, k3, k4 = work[0:8], work[8:16], work[16:24], work[24:32], work[32:40]
     half = 0.5 * h
     sixth = h / 6.0
     for k in range(substeps):
@@ -199,7 +233,6 @@ def plant_step(
         plant_derivative_into(w, s + h, am, sl, tm, ts, hand, force_law, force_scaling, k4)
         for i in range(8):
             z[i] = z[i] + sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return z
 
 
 @kernel

@@ -238,6 +238,11 @@ class Simulation:
         if log is None:
             log = self.new_log(count)
         self._check_log(count, log)
+        return self.advance_into(count, log)
+
+    def advance_into(self, count: int, log: np.ndarray) -> int:
+        """:meth:`advance` without its checks, for a caller that made ``log`` with
+        :meth:`new_log` for at least ``count`` ticks (an environment's step)."""
         if self.status != STATUS_OK or count == 0:
             return 0
         if self.world.static:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import teleop_gym
+from teleop_gym.envs.task import K_POSITION
 from teleop_gym.evaluation import make_policy
 
 SHORT = {"episode_length": 6.0}  # 300 steps
@@ -79,14 +80,13 @@ def test_a_ratchet_earns_less_progress_than_honest_following():
 
     def progress(phases):
         task.reset(env.task.direction, pace)
-        task.position = np.array([np.cos(phases[0]), np.sin(phases[0])]) * radius
+        start = np.array([np.cos(phases[0]), np.sin(phases[0])]) * radius
+        task.state[K_POSITION : K_POSITION + 2] = start
         gained, speed = 0.0, 0.0
         for phase in phases[1:]:
             row = np.zeros(env.sim.log_width)
             row[[column["xs_x"], column["xs_y"]]] = np.array([np.cos(phase), np.sin(phase)])
-            terms = task.terms(
-                task.advance(row[None][:0], row, (0.0, None, 0.0)), 0.0, row[None], False
-            )
+            terms = task.terms(task.step(row[None][:0], row, 0.0), False)
             gained += terms["progress"]
             speed += terms["speed"]
         return gained, speed

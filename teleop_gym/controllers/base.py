@@ -165,6 +165,11 @@ class Controller:
         """(F_H, F_E) as the controller knows them at a log row: measured by default."""
         return row[[column["FH_x"], column["FH_y"]]], row[[column["FE_x"], column["FE_y"]]]
 
+    def observed_force_columns(self, column: dict) -> tuple[list[int], float]:
+        """(columns, sign): F_E as :meth:`observed_forces` gives it is ``sign`` times
+        the log row's ``columns`` (for the compiled task step)."""
+        return [column["FE_x"], column["FE_y"]], 1.0
+
     @classmethod
     def run_metrics(cls, result) -> dict:
         """Controller-specific metrics of a logged run (:class:`teleop_gym.sim.RunResult`)."""

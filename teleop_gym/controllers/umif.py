@@ -174,6 +174,9 @@ class UMIFController(Controller):
         fhat = row[[column[f"Fhat_{i}"] for i in range(1, 5)]]
         return fhat[0:2] + fhat[2:4], -fhat[2:4]
 
+    def observed_force_columns(self, column):
+        return [column["Fhat_3"], column["Fhat_4"]], -1.0
+
     @classmethod
     def run_metrics(cls, result) -> dict:
         from teleop_gym.analysis import at_times, max_in

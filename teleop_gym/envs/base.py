@@ -32,7 +32,7 @@ from teleop_gym.build import (
 from teleop_gym.config import ConfigError, load_yaml, merge, require, upgrade
 from teleop_gym.contours import contour_point
 from teleop_gym.envs.roles import Role
-from teleop_gym.envs.task import EpisodeTask
+from teleop_gym.envs.task import R_DISTANCE, R_OBSERVATION, R_PHASE, R_TANGENT, EpisodeTask
 
 
 def base_config() -> dict:
@@ -92,6 +92,7 @@ class TeleopEnv(gym.Env):
         self._ended = None  # why the episode ended, or None; "no reset yet" before the first
         self._configure(merge(merged, upgrade(overrides), "config"))
         self._ended = "no reset yet"
+        self.episodes = 0  # resets so far
 
     # -- configuration ------------------------------------------------------------------
     def _check(self, c: dict) -> None:
@@ -202,6 +203,7 @@ class TeleopEnv(gym.Env):
         low, high = self.observation_bounds
         self.observation_space = gym.spaces.Box(low, high, (size,), np.float32)
         self.hand_columns = sim.signal_index("FH")
+        self._fh, self._fe = sim.column["FH_x"], sim.column["FE_x"]  # (x, y) adjacent columns
         self.slave_velocity_columns = sim.signal_index("xs_dot")
         self.target_columns = sim.signal_index("xid")
 
@@ -248,6 +250,7 @@ class TeleopEnv(gym.Env):
                 raise ValueError(f"unknown reset option(s) {unknown}; allowed: ['config']")
             self._configure(merge(self.config, upgrade(options["config"]), "config"))
         super().reset(seed=seed)
+        self.episodes += 1
         sim = self.sim
         sim.set_gamma(self.config["velocity_field"]["gamma"])
         sim.set_target_force(np.zeros(2))
@@ -276,16 +279,16 @@ class TeleopEnv(gym.Env):
             raise ValueError(
                 f"action has shape {np.shape(action)}; expected ({self.action_size},) in [-1, 1]"
             )
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a).all():  # array methods: a step is cheap, numpy's wrappers are not
             raise ValueError(f"action {a.tolist()} is not finite; expected values in [-1, 1]")
-        clipped = np.clip(a, -1.0, 1.0)
-        if np.any(clipped != a):
+        clipped = a.clip(-1.0, 1.0)
+        if (clipped != a).any():
             self.clipped_actions += 1
         return clipped
 
     def step(self, action):
         a = self._begin_step(action)
-        done = self.sim.advance(self.ticks_per_step, self._log)  # the loop runs its ticks
+        done = self.sim.advance_into(self.ticks_per_step, self._log)  # the loop runs its ticks
         return self._end_step(a, done)
 
     def _begin_step(self, action) -> np.ndarray:
@@ -299,31 +302,41 @@ class TeleopEnv(gym.Env):
         return a
 
     def _end_step(self, a: np.ndarray, done: int):
-        """The rest of a step, after the simulator ran ``done`` ticks into ``_log``."""
+        """The rest of a step, after the simulator ran ``done`` ticks into ``_log``:
+        the task's arithmetic in one compiled call (:meth:`EpisodeTask.step`), then the
+        role's terms, the reward, the ends and the info."""
         rows = self.step_rows = self._log[:done]
         task = self.episode_task
-        features = self.last_features = task.features(self.last_row)
-        arc = task.advance(rows, self.last_row, features)  # progress and metrics
+        result = task.step(rows, self.last_row, self.sim.t)
+        distance = float(result[R_DISTANCE])
+        self.last_features = (distance, result[R_TANGENT : R_TANGENT + 2].copy(), result[R_PHASE])
         self.steps += 1
-        reason = task.termination(rows, features[0])
+        reason = task.termination(rows, distance)
         terminated = reason is not None
         truncated = not terminated and self.steps >= self.max_steps
-        terms = self.role.terms(self, a, task.terms(arc, features[0], rows, terminated))
-        weights = self.reward_weights
+        terms = self.role.terms(self, a, task.terms(result, terminated))
+        return self._finish_step(a, done, terms, reason, terminated, truncated, result)
+
+    def _finish_step(self, a, done, terms, reason, terminated, truncated, result=None):
+        """The reward from the terms, the observation, the ends and the info."""
+        task, weights = self.episode_task, self.reward_weights
         if terminated and hasattr(task, "failure"):
             terms["failure"] = task.failure(terms, weights, self.steps)
         reward = float(sum(weights[k] * v for k, v in terms.items()))
         if hasattr(task, "set_intent"):  # a human may have changed its mind
             task.set_intent(*self.role.intent(self))
-        task.metrics["score"] += reward
+        task.add_score(reward)
         self.previous_action = a
         extra = {
             "reward_terms": terms,
             "reward_weights": {k: weights[k] for k in terms},
             "ticks": done,
         }
-        observation = self._observation(self.last_row, features)
-        if not (np.all(np.isfinite(observation)) and np.isfinite(reward)):
+        if result is None:
+            observation = self._observation(self.last_row, self.last_features)
+        else:  # the task's part is in the step's result already
+            observation = self._observation_from(result[R_OBSERVATION:], self.last_row)
+        if not (np.isfinite(observation).all() and np.isfinite(reward)):
             # a safety net behind the simulator's own checks: never hand out NaN
             terminated, truncated, reason = True, False, "non_finite"
             observation = np.nan_to_num(observation, nan=0.0, posinf=1e6, neginf=-1e6)
@@ -346,8 +359,8 @@ class TeleopEnv(gym.Env):
             "t": sim.t,
             "metrics": self.episode_task.metrics_view(self.steps),
             "clipped_actions": self.clipped_actions,
-            "F_H": sim.signal(row, "FH"),
-            "F_E": sim.signal(row, "FE"),
+            "F_H": row[self._fh : self._fh + 2].copy(),
+            "F_E": row[self._fe : self._fe + 2].copy(),
         }
         signals = sim.controller.log_signals
         if signals:
@@ -376,10 +389,13 @@ class TeleopEnv(gym.Env):
         """The observation at a log row; ``features`` are the slave's contour features."""
         if features is None:
             features = self.episode_task.features(row)
-        parts = [self.episode_task.observation(row, features, self.sim.t)]
-        parts += self.role.observation(self, row)
-        observation = np.concatenate([np.asarray(p, dtype=np.float64) for p in parts])
-        return np.clip(observation, -1.0, 1.0).astype(np.float32)
+        return self._observation_from(self.episode_task.observation(row, features, self.sim.t), row)
+
+    def _observation_from(self, task_part: np.ndarray, row) -> np.ndarray:
+        """The observation from its task part and the role's at a log row."""
+        parts = [task_part, *self.role.observation(self, row)]
+        observation = np.concatenate(parts, dtype=np.float64)
+        return observation.clip(-1.0, 1.0).astype(np.float32)
 
     # -- rendering ------------------------------------------------------------------------
     def render(self):

@@ -109,6 +109,9 @@ class LegacyEpisodeTask:
             m["peak_contact_force_N"], float(np.linalg.norm(rows[:, i["FE"]], axis=1).max())
         )
 
+    def add_score(self, reward: float) -> None:
+        self.metrics["score"] += reward
+
     def metrics_view(self, steps: int) -> dict:
         m = dict(self.metrics)
         m["contour_error_rms_m"] = math.sqrt(m.pop("contour_error_sq_sum") / max(steps, 1))
@@ -236,6 +239,19 @@ class LegacyObservation:
         """The observation at a log row; ``features`` are the slave's contour features."""
         parts = self._task_parts(row, features) + self.role.observation(self, row)
         return np.concatenate([np.asarray(p, dtype=np.float64) for p in parts]).astype(np.float32)
+
+    def _end_step(self, a: np.ndarray, done: int):
+        """The first release's step after the ticks (the legacy task, in Python)."""
+        rows = self.step_rows = self._log[:done]
+        task = self.episode_task
+        features = self.last_features = task.features(self.last_row)
+        arc = task.advance(rows, self.last_row, features)
+        self.steps += 1
+        reason = task.termination(rows, features[0])
+        terminated = reason is not None
+        truncated = not terminated and self.steps >= self.max_steps
+        terms = self.role.terms(self, a, task.terms(arc, features[0], rows, terminated))
+        return self._finish_step(a, done, terms, reason, terminated, truncated)
 
 
 class LegacyContourFollowingEnv(LegacyObservation, TeleopEnv):

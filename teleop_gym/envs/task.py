@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from teleop_gym._jit import kernel
+from teleop_gym.contours import closest_point, contour_features
 from teleop_gym.sim import Simulation
 
 FORCE_SCALE = 10.0  # [N] observation scale of forces
@@ -67,30 +68,209 @@ def step_statistics(rows, fe, e12, e11, tau, passivity):
     return out
 
 
+METRIC_NAMES = (  # the running metrics of an episode (the first release's names), in order
+    "arc_length_m",
+    "progress_laps",
+    "contour_error_max_m",
+    "contour_error_sq_sum",
+    "tracking_error_max_m",
+    "coordination_error_max_m",
+    "passivity",
+    "passivity_min",
+    "peak_tau_master_Nm",  # two entries
+    "peak_tau_slave_Nm",  # two entries
+    "peak_contact_force_N",
+    "score",
+)
+M_ARC, M_LAPS, M_CONTOUR_MAX, M_CONTOUR_SQ, M_TRACKING_MAX, M_COORDINATION_MAX = range(6)
+M_PASSIVITY, M_PASSIVITY_MIN, M_TAU_MASTER, M_TAU_SLAVE, M_CONTACT, M_SCORE = 6, 7, 8, 10, 12, 13
+METRICS_SIZE = 14
+
+# the task's running state (EpisodeTask.state), carried by the step kernel
+K_DIRECTION, K_PACE, K_PACE_STEP, K_GOAL, K_ARC, K_NOMINAL, K_POSITION = 0, 1, 2, 3, 4, 5, 6
+STATE_SIZE = 8
+# the constants of an episode's task (EpisodeTask.constants)
+C_TASK_DIRECTION, C_DT, C_PERIMETER, C_CONTOUR_SCALE, C_COORDINATION_SCALE = 0, 1, 2, 3, 4
+C_TASK_PACE, C_EPISODE_LENGTH, C_FE_SIGN = 5, 6, 7
+CONSTANTS_SIZE = 8
+# the log columns the kernels read (EpisodeTask.columns): pairs, then the rest
+COL_XM, COL_XS, COL_XS_DOT, COL_XID, COL_E12, COL_E11, COL_FE, COL_FE_OBSERVED = (
+    0,
+    2,
+    4,
+    6,
+    8,
+    10,
+    12,
+    14,
+)
+COL_TAU, COL_P = 16, 20  # four torques (master, slave), the passivity column
+COLUMNS_SIZE = 21
+# what the step kernel writes (step_into): the features, the step's results, the observation
+R_DISTANCE, R_TANGENT, R_PHASE, R_ARC, R_GAIN = 0, 1, 3, 4, 5
+R_SPEED, R_CONTOUR_ERROR, R_COORDINATION = 6, 7, 8  # the task's cost terms
+R_CONTACT, R_HAS_ROWS = 9, 10  # peak |F_E| over the step (NaN if not finite), 1 if ticks ran
+R_OBSERVATION = 11  # 15 entries
+RESULT_SIZE = R_OBSERVATION + 15
+
+
+@kernel
+def new_metric_vector():
+    return np.zeros(METRICS_SIZE)
+
+
+@kernel
+def _potential(state, arc):
+    return min(max(arc, -state[K_GOAL]), state[K_GOAL]) / state[K_PACE_STEP]
+
+
+@kernel
+def _arc_progress(contour, direction, ax, ay, bx, by):
+    """The arc [m] gained along ``direction`` from (ax, ay) to (bx, by): the
+    tangent-projected displacement of their closest contour points."""
+    p = np.empty(2)
+    p[0], p[1] = ax, ay
+    a = closest_point(contour, p)
+    p[0], p[1] = bx, by
+    b = closest_point(contour, p)
+    _, tangent, _ = contour_features(contour, 0.5 * (a + b), direction)
+    return tangent[0] * (b[0] - a[0]) + tangent[1] * (b[1] - a[1])
+
+
+@kernel
+def _tanh_over(x, scale):
+    return np.tanh(x / scale)
+
+
+@kernel
+def _features_into(last, contour, cols, consts, result):
+    """The slave's contour features at the log row ``last`` into ``result``."""
+    p = np.empty(2)
+    p[0], p[1] = last[cols[COL_XS]], last[cols[COL_XS + 1]]
+    distance, tangent, phase = contour_features(contour, p, consts[C_TASK_DIRECTION])
+    result[R_DISTANCE], result[R_TANGENT], result[R_TANGENT + 1] = distance, tangent[0], tangent[1]
+    result[R_PHASE] = phase
+
+
+@kernel
+def observe_into(last, contour, cols, consts, state, t, result):
+    """The slave's contour features at the log row ``last`` and the task's 15
+    observation entries (:attr:`EpisodeTask.observation_names`) into ``result``."""
+    _features_into(last, contour, cols, consts, result)
+    _observation_into(last, cols, consts, state, t, result)
+
+
+@kernel
+def _observation_into(last, cols, consts, state, t, result):
+    """The task's 15 observation entries from the features already in ``result``."""
+    direction = consts[C_TASK_DIRECTION]
+    distance, phase = result[R_DISTANCE], result[R_PHASE]
+    tangent = result[R_TANGENT : R_TANGENT + 2]
+    obs = result[R_OBSERVATION : R_OBSERVATION + 15]
+    outward0, outward1 = tangent[1] * direction, -tangent[0] * direction
+    v0, v1 = last[cols[COL_XS_DOT]], last[cols[COL_XS_DOT + 1]]
+    pace = consts[C_TASK_PACE]  # the task's (an assistant does not know the human's)
+    obs[0] = np.tanh(distance / DISTANCE_SCALE)
+    obs[1], obs[2] = tangent[0], tangent[1]
+    obs[3], obs[4] = np.cos(phase), np.sin(phase)
+    obs[5] = np.tanh((v0 * tangent[0] + v1 * tangent[1]) / (2.0 * pace))
+    obs[6] = np.tanh((v0 * outward0 + v1 * outward1) / (2.0 * pace))
+    for i in range(2):
+        xm = last[cols[COL_XM + i]]
+        obs[7 + i] = _tanh_over(last[cols[COL_XS + i]] - xm, ERROR_SCALE)
+        obs[9 + i] = _tanh_over(last[cols[COL_XID + i]] - xm, ERROR_SCALE)
+        obs[11 + i] = _tanh_over(consts[C_FE_SIGN] * last[cols[COL_FE_OBSERVED + i]], FORCE_SCALE)
+    lead = (state[K_NOMINAL] - pace * t) / (pace * SCHEDULE_SCALE)
+    obs[13] = np.tanh(lead)
+    obs[14] = max(0.0, 1.0 - t / consts[C_EPISODE_LENGTH])
+
+
+@kernel
+def step_into(rows, last, contour, cols, consts, state, metrics, t, result):
+    """One step of the task from its ticks' log ``rows`` (``last``: the last row):
+    the features, the metrics (in place), the arc and the potential's gain, the cost
+    terms and the observation into ``result`` (the ``R_`` layout)."""
+    _features_into(last, contour, cols, consts, result)
+    distance = result[R_DISTANCE]
+    metrics[M_CONTOUR_MAX] = max(metrics[M_CONTOUR_MAX], abs(distance))
+    metrics[M_CONTOUR_SQ] += distance**2
+    coordination = 0.0
+    result[R_CONTACT] = 0.0
+    result[R_HAS_ROWS] = 0.0
+    if rows.shape[0]:
+        st = step_statistics(
+            rows,
+            cols[COL_FE : COL_FE + 2],
+            cols[COL_E12 : COL_E12 + 2],
+            cols[COL_E11 : COL_E11 + 2],
+            cols[COL_TAU : COL_TAU + 4],
+            cols[COL_P],
+        )
+        metrics[M_TRACKING_MAX] = max(metrics[M_TRACKING_MAX], st[2])
+        metrics[M_COORDINATION_MAX] = max(metrics[M_COORDINATION_MAX], st[1])
+        metrics[M_PASSIVITY] = rows[rows.shape[0] - 1, cols[COL_P]]
+        metrics[M_PASSIVITY_MIN] = min(metrics[M_PASSIVITY_MIN], st[7])
+        for j in range(2):
+            metrics[M_TAU_MASTER + j] = max(metrics[M_TAU_MASTER + j], st[3 + j])
+            metrics[M_TAU_SLAVE + j] = max(metrics[M_TAU_SLAVE + j], st[5 + j])
+        metrics[M_CONTACT] = max(metrics[M_CONTACT], st[0])
+        result[R_CONTACT] = st[0]
+        result[R_HAS_ROWS] = 1.0
+        coordination = st[1]
+        for k in range(rows.shape[0]):  # a NaN must reach the reward (max drops it)
+            if not np.isfinite(rows[k, cols[COL_E12]] + rows[k, cols[COL_E12 + 1]]):
+                coordination = np.nan
+    bx, by = last[cols[COL_XS]], last[cols[COL_XS + 1]]
+    nominal = _arc_progress(
+        contour, consts[C_TASK_DIRECTION], state[K_POSITION], state[K_POSITION + 1], bx, by
+    )
+    state[K_POSITION], state[K_POSITION + 1] = bx, by
+    state[K_NOMINAL] += nominal
+    arc = nominal * state[K_DIRECTION] * consts[C_TASK_DIRECTION]
+    before = _potential(state, state[K_ARC])
+    state[K_ARC] += arc
+    metrics[M_ARC] = state[K_ARC]
+    metrics[M_LAPS] = state[K_ARC] / consts[C_PERIMETER]
+    result[R_ARC] = arc
+    result[R_GAIN] = _potential(state, state[K_ARC]) - before
+    pace = state[K_PACE]
+    speed = arc / consts[C_DT]
+    result[R_SPEED] = -min(((speed - pace) / pace) ** 2, 1.0)
+    result[R_CONTOUR_ERROR] = -np.sqrt(min(abs(distance) / consts[C_CONTOUR_SCALE], 1.0))
+    result[R_COORDINATION] = -min(coordination / consts[C_COORDINATION_SCALE], 1.0)
+    _observation_into(last, cols, consts, state, t, result)
+
+
 def new_metrics() -> dict:
     """The running metrics of an episode at its start (the first release's names)."""
+    return metrics_dict(np.zeros(METRICS_SIZE))
+
+
+def metrics_dict(m: np.ndarray) -> dict:
+    """The metrics vector as the named dict of ``info["metrics"]``."""
     return {
-        "arc_length_m": 0.0,
-        "progress_laps": 0.0,
-        "contour_error_max_m": 0.0,
-        "contour_error_sq_sum": 0.0,
-        "tracking_error_max_m": 0.0,
-        "coordination_error_max_m": 0.0,
-        "passivity": 0.0,
-        "passivity_min": 0.0,
-        "peak_tau_master_Nm": np.zeros(2),
-        "peak_tau_slave_Nm": np.zeros(2),
-        "peak_contact_force_N": 0.0,
-        "score": 0.0,
+        "arc_length_m": float(m[M_ARC]),
+        "progress_laps": float(m[M_LAPS]),
+        "contour_error_max_m": float(m[M_CONTOUR_MAX]),
+        "contour_error_sq_sum": float(m[M_CONTOUR_SQ]),
+        "tracking_error_max_m": float(m[M_TRACKING_MAX]),
+        "coordination_error_max_m": float(m[M_COORDINATION_MAX]),
+        "passivity": float(m[M_PASSIVITY]),
+        "passivity_min": float(m[M_PASSIVITY_MIN]),
+        "peak_tau_master_Nm": m[M_TAU_MASTER : M_TAU_MASTER + 2].copy(),
+        "peak_tau_slave_Nm": m[M_TAU_SLAVE : M_TAU_SLAVE + 2].copy(),
+        "peak_contact_force_N": float(m[M_CONTACT]),
+        "score": float(m[M_SCORE]),
     }
 
 
-def _squash(x, scale):
-    return np.tanh(np.asarray(x, dtype=np.float64) / scale)
-
-
 class EpisodeTask:
-    """Trace the contour at the intended pace, in the world, within the limits."""
+    """Trace the contour at the intended pace, in the world, within the limits.
+
+    The per-step arithmetic is one compiled call (:func:`step_into`) on three
+    vectors: ``state`` (the intent, the arc, the last position), ``metric_vector``
+    (``METRIC_NAMES``) and ``result`` (the step's features, terms and observation).
+    """
 
     observation_names = (
         "contour_distance",
@@ -120,63 +300,92 @@ class EpisodeTask:
         self.cols = {
             k: [c[f"{k}_x"], c[f"{k}_y"]] for k in ("xm", "xs", "xs_dot", "xid", "e12", "FE")
         }
-        self.cols_e11 = [c["e11_x"], c["e11_y"]]
-        self.cols_tau = [c["tau_m1"], c["tau_m2"], c["tau_s1"], c["tau_s2"]]
-        self.cols_tau4 = np.array(self.cols_tau, dtype=np.int64)  # for step_statistics
-        self.cols_fe = np.array(self.cols["FE"], dtype=np.int64)
-        self.cols_e12 = np.array(self.cols["e12"], dtype=np.int64)
-        self.cols_e11 = np.array(self.cols_e11, dtype=np.int64)
-        self.passivity = c["P"]
+        fe_observed, fe_sign = sim.controller.observed_force_columns(c)
+        columns = []
+        for k in ("xm", "xs", "xs_dot", "xid", "e12"):
+            columns += self.cols[k]
+        columns += [c["e11_x"], c["e11_y"], *self.cols["FE"], *fe_observed]
+        columns += [c["tau_m1"], c["tau_m2"], c["tau_s1"], c["tau_s2"], c["P"]]
+        self.columns = np.array(columns, dtype=np.int64)
+        assert self.columns.shape == (COLUMNS_SIZE,)
+        r = config["reward"]
+        self.constants = np.zeros(CONSTANTS_SIZE)
+        self.constants[C_TASK_DIRECTION] = sim.task.direction
+        self.constants[C_DT] = self.dt
+        self.constants[C_PERIMETER] = self.perimeter
+        self.constants[C_CONTOUR_SCALE] = r["contour_error_scale"]
+        self.constants[C_COORDINATION_SCALE] = r["coordination_scale"]
+        self.constants[C_TASK_PACE] = sim.task.pace
+        self.constants[C_EPISODE_LENGTH] = config["episode_length"]
+        self.constants[C_FE_SIGN] = fe_sign
+        self.vector = sim.task.vector
+        self.state = np.zeros(STATE_SIZE)
+        self.result = np.zeros(RESULT_SIZE)
+        self.metric_vector = np.zeros(METRICS_SIZE)
 
     def reset(self, direction: float, pace: float) -> None:
         """A new episode with the intent ``direction`` (+1 counter-clockwise), ``pace``."""
-        self.position = self.sim.slave_position()
-        self.stats = None  # the last step's statistics (step_statistics)
-        self.direction, self.pace = float(direction), float(pace)
-        self.pace_step = self.pace * self.dt  # [m] the arc of one step at the pace
-        self.goal = self.pace * self.config["episode_length"]  # G [m]
-        self.arc = 0.0  # s [m] along the intent
-        self.nominal_arc = 0.0  # [m] along the task's direction (what the motion shows)
-        self.metrics = new_metrics()
+        self.state = np.zeros(STATE_SIZE)
+        self.state[K_POSITION : K_POSITION + 2] = self.sim.slave_position()
+        self.state[K_GOAL] = float(pace) * self.config["episode_length"]  # G [m]
+        self.set_intent(direction, pace)
+        self.metric_vector = new_metric_vector()
 
     def set_intent(self, direction: float, pace: float) -> None:
         """The intent in force from now on (a human may reverse or change pace)."""
-        self.direction, self.pace = float(direction), float(pace)
-        self.pace_step = self.pace * self.dt
+        s = self.state
+        s[K_DIRECTION], s[K_PACE] = float(direction), float(pace)
+        s[K_PACE_STEP] = s[K_PACE] * self.dt  # [m] the arc of one step at the pace
+
+    direction = property(lambda self: float(self.state[K_DIRECTION]))
+    pace = property(lambda self: float(self.state[K_PACE]))
+    goal = property(lambda self: float(self.state[K_GOAL]))
+    arc = property(lambda self: float(self.state[K_ARC]))  # s [m] along the intent
+    nominal_arc = property(lambda self: float(self.state[K_NOMINAL]))  # along the task's way
+
+    @property
+    def metrics(self) -> dict:
+        """The running metrics (a snapshot: ``metric_vector`` is the live store)."""
+        return metrics_dict(self.metric_vector)
+
+    def add_score(self, reward: float) -> None:
+        self.metric_vector[M_SCORE] += reward
 
     def potential(self, arc: float) -> float:
-        return min(max(arc, -self.goal), self.goal) / self.pace_step
+        return float(_potential(self.state, arc))
 
     def features(self, row) -> tuple[float, np.ndarray, float]:
         """(signed distance [m], unit tangent along the task's direction, phase [rad])."""
         return self.contour.features(row[self.cols["xs"]])
 
-    def advance(self, rows: np.ndarray, last: np.ndarray, features) -> tuple[float, float]:
-        """Update the metrics with a step's ticks; returns (arc gained along the intent
-        [m], the potential's change)."""
-        self.stats = None
-        if len(rows):
-            self.stats = step_statistics(
-                rows, self.cols_fe, self.cols_e12, self.cols_e11, self.cols_tau4, self.passivity
-            )
-        self._update_metrics(rows, features[0])
-        new_position = last[self.cols["xs"]]
-        nominal = self.contour.arc_progress(self.position, new_position)
-        self.position = new_position.copy()
-        self.nominal_arc += nominal
-        arc = nominal * self.direction * self.contour.direction
-        before = self.potential(self.arc)
-        self.arc += arc
-        m = self.metrics
-        m["arc_length_m"] = self.arc
-        m["progress_laps"] = self.arc / self.perimeter
-        return arc, self.potential(self.arc) - before
+    def step(self, rows: np.ndarray, last: np.ndarray, t: float) -> np.ndarray:
+        """A step's ticks into the metrics and the arc; ``result`` (the ``R_`` layout)."""
+        step_into(
+            rows,
+            last,
+            self.vector,
+            self.columns,
+            self.constants,
+            self.state,
+            self.metric_vector,
+            t,
+            self.result,
+        )
+        return self.result
+
+    def features_of_result(self) -> tuple[float, np.ndarray, float]:
+        r = self.result
+        return (
+            float(r[R_DISTANCE]),
+            r[R_TANGENT : R_TANGENT + 2].copy(),
+            float(r[R_PHASE]),
+        )
 
     def termination(self, rows, distance) -> str | None:
         if self.sim.status != 0:
             return self.sim.reason
         limits = self.config["termination"]
-        contact = float(self.stats[0]) if self.stats is not None else 0.0
+        contact = float(self.result[R_CONTACT]) if len(rows) else 0.0
         if not (math.isfinite(contact) and math.isfinite(distance)):
             return "non_finite"
         if contact > limits["max_contact_force"]:
@@ -185,21 +394,14 @@ class EpisodeTask:
             return "left_contour"
         return None
 
-    def terms(self, arc_and_gain, distance, rows, terminated) -> dict:
+    def terms(self, result, terminated) -> dict:
         """The terms every role shares (the failure term is set by :meth:`failure`)."""
-        arc, gain = arc_and_gain
-        r = self.config["reward"]
-        e12 = rows[:, self.cols["e12"]]
-        coordination = (
-            math.sqrt(float(np.max(np.einsum("ij,ij->i", e12, e12)))) if len(rows) else 0.0
-        )
-        speed = arc / self.dt
         return {
-            "progress": gain,
+            "progress": float(result[R_GAIN]),
             "alive": 1.0,
-            "speed": -min(((speed - self.pace) / self.pace) ** 2, 1.0),
-            "contour_error": -math.sqrt(min(abs(distance) / r["contour_error_scale"], 1.0)),
-            "coordination": -min(coordination / r["coordination_scale"], 1.0),
+            "speed": float(result[R_SPEED]),
+            "contour_error": float(result[R_CONTOUR_ERROR]),
+            "coordination": float(result[R_COORDINATION]),
             "failure": 0.0,
         }
 
@@ -223,46 +425,13 @@ class EpisodeTask:
         return resolved
 
     def observation(self, row, features, t: float) -> np.ndarray:
-        """The task part of every id's observation (15 entries, each in [-1, 1])."""
-        distance, tangent, phase = features
-        sim, cols = self.sim, self.cols
-        outward = np.array([tangent[1], -tangent[0]]) * self.contour.direction
-        velocity = row[cols["xs_dot"]]
-        xm = row[cols["xm"]]
-        e12 = row[cols["xs"]] - xm
-        e11 = row[cols["xid"]] - xm
-        _, fe = sim.observed_forces(row)
-        pace = self.contour.pace  # the task's (an assistant does not know the human's)
-        lead = (self.nominal_arc - pace * t) / (pace * SCHEDULE_SCALE)
-        out = np.empty(15)
-        out[0] = math.tanh(distance / DISTANCE_SCALE)
-        out[1:3] = tangent
-        out[3], out[4] = math.cos(phase), math.sin(phase)
-        out[5] = math.tanh(float(velocity @ tangent) / (2.0 * pace))
-        out[6] = math.tanh(float(velocity @ outward) / (2.0 * pace))
-        out[7:9] = _squash(e12, ERROR_SCALE)
-        out[9:11] = _squash(e11, ERROR_SCALE)
-        out[11:13] = _squash(fe, FORCE_SCALE)
-        out[13] = math.tanh(lead)
-        out[14] = max(0.0, 1.0 - t / self.config["episode_length"])
-        return out
-
-    def _update_metrics(self, rows, distance: float) -> None:
-        m = self.metrics
-        m["contour_error_max_m"] = max(m["contour_error_max_m"], abs(distance))
-        m["contour_error_sq_sum"] += distance**2
-        if self.stats is None:
-            return
-        st = self.stats
-        m["tracking_error_max_m"] = max(m["tracking_error_max_m"], float(st[2]))
-        m["coordination_error_max_m"] = max(m["coordination_error_max_m"], float(st[1]))
-        m["passivity"] = float(rows[-1, self.passivity])
-        m["passivity_min"] = min(m["passivity_min"], float(st[7]))
-        m["peak_tau_master_Nm"] = np.maximum(m["peak_tau_master_Nm"], st[3:5])
-        m["peak_tau_slave_Nm"] = np.maximum(m["peak_tau_slave_Nm"], st[5:7])
-        m["peak_contact_force_N"] = max(m["peak_contact_force_N"], float(st[0]))
+        """The task part of every id's observation (15 entries, each in [-1, 1]) at a
+        log row (``features`` are recomputed from it)."""
+        result = np.zeros(RESULT_SIZE)
+        observe_into(row, self.vector, self.columns, self.constants, self.state, t, result)
+        return result[R_OBSERVATION:]
 
     def metrics_view(self, steps: int) -> dict:
-        m = dict(self.metrics)
+        m = metrics_dict(self.metric_vector)
         m["contour_error_rms_m"] = math.sqrt(m.pop("contour_error_sq_sum") / max(steps, 1))
         return m

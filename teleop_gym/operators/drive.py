@@ -39,9 +39,9 @@ class OperatorPolicy:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         env = self.env
-        if self._episode is not env.episode_task.metrics or env.steps == 0:
+        if self._episode != env.episodes or env.steps == 0:
             self.operator.reset(self.rng, env.task)  # a new episode
-            self._episode = env.episode_task.metrics
+            self._episode = env.episodes
         sim = env.sim
         view = sim.operator_view()
         if self.operator.needs_observation:
