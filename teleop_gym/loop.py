@@ -54,7 +54,9 @@ M_JM, M_JS = 8, 12  # the arms' Jacobians, row-major 2x2
 M_FH, M_FE = 16, 18  # the physical F_H, F_E [N]
 M_F_MASTER, M_F_SLAVE = 20, 22  # what each arm receives (the paper's scaling, if any)
 M_WORK = 24  # the loop's own work space: the next state (8), the RK4 stages
-MEAS_SIZE = M_WORK + 8 + PLANT_WORK_SIZE
+M_CONTROL_WORK = M_WORK + 8 + PLANT_WORK_SIZE  # a controller's tick's work space
+CONTROL_WORK_SIZE = 96
+MEAS_SIZE = M_CONTROL_WORK + CONTROL_WORK_SIZE
 
 STATUS_OK, STATUS_SINGULAR, STATUS_NONFINITE, STATUS_UNREACHABLE, STATUS_RUNAWAY = 0, 1, 2, 3, 4
 STATUS_REASONS = {
@@ -390,10 +392,18 @@ def make_batch_loop(loop, name: str, cache: bool = True):
 
 
 @kernel
+def control_work(meas):
+    """The work space (CONTROL_WORK_SIZE) a controller's tick may use, in ``meas``."""
+    return meas[M_CONTROL_WORK : M_CONTROL_WORK + CONTROL_WORK_SIZE]
+
+
+@kernel
 def joint_torques_from_task_forces(out, jm, js):
-    """tau = J^T T for both arms, from the task forces T1, T2 already in ``out``."""
-    out[O_TAU_MASTER : O_TAU_MASTER + 2] = transpose_matvec(jm, out[O_T1 : O_T1 + 2])
-    out[O_TAU_SLAVE : O_TAU_SLAVE + 2] = transpose_matvec(js, out[O_T2 : O_T2 + 2])
+    """tau = J^T T for both arms, from the task forces T1, T2 already in ``out``
+    (:func:`teleop_gym.linalg.transpose_matvec`'s sums, element by element)."""
+    for j in range(2):
+        out[O_TAU_MASTER + j] = 0.0 + jm[0, j] * out[O_T1] + jm[1, j] * out[O_T1 + 1]
+        out[O_TAU_SLAVE + j] = 0.0 + js[0, j] * out[O_T2] + js[1, j] * out[O_T2 + 1]
 
 
 @kernel

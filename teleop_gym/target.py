@@ -54,17 +54,31 @@ def target_derivative(state, n, accel, gamma, mass, damping, stiffness, field):
     return out
 
 
+TARGET_WORK_SIZE = 60  # five stage vectors of 3 n, n <= 4
+
+
 @kernel
 def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep):
-    """Advance the target state in place over ``dt`` by RK4 sub-steps <= max_substep.
+    """Advance the target state in place over ``dt`` by RK4 sub-steps <= max_substep."""
+    work = np.empty(TARGET_WORK_SIZE)
+    advance_target_into(
+        state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep, work
+    )
 
-    The stages are written into five work vectors allocated once a call (the same
-    arithmetic, in the same order, as ``state + 0.5 h k1`` ... ``h/6 (k1 + 2 k2 + ...)``)."""
+
+@kernel
+def advance_target_into(
+    state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep, work
+):
+    """:func:`advance_target` with the stages in ``work`` (TARGET_WORK_SIZE entries).
+
+    The stages are written into five work vectors (the same arithmetic, in the same
+    order, as ``state + 0.5 h k1`` ... ``h/6 (k1 + 2 k2 + ...)``)."""
     steps = max(1, int(np.ceil(dt / max_substep - 1e-9)))
     h = dt / steps
     size = 3 * n
-    w = np.empty(size)
-    k1, k2, k3, k4 = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+    w, k1 = work[0:size], work[size : 2 * size]
+    k2, k3, k4 = work[2 * size : 3 * size], work[3 * size : 4 * size], work[4 * size : 5 * size]
     half = 0.5 * h
     sixth = h / 6.0
     if gamma == 0.0:  # the same stages without the field's branch (faster, same bits)

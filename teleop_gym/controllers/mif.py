@@ -30,40 +30,49 @@ from teleop_gym.controllers.layout import (
     S_TARGET,
 )
 from teleop_gym.controllers.rise import (
-    coordination_errors,
-    rise_term,
+    coordination_errors_into,
+    rise_term_into,
     write_coordination_output,
 )
-from teleop_gym.loop import joint_torques_from_task_forces, make_loop, measured
-from teleop_gym.target import advance_target, target_velocity_acceleration
+from teleop_gym.loop import control_work, joint_torques_from_task_forces, make_loop, measured
+from teleop_gym.target import TARGET_WORK_SIZE, advance_target_into, target_derivative_into
 
 
 @kernel
-def mif_control(params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out):
-    """One MIF tick: writes T1, T2 (held over the tick) and advances the target."""
+def mif_control(
+    params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out, work
+):
+    """One MIF tick: writes T1, T2 (held over the tick) and advances the target; its
+    vectors live in ``work`` (:func:`teleop_gym.loop.control_work`): nothing allocated."""
     field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]
-    accel = (hand_force + environment_force + params[P_TARGET_FORCE : P_TARGET_FORCE + 2]) / mass
-    xi_dot, _ = target_velocity_acceleration(
-        target, 2, accel, gamma, mass, damping, stiffness, field
-    )
-    e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
-    e2 = e1_dot + params[P_ALPHA2] * e1
-    tbar = rise_term(state, e2, params[P_KS] + 1.0, params[P_ALPHA1], params[P_BETA], dt)  # ubar
+    accel, derivative, e1, e1_dot = work[0:2], work[2:8], work[8:12], work[12:16]
+    e2, tbar, stages = work[16:20], work[20:24], work[24 : 24 + TARGET_WORK_SIZE]
+    for i in range(2):  # (F_H + F_E + the assistant's force) / M_T, (21)
+        accel[i] = (hand_force[i] + environment_force[i] + params[P_TARGET_FORCE + i]) / mass
+    target_derivative_into(target, 2, accel, gamma, mass, damping, stiffness, field, derivative)
+    xi_dot = derivative[0:2]
+    coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot)
+    for i in range(4):
+        e2[i] = e1_dot[i] + params[P_ALPHA2] * e1[i]
+    gain = params[P_KS] + 1.0
+    rise_term_into(state, e2, gain, params[P_ALPHA1], params[P_BETA], dt, tbar)  # ubar
     for i in range(2):  # Tbar = ubar - Fbar, (26)
         tbar[i] -= hand_force[i] + environment_force[i]
         tbar[2 + i] += environment_force[i]
     write_coordination_output(out, tbar, target, xi_dot, e1)
-    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
+    advance_target_into(
+        target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP], stages
+    )
 
 
 @kernel
 def mif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     """The loop's tick (teleop_gym.loop): MIF measures positions, velocities and forces."""
     xm, xm_dot, xs, xs_dot, jm, js, fh, fe = measured(meas)
-    mif_control(params, state, xm, xm_dot, xs, xs_dot, fh, fe, dt, out)
+    mif_control(params, state, xm, xm_dot, xs, xs_dot, fh, fe, dt, out, control_work(meas))
     joint_torques_from_task_forces(out, jm, js)
 
 

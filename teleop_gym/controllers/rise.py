@@ -44,12 +44,18 @@ def update_integrals(state, e2, n, dt):
 def rise_term(state, e2, gain, alpha, beta, dt):
     """``gain [e2 - e2(t0) + alpha Int e2] + beta Int sgn(e2)`` after this tick's
     integral update: MIF's ubar (34) with alpha1, UMIF's -Fhat (61) with alpha = 1."""
-    update_integrals(state, e2, 4, dt)
     out = np.empty(4)
+    rise_term_into(state, e2, gain, alpha, beta, dt, out)
+    return out
+
+
+@kernel
+def rise_term_into(state, e2, gain, alpha, beta, dt, out):
+    """:func:`rise_term` into ``out`` (4 entries)."""
+    update_integrals(state, e2, 4, dt)
     for i in range(4):
         out[i] = gain * (e2[i] - state[S_E2_0 + i] + alpha * state[S_INT_E2 + i])
         out[i] += beta * state[S_INT_SGN + i]
-    return out
 
 
 @kernel
@@ -58,12 +64,18 @@ def coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot):
     ``xi2 - (xm - xs + xi2)``, the same), and their rates from the measured velocities."""
     e1 = np.empty(4)
     e1_dot = np.empty(4)
+    coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot)
+    return e1, e1_dot
+
+
+@kernel
+def coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot):
+    """:func:`coordination_errors` into ``e1``, ``e1_dot`` (4 entries each)."""
     for i in range(2):
         e1[i] = target[i] - xm[i]
         e1[2 + i] = xs[i] - xm[i]
         e1_dot[i] = xi_dot[i] - xm_dot[i]
         e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
-    return e1, e1_dot
 
 
 @kernel
