@@ -347,14 +347,14 @@ def _batch(
     singularity_margin,
     max_joint_speed,
     passivity,
-    count,
+    counts,
     logs,
     meas,
     out,
     done,
     status,
 ):
-    """The loop of ``count`` ticks for every simulation i of a batch (row i of each
+    """The loop of ``counts[i]`` ticks for every simulation i of a batch (row i of each
     stacked array), the simulations on as many threads as there are cores; (ticks
     done, status) into ``done[i]``, ``status[i]``. Each row runs exactly the single
     simulation's loop, so a batch equals its simulations run one by one."""
@@ -374,7 +374,7 @@ def _batch(
             singularity_margin,
             max_joint_speed,
             passivity[i],
-            count,
+            counts[i],
             logs[i],
             meas[i],
             out[i],

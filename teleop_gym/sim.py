@@ -255,7 +255,8 @@ class Simulation:
                 if self._run(1, log[done : done + 1]) == 0:
                     break
                 row = log[done]
-                self.world.react(self.signal(row, "xs"), self.signal(row, "xs_dot"), self.dt)
+                xs = self.column["xs_x"]  # xs_x, xs_y, xs_dot_x, xs_dot_y: adjacent columns
+                self.world.react(row[xs : xs + 2], row[xs + 2 : xs + 4], self.dt)
                 done += 1
         if done:
             self.last_row = log[done - 1].copy()
@@ -374,44 +375,94 @@ def batchable(sims) -> bool:
     )
 
 
-def advance_batch(sims, count: int, logs) -> list[int]:
-    """``sims[i].advance(count, logs[i])`` for every i, in one compiled call whose
-    simulations run on every core (:func:`batchable` ones; the result is the same as
-    advancing them one by one, bit for bit). Returns the ticks each one did."""
+_STACKED = ("params", "cstate", "y", "hand", "force_law", "passivity", "_meas", "_out")
+
+
+class BatchState:
+    """The loop state of N simulations in stacked arrays, each simulation's arrays
+    bound to views of its row, so that :func:`advance_batch` hands the compiled call
+    the stacks with no copy in or out. A simulation that rebinds an array (``reset``
+    does) is noticed by identity and copied into its row before the next call."""
+
+    def __init__(self):
+        self.sims: list = []
+
+    def bind(self, sims) -> dict:
+        """The stacks for ``sims`` (rebuilt if the simulations or a shape changed)."""
+        if len(sims) != len(self.sims) or any(
+            a is not b for a, b in zip(sims, self.sims, strict=True)
+        ):
+            self._build(sims)
+        views = self.views
+        for j, sim in enumerate(sims):
+            for key in _STACKED:
+                array, view = getattr(sim, key), views[key][j]
+                if array is not view:
+                    if array.shape != view.shape:
+                        self._build(sims)
+                        return self.bind(sims)
+                    view[:] = array
+                    setattr(sim, key, view)
+        return self.stack
+
+    def _build(self, sims) -> None:
+        self.sims = list(sims)
+        self.stack = {key: np.stack([getattr(s, key) for s in sims]) for key in _STACKED}
+        self.views = {key: list(self.stack[key]) for key in _STACKED}
+
+
+def _batch_loop(loop):
     from teleop_gym.loop import make_batch_loop
 
-    for sim, log in zip(sims, logs, strict=True):
-        sim._check_count(count)
-        sim._check_log(count, log)
-    live = [i for i, s in enumerate(sims) if s.status == STATUS_OK and count > 0]
-    done = [0] * len(sims)
-    if not live:
-        return done
-    group = [sims[i] for i in live]
-    first = group[0]
-    loop = first.controller.loop
     batch = _BATCH_LOOPS.get(loop)
     if batch is None:
         name = getattr(getattr(loop, "py_func", loop), "__name__", "loop") + "_batch"
         batch = _BATCH_LOOPS[loop] = make_batch_loop(loop, name)
-    for sim in group:
-        sim.force_law[:] = sim.world.force_law()
-    stack = {
-        key: np.stack([getattr(s, key) for s in group])
-        for key in ("params", "cstate", "y", "hand", "force_law", "passivity")
-    }
-    meas = np.stack([s._meas for s in group])
-    out = np.stack([s._out for s in group])
-    rows = np.empty((len(group), count, first.log_width))
-    ticks = np.zeros(len(group), np.int64)
-    status = np.zeros(len(group), np.int64)
-    batch(
+    return batch
+
+
+def advance_batch(
+    sims, count: int, logs, state: BatchState | None = None, active=None
+) -> list[int]:
+    """``sims[i].advance(count, logs[i])`` for every i, in one compiled call whose
+    simulations run on every core (:func:`batchable` ones; the result is the same as
+    advancing them one by one, bit for bit). Returns the ticks each one did.
+
+    ``state`` (a :class:`BatchState` kept by the caller across calls, as the vector
+    environment does) holds the simulations' arrays stacked; without it they are
+    stacked for this call only. ``active`` (a flag per simulation) leaves the others
+    as they are (0 ticks), so that the stacks stay those of the same simulations."""
+    for sim, log in zip(sims, logs, strict=True):
+        sim._check_count(count)
+        sim._check_log(count, log)
+    if state is None:
+        state = BatchState()
+    first = sims[0]
+    stack = state.bind(sims)
+    if active is None:
+        active = [True] * len(sims)
+    counts = np.array(
+        [count if on and s.status == STATUS_OK else 0 for s, on in zip(sims, active, strict=True)],
+        dtype=np.int64,
+    )  # a stopped simulation does nothing
+    for sim, n in zip(sims, counts, strict=True):
+        if n:
+            sim.force_law[:] = sim.world.force_law()
+    rows = state.rows = (
+        state.rows
+        if getattr(state, "rows", None) is not None
+        and state.rows.shape == (len(sims), count, first.log_width)
+        else np.empty((len(sims), count, first.log_width))
+    )
+    ticks = np.zeros(len(sims), np.int64)
+    status = np.zeros(len(sims), np.int64)
+    _batch_loop(first.controller.loop)(
         stack["params"],
         stack["cstate"],
         first._arm_vectors[0],
         first._arm_vectors[1],
         stack["y"],
-        np.array([s.t for s in group], dtype=np.float64),
+        np.array([s.t for s in sims], dtype=np.float64),
         first.dt,
         first.substeps,
         stack["hand"],
@@ -420,20 +471,20 @@ def advance_batch(sims, count: int, logs) -> list[int]:
         first.singularity_margin,
         first.max_joint_speed,
         stack["passivity"],
-        count,
+        counts,
         rows,
-        meas,
-        out,
+        stack["_meas"],
+        stack["_out"],
         ticks,
         status,
     )
-    for j, (i, sim) in enumerate(zip(live, group, strict=True)):
-        for key in stack:
-            getattr(sim, key)[:] = stack[key][j]
-        sim._meas[:], sim._out[:] = meas[j], out[j]
-        n = int(ticks[j])
-        logs[i][:n] = rows[j, :n]
-        sim._finish_run(n, int(status[j]))
+    done = [0] * len(sims)
+    for i, sim in enumerate(sims):
+        if not counts[i]:
+            continue
+        n = int(ticks[i])
+        logs[i][:n] = rows[i, :n]
+        sim._finish_run(n, int(status[i]))
         if n:
             sim.last_row = logs[i][n - 1].copy()
         done[i] = n

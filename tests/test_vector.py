@@ -73,11 +73,14 @@ def test_same_step_autoreset_hands_over_the_last_observation():
         TeleopVectorEnv("TeleopGym/ContourFollowing-v2", 0)
 
 
-def test_stacked_infos_are_gymnasiums():
+@pytest.mark.parametrize("alike", [False, True])
+def test_stacked_infos_are_gymnasiums(alike):
     vector = TeleopVectorEnv("TeleopGym/ContourFollowing-v2", 3)
     vector.reset(seed=0)
     infos = [env.step(np.zeros(2))[4] for env in vector.envs]
-    del infos[1]["ticks"]  # a key one environment lacks
+    infos[2]["ticks"] = 7.5  # a float where the first environment has an int
+    if not alike:  # the general path (else: every key in every info, the fast one)
+        del infos[1]["ticks"]  # a key one environment lacks
     reference: dict = {}
     for i, info in enumerate(infos):
         reference = vector._add_info(reference, info, i)
@@ -93,7 +96,8 @@ def test_stacked_infos_are_gymnasiums():
                 assert all(np.array_equal(x, y) for x, y in zip(a[key], b[key], strict=True))
 
     same(reference, mine)
-    assert not mine["_ticks"][1] and mine["_ticks"][0]
+    assert mine["_ticks"][1] == alike and mine["_ticks"][0]
+    assert mine["ticks"][2] == 7  # cast to the first environment's type, as Gymnasium does
 
 
 def test_every_current_id_has_the_native_vector_entry_point():

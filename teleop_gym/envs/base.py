@@ -323,7 +323,7 @@ class TeleopEnv(gym.Env):
         if terminated and hasattr(task, "failure"):
             terms["failure"] = task.failure(terms, weights, self.steps)
         reward = float(sum(weights[k] * v for k, v in terms.items()))
-        if hasattr(task, "set_intent"):  # a human may have changed its mind
+        if self.role.intent_may_change and hasattr(task, "set_intent"):  # a human's mind
             task.set_intent(*self.role.intent(self))
         task.add_score(reward)
         self.previous_action = a

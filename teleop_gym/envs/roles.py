@@ -21,6 +21,7 @@ class Role:
     """Base class of the agent's roles (the environment passes itself to each call)."""
 
     action_size = 2
+    intent_may_change = False  # whether intent() may change within an episode
 
     def __init__(self, config: dict):
         self.config = config
@@ -105,6 +106,7 @@ class AssistantRole(Role):
     ``(normal gain, tangential gain, target force x, y)``, each lever rate-limited."""
 
     action_size = 4
+    intent_may_change = True  # a scripted human may reverse or change its pace
 
     def __init__(self, config: dict):
         super().__init__(config)

@@ -31,6 +31,9 @@ def stack_infos(infos: list[dict], n: int) -> dict:
     ``VectorEnv._add_info`` builds it one environment at a time (every key paired with
     its ``_key`` mask; an array's type from the first environment that has the key),
     built once per key instead of once per key and environment."""
+    keys = infos[0].keys() if infos else ()
+    if len(infos) == n and all(info.keys() == keys for info in infos):
+        return _stack_alike(infos, n)
     out: dict = {}
     for key in dict.fromkeys(k for info in infos for k in info):
         have = [i for i, info in enumerate(infos) if key in info]
@@ -54,6 +57,31 @@ def stack_infos(infos: list[dict], n: int) -> dict:
     return out
 
 
+def _stack_alike(infos: list[dict], n: int) -> dict:
+    """:func:`stack_infos` where every environment's info has the same keys (a step
+    where no copy's episode ended): one list per key, every mask all true."""
+    out: dict = {}
+    every = np.ones(n, dtype=np.bool_)
+    for key, first in infos[0].items():
+        values = [info[key] for info in infos]
+        if isinstance(first, dict) and key != "final_obs":
+            array = stack_infos(values, n)
+        elif key != "final_obs" and (
+            type(first) in (int, float, bool) or issubclass(type(first), np.number)
+        ):
+            array = np.array(values, dtype=type(first))
+        elif key != "final_obs" and isinstance(first, np.ndarray):
+            array = np.zeros((n, *first.shape), dtype=first.dtype)
+            for i, value in enumerate(values):
+                array[i] = value
+        else:
+            array = np.full(n, fill_value=None, dtype=object)
+            for i, value in enumerate(values):
+                array[i] = value
+        out[key], out[f"_{key}"] = array, every.copy()
+    return out
+
+
 class TeleopVectorEnv(VectorEnv):
     """``num_envs`` copies of ``env_id``; ``config``, ``preset`` and ``render_mode``
     as for ``gym.make``."""
@@ -65,7 +93,7 @@ class TeleopVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         **kwargs,
     ):
-        from teleop_gym.sim import batchable
+        from teleop_gym.sim import BatchState, batchable
 
         try:
             self.autoreset_mode = AutoresetMode(autoreset_mode)
@@ -95,6 +123,7 @@ class TeleopVectorEnv(VectorEnv):
         self.spec = spec
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._batched = batchable([e.sim for e in self.envs])
+        self._batch_state = BatchState()  # the copies' loop state, stacked across steps
 
     @property
     def batched(self) -> bool:
@@ -154,9 +183,18 @@ class TeleopVectorEnv(VectorEnv):
                 stepping.append(i)
         if stepping:
             envs = [self.envs[i] for i in stepping]
-            if self._batched:
-                sims, logs = [e.sim for e in envs], [e._log for e in envs]
-                done = advance_batch(sims, envs[0].ticks_per_step, logs)
+            if self._batched:  # every copy's stacks, the ones resetting this step idle
+                active = [False] * n
+                for i in stepping:
+                    active[i] = True
+                done_all = advance_batch(
+                    [e.sim for e in self.envs],
+                    self.envs[0].ticks_per_step,
+                    [e._log for e in self.envs],
+                    self._batch_state,
+                    active,
+                )
+                done = [done_all[i] for i in stepping]
             else:
                 done = [e.sim.advance(e.ticks_per_step, e._log) for e in envs]
             for i, env, ticks in zip(stepping, envs, done, strict=True):

@@ -268,11 +268,11 @@ class PymunkScene(World):
 
     def _react(self, xs, xs_dot, dt) -> None:
         p, v = self.proxy.position, self.proxy.velocity
-        stretch = np.array([xs[0] - p.x, xs[1] - p.y])
-        slip = np.array([xs_dot[0] - v.x, xs_dot[1] - v.y])
-        force_on_slave = -self.stiffness * stretch - self.damping * slip
-        self.last_force = force_on_slave
-        self.proxy.force = (-force_on_slave[0], -force_on_slave[1])
+        k, b = self.stiffness, self.damping  # per component, in floats: a tick is cheap
+        fx = -k * (xs[0] - p.x) - b * (xs_dot[0] - v.x)
+        fy = -k * (xs[1] - p.y) - b * (xs_dot[1] - v.y)
+        self.last_force = np.array([fx, fy])
+        self.proxy.force = (-fx, -fy)
         self.space.step(dt)
         self._read_contacts(dt)
 
