@@ -17,7 +17,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv
 
-from teleop_gym.envs.vector import TeleopVectorEnv
+from teleop_gym.envs.vector import TeleopVectorEnv, unstack_infos
 
 
 class VectorEnvForSB3(VecEnv):
@@ -43,7 +43,9 @@ class VectorEnvForSB3(VecEnv):
         self._actions = np.asarray(actions)
 
     def step_wait(self):
-        observations, rewards, terminated, truncated, infos = self.vector.step_each(self._actions)
+        # the vector step (batched for operator ids), its info per environment
+        observations, rewards, terminated, truncated, info = self.vector.step(self._actions)
+        infos = unstack_infos(info, self.num_envs)
         out = []
         for i, info in enumerate(infos):
             if "final_obs" in info:  # ended this step and reset: SB3's names for the end

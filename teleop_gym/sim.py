@@ -378,37 +378,46 @@ def batchable(sims) -> bool:
 _STACKED = ("params", "cstate", "y", "hand", "force_law", "passivity", "_meas", "_out")
 
 
-class BatchState:
-    """The loop state of N simulations in stacked arrays, each simulation's arrays
-    bound to views of its row, so that :func:`advance_batch` hands the compiled call
-    the stacks with no copy in or out. A simulation that rebinds an array (``reset``
-    does) is noticed by identity and copied into its row before the next call."""
+class Stacked:
+    """Arrays of N objects in stacked arrays, each object's array bound to a view of
+    its row (attribute names ``keys``), so that a compiled call over the N objects
+    takes the stacks with no copy in or out. An object that rebinds an array (a
+    ``reset`` does) is noticed by identity and copied into its row before the next call."""
 
-    def __init__(self):
-        self.sims: list = []
+    def __init__(self, keys):
+        self.keys = tuple(keys)
+        self.objects: list = []
 
-    def bind(self, sims) -> dict:
-        """The stacks for ``sims`` (rebuilt if the simulations or a shape changed)."""
-        if len(sims) != len(self.sims) or any(
-            a is not b for a, b in zip(sims, self.sims, strict=True)
+    def bind(self, objects) -> dict:
+        """The stacks for ``objects`` (rebuilt if the objects or a shape changed)."""
+        if len(objects) != len(self.objects) or any(
+            a is not b for a, b in zip(objects, self.objects, strict=True)
         ):
-            self._build(sims)
+            self._build(objects)
         views = self.views
-        for j, sim in enumerate(sims):
-            for key in _STACKED:
-                array, view = getattr(sim, key), views[key][j]
+        for j, item in enumerate(objects):
+            for key in self.keys:
+                array, view = getattr(item, key), views[key][j]
                 if array is not view:
                     if array.shape != view.shape:
-                        self._build(sims)
-                        return self.bind(sims)
+                        self._build(objects)
+                        return self.bind(objects)
                     view[:] = array
-                    setattr(sim, key, view)
+                    setattr(item, key, view)
         return self.stack
 
-    def _build(self, sims) -> None:
-        self.sims = list(sims)
-        self.stack = {key: np.stack([getattr(s, key) for s in sims]) for key in _STACKED}
-        self.views = {key: list(self.stack[key]) for key in _STACKED}
+    def _build(self, objects) -> None:
+        self.objects = list(objects)
+        self.stack = {key: np.stack([getattr(s, key) for s in objects]) for key in self.keys}
+        self.views = {key: list(self.stack[key]) for key in self.keys}
+
+
+class BatchState(Stacked):
+    """The loop state of N simulations, stacked (:class:`Stacked`) for
+    :func:`advance_batch`."""
+
+    def __init__(self):
+        super().__init__(_STACKED)
 
 
 def _batch_loop(loop):

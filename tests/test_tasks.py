@@ -171,3 +171,66 @@ def test_the_assist_does_not_see_the_humans_intent():
     (a_first, a_later), (b_first, b_later) = observations.values()
     assert np.array_equal(a_first, b_first)
     assert not np.allclose(a_later, b_later, atol=0.05)
+
+
+@pytest.mark.parametrize("controller", ["mif", "umif"])
+def test_the_compiled_task_step_follows_the_documented_formulas(controller):
+    """EpisodeTask.step (one compiled call) against docs/envs/rewards.md's terms and the
+    observation's entries written plainly in Python, step by step over an episode's
+    start: the progress is the potential's difference, the speed term tracks the pace,
+    the cost terms are clipped, the observation's F_E is the controller's own."""
+    env = gym.make("TeleopGym/ContourFollowing-v2", config={"controller": controller}).unwrapped
+    env.reset(seed=4)
+    sim, r = env.sim, env.config["reward"]
+    contour, dt, pace = env.task, env.config["dt_agent"], env.task.pace
+    goal = pace * env.config["episode_length"]
+    arc, nominal, position = 0.0, 0.0, sim.slave_position()
+    rng, score = np.random.default_rng(0), 0.0
+    for _ in range(40):
+        _, reward, terminated, _, info = env.step(rng.uniform(-1, 1, 2).astype(np.float32))
+        assert not terminated
+        rows, last = env.step_rows, env.last_row
+        xs = sim.signal(last, "xs")
+        distance, tangent, phase = contour.features(xs)
+        step_arc = contour.arc_progress(position, xs)  # the task's own direction
+        position, nominal = xs, nominal + step_arc
+
+        def potential(s):
+            return min(max(s, -goal), goal) / (pace * dt)
+
+        before, arc = arc, arc + step_arc
+        e12 = rows[:, sim.signal_index("e12")]
+        coordination = np.sqrt(np.max(np.sum(e12**2, axis=1)))
+        expected = {
+            "progress": potential(arc) - potential(before),
+            "speed": -min(((step_arc / dt - pace) / pace) ** 2, 1.0),
+            "contour_error": -np.sqrt(min(abs(distance) / r["contour_error_scale"], 1.0)),
+            "coordination": -min(coordination / r["coordination_scale"], 1.0),
+        }
+        for key, value in expected.items():
+            assert info["reward_terms"][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+        _, fe = sim.observed_forces(last)
+        observation = np.clip(
+            [
+                np.tanh(distance / 0.05),
+                *tangent,
+                np.cos(phase),
+                np.sin(phase),
+                np.tanh(float(sim.signal(last, "xs_dot") @ tangent) / (2 * pace)),
+                np.nan,  # the normal speed: checked by the bound below
+                *np.tanh((xs - sim.signal(last, "xm")) / 0.01),
+                *np.tanh((sim.signal(last, "xid") - sim.signal(last, "xm")) / 0.01),
+                *np.tanh(fe / 10.0),
+                np.tanh((nominal - pace * sim.t) / pace),
+                max(0.0, 1.0 - sim.t / env.config["episode_length"]),
+            ],
+            -1,
+            1,
+        )
+        mine = env.task_observation(last)
+        keep = ~np.isnan(observation)
+        np.testing.assert_allclose(mine[keep], observation[keep], rtol=1e-6, atol=1e-7)
+        assert abs(mine[6]) <= 1.0
+        assert info["metrics"]["arc_length_m"] == pytest.approx(arc, rel=1e-12, abs=1e-15)
+        score += reward
+    assert info["metrics"]["score"] == pytest.approx(score, rel=1e-12)

@@ -7,7 +7,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import teleop_gym
-from teleop_gym.envs.vector import TeleopVectorEnv, stack_infos
+from teleop_gym.envs.vector import TeleopVectorEnv, stack_infos, unstack_infos
 
 CASES = [
     ("TeleopGym/ContourFollowing-v2", {"episode_length": 0.3}, True),
@@ -97,6 +97,12 @@ def test_stacked_infos_are_gymnasiums(alike):
 
     same(reference, mine)
     assert mine["_ticks"][1] == alike and mine["_ticks"][0]
+    for info, back in zip(infos, unstack_infos(mine, 3), strict=True):  # and back
+        assert set(back) == set(info) and set(back["metrics"]) == set(info["metrics"])
+        assert all(np.array_equal(back["metrics"][k], v) for k, v in info["metrics"].items())
+        assert ("ticks" in back) == ("ticks" in info)
+        if "ticks" in info:  # an int, as the first environment's (7.5 became 7)
+            assert back["ticks"] == int(info["ticks"])
     assert mine["ticks"][2] == 7  # cast to the first environment's type, as Gymnasium does
 
 
@@ -139,3 +145,63 @@ def test_a_reset_that_changes_the_world_changes_how_it_advances():
     assert not vector.batched  # a pymunk scene reacts every tick: advanced one by one
     observations, *_ = vector.step(np.zeros((2, 2), np.float32))
     assert np.all(np.isfinite(observations))
+
+
+def _same(a, b, where="info"):
+    """Equal vector infos: the same keys, and per key the same dtype, shape and values."""
+    assert set(a) == set(b), where
+    for key in a:
+        x, y = a[key], b[key]
+        if isinstance(x, dict):
+            _same(x, y, f"{where}[{key}]")
+            continue
+        assert x.dtype == y.dtype and x.shape == y.shape, f"{where}[{key}]"
+        if x.dtype == object:
+            for u, v in zip(x, y, strict=True):
+                if isinstance(u, dict):
+                    _same(u, v, f"{where}[{key}]")
+                else:
+                    assert np.array_equal(u, v) if isinstance(u, np.ndarray) else u == v
+        else:
+            assert np.array_equal(x, y), f"{where}[{key}]"
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+@pytest.mark.parametrize("controller", ["mif", "umif"])
+def test_the_batched_operator_step_equals_the_copy_by_copy_step(mode, controller):
+    """The operator ids' batched step (task, reward, observation, info over all copies
+    at once) returns exactly what finishing each copy's step does, through clipped
+    actions, terminations (leaving the contour), truncations and both autoresets."""
+    config = {
+        "controller": controller,
+        "episode_length": 0.6,  # 30 steps: truncations
+        "termination": {"max_contour_error": 0.05},  # strong pushes leave the contour
+        "randomize": {"offset": 0.01},
+    }
+    fast = TeleopVectorEnv("TeleopGym/ContourFollowing-v2", 3, mode, config=config)
+    slow = TeleopVectorEnv("TeleopGym/ContourFollowing-v2", 3, mode, config=config)
+    slow._operators_batched = lambda: False  # every step copy by copy
+    assert fast._operators_batched()
+    _same(fast.reset(seed=5)[1], slow.reset(seed=5)[1])
+    batched_steps = []
+    step_operators = fast._step_operators
+
+    def counted(actions):
+        result = step_operators(actions)
+        batched_steps.append(result is not None)
+        return result
+
+    fast._step_operators = counted
+    rng = np.random.default_rng(1)
+    terminations = truncations = clipped = 0
+    for step in range(90):
+        scale = 1.6 if step % 20 > 14 else 0.4  # out of the box now and then: clipped
+        actions = rng.uniform(-scale, scale, (3, 2)).astype(np.float32)
+        a, b = fast.step(actions), slow.step(actions)
+        for x, y in zip(a[:4], b[:4], strict=True):
+            assert x.dtype == y.dtype and np.array_equal(x, y), step
+        _same(a[4], b[4], f"step {step}")
+        terminations, truncations = terminations + a[2].sum(), truncations + a[3].sum()
+        clipped = max(clipped, int(a[4]["clipped_actions"].max()))
+    assert terminations >= 1 and truncations >= 1 and clipped >= 1
+    assert sum(batched_steps) > 45  # most steps took the batched path

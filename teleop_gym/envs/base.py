@@ -305,9 +305,14 @@ class TeleopEnv(gym.Env):
         """The rest of a step, after the simulator ran ``done`` ticks into ``_log``:
         the task's arithmetic in one compiled call (:meth:`EpisodeTask.step`), then the
         role's terms, the reward, the ends and the info."""
+        result = self.episode_task.step(self._log[:done], self.last_row, self.sim.t)
+        return self._end_step_after_task(a, done, result)
+
+    def _end_step_after_task(self, a: np.ndarray, done: int, result: np.ndarray):
+        """:meth:`_end_step` after the task's compiled step wrote ``result`` (the
+        vector environment runs that step for all copies at once)."""
         rows = self.step_rows = self._log[:done]
         task = self.episode_task
-        result = task.step(rows, self.last_row, self.sim.t)
         distance = float(result[R_DISTANCE])
         self.last_features = (distance, result[R_TANGENT : R_TANGENT + 2].copy(), result[R_PHASE])
         self.steps += 1

@@ -17,6 +17,15 @@ from teleop_gym.envs.task import FORCE_SCALE
 from teleop_gym.plant import H_LIMIT, hand_force
 
 
+def squared_norm(a) -> float:
+    """a . a summed in index order as Python floats (the vector environment's batched
+    step sums the same products in the same order, so both give the same bits)."""
+    total = 0.0
+    for x in a.tolist():
+        total += x * x
+    return total
+
+
 class Role:
     """Base class of the agent's roles (the environment passes itself to each call)."""
 
@@ -65,7 +74,7 @@ class OperatorRole(Role):
             "progress": terms.pop("progress"),
             "speed": terms.pop("speed"),
             "contour_error": terms.pop("contour_error"),
-            "effort": -0.5 * float(action @ action),
+            "effort": -0.5 * squared_norm(action),
             **terms,
         }
 

@@ -32,8 +32,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
-from teleop_gym._jit import kernel
+from teleop_gym._jit import kernel, parallel_kernel
 from teleop_gym.contours import closest_point, contour_features
 from teleop_gym.sim import Simulation
 
@@ -435,3 +436,24 @@ class EpisodeTask:
         m = metrics_dict(self.metric_vector)
         m["contour_error_rms_m"] = math.sqrt(m.pop("contour_error_sq_sum") / max(steps, 1))
         return m
+
+
+def _step_batch(rows, done, lasts, contour, cols, consts, states, metrics, t, results):
+    """:func:`step_into` for every copy i of a vector environment (``rows[i, :done[i]]``
+    its step's ticks, ``lasts[i]`` its last row), the copies on every core; each copy
+    runs exactly the single environment's arithmetic."""
+    for i in prange(rows.shape[0]):
+        step_into(
+            rows[i, : done[i]],
+            lasts[i],
+            contour,
+            cols,
+            consts[i],
+            states[i],
+            metrics[i],
+            t[i],
+            results[i],
+        )
+
+
+step_batch = parallel_kernel(_step_batch)

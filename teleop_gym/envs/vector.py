@@ -25,6 +25,50 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from teleop_gym.envs.task import (
+    M_CONTOUR_SQ,
+    M_SCORE,
+    M_TAU_MASTER,
+    M_TAU_SLAVE,
+    METRIC_NAMES,
+    R_CONTACT,
+    R_CONTOUR_ERROR,
+    R_COORDINATION,
+    R_DISTANCE,
+    R_GAIN,
+    R_OBSERVATION,
+    R_PHASE,
+    R_SPEED,
+    R_TANGENT,
+    EpisodeTask,
+    step_batch,
+)
+
+_METRIC_ORDER = [name for name in METRIC_NAMES if name != "contour_error_sq_sum"]
+_METRIC_COLUMNS = [  # the scalar metrics and their index in the metric vector
+    (name, index)
+    for index, name in zip((0, 1, 2, 3, 4, 5, 6, 7, None, None, 12, 13), METRIC_NAMES, strict=True)
+    if index is not None
+]
+
+
+def _operator_copies(envs) -> bool:
+    """Whether every copy is an operator on the current task with one config (what
+    the batched operator step computes for all copies at once)."""
+    from teleop_gym.envs.base import TeleopEnv
+    from teleop_gym.envs.roles import OperatorRole
+
+    first = envs[0]
+    return all(
+        type(e.role) is OperatorRole
+        and type(e.episode_task) is EpisodeTask
+        and type(e)._end_step is TeleopEnv._end_step
+        and not e.humans
+        and e.render_mode is None
+        and e.config == first.config
+        for e in envs
+    )
+
 
 def stack_infos(infos: list[dict], n: int) -> dict:
     """The vector info of ``n`` environments' infos, as Gymnasium's
@@ -54,6 +98,21 @@ def stack_infos(infos: list[dict], n: int) -> dict:
         mask = np.zeros(n, dtype=np.bool_)
         mask[have] = True
         out[key], out[f"_{key}"] = array, mask
+    return out
+
+
+def unstack_infos(info: dict, n: int) -> list[dict]:
+    """The inverse of :func:`stack_infos`: each environment's own info dict (the keys
+    its mask marks, nested dicts unstacked too), for APIs that want a list (SB3)."""
+    out: list[dict] = [{} for _ in range(n)]
+    for key, value in info.items():
+        if key.startswith("_") and key[1:] in info:
+            continue
+        mask = info.get(f"_{key}")
+        parts = unstack_infos(value, n) if isinstance(value, dict) else value
+        for i in range(n):
+            if mask is None or mask[i]:
+                out[i][key] = parts[i]
     return out
 
 
@@ -93,7 +152,7 @@ class TeleopVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         **kwargs,
     ):
-        from teleop_gym.sim import BatchState, batchable
+        from teleop_gym.sim import BatchState, Stacked, batchable
 
         try:
             self.autoreset_mode = AutoresetMode(autoreset_mode)
@@ -124,6 +183,8 @@ class TeleopVectorEnv(VectorEnv):
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._batched = batchable([e.sim for e in self.envs])
         self._batch_state = BatchState()  # the copies' loop state, stacked across steps
+        self._task_state = Stacked(("state", "metric_vector", "result", "constants"))
+        self._fast_key, self._fast = None, False
 
     @property
     def batched(self) -> bool:
@@ -141,8 +202,188 @@ class TeleopVectorEnv(VectorEnv):
         return observations, stack_infos(infos, self.num_envs)
 
     def step(self, actions):
+        if self._operators_batched():
+            fast = self._step_operators(actions)
+            if fast is not None:
+                return fast
         observations, rewards, terminated, truncated, infos = self.step_each(actions)
         return observations, rewards, terminated, truncated, stack_infos(infos, self.num_envs)
+
+    # -- the batched operator step -------------------------------------------------------
+    def _operators_batched(self) -> bool:
+        """Whether a step can run batched end to end (:meth:`_step_operators`): static
+        worlds in one compiled call, the operator role (the hand force is the action),
+        the current task, no scripted humans, no rendering, one config."""
+        key = tuple(id(e.sim) for e in self.envs)
+        if self._fast_key != key:
+            self._fast_key, self._fast = key, self._batched and _operator_copies(self.envs)
+        return self._fast
+
+    def _step_operators(self, actions):
+        """:meth:`step` for operator copies with every copy's task, reward, observation
+        and info computed over all copies at once (the same arithmetic as each copy's
+        ``_end_step``, element by element: the results are those of N single
+        environments, bit for bit). Returns None where a copy resets or ends in this
+        step, or an action is bad: :meth:`step_each` then does the step (or raises)."""
+        from teleop_gym.sim import advance_batch
+
+        envs, n = self.envs, self.num_envs
+        first = envs[0]
+        a = np.asarray(actions, dtype=np.float64)
+        if (
+            a.shape != (n, first.action_size)
+            or self._autoreset.any()
+            or not np.isfinite(a).all()
+            or any(e._ended is not None for e in envs)
+        ):
+            return None
+        clipped = a.clip(-1.0, 1.0)
+        was_clipped = (clipped != a).any(axis=1)
+        sims = [e.sim for e in envs]
+        stack = self._batch_state.bind(sims)
+        hand = stack["hand"]  # OperatorRole.apply: F_H = max_hand_force * a, held
+        hand[:] = 0.0
+        hand[:, 0:2] = first.config["max_hand_force"] * clipped
+        done = np.array(
+            advance_batch(sims, first.ticks_per_step, [e._log for e in envs], self._batch_state),
+            dtype=np.int64,
+        )
+        tasks = [e.episode_task for e in envs]
+        task = self._task_state.bind(tasks)
+        lasts = np.stack([s.last_row for s in sims])
+        times = np.array([s.t for s in sims])
+        step_batch(
+            self._batch_state.rows,
+            done,
+            lasts,
+            first.episode_task.vector,
+            first.episode_task.columns,
+            task["constants"],
+            task["state"],
+            task["metric_vector"],
+            times,
+            task["result"],
+        )
+        result = task["result"]
+        steps = np.array([e.steps for e in envs]) + 1
+        distance = result[:, R_DISTANCE]
+        limits = first.config["termination"]
+        contact = result[:, R_CONTACT]
+        failing = (
+            np.array([s.status != 0 for s in sims])
+            | ~(np.isfinite(contact) & np.isfinite(distance))
+            | (contact > limits["max_contact_force"])
+            | (np.abs(distance) > limits["max_contour_error"])
+        )
+        truncated = ~failing & (steps >= first.max_steps)
+        weights = first.reward_weights
+        effort = np.zeros(n)
+        for j in range(clipped.shape[1]):  # roles.squared_norm, element by element
+            effort = effort + clipped[:, j] * clipped[:, j]
+        terms = {  # OperatorRole.terms's order
+            "progress": result[:, R_GAIN].copy(),
+            "speed": result[:, R_SPEED].copy(),
+            "contour_error": result[:, R_CONTOUR_ERROR].copy(),
+            "effort": -0.5 * effort,
+            "alive": np.ones(n),
+            "coordination": result[:, R_COORDINATION].copy(),
+            "failure": np.zeros(n),
+        }
+        reward = np.zeros(n)
+        for key, value in terms.items():
+            reward = reward + weights[key] * value
+        observations = np.concatenate([result[:, R_OBSERVATION:], clipped], axis=1)
+        observations = observations.clip(-1.0, 1.0).astype(np.float32)
+        if (
+            failing.any()
+            or (truncated.any() and self.autoreset_mode == AutoresetMode.SAME_STEP)
+            or not (np.isfinite(observations).all() and np.isfinite(reward).all())
+        ):  # a copy ends (or needs the safety net): each copy finishes its own step
+            return self._finish_each(clipped, was_clipped, done)
+        task["metric_vector"][:, M_SCORE] += reward
+        for i, env in enumerate(envs):
+            env.clipped_actions += int(was_clipped[i])
+            env.step_rows = env._log[: done[i]]
+            env.steps = int(steps[i])
+            r = result[i]
+            env.last_features = (
+                float(r[R_DISTANCE]),
+                r[R_TANGENT : R_TANGENT + 2].copy(),
+                r[R_PHASE],
+            )
+            env.previous_action = clipped[i]
+            if truncated[i]:
+                env._ended = "time_limit"
+        info = self._stacked_info(lasts, times, terms, weights, done, truncated)
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._autoreset = truncated.copy()
+        return observations, reward, np.zeros(n, dtype=bool), truncated, info
+
+    def _finish_each(self, clipped, was_clipped, done):
+        """The rest of a batched step copy by copy, where a copy's episode ends in it:
+        each copy's own ``_end_step`` after its task's step (which already ran for
+        every copy), then the autoreset as :meth:`step_each` does it."""
+        n = self.num_envs
+        observations, infos = [None] * n, [{}] * n
+        rewards = np.zeros(n, dtype=np.float64)
+        terminated = np.zeros(n, dtype=bool)
+        truncated = np.zeros(n, dtype=bool)
+        for i, env in enumerate(self.envs):
+            env.clipped_actions += int(was_clipped[i])
+            step = env._end_step_after_task(clipped[i], int(done[i]), env.episode_task.result)
+            observation, rewards[i], terminated[i], truncated[i], info = step
+            ended = bool(terminated[i] or truncated[i])
+            observations[i], infos[i] = self._same_step_reset(env, ended, observation, info)
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._autoreset = terminated | truncated
+        return np.stack(observations), rewards, terminated, truncated, stack_infos(infos, n)
+
+    def _stacked_info(self, lasts, times, terms, weights, done, truncated) -> dict:
+        """The vector info :func:`stack_infos` builds from the copies' ``_info`` dicts,
+        from the stacked arrays (every key in every copy: masks all true)."""
+        first, n = self.envs[0], self.num_envs
+        every = np.ones(n, dtype=np.bool_)
+
+        def masked(values: dict) -> dict:
+            out = {}
+            for key, value in values.items():
+                out[key], out[f"_{key}"] = value, every.copy()
+            return out
+
+        m = self._task_state.stack["metric_vector"]
+        steps = np.maximum(np.array([e.steps for e in self.envs]), 1)
+        metrics = {name: m[:, index].copy() for name, index in _METRIC_COLUMNS}
+        metrics["peak_tau_master_Nm"] = m[:, M_TAU_MASTER : M_TAU_MASTER + 2].copy()
+        metrics["peak_tau_slave_Nm"] = m[:, M_TAU_SLAVE : M_TAU_SLAVE + 2].copy()
+        metrics = {name: metrics[name] for name in _METRIC_ORDER}
+        metrics["contour_error_rms_m"] = np.sqrt(m[:, M_CONTOUR_SQ] / steps)
+        fh, fe = first._fh, first._fe
+        info = {
+            "t": times,
+            "metrics": masked(metrics),
+            "clipped_actions": np.array([e.clipped_actions for e in self.envs]),
+            "F_H": lasts[:, fh : fh + 2].copy(),
+            "F_E": lasts[:, fe : fe + 2].copy(),
+        }
+        signals = first.sim.controller.log_signals
+        if signals:
+            column = first.sim.column
+            info["controller_signals"] = masked(
+                {name: lasts[:, column[name]].copy() for name in signals}
+            )
+        info["reward_terms"] = masked(terms)
+        info["reward_weights"] = masked(
+            {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
+        )
+        info["ticks"] = done.copy()
+        if truncated.any():
+            reasons = np.full(n, fill_value=None, dtype=object)
+            reasons[truncated] = "time_limit"
+            info["termination_reason"] = reasons
+            out = masked({k: v for k, v in info.items()})
+            out["_termination_reason"] = truncated.copy()
+            return out
+        return masked(info)
 
     def reset_each(self, seeds, options=None) -> tuple[np.ndarray, list[dict]]:
         """:meth:`reset` with one seed (or None) per environment; the infos as a list."""
@@ -200,14 +441,21 @@ class TeleopVectorEnv(VectorEnv):
             for i, env, ticks in zip(stepping, envs, done, strict=True):
                 observation, reward, term, trunc, info = env._end_step(checked[i], ticks)
                 rewards[i], terminated[i], truncated[i] = reward, term, trunc
-                if (term or trunc) and self.autoreset_mode == AutoresetMode.SAME_STEP:
-                    final = {"final_obs": observation, "final_info": info}
-                    observation, info = env.reset()
-                    info = {**final, **info}
-                observations[i], infos[i] = observation, info
+                observations[i], infos[i] = self._same_step_reset(
+                    env, term or trunc, observation, info
+                )
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._autoreset = terminated | truncated
         return np.stack(observations), rewards, terminated, truncated, infos
+
+    def _same_step_reset(self, env, ended: bool, observation, info):
+        """A copy whose episode ended, under same-step autoreset: reset now, its last
+        observation and info in ``final_obs`` and ``final_info``."""
+        if ended and self.autoreset_mode == AutoresetMode.SAME_STEP:
+            final = {"final_obs": observation, "final_info": info}
+            observation, info = env.reset()
+            info = {**final, **info}
+        return observation, info
 
     def render(self):
         return tuple(env.render() for env in self.envs)
