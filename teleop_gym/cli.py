@@ -97,6 +97,7 @@ def _perf(args) -> int:
         controllers=args.controllers,
         worlds=args.worlds,
         vector_sizes=tuple(args.vector_sizes),
+        rounds=args.rounds,
     )
     if args.json:
         print(json.dumps(result))
@@ -203,6 +204,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--worlds", nargs="+", help="default: every world")
     p.add_argument("--vector-sizes", nargs="+", type=_positive_int, default=[1, 16, 64])
     p.add_argument("--ticks", type=_positive_int, default=20000, help="ticks per loop timing")
+    p.add_argument(
+        "--rounds", type=_positive_int, default=5, help="paired rounds of each ratio (median)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=_perf)
     p = sub.add_parser("bench", help="run a benchmark suite: scored episodes, summary, plots")

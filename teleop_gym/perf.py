@@ -14,6 +14,11 @@ warm-up step first (compilation excluded):
 - the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
 - where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
   run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``.
+
+Every ratio is **paired**: its two figures are measured back to back, ``rounds``
+times, and the ratio is the median of the rounds' ratios (``*_rounds`` lists them).
+On a shared machine whose speed drifts by a factor of two within a minute, a ratio
+of figures taken minutes apart measures the drift more than the code.
 """
 
 from __future__ import annotations
@@ -134,6 +139,7 @@ def measure(
     worlds=None,
     vector_sizes=(1, 16, 64),
     loop_ticks: int = 20000,
+    rounds: int = 5,
 ) -> dict:
     """Every figure of the module docstring, as one flat-ish dict."""
     from teleop_gym.timings import loop_speed
@@ -153,17 +159,32 @@ def measure(
     result["reacher_v5_steps_per_second"] = reacher
     single = result["env_steps_per_second"]
     if reacher:
-        for key, cell in (("mif_spring", "mif/paper_spring"), ("groove", "mif/groove")):
-            if cell in single:
-                result[f"ratio_vs_reacher_{key}"] = single[cell] / reacher
+        for key, world in (("mif_spring", "paper_spring"), ("groove", "groove")):
+            if f"mif/{world}" in single:
+                ratio, ratios = paired_ratio(
+                    lambda w=world: env_speeds(("mif",), (w,), steps, 1)[f"mif/{w}"],
+                    lambda: reacher_speed(max(steps, 1000), 1),
+                    rounds,
+                )
+                result[f"ratio_vs_reacher_{key}"] = ratio
+                result[f"ratio_vs_reacher_{key}_rounds"] = ratios
     if 64 in vector:  # against one environment of the same id, made by gym.make
-        one = single.get("mif/free")
-        if one is None:
-            import gymnasium as gym
-
-            one = _steps_per_second(gym.make(ENV_ID), _actions(steps, 2), repeats)
-        result["vector_speedup_64"] = vector[64] / one
+        vector_steps = max(20, steps // 5)
+        ratio, ratios = paired_ratio(
+            lambda: vector_speeds((64,), vector_steps, 1)[64],
+            lambda: env_speeds(("mif",), ("free",), steps, 1)["mif/free"],
+            rounds,
+        )
+        result["vector_speedup_64"] = ratio
+        result["vector_speedup_64_rounds"] = ratios
     return result
+
+
+def paired_ratio(numerator, denominator, rounds: int = 5) -> tuple[float, list[float]]:
+    """The median over ``rounds`` of ``numerator() / denominator()``, each pair measured
+    back to back (see the module docstring); also the rounds' ratios."""
+    ratios = [numerator() / denominator() for _ in range(rounds)]
+    return statistics.median(ratios), ratios
 
 
 def print_result(result: dict) -> None:
@@ -189,4 +210,5 @@ def print_result(result: dict) -> None:
         print(f"Reacher-v5: {reacher:,.0f} steps per second")
     for key in ("ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove", "vector_speedup_64"):
         if key in result:
-            print(f"{key}: {result[key]:.3f}")
+            rounds = ", ".join(f"{r:.2f}" for r in result[f"{key}_rounds"])
+            print(f"{key}: {result[key]:.3f} (median of paired rounds: {rounds})")

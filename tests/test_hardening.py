@@ -254,12 +254,17 @@ def test_perf_reports_every_figure_it_promises():
         worlds=("paper_spring", "groove"),
         vector_sizes=(1, 64),
         loop_ticks=50,
+        rounds=3,
     )
     assert set(result["env_steps_per_second"]) == {"mif/paper_spring", "mif/groove"}
     assert all(v > 0 for v in result["env_steps_per_second"].values())
     assert result["loop_ticks_per_second"]["mif"] > 0
     assert set(result["vector_steps_per_second"]) == {"1", "64"}
     assert result["vector_speedup_64"] > 0 and 0 < result["import_s"] < 60
+    keys = ["vector_speedup_64"]
     if result["reacher_v5_steps_per_second"] is not None:  # with gymnasium[mujoco]
-        assert result["ratio_vs_reacher_mif_spring"] > 0
-        assert result["ratio_vs_reacher_groove"] > 0
+        keys += ["ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove"]
+    for key in keys:  # each ratio the median of its paired rounds
+        rounds = result[f"{key}_rounds"]
+        assert len(rounds) == 3 and all(r > 0 for r in rounds)
+        assert result[key] == sorted(rounds)[1]
