@@ -15,6 +15,7 @@ No physics lives here.  The configuration is the simulation schema of
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import gymnasium as gym
@@ -279,12 +280,13 @@ class TeleopEnv(gym.Env):
             raise ValueError(
                 f"action has shape {np.shape(action)}; expected ({self.action_size},) in [-1, 1]"
             )
-        if not np.isfinite(a).all():  # array methods: a step is cheap, numpy's wrappers are not
-            raise ValueError(f"action {a.tolist()} is not finite; expected values in [-1, 1]")
-        clipped = a.clip(-1.0, 1.0)
-        if (clipped != a).any():
+        values = a.tolist()  # a few floats: Python's own arithmetic beats numpy's calls
+        if not all(math.isfinite(x) for x in values):
+            raise ValueError(f"action {values} is not finite; expected values in [-1, 1]")
+        clipped = [min(max(x, -1.0), 1.0) for x in values]
+        if clipped != values:
             self.clipped_actions += 1
-        return clipped
+        return np.array(clipped)
 
     def step(self, action):
         a = self._begin_step(action)
@@ -341,7 +343,8 @@ class TeleopEnv(gym.Env):
             observation = self._observation(self.last_row, self.last_features)
         else:  # the task's part is in the step's result already
             observation = self._observation_from(result[R_OBSERVATION:], self.last_row)
-        if not (np.isfinite(observation).all() and np.isfinite(reward)):
+        # clipped, the observation can only be non-finite by a NaN, which its sum keeps
+        if not (math.isfinite(float(observation.sum())) and math.isfinite(reward)):
             # a safety net behind the simulator's own checks: never hand out NaN
             terminated, truncated, reason = True, False, "non_finite"
             observation = np.nan_to_num(observation, nan=0.0, posinf=1e6, neginf=-1e6)
@@ -400,7 +403,9 @@ class TeleopEnv(gym.Env):
         """The observation from its task part and the role's at a log row."""
         parts = [task_part, *self.role.observation(self, row)]
         observation = np.concatenate(parts, dtype=np.float64)
-        return observation.clip(-1.0, 1.0).astype(np.float32)
+        np.minimum(observation, 1.0, out=observation)  # clip to [-1, 1] (NaN stays NaN)
+        np.maximum(observation, -1.0, out=observation)
+        return observation.astype(np.float32)
 
     # -- rendering ------------------------------------------------------------------------
     def render(self):

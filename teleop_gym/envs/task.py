@@ -249,19 +249,20 @@ def new_metrics() -> dict:
 
 def metrics_dict(m: np.ndarray) -> dict:
     """The metrics vector as the named dict of ``info["metrics"]``."""
+    v = m.tolist()  # every entry a float at once
     return {
-        "arc_length_m": float(m[M_ARC]),
-        "progress_laps": float(m[M_LAPS]),
-        "contour_error_max_m": float(m[M_CONTOUR_MAX]),
-        "contour_error_sq_sum": float(m[M_CONTOUR_SQ]),
-        "tracking_error_max_m": float(m[M_TRACKING_MAX]),
-        "coordination_error_max_m": float(m[M_COORDINATION_MAX]),
-        "passivity": float(m[M_PASSIVITY]),
-        "passivity_min": float(m[M_PASSIVITY_MIN]),
+        "arc_length_m": v[M_ARC],
+        "progress_laps": v[M_LAPS],
+        "contour_error_max_m": v[M_CONTOUR_MAX],
+        "contour_error_sq_sum": v[M_CONTOUR_SQ],
+        "tracking_error_max_m": v[M_TRACKING_MAX],
+        "coordination_error_max_m": v[M_COORDINATION_MAX],
+        "passivity": v[M_PASSIVITY],
+        "passivity_min": v[M_PASSIVITY_MIN],
         "peak_tau_master_Nm": m[M_TAU_MASTER : M_TAU_MASTER + 2].copy(),
         "peak_tau_slave_Nm": m[M_TAU_SLAVE : M_TAU_SLAVE + 2].copy(),
-        "peak_contact_force_N": float(m[M_CONTACT]),
-        "score": float(m[M_SCORE]),
+        "peak_contact_force_N": v[M_CONTACT],
+        "score": v[M_SCORE],
     }
 
 
