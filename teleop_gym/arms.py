@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.linalg import inverse2, matmul, matvec
+from teleop_gym.linalg import inverse2, matmul
 
 # indices into an arm parameter vector
 A1, A2, A3, L1, L2, F1, F2, G1, G2 = range(9)
@@ -228,6 +228,64 @@ def joint_acceleration(arm, q, qd, tau, f_ext):
     return qdd
 
 
+@kernel(inline=True)
+def _mm2(a, b):
+    """a b for 2x2 matrices as row-major 4-tuples (linalg.matmul's sums, in its order)."""
+    return (
+        0.0 + a[0] * b[0] + a[1] * b[2],
+        0.0 + a[0] * b[1] + a[1] * b[3],
+        0.0 + a[2] * b[0] + a[3] * b[2],
+        0.0 + a[2] * b[1] + a[3] * b[3],
+    )
+
+
+@kernel(inline=True)
+def _mv2(m, v0, v1):
+    """m v for a 2x2 row-major 4-tuple (linalg.matvec's sums, in its order)."""
+    return 0.0 + m[0] * v0 + m[1] * v1, 0.0 + m[2] * v0 + m[3] * v1
+
+
+@kernel(inline=True)
+def task_space_model_xy(arm, q0, q1, qd0, qd1):
+    """:func:`task_space_model` in floats, (Mx, Nx, Mx') as row-major 4-tuples and a
+    pair: the same expressions in the same order as the array kernels it replaces
+    (inertia, inertia_dot, jacobian, jacobian_dot, linalg's inverse2, matmul,
+    matvec), with nothing allocated."""
+    c2 = np.cos(q1)
+    d = (arm[A1] + 2.0 * arm[A3] * c2, arm[A2] + arm[A3] * c2, 0.0, arm[A2])
+    d = (d[0], d[1], d[1], d[3])
+    s2 = np.sin(q1)
+    dd01 = -arm[A3] * s2 * qd1
+    dd = (-2.0 * arm[A3] * s2 * qd1, dd01, dd01, 0.0)
+    j = jacobian4(arm, q0, q1)
+    s1, c1 = np.sin(q0), np.cos(q0)
+    s12, c12 = np.sin(q0 + q1), np.cos(q0 + q1)
+    w1, w12 = qd0, qd0 + qd1
+    jd = (
+        -arm[L1] * c1 * w1 - arm[L2] * c12 * w12,
+        -arm[L2] * c12 * w12,
+        -arm[L1] * s1 * w1 - arm[L2] * s12 * w12,
+        -arm[L2] * s12 * w12,
+    )
+    det = j[0] * j[3] - j[1] * j[2]
+    ji = (j[3] / det, -j[1] / det, -j[2] / det, j[0] / det)
+    jit = (ji[0], ji[2], ji[1], ji[3])
+    mx = _mm2(_mm2(jit, d), ji)
+    b0, b1 = bias_xy(arm, q0, q1, qd0, qd1)
+    v0, v1 = _mv2(jd, qd0, qd1)
+    t0, t1 = _mv2(jit, b0, b1)
+    u0, u1 = _mv2(mx, v0, v1)
+    nx = (t0 - u0, t1 - u1)
+    p = _mm2(_mm2(ji, jd), ji)
+    jid = (-p[0], -p[1], -p[2], -p[3])  # d/dt J^-1
+    jidt = (jid[0], jid[2], jid[1], jid[3])
+    x = _mm2(_mm2(jidt, d), ji)
+    y = _mm2(_mm2(jit, dd), ji)
+    z = _mm2(_mm2(jit, d), jid)
+    mxd = (x[0] + y[0] + z[0], x[1] + y[1] + z[1], x[2] + y[2] + z[2], x[3] + y[3] + z[3])
+    return mx, nx, mxd
+
+
 @kernel
 def task_space_model(arm, q, qd):
     """Task-space model of docs/model.md 1: (Mx, Nx, Mx') at (q, q').
@@ -237,18 +295,11 @@ def task_space_model(arm, q, qd):
     Mx' = d/dt Mx, exact by the product rule with d/dt J^-1 = -J^-1 J' J^-1.
     Callers make sure J is regular (|sin q2| above the singularity margin).
     """
-    d = inertia(arm, q)
-    dd = inertia_dot(arm, q, qd)
-    j = jacobian(arm, q)
-    jd = jacobian_dot(arm, q, qd)
-    ji = inverse2(j)
-    jit = ji.T.copy()
-    mx = matmul(matmul(jit, d), ji)
-    b = bias_torque(arm, q, qd)
-    nx = matvec(jit, b) - matvec(mx, matvec(jd, qd))
-    jid = -matmul(matmul(ji, jd), ji)  # d/dt J^-1
-    jidt = jid.T.copy()
-    mxd = matmul(matmul(jidt, d), ji) + matmul(matmul(jit, dd), ji) + matmul(matmul(jit, d), jid)
+    m, n, md = task_space_model_xy(arm, q[0], q[1], qd[0], qd[1])
+    mx, nx, mxd = np.empty((2, 2)), np.empty(2), np.empty((2, 2))
+    mx[0, 0], mx[0, 1], mx[1, 0], mx[1, 1] = m
+    nx[0], nx[1] = n
+    mxd[0, 0], mxd[0, 1], mxd[1, 0], mxd[1, 1] = md
     return mx, nx, mxd
 
 

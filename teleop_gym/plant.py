@@ -36,7 +36,7 @@ from teleop_gym.arms import (
     fk_trig,
     joint_acceleration_trig,
     task_inertia,
-    task_space_model,
+    task_space_model_xy,
     velocity_trig,
 )
 from teleop_gym.linalg import inverse2, matvec
@@ -238,21 +238,25 @@ def plant_step_into(
 @kernel
 def coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot):
     """(Mbar, Mbar', Nbar) of the S-transformed pair at a state, (9)-(13)."""
-    m1, n1, m1_dot = task_space_model(arm_master, qm, qm_dot)
-    m2, n2, m2_dot = task_space_model(arm_slave, qs, qs_dot)
+    m1, n1, m1_dot = task_space_model_xy(arm_master, qm[0], qm[1], qm_dot[0], qm_dot[1])
+    m2, n2, m2_dot = task_space_model_xy(arm_slave, qs[0], qs[1], qs_dot[0], qs_dot[1])
     mbar = np.empty((4, 4))
     mbar_dot = np.empty((4, 4))
-    mbar[0:2, 0:2] = m1 + m2
-    mbar[0:2, 2:4] = -m2
-    mbar[2:4, 0:2] = -m2
-    mbar[2:4, 2:4] = m2
-    mbar_dot[0:2, 0:2] = m1_dot + m2_dot
-    mbar_dot[0:2, 2:4] = -m2_dot
-    mbar_dot[2:4, 0:2] = -m2_dot
-    mbar_dot[2:4, 2:4] = m2_dot
+    for i in range(2):  # element by element from the floats (nothing else allocated)
+        for j in range(2):
+            k = 2 * i + j
+            mbar[i, j] = m1[k] + m2[k]
+            mbar[i, 2 + j] = -m2[k]
+            mbar[2 + i, j] = -m2[k]
+            mbar[2 + i, 2 + j] = m2[k]
+            mbar_dot[i, j] = m1_dot[k] + m2_dot[k]
+            mbar_dot[i, 2 + j] = -m2_dot[k]
+            mbar_dot[2 + i, j] = -m2_dot[k]
+            mbar_dot[2 + i, 2 + j] = m2_dot[k]
     nbar = np.empty(4)
-    nbar[0:2] = n1 + n2
-    nbar[2:4] = -n2
+    for i in range(2):
+        nbar[i] = n1[i] + n2[i]
+        nbar[2 + i] = -n2[i]
     return mbar, mbar_dot, nbar
 
 
