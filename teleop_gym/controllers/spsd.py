@@ -80,30 +80,42 @@ UNREACHABLE, SINGULAR = float(STATUS_UNREACHABLE), float(STATUS_SINGULAR)  # as 
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
 
 
+@kernel(inline=True)
+def _filter_rate(sp, i, qc_i, qt_i, family):
+    """Component i of q_c' of (8b) (the components are independent)."""
+    k1 = sp[SP_K1 + i]
+    m1 = sp[SP_M1 + i]
+    th = qc_i + sp[SP_B + i] * qt_i
+    return -sp[SP_A + i] / k1 * saturation(k1 * th, m1, sp[SP_LINEAR] * m1, family)
+
+
 @kernel
 def filter_derivative(sp, qc, qt):
     """q_c' of (8b) with qt held."""
     family = int(sp[SP_FAMILY])
     out = np.empty(2)
     for i in range(2):
-        k1 = sp[SP_K1 + i]
-        m1 = sp[SP_M1 + i]
-        th = qc[i] + sp[SP_B + i] * qt[i]
-        out[i] = -sp[SP_A + i] / k1 * saturation(k1 * th, m1, sp[SP_LINEAR] * m1, family)
+        out[i] = _filter_rate(sp, i, qc[i], qt[i], family)
     return out
 
 
 @kernel
 def advance_filter(sp, qc, qt, dt):
-    """Advance the filter state q_c in place over one tick (input held, RK4)."""
+    """Advance the filter state q_c in place over one tick (input held, RK4), component
+    by component in floats (the same arithmetic as ``qc + 0.5 h k1`` ...
+    ``qc += h/6 (k1 + 2 k2 + 2 k3 + k4)`` on the pair: nothing allocated)."""
     steps = max(1, int(np.ceil(dt / FILTER_SUBSTEP - 1e-9)))
     h = dt / steps
+    half, sixth = 0.5 * h, h / 6.0
+    family = int(sp[SP_FAMILY])
     for _ in range(steps):
-        k1 = filter_derivative(sp, qc, qt)
-        k2 = filter_derivative(sp, qc + 0.5 * h * k1, qt)
-        k3 = filter_derivative(sp, qc + 0.5 * h * k2, qt)
-        k4 = filter_derivative(sp, qc + h * k3, qt)
-        qc += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        for i in range(2):
+            c, t = qc[i], qt[i]
+            k1 = _filter_rate(sp, i, c, t, family)
+            k2 = _filter_rate(sp, i, c + half * k1, t, family)
+            k3 = _filter_rate(sp, i, c + half * k2, t, family)
+            k4 = _filter_rate(sp, i, c + h * k3, t, family)
+            qc[i] = c + sixth * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 @kernel
