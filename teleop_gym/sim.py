@@ -439,12 +439,14 @@ def advance_batch(
 
     ``state`` (a :class:`BatchState` kept by the caller across calls, as the vector
     environment does) holds the simulations' arrays stacked; without it they are
-    stacked for this call only. ``active`` (a flag per simulation) leaves the others
-    as they are (0 ticks), so that the stacks stay those of the same simulations."""
-    for sim, log in zip(sims, logs, strict=True):
-        sim._check_count(count)
-        sim._check_log(count, log)
-    if state is None:
+    stacked for this call only, and ``count`` and the logs are checked (a caller with
+    a state hands in logs made by :meth:`Simulation.new_log` for ``count`` ticks).
+    ``active`` (a flag per simulation) leaves the others as they are (0 ticks), so
+    that the stacks stay those of the same simulations."""
+    if state is None:  # a caller's own stacks come with logs it made (the vector env)
+        for sim, log in zip(sims, logs, strict=True):
+            sim._check_count(count)
+            sim._check_log(count, log)
         state = BatchState()
     first = sims[0]
     stack = state.bind(sims)

@@ -343,8 +343,8 @@ class TeleopEnv(gym.Env):
             observation = self._observation(self.last_row, self.last_features)
         else:  # the task's part is in the step's result already
             observation = self._observation_from(result[R_OBSERVATION:], self.last_row)
-        # clipped, the observation can only be non-finite by a NaN, which its sum keeps
-        if not (math.isfinite(float(observation.sum())) and math.isfinite(reward)):
+        # a NaN or infinity reaches the float64 sum (float32 entries cannot overflow it)
+        if not (math.isfinite(observation.sum(dtype=np.float64)) and math.isfinite(reward)):
             # a safety net behind the simulator's own checks: never hand out NaN
             terminated, truncated, reason = True, False, "non_finite"
             observation = np.nan_to_num(observation, nan=0.0, posinf=1e6, neginf=-1e6)

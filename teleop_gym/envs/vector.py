@@ -6,7 +6,12 @@ vectorization_mode="vector_entry_point", config={...})`` gives a
 the plants), then advances all N simulations in one compiled call whose copies run
 on every core (:func:`teleop_gym.sim.advance_batch`; the pymunk scenes, which react
 every tick, are advanced one by one), then finishes each copy's step (task, reward,
-observation). Every copy runs exactly the single environment's arithmetic, so
+observation). For operator copies (the ContourFollowing ids) in the field worlds
+the whole step is batched: hand forces, ticks, the task's step (one parallel
+compiled call), rewards, observations and the stacked info over all copies at once
+(a step in which a copy ends or resets goes copy by copy). The simulations' and
+tasks' arrays live in stacked arrays across steps (:class:`teleop_gym.sim.Stacked`).
+Every copy runs exactly the single environment's arithmetic, so
 the results equal N single environments under the same seeds, bit for bit (a test
 checks it). Autoreset is Gymnasium 1.x's default, next-step: the step after a copy's
 episode ends resets it and returns its first observation, reward 0, and neither
@@ -397,6 +402,7 @@ class TeleopVectorEnv(VectorEnv):
             from teleop_gym.sim import batchable
 
             self._batched = batchable([e.sim for e in self.envs])
+            self._fast_key = None  # and whether the operator step can be batched
         return np.stack(observations), infos
 
     def step_each(self, actions):
