@@ -95,16 +95,7 @@ C_TASK_DIRECTION, C_DT, C_PERIMETER, C_CONTOUR_SCALE, C_COORDINATION_SCALE = 0, 
 C_TASK_PACE, C_EPISODE_LENGTH, C_FE_SIGN = 5, 6, 7
 CONSTANTS_SIZE = 8
 # the log columns the kernels read (EpisodeTask.columns): pairs, then the rest
-COL_XM, COL_XS, COL_XS_DOT, COL_XID, COL_E12, COL_E11, COL_FE, COL_FE_OBSERVED = (
-    0,
-    2,
-    4,
-    6,
-    8,
-    10,
-    12,
-    14,
-)
+COL_XM, COL_XS, COL_XS_DOT, COL_XID, COL_E12, COL_E11, COL_FE, COL_FE_OBSERVED = range(0, 16, 2)
 COL_TAU, COL_P = 16, 20  # four torques (master, slave), the passivity column
 COLUMNS_SIZE = 21
 # what the step kernel writes (step_into): the features, the step's results, the observation
