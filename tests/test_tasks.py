@@ -210,6 +210,7 @@ def test_the_compiled_task_step_follows_the_documented_formulas(controller):
         for key, value in expected.items():
             assert info["reward_terms"][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
         _, fe = sim.observed_forces(last)
+        outward = np.array([tangent[1], -tangent[0]]) * contour.direction
         observation = np.clip(
             [
                 np.tanh(distance / 0.05),
@@ -217,7 +218,7 @@ def test_the_compiled_task_step_follows_the_documented_formulas(controller):
                 np.cos(phase),
                 np.sin(phase),
                 np.tanh(float(sim.signal(last, "xs_dot") @ tangent) / (2 * pace)),
-                np.nan,  # the normal speed: checked by the bound below
+                np.tanh(float(sim.signal(last, "xs_dot") @ outward) / (2 * pace)),
                 *np.tanh((xs - sim.signal(last, "xm")) / 0.01),
                 *np.tanh((sim.signal(last, "xid") - sim.signal(last, "xm")) / 0.01),
                 *np.tanh(fe / 10.0),
@@ -228,9 +229,7 @@ def test_the_compiled_task_step_follows_the_documented_formulas(controller):
             1,
         )
         mine = env.task_observation(last)
-        keep = ~np.isnan(observation)
-        np.testing.assert_allclose(mine[keep], observation[keep], rtol=1e-6, atol=1e-7)
-        assert abs(mine[6]) <= 1.0
+        np.testing.assert_allclose(mine, observation, rtol=1e-6, atol=1e-7)
         assert info["metrics"]["arc_length_m"] == pytest.approx(arc, rel=1e-12, abs=1e-15)
         score += reward
     assert info["metrics"]["score"] == pytest.approx(score, rel=1e-12)
