@@ -228,8 +228,10 @@ class TeleopVectorEnv(VectorEnv):
         """:meth:`step` for operator copies with every copy's task, reward, observation
         and info computed over all copies at once (the same arithmetic as each copy's
         ``_end_step``, element by element: the results are those of N single
-        environments, bit for bit). Returns None where a copy resets or ends in this
-        step, or an action is bad: :meth:`step_each` then does the step (or raises)."""
+        environments, bit for bit). Returns None, before touching anything, where a copy
+        resets in this step or an action is bad (:meth:`step_each` then does the step,
+        or raises); where a copy's episode ends in it, each copy finishes its own step
+        (:meth:`_finish_each`)."""
         from teleop_gym.sim import advance_batch
 
         envs, n = self.envs, self.num_envs
