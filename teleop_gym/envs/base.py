@@ -33,7 +33,7 @@ from teleop_gym.build import (
 from teleop_gym.config import ConfigError, load_yaml, merge, require, upgrade
 from teleop_gym.contours import contour_point
 from teleop_gym.envs.roles import Role
-from teleop_gym.envs.task import R_DISTANCE, R_OBSERVATION, R_PHASE, R_TANGENT, EpisodeTask
+from teleop_gym.envs.task import R_OBSERVATION, EpisodeTask, result_features
 
 
 def base_config() -> dict:
@@ -315,8 +315,8 @@ class TeleopEnv(gym.Env):
         vector environment runs that step for all copies at once)."""
         rows = self.step_rows = self._log[:done]
         task = self.episode_task
-        distance = float(result[R_DISTANCE])
-        self.last_features = (distance, result[R_TANGENT : R_TANGENT + 2].copy(), result[R_PHASE])
+        self.last_features = result_features(result)
+        distance = self.last_features[0]
         self.steps += 1
         reason = task.termination(rows, distance)
         terminated = reason is not None

@@ -69,22 +69,22 @@ def step_statistics(rows, fe, e12, e11, tau, passivity):
     return out
 
 
-METRIC_NAMES = (  # the running metrics of an episode (the first release's names), in order
-    "arc_length_m",
-    "progress_laps",
-    "contour_error_max_m",
-    "contour_error_sq_sum",
-    "tracking_error_max_m",
-    "coordination_error_max_m",
-    "passivity",
-    "passivity_min",
-    "peak_tau_master_Nm",  # two entries
-    "peak_tau_slave_Nm",  # two entries
-    "peak_contact_force_N",
-    "score",
-)
 M_ARC, M_LAPS, M_CONTOUR_MAX, M_CONTOUR_SQ, M_TRACKING_MAX, M_COORDINATION_MAX = range(6)
 M_PASSIVITY, M_PASSIVITY_MIN, M_TAU_MASTER, M_TAU_SLAVE, M_CONTACT, M_SCORE = 6, 7, 8, 10, 12, 13
+METRIC_LAYOUT = (  # the running metrics (the first release's names): index, entries
+    ("arc_length_m", M_ARC, 1),
+    ("progress_laps", M_LAPS, 1),
+    ("contour_error_max_m", M_CONTOUR_MAX, 1),
+    ("contour_error_sq_sum", M_CONTOUR_SQ, 1),
+    ("tracking_error_max_m", M_TRACKING_MAX, 1),
+    ("coordination_error_max_m", M_COORDINATION_MAX, 1),
+    ("passivity", M_PASSIVITY, 1),
+    ("passivity_min", M_PASSIVITY_MIN, 1),
+    ("peak_tau_master_Nm", M_TAU_MASTER, 2),
+    ("peak_tau_slave_Nm", M_TAU_SLAVE, 2),
+    ("peak_contact_force_N", M_CONTACT, 1),
+    ("score", M_SCORE, 1),
+)
 METRICS_SIZE = 14
 
 # the task's running state (EpisodeTask.state), carried by the step kernel
@@ -99,10 +99,10 @@ COL_XM, COL_XS, COL_XS_DOT, COL_XID, COL_E12, COL_E11, COL_FE, COL_FE_OBSERVED =
 COL_TAU, COL_P = 16, 20  # four torques (master, slave), the passivity column
 COLUMNS_SIZE = 21
 # what the step kernel writes (step_into): the features, the step's results, the observation
-R_DISTANCE, R_TANGENT, R_PHASE, R_ARC, R_GAIN = 0, 1, 3, 4, 5
-R_SPEED, R_CONTOUR_ERROR, R_COORDINATION = 6, 7, 8  # the task's cost terms
-R_CONTACT, R_HAS_ROWS = 9, 10  # peak |F_E| over the step (NaN if not finite), 1 if ticks ran
-R_OBSERVATION = 11  # 15 entries
+R_DISTANCE, R_TANGENT, R_PHASE, R_GAIN = 0, 1, 3, 4
+R_SPEED, R_CONTOUR_ERROR, R_COORDINATION = 5, 6, 7  # the task's cost terms
+R_CONTACT = 8  # peak |F_E| over the step (NaN if not finite; 0 without ticks)
+R_OBSERVATION = 9  # 15 entries
 RESULT_SIZE = R_OBSERVATION + 15
 
 
@@ -188,7 +188,6 @@ def step_into(rows, last, contour, cols, consts, state, metrics, t, result):
     metrics[M_CONTOUR_SQ] += distance**2
     coordination = 0.0
     result[R_CONTACT] = 0.0
-    result[R_HAS_ROWS] = 0.0
     if rows.shape[0]:
         st = step_statistics(
             rows,
@@ -207,7 +206,6 @@ def step_into(rows, last, contour, cols, consts, state, metrics, t, result):
             metrics[M_TAU_SLAVE + j] = max(metrics[M_TAU_SLAVE + j], st[5 + j])
         metrics[M_CONTACT] = max(metrics[M_CONTACT], st[0])
         result[R_CONTACT] = st[0]
-        result[R_HAS_ROWS] = 1.0
         coordination = st[1]
         for k in range(rows.shape[0]):  # a NaN must reach the reward (max drops it)
             if not np.isfinite(rows[k, cols[COL_E12]] + rows[k, cols[COL_E12 + 1]]):
@@ -223,7 +221,6 @@ def step_into(rows, last, contour, cols, consts, state, metrics, t, result):
     state[K_ARC] += arc
     metrics[M_ARC] = state[K_ARC]
     metrics[M_LAPS] = state[K_ARC] / consts[C_PERIMETER]
-    result[R_ARC] = arc
     result[R_GAIN] = _potential(state, state[K_ARC]) - before
     pace = state[K_PACE]
     speed = arc / consts[C_DT]
@@ -239,22 +236,36 @@ def new_metrics() -> dict:
 
 
 def metrics_dict(m: np.ndarray) -> dict:
-    """The metrics vector as the named dict of ``info["metrics"]``."""
+    """The metrics vector as the named dict of ``info["metrics"]`` (floats, and arrays
+    for the two-entry metrics)."""
     v = m.tolist()  # every entry a float at once
-    return {
-        "arc_length_m": v[M_ARC],
-        "progress_laps": v[M_LAPS],
-        "contour_error_max_m": v[M_CONTOUR_MAX],
-        "contour_error_sq_sum": v[M_CONTOUR_SQ],
-        "tracking_error_max_m": v[M_TRACKING_MAX],
-        "coordination_error_max_m": v[M_COORDINATION_MAX],
-        "passivity": v[M_PASSIVITY],
-        "passivity_min": v[M_PASSIVITY_MIN],
-        "peak_tau_master_Nm": m[M_TAU_MASTER : M_TAU_MASTER + 2].copy(),
-        "peak_tau_slave_Nm": m[M_TAU_SLAVE : M_TAU_SLAVE + 2].copy(),
-        "peak_contact_force_N": v[M_CONTACT],
-        "score": v[M_SCORE],
+    return {name: v[i] if size == 1 else m[i : i + size].copy() for name, i, size in METRIC_LAYOUT}
+
+
+def metrics_view(m: np.ndarray, steps) -> dict:
+    """``info["metrics"]``: the metrics without the squared sum, then the contour
+    error's RMS over the steps; ``m`` one episode's vector (``steps`` an int) or N
+    copies' rows (``steps`` an array: each entry an array over the copies)."""
+    if m.ndim == 1:
+        view = metrics_dict(m)
+        view["contour_error_rms_m"] = math.sqrt(view.pop("contour_error_sq_sum") / max(steps, 1))
+        return view
+    view = {
+        name: m[:, i].copy() if size == 1 else m[:, i : i + size].copy()
+        for name, i, size in METRIC_LAYOUT
+        if i != M_CONTOUR_SQ
     }
+    view["contour_error_rms_m"] = np.sqrt(m[:, M_CONTOUR_SQ] / np.maximum(steps, 1))
+    return view
+
+
+def result_features(result: np.ndarray) -> tuple[float, np.ndarray, float]:
+    """(signed distance, unit tangent, phase) of the slave from a step's result."""
+    return (
+        float(result[R_DISTANCE]),
+        result[R_TANGENT : R_TANGENT + 2].copy(),
+        float(result[R_PHASE]),
+    )
 
 
 class EpisodeTask:
@@ -262,7 +273,7 @@ class EpisodeTask:
 
     The per-step arithmetic is one compiled call (:func:`step_into`) on three
     vectors: ``state`` (the intent, the arc, the last position), ``metric_vector``
-    (``METRIC_NAMES``) and ``result`` (the step's features, terms and observation).
+    (``METRIC_LAYOUT``) and ``result`` (the step's features, terms and observation).
     """
 
     observation_names = (
@@ -366,14 +377,6 @@ class EpisodeTask:
         )
         return self.result
 
-    def features_of_result(self) -> tuple[float, np.ndarray, float]:
-        r = self.result
-        return (
-            float(r[R_DISTANCE]),
-            r[R_TANGENT : R_TANGENT + 2].copy(),
-            float(r[R_PHASE]),
-        )
-
     def termination(self, rows, distance) -> str | None:
         if self.sim.status != 0:
             return self.sim.reason
@@ -425,9 +428,7 @@ class EpisodeTask:
         return result[R_OBSERVATION:]
 
     def metrics_view(self, steps: int) -> dict:
-        m = metrics_dict(self.metric_vector)
-        m["contour_error_rms_m"] = math.sqrt(m.pop("contour_error_sq_sum") / max(steps, 1))
-        return m
+        return metrics_view(self.metric_vector, steps)
 
 
 def _step_batch(rows, done, lasts, contour, cols, consts, states, metrics, t, results):

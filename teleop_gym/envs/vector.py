@@ -31,30 +31,19 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from teleop_gym.envs.task import (
-    M_CONTOUR_SQ,
     M_SCORE,
-    M_TAU_MASTER,
-    M_TAU_SLAVE,
-    METRIC_NAMES,
     R_CONTACT,
     R_CONTOUR_ERROR,
     R_COORDINATION,
     R_DISTANCE,
     R_GAIN,
     R_OBSERVATION,
-    R_PHASE,
     R_SPEED,
-    R_TANGENT,
     EpisodeTask,
+    metrics_view,
+    result_features,
     step_batch,
 )
-
-_METRIC_ORDER = [name for name in METRIC_NAMES if name != "contour_error_sq_sum"]
-_METRIC_COLUMNS = [  # the scalar metrics and their index in the metric vector
-    (name, index)
-    for index, name in zip((0, 1, 2, 3, 4, 5, 6, 7, None, None, 12, 13), METRIC_NAMES, strict=True)
-    if index is not None
-]
 
 
 def _operator_copies(envs) -> bool:
@@ -79,14 +68,15 @@ def stack_infos(infos: list[dict], n: int) -> dict:
     """The vector info of ``n`` environments' infos, as Gymnasium's
     ``VectorEnv._add_info`` builds it one environment at a time (every key paired with
     its ``_key`` mask; an array's type from the first environment that has the key),
-    built once per key instead of once per key and environment."""
+    built once per key instead of once per key and environment (and without looking
+    for the environments that have a key where every info has the same keys)."""
     keys = infos[0].keys() if infos else ()
-    if len(infos) == n and all(info.keys() == keys for info in infos):
-        return _stack_alike(infos, n)
+    alike = len(infos) == n and all(info.keys() == keys for info in infos)
     out: dict = {}
-    for key in dict.fromkeys(k for info in infos for k in info):
-        have = [i for i, info in enumerate(infos) if key in info]
-        first = infos[have[0]][key]
+    for key in keys if alike else dict.fromkeys(k for info in infos for k in info):
+        have = range(n) if alike else [i for i, info in enumerate(infos) if key in info]
+        values = [infos[i][key] for i in have]
+        first = values[0]
         if isinstance(first, dict) and key != "final_obs":
             array = stack_infos([info.get(key, {}) for info in infos], n)
         else:
@@ -98,10 +88,10 @@ def stack_infos(infos: list[dict], n: int) -> dict:
                 array = np.zeros((n, *first.shape), dtype=first.dtype)
             else:
                 array = np.full(n, fill_value=None, dtype=object)
-            for i in have:
-                array[i] = infos[i][key]
+            for i, value in zip(have, values, strict=True):
+                array[i] = value
         mask = np.zeros(n, dtype=np.bool_)
-        mask[have] = True
+        mask[list(have)] = True
         out[key], out[f"_{key}"] = array, mask
     return out
 
@@ -118,31 +108,6 @@ def unstack_infos(info: dict, n: int) -> list[dict]:
         for i in range(n):
             if mask is None or mask[i]:
                 out[i][key] = parts[i]
-    return out
-
-
-def _stack_alike(infos: list[dict], n: int) -> dict:
-    """:func:`stack_infos` where every environment's info has the same keys (a step
-    where no copy's episode ended): one list per key, every mask all true."""
-    out: dict = {}
-    every = np.ones(n, dtype=np.bool_)
-    for key, first in infos[0].items():
-        values = [info[key] for info in infos]
-        if isinstance(first, dict) and key != "final_obs":
-            array = stack_infos(values, n)
-        elif key != "final_obs" and (
-            type(first) in (int, float, bool) or issubclass(type(first), np.number)
-        ):
-            array = np.array(values, dtype=type(first))
-        elif key != "final_obs" and isinstance(first, np.ndarray):
-            array = np.zeros((n, *first.shape), dtype=first.dtype)
-            for i, value in enumerate(values):
-                array[i] = value
-        else:
-            array = np.full(n, fill_value=None, dtype=object)
-            for i, value in enumerate(values):
-                array[i] = value
-        out[key], out[f"_{key}"] = array, every.copy()
     return out
 
 
@@ -312,12 +277,7 @@ class TeleopVectorEnv(VectorEnv):
             env.clipped_actions += int(was_clipped[i])
             env.step_rows = env._log[: done[i]]
             env.steps = int(steps[i])
-            r = result[i]
-            env.last_features = (
-                float(r[R_DISTANCE]),
-                r[R_TANGENT : R_TANGENT + 2].copy(),
-                r[R_PHASE],
-            )
+            env.last_features = result_features(result[i])
             env.previous_action = clipped[i]
             if truncated[i]:
                 env._ended = "time_limit"
@@ -357,13 +317,8 @@ class TeleopVectorEnv(VectorEnv):
                 out[key], out[f"_{key}"] = value, every.copy()
             return out
 
-        m = self._task_state.stack["metric_vector"]
-        steps = np.maximum(np.array([e.steps for e in self.envs]), 1)
-        metrics = {name: m[:, index].copy() for name, index in _METRIC_COLUMNS}
-        metrics["peak_tau_master_Nm"] = m[:, M_TAU_MASTER : M_TAU_MASTER + 2].copy()
-        metrics["peak_tau_slave_Nm"] = m[:, M_TAU_SLAVE : M_TAU_SLAVE + 2].copy()
-        metrics = {name: metrics[name] for name in _METRIC_ORDER}
-        metrics["contour_error_rms_m"] = np.sqrt(m[:, M_CONTOUR_SQ] / steps)
+        steps = np.array([e.steps for e in self.envs])
+        metrics = metrics_view(self._task_state.stack["metric_vector"], steps)
         fh, fe = first._fh, first._fe
         info = {
             "t": times,
