@@ -248,6 +248,8 @@ class Simulation:
         if self.world.static:
             self.force_law[:] = self.world.force_law()
             done = self._run(count, log)
+        elif (compiled := self.world.compiled()) is not None:  # the ticks in one call
+            done = self._run_scene(count, log, *compiled)
         else:
             done = 0
             while done < count:
@@ -288,6 +290,38 @@ class Simulation:
             self._meas,
             self._out,
         )
+        self._finish_run(int(done), int(status))
+        return int(done)
+
+    def _run_scene(self, count: int, log: np.ndarray, scene, addresses) -> int:
+        """``count`` ticks in a pymunk scene from compiled code
+        (:mod:`teleop_gym.world.chipmunk`): the same exchange as the Python tick."""
+        from teleop_gym.world.chipmunk import scene_loop
+
+        done, status = scene_loop(self.controller.loop)(
+            self.params,
+            self.cstate,
+            self._arm_vectors[0],
+            self._arm_vectors[1],
+            self.y,
+            self.ticks,
+            self.dt,
+            self.substeps,
+            self.hand,
+            self.force_law,
+            self.force_scaling,
+            self.singularity_margin,
+            self.max_joint_speed,
+            self.passivity,
+            count,
+            log,
+            self._meas,
+            self._out,
+            scene,
+            addresses,
+            self.world.history_rows(count),
+        )
+        self.world.ticked(int(done))
         self._finish_run(int(done), int(status))
         return int(done)
 

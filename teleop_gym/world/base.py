@@ -39,6 +39,11 @@ class World:
         """Advance the world over the tick the slave just made (from its state at the
         tick's start, which is what F_E used)."""
 
+    def compiled(self):
+        """(state, addresses) for a compiled tick of a scene that has one (a pymunk
+        scene, :mod:`teleop_gym.world.chipmunk`), else None."""
+        return None
+
     def drawables(self) -> list[tuple]:
         """Shapes for the renderer: ("segment", a, b, radius), ("disc", c, r, kind)."""
         return []

@@ -46,6 +46,21 @@ from teleop_gym.contours import contour_point
 from teleop_gym.controllers.base import ConditionWarning
 from teleop_gym.resources import config_dir
 from teleop_gym.world.base import World
+from teleop_gym.world.chipmunk import (
+    A_BODY,
+    A_SCENE,
+    A_SPACE,
+    C_CONTACT,
+    C_DAMPING,
+    C_DT,
+    C_FORCE,
+    C_MAX_PENETRATION,
+    C_PENETRATION,
+    C_STIFFNESS,
+    SCENE_SIZE,
+    address_of,
+    bridge,
+)
 
 SCENE_DEFAULTS = {
     "description": "",
@@ -195,10 +210,17 @@ class PymunkScene(World):
         # 32 bytes a tick in a buffer that doubles when full
         self._history = np.empty((1024, 4))
         self._ticks = 0
-        self.last_force = np.zeros(2)
-        self.last_contact_force = np.zeros(2)
-        self.max_penetration = 0.0
-        self.penetration = 0.0
+        # the tick's state, shared with the compiled tick (teleop_gym.world.chipmunk)
+        self._scene = np.zeros(SCENE_SIZE)
+        self._scene[C_STIFFNESS], self._scene[C_DAMPING] = self.stiffness, self.damping
+        self._scene[C_DT] = self.dt
+        self._addresses = None
+        functions = bridge()
+        if functions is not None:
+            self._addresses = functions.copy()
+            self._addresses[A_SPACE] = address_of(space._space)
+            self._addresses[A_BODY] = address_of(self.proxy._body)
+            self._addresses[A_SCENE] = self._scene.ctypes.data
 
     def _anchor(self, shape) -> np.ndarray:
         if shape["center"] is not None:
@@ -260,38 +282,81 @@ class PymunkScene(World):
     def react(self, xs, xs_dot, dt) -> None:
         if dt != self.dt:
             raise ValueError(f"scene {self.name!r} ticks at dt = {self.dt}, got a tick of {dt}")
-        if self._ticks == len(self._history):
-            self._history = np.concatenate([self._history, np.empty_like(self._history)])
-        self._history[self._ticks] = (xs[0], xs[1], xs_dot[0], xs_dot[1])
+        self.history_rows(1)[0] = (xs[0], xs[1], xs_dot[0], xs_dot[1])
         self._ticks += 1
         self._react(xs, xs_dot, dt)
 
     def _react(self, xs, xs_dot, dt) -> None:
+        """The Python tick: the calls :func:`teleop_gym.world.chipmunk.scene_react`
+        makes from compiled code, through pymunk's API (the same values)."""
         p, v = self.proxy.position, self.proxy.velocity
         k, b = self.stiffness, self.damping  # per component, in floats: a tick is cheap
         fx = -k * (xs[0] - p.x) - b * (xs_dot[0] - v.x)
         fy = -k * (xs[1] - p.y) - b * (xs_dot[1] - v.y)
-        self.last_force = np.array([fx, fy])
+        scene = self._scene
+        scene[C_FORCE], scene[C_FORCE + 1] = fx, fy
         self.proxy.force = (-fx, -fy)
         self.space.step(dt)
         self._read_contacts(dt)
 
     def _read_contacts(self, dt) -> None:
-        total = [0.0, 0.0]
-        deepest = [0.0]
+        """The proxy's contact force (impulses / dt) and deepest contact of the tick."""
+        from pymunk._chipmunk import lib
 
-        def visit(arbiter):
+        scene = self._scene
+        scene[C_CONTACT] = scene[C_CONTACT + 1] = scene[C_PENETRATION] = 0.0
+
+        def visit(arbiter):  # Chipmunk's each_arbiter: the proxy is the arbiter's first body
             impulse = arbiter.total_impulse
-            sign = 1.0 if arbiter.bodies[0] is self.proxy else -1.0
-            total[0] += sign * impulse.x / dt
-            total[1] += sign * impulse.y / dt
-            for point in arbiter.contact_point_set.points:
-                deepest[0] = max(deepest[0], -point.distance)
+            scene[C_CONTACT] += impulse.x / dt
+            scene[C_CONTACT + 1] += impulse.y / dt
+            for i in range(lib.cpArbiterGetCount(arbiter._arbiter)):
+                depth = -lib.cpArbiterGetDepth(arbiter._arbiter, i)
+                if depth > scene[C_PENETRATION]:
+                    scene[C_PENETRATION] = depth
 
         self.proxy.each_arbiter(visit)
-        self.last_contact_force = np.array(total)
-        self.max_penetration = max(self.max_penetration, deepest[0])
-        self.penetration = deepest[0]
+        scene[C_MAX_PENETRATION] = max(scene[C_MAX_PENETRATION], scene[C_PENETRATION])
+
+    # -- the compiled tick (teleop_gym.world.chipmunk) ---------------------------------
+    def compiled(self):
+        """(scene state, addresses) for the compiled scene loop, or None (Python tick)."""
+        if self._addresses is None:
+            return None
+        return self._scene, self._addresses
+
+    def history_rows(self, count: int) -> np.ndarray:
+        """The next ``count`` rows of the slave's history (grown to hold them)."""
+        need = self._ticks + count
+        if need > len(self._history):
+            grown = np.empty((max(need, 2 * len(self._history)), 4))
+            grown[: self._ticks] = self._history[: self._ticks]
+            self._history = grown
+        return self._history[self._ticks : need]
+
+    def ticked(self, count: int) -> None:
+        """The compiled loop made ``count`` ticks (their history rows are written)."""
+        self._ticks += count
+
+    @property
+    def last_force(self) -> np.ndarray:
+        """F_E on the slave from the coupling, as the last tick computed it [N]."""
+        return self._scene[C_FORCE : C_FORCE + 2].copy()
+
+    @property
+    def last_contact_force(self) -> np.ndarray:
+        """The contacts' force on the proxy in the last tick [N]."""
+        return self._scene[C_CONTACT : C_CONTACT + 2].copy()
+
+    @property
+    def penetration(self) -> float:
+        """The deepest contact of the last tick [m]."""
+        return float(self._scene[C_PENETRATION])
+
+    @property
+    def max_penetration(self) -> float:
+        """The deepest contact since reset [m]."""
+        return float(self._scene[C_MAX_PENETRATION])
 
     # -- pickling: pymunk keeps contact caches (warm-started impulses) that a pickled
     # space loses, so a pickle holds the scene's start and the slave's inputs since
@@ -301,7 +366,7 @@ class PymunkScene(World):
         state = {
             k: v
             for k, v in self.__dict__.items()
-            if k not in ("space", "proxy", "_static", "_dynamic")
+            if k not in ("space", "proxy", "_static", "_dynamic", "_addresses", "_scene")
         }
         state["_history"] = self._history[: self._ticks].copy()
         return state
@@ -353,7 +418,7 @@ class PymunkScene(World):
     def info(self) -> dict:
         return {
             "proxy_position": np.array(self.proxy.position),
-            "contact_force": self.last_contact_force.copy(),
+            "contact_force": self.last_contact_force,
             "penetration": self.penetration,
             "max_penetration": self.max_penetration,
         }
