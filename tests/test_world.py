@@ -175,3 +175,80 @@ def test_world_force_is_the_law_the_plant_integrates():
     assert np.allclose(world.force(xs, xs_dot), expected)
     spring = make_world("paper_spring")
     assert np.allclose(spring.force([1.0, 2.0], [0.5, 0.0]), [-0.3 - 0.09, -0.6])
+
+
+def _scene_episode(world, controller, python_tick, steps, seed, action, **config):
+    """Per step: observation, reward, F_E, proxy, contact force, penetration."""
+    env = gym.make(
+        "TeleopGym/ContourFollowing-v0",
+        config={"controller": controller, "world": {"type": world}, **config},
+    ).unwrapped
+    env.reset(seed=seed)
+    env.world.python_tick = python_tick
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k in range(steps):
+        obs, reward, terminated, truncated, info = env.step(action(rng, k))
+        w = info["world"]
+        rows.append(
+            np.concatenate(
+                [
+                    obs,
+                    [reward, w["penetration"], w["max_penetration"], env.sim.ticks],
+                    info["F_E"],
+                    w["proxy_position"],
+                    w["contact_force"],
+                    env.sim.last_row,  # every logged signal of the step's last tick
+                ]
+            )
+        )
+        if terminated or truncated:
+            break
+    return env, np.array(rows)
+
+
+def _needs_compiled_scenes():
+    import os
+    import sys
+
+    from teleop_gym.world.chipmunk import bridge
+
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0") or sys.platform == "win32":
+        pytest.skip("the compiled scene tick needs numba's JIT and a System V / AArch64 ABI")
+    assert bridge() is not None  # its round trip against pymunk's API passed
+
+
+def test_the_round_trip_that_guards_the_compiled_scene_tick_can_fail():
+    """Chipmunk's functions at the wrong addresses (position and velocity swapped) give
+    other numbers than pymunk's API: the guard would fall back to the Python tick."""
+    from teleop_gym.world import chipmunk
+
+    _needs_compiled_scenes()
+    functions = chipmunk.bridge()
+    assert chipmunk._round_trip(functions)
+    swapped = functions.copy()
+    swapped[chipmunk.A_GET_POSITION] = functions[chipmunk.A_GET_VELOCITY]
+    swapped[chipmunk.A_GET_VELOCITY] = functions[chipmunk.A_GET_POSITION]
+    assert not chipmunk._round_trip(swapped)
+
+
+SCENE_CASES = [
+    ("wall", lambda rng, k: np.array([0.0, 0.5])),  # pressed into the wall
+    ("groove", lambda rng, k: np.array([0.6, 0.6]) * np.sign(np.sin(0.05 * k))),
+    ("puck", lambda rng, k: rng.uniform(-0.3, 0.3, 2)),  # the case that touches the puck
+]
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("world, action", SCENE_CASES, ids=[c[0] for c in SCENE_CASES])
+def test_the_compiled_scene_tick_equals_the_python_tick_bit_for_bit(world, action, controller):
+    """teleop_gym.world.chipmunk: the ticks of a step in one compiled call make the same
+    calls into Chipmunk as the Python tick: proxy, forces and contacts to the bit."""
+    _needs_compiled_scenes()
+    config = {"velocity_field": {"gamma": 1.0}} if world == "puck" else {}
+    env, compiled = _scene_episode(world, controller, False, 250, 4, action, **config)
+    assert env.world.compiled() is not None  # the compiled tick ran
+    _, python = _scene_episode(world, controller, True, 250, 4, action, **config)
+    assert compiled.shape == python.shape and len(compiled) > 200
+    assert np.array_equal(compiled, python)
+    assert np.abs(compiled[:, -2:]).max() > 0.1  # there were contacts to compare

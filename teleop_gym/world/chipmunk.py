@@ -57,7 +57,7 @@ _JIT = os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0")
 
 if _JIT:
     from llvmlite import ir
-    from numba import cfunc, carray, types
+    from numba import carray, cfunc, types
     from numba.extending import intrinsic
 
     _PTR, _F64, _I32 = ir.IntType(8).as_pointer(), ir.DoubleType(), ir.IntType(32)

@@ -141,6 +141,7 @@ class PymunkScene(World):
     """A pymunk scene around the task contour, felt through a virtual coupling."""
 
     static = False
+    python_tick = False  # True: tick from Python even where the compiled tick runs
 
     def __init__(self, spec: dict, contour=None, dt: float = 1e-3, name: str = "scene"):
         self.name = name
@@ -321,7 +322,7 @@ class PymunkScene(World):
     # -- the compiled tick (teleop_gym.world.chipmunk) ---------------------------------
     def compiled(self):
         """(scene state, addresses) for the compiled scene loop, or None (Python tick)."""
-        if self._addresses is None:
+        if self._addresses is None or self.python_tick:
             return None
         return self._scene, self._addresses
 
