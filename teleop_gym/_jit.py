@@ -67,8 +67,10 @@ def kernel(function=None, *, cache: bool = True, inline: bool = False):
     """Compile ``function`` as a (cached) no-Python numba kernel.
 
     ``inline=True`` inlines it into its callers at numba's IR level (``inline="always"``):
-    for the small per-stage kernels of the hot path, where a call's cost (the reference
-    counting of every array argument) exceeds the work.
+    for the kernels of the hot path, where a call's cost (the reference counting of
+    every array argument) is a large part of the work.  An inlined kernel compiles once
+    per caller: inlining MIF's tick (loop, plant step, target, RISE terms) cut its
+    tick by a quarter (3.5 -> 2.6 us) and made its first, uncached compile 39 -> 55 s.
     """
     if function is None:
         return lambda f: kernel(f, cache=cache, inline=inline)

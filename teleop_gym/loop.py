@@ -116,7 +116,7 @@ def log_columns(extra: tuple[str, ...] = ()) -> tuple[str, ...]:
     return BASE_COLUMNS + tuple(extra)
 
 
-@kernel
+@kernel(inline=True)
 def _all_finite(values):
     for v in values.flat:
         if not np.isfinite(v):
@@ -124,7 +124,7 @@ def _all_finite(values):
     return True
 
 
-@kernel
+@kernel(inline=True)
 def measure(y, t, arm_master, arm_slave, hand, force_law, force_scaling, margin, meas, out):
     """The measurement at t_k into ``meas`` (and ``out`` zeroed); a status."""
     if abs(np.sin(y[1])) < margin or abs(np.sin(y[5])) < margin:
@@ -151,7 +151,7 @@ def measure(y, t, arm_master, arm_slave, hand, force_law, force_scaling, margin,
     return STATUS_OK
 
 
-@kernel
+@kernel(inline=True)
 def measured(meas):
     """(xm, xm', xs, xs', Jm, Js, F_H, F_E) of a measurement, for a controller's tick."""
     return (
@@ -166,7 +166,7 @@ def measured(meas):
     )
 
 
-@kernel
+@kernel(inline=True)
 def finish_tick(
     k,
     t,
@@ -391,13 +391,13 @@ def make_batch_loop(loop, name: str, cache: bool = True):
     return parallel_kernel(bound, cache=cache)
 
 
-@kernel
+@kernel(inline=True)
 def control_work(meas):
     """The work space (CONTROL_WORK_SIZE) a controller's tick may use, in ``meas``."""
     return meas[M_CONTROL_WORK : M_CONTROL_WORK + CONTROL_WORK_SIZE]
 
 
-@kernel
+@kernel(inline=True)
 def joint_torques_from_task_forces(out, jm, js):
     """tau = J^T T for both arms, from the task forces T1, T2 already in ``out``
     (:func:`teleop_gym.linalg.transpose_matvec`'s sums, element by element)."""

@@ -65,7 +65,7 @@ def environment_force(force_law, xs, xs_dot):
     return f
 
 
-@kernel
+@kernel(inline=True)
 def check_vectors(hand, force_law):
     if hand.shape[0] != HAND_SIZE or force_law.shape[0] != FORCE_LAW_SIZE:
         raise ValueError("the hand vector needs HAND_SIZE entries, the force law FORCE_LAW_SIZE")
@@ -195,7 +195,7 @@ def plant_step(
 PLANT_WORK_SIZE = 40  # five stage vectors of 8
 
 
-@kernel
+@kernel(inline=True)
 def plant_step_into(
     z,
     t,

@@ -66,7 +66,7 @@ def advance_target(state, n, accel, gamma, mass, damping, stiffness, field, dt, 
     )
 
 
-@kernel
+@kernel(inline=True)
 def advance_target_into(
     state, n, accel, gamma, mass, damping, stiffness, field, dt, max_substep, work
 ):

@@ -38,7 +38,7 @@ from teleop_gym.loop import control_work, joint_torques_from_task_forces, make_l
 from teleop_gym.target import TARGET_WORK_SIZE, advance_target_into, target_derivative_into
 
 
-@kernel
+@kernel(inline=True)
 def mif_control(
     params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out, work
 ):
@@ -68,7 +68,7 @@ def mif_control(
     )
 
 
-@kernel
+@kernel(inline=True)
 def mif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     """The loop's tick (teleop_gym.loop): MIF measures positions, velocities and forces."""
     xm, xm_dot, xs, xs_dot, jm, js, fh, fe = measured(meas)

@@ -22,7 +22,7 @@ from teleop_gym.controllers.layout import (
 from teleop_gym.loop import O_E11, O_E12, O_T1, O_T2, O_XI_D, O_XI_D_DOT
 
 
-@kernel
+@kernel(inline=True)
 def update_integrals(state, e2, n, dt):
     """Advance ``Int e2`` and ``Int sgn(e2)`` to this tick (in place in ``state``)."""
     first = state[S_STARTED] == 0.0
@@ -40,7 +40,7 @@ def update_integrals(state, e2, n, dt):
     state[S_STARTED] = 1.0
 
 
-@kernel
+@kernel(inline=True)
 def rise_term(state, e2, gain, alpha, beta, dt):
     """``gain [e2 - e2(t0) + alpha Int e2] + beta Int sgn(e2)`` after this tick's
     integral update: MIF's ubar (34) with alpha1, UMIF's -Fhat (61) with alpha = 1."""
@@ -49,7 +49,7 @@ def rise_term(state, e2, gain, alpha, beta, dt):
     return out
 
 
-@kernel
+@kernel(inline=True)
 def rise_term_into(state, e2, gain, alpha, beta, dt, out):
     """:func:`rise_term` into ``out`` (4 entries)."""
     update_integrals(state, e2, 4, dt)
@@ -58,7 +58,7 @@ def rise_term_into(state, e2, gain, alpha, beta, dt, out):
         out[i] += beta * state[S_INT_SGN + i]
 
 
-@kernel
+@kernel(inline=True)
 def coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot):
     """(e1, e1') of (4)-(5), (40)-(41): e11 = xi_d - xm, e12 = xs - xm (for UMIF
     ``xi2 - (xm - xs + xi2)``, the same), and their rates from the measured velocities."""
@@ -68,7 +68,7 @@ def coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot):
     return e1, e1_dot
 
 
-@kernel
+@kernel(inline=True)
 def coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot):
     """:func:`coordination_errors` into ``e1``, ``e1_dot`` (4 entries each)."""
     for i in range(2):
@@ -78,7 +78,7 @@ def coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot)
         e1_dot[2 + i] = xs_dot[i] - xm_dot[i]
 
 
-@kernel
+@kernel(inline=True)
 def write_coordination_output(out, tbar, target, xi_dot, e1):
     """T1 = Tbar_top + Tbar_bottom, T2 = -Tbar_bottom (13), and the logged target and errors."""
     for i in range(2):

@@ -167,7 +167,8 @@ class AssistantRole(Role):
         self.levers = np.array(
             [_limited(c, m, s) for c, m, s in zip(before, command, steps, strict=True)]
         )
-        self.change = (self.levers - before) / np.array(steps)  # each in [-1, 1]
+        # each in [-1, 1]: a full move, (before + s - before) / s, may round past 1
+        self.change = np.clip((self.levers - before) / np.array(steps), -1.0, 1.0)
         self._apply_levers(env)
         self.hand_force = operator_hand(env, self.config["max_hand_force"])
 
