@@ -382,16 +382,22 @@ def bridge() -> np.ndarray | None:
             and sys.platform != "win32"
             and os.environ.get("TELEOP_GYM_PYTHON_SCENES", "0") in ("", "0")
         )
-        functions = _function_addresses() if usable else None
-        if functions is not None and not _round_trip(functions):
+        functions, why = None, ""
+        if usable:
+            try:  # pymunk's cffi library and its private handles (_space, _body, ...)
+                functions = _function_addresses()
+                if not _round_trip(functions):
+                    functions, why = None, "disagree with pymunk's API on this platform"
+            except (ImportError, AttributeError) as error:  # another pymunk's internals
+                functions, why = None, f"are not reachable in this pymunk ({error})"
+        if why:
             import warnings
 
             warnings.warn(
-                "pymunk scenes: the compiled Chipmunk calls disagree with pymunk's on "
-                "this platform; scenes tick from Python (slower, same model)",
+                f"pymunk scenes: the compiled Chipmunk calls {why}; the scenes tick "
+                "from Python (slower, the same model)",
                 RuntimeWarning,
                 stacklevel=2,
             )
-            functions = None
         _BRIDGE.append(functions)
     return _BRIDGE[0]
