@@ -49,3 +49,58 @@ def test_halving_the_target_substep_changes_xi_d_by_less_than_1e_4_up_to_5_s(con
     difference = np.abs(runs[0].pair("xid") - runs[1].pair("xid")).max()
     assert difference < 1e-4
     assert difference > 0  # the two runs really used different sub-steps
+
+
+def _rk4_sub_steps(state, n, accel, mass, damping, stiffness, dt, max_substep):
+    """The linear target's tick as RK4 sub-steps written out (gamma = 0)."""
+    steps = max(1, int(np.ceil(dt / max_substep - 1e-9)))
+    h = dt / steps
+
+    def derivative(s):
+        eta, lam = s[n : 2 * n], s[2 * n :]
+        return np.concatenate([eta, accel - (damping * eta + stiffness * lam) / mass, eta])
+
+    s = state.copy()
+    for _ in range(steps):
+        k1 = derivative(s)
+        k2 = derivative(s + 0.5 * h * k1)
+        k3 = derivative(s + 0.5 * h * k2)
+        k4 = derivative(s + h * k3)
+        s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return s
+
+
+@pytest.mark.parametrize("n", [2, 4])
+def test_the_linear_targets_tick_map_is_its_rk4_sub_steps(n):
+    """Without the field the tick is one linear map (teleop_gym.target): the same RK4,
+    its rounding only differs, to a few ulps of the state."""
+    field = VelocityField().vector
+    rng = np.random.default_rng(n)
+    for _ in range(100):
+        state = rng.normal(size=3 * n)
+        accel = 10.0 * rng.normal(size=n)
+        mass, damping, stiffness = rng.uniform(0.5, 3.0), rng.uniform(0, 20), rng.uniform(0, 50)
+        dt, substep = 1e-3, rng.choice([1e-3, 2.5e-4, 1e-4, 3e-5])
+        mapped = state.copy()
+        advance_target(mapped, n, accel, 0.0, mass, damping, stiffness, field, dt, substep)
+        expected = _rk4_sub_steps(state, n, accel, mass, damping, stiffness, dt, substep)
+        assert np.abs(mapped - expected).max() <= 1e-14 * max(1.0, np.abs(expected).max())
+
+
+def test_the_kept_tick_map_is_made_again_when_the_target_changes():
+    """A controller keeps the map in its parameters across ticks; a changed damping (or
+    mass, stiffness, tick, sub-step) makes it again, so no tick uses a stale map."""
+    from teleop_gym.controllers.layout import P_PROPAGATOR
+    from teleop_gym.target import PROPAGATOR_SIZE, TARGET_WORK_SIZE, advance_target_into
+
+    field = VelocityField().vector
+    cache = np.zeros(PROPAGATOR_SIZE)
+    work = np.empty(TARGET_WORK_SIZE)
+    state = np.array([0.1, 0.2, 1.0, -0.5, 0.1, 0.2])
+    expected = state.copy()
+    for damping in (2.0, 2.0, 10.0, 10.0, 0.5):
+        accel = np.array([0.3, -0.1])
+        advance_target_into(state, 2, accel, 0.0, 1.0, damping, 4.0, field, 1e-3, 1e-4, work, cache)
+        expected = _rk4_sub_steps(expected, 2, accel, 1.0, damping, 4.0, 1e-3, 1e-4)
+        assert np.abs(state - expected).max() < 1e-14
+    assert P_PROPAGATOR + PROPAGATOR_SIZE <= len(build({}, warn=False).params)

@@ -14,7 +14,8 @@ P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.velocity_fie
 P_SPSD = 20  # 16 entries: the SP-SD+ vector below
 P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
 P_TARGET_FORCE = 38  # 2 entries: an additive force on the target system's input [N]
-PARAMETER_SIZE = 40
+P_PROPAGATOR = 40  # 18 entries: the linear target's tick map (teleop_gym.target), kept
+PARAMETER_SIZE = 58
 
 # SP-SD+ vector (relative to its start)
 SP_FAMILY, SP_K1, SP_K2, SP_A, SP_B, SP_M1, SP_M2, SP_LINEAR, SP_TORQUE = (

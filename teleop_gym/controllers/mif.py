@@ -24,6 +24,7 @@ from teleop_gym.controllers.layout import (
     P_GAMMA,
     P_KS,
     P_MASS,
+    P_PROPAGATOR,
     P_STIFFNESS,
     P_SUBSTEP,
     P_TARGET_FORCE,
@@ -35,7 +36,12 @@ from teleop_gym.controllers.rise import (
     write_coordination_output,
 )
 from teleop_gym.loop import control_work, joint_torques_from_task_forces, make_loop, measured
-from teleop_gym.target import TARGET_WORK_SIZE, advance_target_into, target_derivative_into
+from teleop_gym.target import (
+    PROPAGATOR_SIZE,
+    TARGET_WORK_SIZE,
+    advance_target_into,
+    target_derivative_into,
+)
 
 
 @kernel(inline=True)
@@ -64,7 +70,18 @@ def mif_control(
         tbar[2 + i] += environment_force[i]
     write_coordination_output(out, tbar, target, xi_dot, e1)
     advance_target_into(
-        target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP], stages
+        target,
+        2,
+        accel,
+        gamma,
+        mass,
+        damping,
+        stiffness,
+        field,
+        dt,
+        params[P_SUBSTEP],
+        stages,
+        params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
     )
 
 

@@ -36,6 +36,7 @@ from teleop_gym.controllers.layout import (
     P_MASS,
     P_MAX_JOINT_ACCELERATION,
     P_MAX_JOINT_VELOCITY,
+    P_PROPAGATOR,
     P_SPSD,
     P_STIFFNESS,
     P_SUBSTEP,
@@ -74,7 +75,12 @@ from teleop_gym.loop import (
     measured,
     task_forces_from_joint_torques,
 )
-from teleop_gym.target import advance_target, target_velocity_acceleration
+from teleop_gym.target import (
+    PROPAGATOR_SIZE,
+    TARGET_WORK_SIZE,
+    advance_target_into,
+    target_velocity_acceleration,
+)
 
 UNREACHABLE, SINGULAR = float(STATUS_UNREACHABLE), float(STATUS_SINGULAR)  # as out[O_STATUS]
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
@@ -220,7 +226,20 @@ def spsd_teleop_control(
         out[O_XI_D_DOT + i] = xi_dot[i]
         out[O_E11 + i] = xi[i] - xm[i]
         out[O_E12 + i] = xs[i] - xm[i]
-    advance_target(target, 2, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
+    advance_target_into(
+        target,
+        2,
+        accel,
+        gamma,
+        mass,
+        damping,
+        stiffness,
+        field,
+        dt,
+        params[P_SUBSTEP],
+        np.empty(TARGET_WORK_SIZE),
+        params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
+    )
 
 
 @kernel

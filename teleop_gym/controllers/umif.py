@@ -31,6 +31,7 @@ from teleop_gym.controllers.layout import (
     P_GAMMA,
     P_KS,
     P_MASS,
+    P_PROPAGATOR,
     P_STIFFNESS,
     P_SUBSTEP,
     P_TARGET_FORCE,
@@ -47,7 +48,12 @@ from teleop_gym.controllers.rise import (
 from teleop_gym.linalg import matvec
 from teleop_gym.loop import O_EXTRA, joint_torques_from_task_forces, make_loop, measured
 from teleop_gym.plant import coupled_inverse_apply, coupled_model
-from teleop_gym.target import advance_target, target_velocity_acceleration
+from teleop_gym.target import (
+    PROPAGATOR_SIZE,
+    TARGET_WORK_SIZE,
+    advance_target_into,
+    target_velocity_acceleration,
+)
 
 
 @kernel
@@ -92,7 +98,20 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     for i in range(4):
         out[O_EXTRA + i] = fhat[i]  # log_signals: Fhat_1..Fhat_4
         state[S_FHAT + i] = fhat[i]
-    advance_target(target, n, accel, gamma, mass, damping, stiffness, field, dt, params[P_SUBSTEP])
+    advance_target_into(
+        target,
+        n,
+        accel,
+        gamma,
+        mass,
+        damping,
+        stiffness,
+        field,
+        dt,
+        params[P_SUBSTEP],
+        np.empty(TARGET_WORK_SIZE),
+        params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
+    )
 
 
 @kernel
