@@ -55,7 +55,7 @@ M_FH, M_FE = 16, 18  # the physical F_H, F_E [N]
 M_F_MASTER, M_F_SLAVE = 20, 22  # what each arm receives (the paper's scaling, if any)
 M_WORK = 24  # the loop's own work space: the next state (8), the RK4 stages
 M_CONTROL_WORK = M_WORK + 8 + PLANT_WORK_SIZE  # a controller's tick's work space
-CONTROL_WORK_SIZE = 96
+CONTROL_WORK_SIZE = 168  # UMIF's vectors and its target's stages
 MEAS_SIZE = M_CONTROL_WORK + CONTROL_WORK_SIZE
 
 STATUS_OK, STATUS_SINGULAR, STATUS_NONFINITE, STATUS_UNREACHABLE, STATUS_RUNAWAY = 0, 1, 2, 3, 4

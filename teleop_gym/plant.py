@@ -238,10 +238,18 @@ def plant_step_into(
 @kernel
 def coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot):
     """(Mbar, Mbar', Nbar) of the S-transformed pair at a state, (9)-(13)."""
-    m1, n1, m1_dot = task_space_model_xy(arm_master, qm[0], qm[1], qm_dot[0], qm_dot[1])
-    m2, n2, m2_dot = task_space_model_xy(arm_slave, qs[0], qs[1], qs_dot[0], qs_dot[1])
     mbar = np.empty((4, 4))
     mbar_dot = np.empty((4, 4))
+    nbar = np.empty(4)
+    coupled_model_into(arm_master, arm_slave, qm, qm_dot, qs, qs_dot, mbar, mbar_dot, nbar)
+    return mbar, mbar_dot, nbar
+
+
+@kernel(inline=True)
+def coupled_model_into(arm_master, arm_slave, qm, qm_dot, qs, qs_dot, mbar, mbar_dot, nbar):
+    """:func:`coupled_model` into ``mbar``, ``mbar_dot`` (4x4) and ``nbar`` (4)."""
+    m1, n1, m1_dot = task_space_model_xy(arm_master, qm[0], qm[1], qm_dot[0], qm_dot[1])
+    m2, n2, m2_dot = task_space_model_xy(arm_slave, qs[0], qs[1], qs_dot[0], qs_dot[1])
     for i in range(2):  # element by element from the floats (nothing else allocated)
         for j in range(2):
             k = 2 * i + j
@@ -253,11 +261,9 @@ def coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot):
             mbar_dot[i, 2 + j] = -m2_dot[k]
             mbar_dot[2 + i, j] = -m2_dot[k]
             mbar_dot[2 + i, 2 + j] = m2_dot[k]
-    nbar = np.empty(4)
     for i in range(2):
         nbar[i] = n1[i] + n2[i]
         nbar[2 + i] = -n2[i]
-    return mbar, mbar_dot, nbar
 
 
 @kernel

@@ -92,3 +92,78 @@ def test_saturation_is_a_generalized_saturation_function(family):
         assert np.allclose(values[inside], s[inside])
     else:
         assert np.allclose(values, 5.0 * np.tanh(s / 5.0))
+
+
+def _umif_reference(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out):
+    """UMIF's tick in vector form (the expressions its compiled tick writes out element
+    by element), from the package's allocating kernels."""
+    from teleop_gym.arms import forward_kinematics, jacobian
+    from teleop_gym.controllers import layout as L
+    from teleop_gym.controllers.rise import (
+        coordination_errors,
+        rise_term,
+        write_coordination_output,
+    )
+    from teleop_gym.linalg import matvec
+    from teleop_gym.loop import O_EXTRA
+    from teleop_gym.plant import coupled_inverse_apply, coupled_model
+    from teleop_gym.target import advance_target, target_velocity_acceleration
+
+    field = params[L.P_FIELD : L.P_FIELD + 10]
+    gamma, mass = params[L.P_GAMMA], params[L.P_MASS]
+    damping, stiffness = params[L.P_DAMPING], params[L.P_STIFFNESS]
+    coupled = params[L.P_TARGET_INPUT] == L.TARGET_COUPLED
+    n = 4 if coupled else 2
+    target = state[L.S_TARGET : L.S_TARGET + 3 * n]
+    xm, xs = forward_kinematics(arm_master, qm), forward_kinematics(arm_slave, qs)
+    xm_dot = matvec(jacobian(arm_master, qm), qm_dot)
+    xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
+    mbar, mbar_dot, nbar = coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot)
+    args = (gamma, mass, damping, stiffness, field)
+    xi_dot, _ = target_velocity_acceleration(target, n, np.zeros(n), *args)
+    e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
+    alpha = params[L.P_ALPHA1]
+    e2 = matvec(mbar, e1_dot + alpha * e1)
+    fhat = -rise_term(state, e2, params[L.P_KS] + 1.0, 1.0, params[L.P_BETA], dt)
+    accel = coupled_inverse_apply(mbar, fhat) if coupled else fhat[0:2] / mass
+    for i in range(2):
+        accel[i] += params[L.P_TARGET_FORCE + i] / mass
+    _, xi_ddot = target_velocity_acceleration(target, n, accel, *args)
+    reference = np.zeros(4)
+    reference[0:2] = xi_ddot[0:2]
+    tbar1 = matvec(mbar_dot, e1_dot) + alpha * matvec(mbar_dot, e1) + alpha * matvec(mbar, e1_dot)
+    tbar = tbar1 + matvec(mbar, reference) + nbar - fhat
+    write_coordination_output(out, tbar, target, xi_dot, e1)
+    out[O_EXTRA : O_EXTRA + 4] = fhat
+    state[L.S_FHAT : L.S_FHAT + 4] = fhat
+    advance_target(target, n, accel, *args[:4], field, dt, params[L.P_SUBSTEP])
+
+
+@pytest.mark.parametrize("target_input", ["coupled", "estimated_forces"])
+@pytest.mark.parametrize("gamma", [0.0, 1.0])
+def test_umifs_compiled_tick_equals_its_vector_form_bit_for_bit(target_input, gamma):
+    """The tick writes UMIF's vector expressions element by element into work space:
+    the same arithmetic in the same order, so the same bits (outputs and state)."""
+    from teleop_gym.build import build
+    from teleop_gym.loop import CONTROL_WORK_SIZE, OUTPUT_SIZE
+
+    config = {
+        "controller": "umif",
+        "gains": {"umif": {"target_input": target_input}},
+        "velocity_field": {"gamma": gamma},
+    }
+    sim = build(config, warn=False)
+    sim.advance(300)  # away from the start's zeros
+    arms = sim._arm_vectors
+    for _ in range(40):
+        y = sim.y
+        args = (arms[0], arms[1], y[0:2], y[2:4], y[4:6], y[6:8], sim.dt)
+        compiled_state, reference_state = sim.cstate.copy(), sim.cstate.copy()
+        compiled_out, reference_out = np.zeros(OUTPUT_SIZE), np.zeros(OUTPUT_SIZE)
+        compiled_params, reference_params = sim.params.copy(), sim.params.copy()
+        work = np.zeros(CONTROL_WORK_SIZE)
+        umif_control(compiled_params, compiled_state, *args, compiled_out, work)
+        _umif_reference(reference_params, reference_state, *args, reference_out)
+        assert np.array_equal(compiled_out, reference_out)
+        assert np.array_equal(compiled_state, reference_state)
+        assert sim.advance(5) == 5

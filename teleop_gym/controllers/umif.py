@@ -22,7 +22,7 @@ import warnings
 import numpy as np
 
 from teleop_gym._jit import kernel
-from teleop_gym.arms import forward_kinematics, jacobian
+from teleop_gym.arms import fk_xy, jacobian4
 from teleop_gym.controllers.layout import (
     P_ALPHA1,
     P_BETA,
@@ -41,59 +41,124 @@ from teleop_gym.controllers.layout import (
     TARGET_COUPLED,
 )
 from teleop_gym.controllers.rise import (
-    coordination_errors,
-    rise_term,
+    coordination_errors_into,
+    rise_term_into,
     write_coordination_output,
 )
-from teleop_gym.linalg import matvec
-from teleop_gym.loop import O_EXTRA, joint_torques_from_task_forces, make_loop, measured
-from teleop_gym.plant import coupled_inverse_apply, coupled_model
+from teleop_gym.loop import (
+    CONTROL_WORK_SIZE,
+    O_EXTRA,
+    control_work,
+    joint_torques_from_task_forces,
+    make_loop,
+    measured,
+)
+from teleop_gym.plant import coupled_model_into
 from teleop_gym.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
     advance_target_into,
-    target_velocity_acceleration,
+    target_derivative_into,
 )
+from teleop_gym.velocity_field import velocity_field_jacobian
+
+
+@kernel(inline=True)
+def _matvec4_into(m, v, out):
+    """out = m v for 4x4 m (teleop_gym.linalg.matvec's sums, in its order)."""
+    for i in range(4):
+        acc = 0.0
+        for j in range(4):
+            acc += m[i, j] * v[j]
+        out[i] = acc
+
+
+@kernel(inline=True)
+def _coupled_inverse_apply_into(mbar, f, out):
+    """teleop_gym.plant.coupled_inverse_apply (Mbar^-1 f from its blocks) into ``out``,
+    inverse2's and matvec's arithmetic in their order, element by element."""
+    a00, a01 = mbar[0, 0] - mbar[2, 2], mbar[0, 1] - mbar[2, 3]  # M1 = Mbar_11 - M2
+    a10, a11 = mbar[1, 0] - mbar[3, 2], mbar[1, 1] - mbar[3, 3]
+    det = a00 * a11 - a01 * a10
+    s0, s1 = f[0] + f[2], f[1] + f[3]
+    top0 = 0.0 + (a11 / det) * s0 + (-a01 / det) * s1
+    top1 = 0.0 + (-a10 / det) * s0 + (a00 / det) * s1
+    b00, b01, b10, b11 = mbar[2, 2], mbar[2, 3], mbar[3, 2], mbar[3, 3]  # M2
+    det2 = b00 * b11 - b01 * b10
+    out[0], out[1] = top0, top1
+    out[2] = top0 + (0.0 + (b11 / det2) * f[2] + (-b01 / det2) * f[3])
+    out[3] = top1 + (0.0 + (-b10 / det2) * f[2] + (b00 / det2) * f[3])
+
+
+UMIF_WORK_SIZE = 108 + TARGET_WORK_SIZE  # the vectors below and the target's stages
+assert UMIF_WORK_SIZE <= CONTROL_WORK_SIZE
 
 
 @kernel
-def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out):
-    """One UMIF tick: writes T1, T2 and Fhat, and advances the target."""
+def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out, work):
+    """One UMIF tick: writes T1, T2 and Fhat, and advances the target; its vectors live
+    in ``work`` (UMIF_WORK_SIZE entries), nothing allocated on the paper's path (the
+    same arithmetic, in the same order, as the vector expressions in the comments)."""
     field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     coupled_target = params[P_TARGET_INPUT] == TARGET_COUPLED
     n = 4 if coupled_target else 2
     target = state[S_TARGET : S_TARGET + 3 * n]
+    mbar, mbar_dot = work[0:16].reshape(4, 4), work[16:32].reshape(4, 4)
+    nbar, xm, xm_dot, xs, xs_dot = work[32:36], work[36:38], work[38:40], work[40:42], work[42:44]
+    derivative, xi_dot, xi_ddot = work[44:56], work[56:60], work[60:64]
+    e1, e1_dot, blend, e2 = work[64:68], work[68:72], work[72:76], work[76:80]
+    fhat, accel, tbar = work[80:84], work[84:88], work[88:92]
+    mv1, mv2, mv3, mv4 = work[92:96], work[96:100], work[100:104], work[104:108]
+    stages = work[108 : 108 + TARGET_WORK_SIZE]
 
-    xm = forward_kinematics(arm_master, qm)
-    xs = forward_kinematics(arm_slave, qs)
-    xm_dot = matvec(jacobian(arm_master, qm), qm_dot)
-    xs_dot = matvec(jacobian(arm_slave, qs), qs_dot)
-    mbar, mbar_dot, nbar = coupled_model(arm_master, arm_slave, qm, qm_dot, qs, qs_dot)
+    xm[0], xm[1] = fk_xy(arm_master, qm[0], qm[1])  # forward_kinematics
+    xs[0], xs[1] = fk_xy(arm_slave, qs[0], qs[1])
+    j00, j01, j10, j11 = jacobian4(arm_master, qm[0], qm[1])  # matvec(jacobian, q')
+    xm_dot[0] = 0.0 + j00 * qm_dot[0] + j01 * qm_dot[1]
+    xm_dot[1] = 0.0 + j10 * qm_dot[0] + j11 * qm_dot[1]
+    j00, j01, j10, j11 = jacobian4(arm_slave, qs[0], qs[1])
+    xs_dot[0] = 0.0 + j00 * qs_dot[0] + j01 * qs_dot[1]
+    xs_dot[1] = 0.0 + j10 * qs_dot[0] + j11 * qs_dot[1]
+    coupled_model_into(arm_master, arm_slave, qm, qm_dot, qs, qs_dot, mbar, mbar_dot, nbar)
 
-    zero_accel = np.zeros(n)
-    xi_dot, _ = target_velocity_acceleration(
-        target, n, zero_accel, gamma, mass, damping, stiffness, field
-    )
-    e1, e1_dot = coordination_errors(target, xi_dot, xm, xm_dot, xs, xs_dot)
+    for i in range(n):  # target_velocity_acceleration(target, n, 0, ...)[0]
+        accel[i] = 0.0
+    target_derivative_into(target, n, accel, gamma, mass, damping, stiffness, field, derivative)
+    for i in range(n):
+        xi_dot[i] = derivative[i]
+    coordination_errors_into(target, xi_dot, xm, xm_dot, xs, xs_dot, e1, e1_dot)
     alpha = params[P_ALPHA1]
-    e2 = matvec(mbar, e1_dot + alpha * e1)
-    fhat = -rise_term(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt)
+    for i in range(4):  # e2 = Mbar (e1' + alpha e1)
+        blend[i] = e1_dot[i] + alpha * e1[i]
+    _matvec4_into(mbar, blend, e2)
+    rise_term_into(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt, fhat)
+    for i in range(4):  # Fhat = -(the RISE term)
+        fhat[i] = -fhat[i]
 
     if coupled_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
-        accel = coupled_inverse_apply(mbar, fhat)
+        _coupled_inverse_apply_into(mbar, fhat, accel)
     else:  # docs/model.md 5a: the master's target feels the estimated F_H + F_E
-        accel = fhat[0:2] / mass
+        for i in range(2):
+            accel[i] = fhat[i] / mass
     for i in range(2):  # an assist's additive force on the target (zero in the papers)
         accel[i] += params[P_TARGET_FORCE + i] / mass
-    _, xi_ddot = target_velocity_acceleration(
-        target, n, accel, gamma, mass, damping, stiffness, field
-    )
-    reference = np.zeros(4)  # xi_d'' - (0, xi2'')
-    reference[0:2] = xi_ddot[0:2]
-    tbar1 = matvec(mbar_dot, e1_dot) + alpha * matvec(mbar_dot, e1) + alpha * matvec(mbar, e1_dot)
-    tbar = tbar1 + matvec(mbar, reference) + nbar - fhat
+    # target_velocity_acceleration(target, n, accel, ...)[1], its first two entries
+    target_derivative_into(target, n, accel, gamma, mass, damping, stiffness, field, derivative)
+    xi_ddot[0], xi_ddot[1] = derivative[n], derivative[n + 1]  # eta_d'
+    if gamma != 0.0:
+        jac = velocity_field_jacobian(field, target[0:2])
+        for i in range(2):
+            xi_ddot[i] += gamma * (jac[i, 0] * derivative[0] + jac[i, 1] * derivative[1])
+    xi_ddot[2], xi_ddot[3] = 0.0, 0.0  # the reference xi_d'' - (0, xi2'')
+    # Tbar = Mbar' e1' + alpha Mbar' e1 + alpha Mbar e1' + Mbar reference + Nbar - Fhat
+    _matvec4_into(mbar_dot, e1_dot, mv1)
+    _matvec4_into(mbar_dot, e1, mv2)
+    _matvec4_into(mbar, e1_dot, mv3)
+    _matvec4_into(mbar, xi_ddot, mv4)
+    for i in range(4):
+        tbar[i] = mv1[i] + alpha * mv2[i] + alpha * mv3[i] + mv4[i] + nbar[i] - fhat[i]
     write_coordination_output(out, tbar, target, xi_dot, e1)
     for i in range(4):
         out[O_EXTRA + i] = fhat[i]  # log_signals: Fhat_1..Fhat_4
@@ -109,7 +174,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
         field,
         dt,
         params[P_SUBSTEP],
-        np.empty(TARGET_WORK_SIZE),
+        stages,
         params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
     )
 
@@ -118,7 +183,10 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
 def umif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     """The loop's tick (teleop_gym.loop): UMIF measures joint positions and velocities."""
     _, _, _, _, jm, js, _, _ = measured(meas)
-    umif_control(params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], dt, out)
+    work = control_work(meas)
+    umif_control(
+        params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], dt, out, work
+    )
     joint_torques_from_task_forces(out, jm, js)
 
 
