@@ -16,14 +16,20 @@ from teleop_gym._jit import kernel
 @kernel
 def matvec(m, v):
     """m v for a small matrix m and vector v."""
+    out = np.zeros(m.shape[0])
+    matvec_into(m, v, out)
+    return out
+
+
+@kernel(inline=True)
+def matvec_into(m, v, out):
+    """:func:`matvec` into ``out``."""
     rows, cols = m.shape
-    out = np.zeros(rows)
     for i in range(rows):
         acc = 0.0
         for j in range(cols):
             acc += m[i, j] * v[j]
         out[i] = acc
-    return out
 
 
 @kernel

@@ -325,11 +325,31 @@ def make_loop(tick, name: str, cache: bool = True):
     the copy on disk under its own name.  ``cache=False`` for a tick defined outside
     the package (the package's cache folder is keyed by the package's sources only).
     """
-    bound = types.FunctionType(_loop.__code__, {**_loop.__globals__, "tick": tick}, name)
+    return kernel(bind(_loop, name, tick=tick), cache=cache)
+
+
+def bind(source, name: str, **names):
+    """``source`` as a new function ``name`` that sees ``names`` as its globals (so that
+    numba calls them directly and caches the copy under its own name)."""
+    bound = types.FunctionType(source.__code__, {**source.__globals__, **names}, name)
     bound.__qualname__ = name
-    bound.__doc__ = _loop.__doc__
-    bound.__module__ = __name__
-    return kernel(bound, cache=cache)
+    bound.__doc__ = source.__doc__
+    bound.__module__ = source.__module__
+    return bound
+
+
+_DERIVED: dict = {}
+
+
+def derived_loop(loop, suffix: str, make):
+    """``make(loop, name)``, a copy of a controller's compiled ``loop`` bound into
+    another source (the vector env's batch, a pymunk scene's loop), made once per
+    process and named after the loop with ``suffix``."""
+    key = (loop, suffix)
+    if key not in _DERIVED:
+        name = getattr(getattr(loop, "py_func", loop), "__name__", "loop") + suffix
+        _DERIVED[key] = make(loop, name)
+    return _DERIVED[key]
 
 
 def _batch(
@@ -384,11 +404,7 @@ def _batch(
 def make_batch_loop(loop, name: str, cache: bool = True):
     """:func:`_batch` compiled with a controller's ``loop`` bound (as :func:`make_loop`
     binds a tick), for the native vector environment."""
-    bound = types.FunctionType(_batch.__code__, {**_batch.__globals__, "loop": loop}, name)
-    bound.__qualname__ = name
-    bound.__doc__ = _batch.__doc__
-    bound.__module__ = __name__
-    return parallel_kernel(bound, cache=cache)
+    return parallel_kernel(bind(_batch, name, loop=loop), cache=cache)
 
 
 @kernel(inline=True)

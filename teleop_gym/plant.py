@@ -39,7 +39,7 @@ from teleop_gym.arms import (
     task_space_model_xy,
     velocity_trig,
 )
-from teleop_gym.linalg import inverse2, matvec
+from teleop_gym.linalg import matvec
 
 HAND_SIZE = 14
 H_STIFFNESS, H_DAMPING, H_AIM, H_AIM_VELOCITY, H_LIMIT = 7, 8, 9, 11, 13
@@ -270,13 +270,27 @@ def coupled_model_into(arm_master, arm_slave, qm, qm_dot, qs, qs_dot, mbar, mbar
 def coupled_inverse_apply(mbar, f):
     """Mbar^-1 f from Mbar's blocks: Mbar = S^T diag(M1, M2) S gives
     Mbar^-1 (a, b) = (M1^-1 (a + b), M1^-1 (a + b) + M2^-1 b)."""
-    m2 = mbar[2:4, 2:4].copy()
-    m1 = mbar[0:2, 0:2] - m2
-    top = matvec(inverse2(m1), f[0:2] + f[2:4])
     out = np.empty(4)
-    out[0:2] = top
-    out[2:4] = top + matvec(inverse2(m2), f[2:4])
+    coupled_inverse_apply_into(mbar, f, out)
     return out
+
+
+@kernel(inline=True)
+def coupled_inverse_apply_into(mbar, f, out):
+    """:func:`coupled_inverse_apply` into ``out``: M1 = Mbar_11 - M2 and M2 inverted as
+    :func:`~teleop_gym.linalg.inverse2` does, applied as ``matvec`` sums, in their
+    order, element by element."""
+    a00, a01 = mbar[0, 0] - mbar[2, 2], mbar[0, 1] - mbar[2, 3]  # M1 = Mbar_11 - M2
+    a10, a11 = mbar[1, 0] - mbar[3, 2], mbar[1, 1] - mbar[3, 3]
+    det = a00 * a11 - a01 * a10
+    s0, s1 = f[0] + f[2], f[1] + f[3]
+    top0 = 0.0 + (a11 / det) * s0 + (-a01 / det) * s1
+    top1 = 0.0 + (-a10 / det) * s0 + (a00 / det) * s1
+    b00, b01, b10, b11 = mbar[2, 2], mbar[2, 3], mbar[3, 2], mbar[3, 3]  # M2
+    det2 = b00 * b11 - b01 * b10
+    out[0], out[1] = top0, top1
+    out[2] = top0 + (0.0 + (b11 / det2) * f[2] + (-b01 / det2) * f[3])
+    out[3] = top1 + (0.0 + (-b10 / det2) * f[2] + (b00 / det2) * f[3])
 
 
 def split_coordinated_forces(tbar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -269,14 +269,16 @@ class Simulation:
         self.t = self.ticks * self.dt
         self.status = int(status)
 
-    def _run(self, count: int, log: np.ndarray) -> int:
-        done, status = self.controller.loop(
+    def _loop_arguments(self, clock, count: int, log: np.ndarray) -> tuple:
+        """The compiled loop's arguments (:func:`teleop_gym.loop._loop`); ``clock`` is
+        its start time (the scene loop takes the tick count there)."""
+        return (
             self.params,
             self.cstate,
             self._arm_vectors[0],
             self._arm_vectors[1],
             self.y,
-            self.t,
+            clock,
             self.dt,
             self.substeps,
             self.hand,
@@ -290,6 +292,9 @@ class Simulation:
             self._meas,
             self._out,
         )
+
+    def _run(self, count: int, log: np.ndarray) -> int:
+        done, status = self.controller.loop(*self._loop_arguments(self.t, count, log))
         self._finish_run(int(done), int(status))
         return int(done)
 
@@ -299,24 +304,7 @@ class Simulation:
         from teleop_gym.world.chipmunk import scene_loop
 
         done, status = scene_loop(self.controller.loop)(
-            self.params,
-            self.cstate,
-            self._arm_vectors[0],
-            self._arm_vectors[1],
-            self.y,
-            self.ticks,
-            self.dt,
-            self.substeps,
-            self.hand,
-            self.force_law,
-            self.force_scaling,
-            self.singularity_margin,
-            self.max_joint_speed,
-            self.passivity,
-            count,
-            log,
-            self._meas,
-            self._out,
+            *self._loop_arguments(self.ticks, count, log),
             scene,
             addresses,
             self.world.history_rows(count),
@@ -386,7 +374,6 @@ class RunResult:
         return self.log[:, 0]
 
 
-_BATCH_LOOPS: dict = {}
 _SHARED = ("dt", "substeps", "force_scaling", "singularity_margin", "max_joint_speed")
 
 
@@ -455,13 +442,9 @@ class BatchState(Stacked):
 
 
 def _batch_loop(loop):
-    from teleop_gym.loop import make_batch_loop
+    from teleop_gym.loop import derived_loop, make_batch_loop
 
-    batch = _BATCH_LOOPS.get(loop)
-    if batch is None:
-        name = getattr(getattr(loop, "py_func", loop), "__name__", "loop") + "_batch"
-        batch = _BATCH_LOOPS[loop] = make_batch_loop(loop, name)
-    return batch
+    return derived_loop(loop, "_batch", make_batch_loop)
 
 
 def advance_batch(

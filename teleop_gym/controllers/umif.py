@@ -45,6 +45,7 @@ from teleop_gym.controllers.rise import (
     rise_term_into,
     write_coordination_output,
 )
+from teleop_gym.linalg import matvec_into
 from teleop_gym.loop import (
     CONTROL_WORK_SIZE,
     O_EXTRA,
@@ -53,7 +54,7 @@ from teleop_gym.loop import (
     make_loop,
     measured,
 )
-from teleop_gym.plant import coupled_model_into
+from teleop_gym.plant import coupled_inverse_apply_into, coupled_model_into
 from teleop_gym.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
@@ -61,34 +62,6 @@ from teleop_gym.target import (
     target_derivative_into,
 )
 from teleop_gym.velocity_field import velocity_field_jacobian
-
-
-@kernel(inline=True)
-def _matvec4_into(m, v, out):
-    """out = m v for 4x4 m (teleop_gym.linalg.matvec's sums, in its order)."""
-    for i in range(4):
-        acc = 0.0
-        for j in range(4):
-            acc += m[i, j] * v[j]
-        out[i] = acc
-
-
-@kernel(inline=True)
-def _coupled_inverse_apply_into(mbar, f, out):
-    """teleop_gym.plant.coupled_inverse_apply (Mbar^-1 f from its blocks) into ``out``,
-    inverse2's and matvec's arithmetic in their order, element by element."""
-    a00, a01 = mbar[0, 0] - mbar[2, 2], mbar[0, 1] - mbar[2, 3]  # M1 = Mbar_11 - M2
-    a10, a11 = mbar[1, 0] - mbar[3, 2], mbar[1, 1] - mbar[3, 3]
-    det = a00 * a11 - a01 * a10
-    s0, s1 = f[0] + f[2], f[1] + f[3]
-    top0 = 0.0 + (a11 / det) * s0 + (-a01 / det) * s1
-    top1 = 0.0 + (-a10 / det) * s0 + (a00 / det) * s1
-    b00, b01, b10, b11 = mbar[2, 2], mbar[2, 3], mbar[3, 2], mbar[3, 3]  # M2
-    det2 = b00 * b11 - b01 * b10
-    out[0], out[1] = top0, top1
-    out[2] = top0 + (0.0 + (b11 / det2) * f[2] + (-b01 / det2) * f[3])
-    out[3] = top1 + (0.0 + (-b10 / det2) * f[2] + (b00 / det2) * f[3])
-
 
 UMIF_WORK_SIZE = 108 + TARGET_WORK_SIZE  # the vectors below and the target's stages
 assert UMIF_WORK_SIZE <= CONTROL_WORK_SIZE
@@ -132,13 +105,13 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     alpha = params[P_ALPHA1]
     for i in range(4):  # e2 = Mbar (e1' + alpha e1)
         blend[i] = e1_dot[i] + alpha * e1[i]
-    _matvec4_into(mbar, blend, e2)
+    matvec_into(mbar, blend, e2)
     rise_term_into(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt, fhat)
     for i in range(4):  # Fhat = -(the RISE term)
         fhat[i] = -fhat[i]
 
     if coupled_target:  # (49): M_T eta' + ... = M_T Mbar^-1 Fhat
-        _coupled_inverse_apply_into(mbar, fhat, accel)
+        coupled_inverse_apply_into(mbar, fhat, accel)
     else:  # docs/model.md 5a: the master's target feels the estimated F_H + F_E
         for i in range(2):
             accel[i] = fhat[i] / mass
@@ -153,10 +126,10 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
             xi_ddot[i] += gamma * (jac[i, 0] * derivative[0] + jac[i, 1] * derivative[1])
     xi_ddot[2], xi_ddot[3] = 0.0, 0.0  # the reference xi_d'' - (0, xi2'')
     # Tbar = Mbar' e1' + alpha Mbar' e1 + alpha Mbar e1' + Mbar reference + Nbar - Fhat
-    _matvec4_into(mbar_dot, e1_dot, mv1)
-    _matvec4_into(mbar_dot, e1, mv2)
-    _matvec4_into(mbar, e1_dot, mv3)
-    _matvec4_into(mbar, xi_ddot, mv4)
+    matvec_into(mbar_dot, e1_dot, mv1)
+    matvec_into(mbar_dot, e1, mv2)
+    matvec_into(mbar, e1_dot, mv3)
+    matvec_into(mbar, xi_ddot, mv4)
     for i in range(4):
         tbar[i] = mv1[i] + alpha * mv2[i] + alpha * mv3[i] + mv4[i] + nbar[i] - fhat[i]
     write_coordination_output(out, tbar, target, xi_dot, e1)

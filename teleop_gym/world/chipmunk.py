@@ -25,12 +25,11 @@ from __future__ import annotations
 
 import os
 import sys
-import types as pytypes
 
 import numpy as np
 
 from teleop_gym._jit import _cache_location, kernel
-from teleop_gym.loop import L_XS, L_XS_DOT, STATUS_OK
+from teleop_gym.loop import L_XS, L_XS_DOT, STATUS_OK, bind, derived_loop
 
 # -- the scene's state, one float64 vector the kernel and Python share -----------------
 C_STIFFNESS, C_DAMPING, C_DT = 0, 1, 2  # k_v, b_v, the tick
@@ -274,25 +273,12 @@ def _scene_loop(
 def make_scene_loop(loop, name: str):
     """:func:`_scene_loop` compiled with a controller's ``loop`` bound (as
     :func:`teleop_gym.loop.make_batch_loop` binds it)."""
-    bound = pytypes.FunctionType(
-        _scene_loop.__code__, {**_scene_loop.__globals__, "loop": loop}, name
-    )
-    bound.__qualname__ = name
-    bound.__doc__ = _scene_loop.__doc__
-    bound.__module__ = __name__
-    return kernel(bound)
-
-
-_LOOPS: dict = {}
+    return kernel(bind(_scene_loop, name, loop=loop))
 
 
 def scene_loop(loop):
     """The scene loop of a controller's compiled loop (made once per process)."""
-    compiled = _LOOPS.get(loop)
-    if compiled is None:
-        name = getattr(getattr(loop, "py_func", loop), "__name__", "loop") + "_scene"
-        compiled = _LOOPS[loop] = make_scene_loop(loop, name)
-    return compiled
+    return derived_loop(loop, "_scene", make_scene_loop)
 
 
 _BRIDGE: list = []  # [addresses of Chipmunk's functions] or [None], decided once
