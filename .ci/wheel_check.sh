@@ -8,7 +8,8 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 pip wheel --no-deps --no-build-isolation -w "$work/dist" "$repo" >/dev/null
 python -m venv "$work/venv"
-"$work/venv/bin/pip" install -q "$work"/dist/teleop_gym-*.whl "matplotlib>=3.8"
+# without the plot extra first: a reproduction must still write its metrics
+"$work/venv/bin/pip" install -q "$work"/dist/teleop_gym-*.whl
 cd "$work"
 XDG_CACHE_HOME="$work/cache" "$work/venv/bin/python" - <<'PY'
 import gymnasium as gym
@@ -23,6 +24,21 @@ for env_id in teleop_gym.ENV_IDS:
     assert np.all(np.isfinite(obs)), env_id
     print(f"wheel: {env_id} ok")
 PY
+"$work/venv/bin/teleop-gym" --version
+if "$work/venv/bin/python" -c "import matplotlib" 2>/dev/null; then
+    echo "wheel: matplotlib came with the wheel alone" >&2; exit 1
+fi
+XDG_CACHE_HOME="$work/cache" "$work/venv/bin/teleop-gym" reproduce mif --out "$work/bare" 2>"$work/bare.err"
+cat "$work/bare.err"
+test -s "$work/bare/mif/metrics.json"
+grep -q "pip install 'teleop_gym\[plot\]'" "$work/bare.err"
+if ls "$work"/bare/mif/*.png >/dev/null 2>&1; then
+    echo "wheel: figures drawn without matplotlib?" >&2; exit 1
+fi
+echo "wheel: reproduce mif without matplotlib: metrics written, figures skipped with the hint"
+# then with the plot extra: the figures
+"$work/venv/bin/pip" install -q "matplotlib>=3.8"
 XDG_CACHE_HOME="$work/cache" "$work/venv/bin/teleop-gym" reproduce mif --out "$work/out"
 test -s "$work/out/mif/metrics.json"
-echo "wheel check: 1 passed, 0 failed"
+ls "$work"/out/mif/*.png >/dev/null
+echo "wheel check: 2 passed, 0 failed"

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 import time
 import warnings
 from dataclasses import replace
@@ -200,31 +199,6 @@ def _ray(todo: list[Episode], jobs: int, address: str | None):
             ray.shutdown()
 
 
-class Progress:
-    """A progress bar on stderr with the rate and the time left."""
-
-    def __init__(self, total: int, done: int, stream=sys.stderr, enabled: bool = True):
-        self.total, self.done, self.stream, self.enabled = total, done, stream, enabled
-        self.started, self.first, self.last = time.perf_counter(), done, 0.0
-
-    def update(self, label: str = "") -> None:
-        self.done += 1
-        now = time.perf_counter()
-        if not self.enabled or (now - self.last < 0.5 and self.done < self.total):
-            return
-        self.last = now
-        rate = (self.done - self.first) / max(now - self.started, 1e-9)
-        left = (self.total - self.done) / rate if rate > 0 else float("inf")
-        filled = int(30 * self.done / max(self.total, 1))
-        self.stream.write(
-            f"\r[{'#' * filled}{' ' * (30 - filled)}] {self.done}/{self.total} episodes, "
-            f"{rate:.2f}/s, {left / 60:.1f} min left  {label[:40]:<40}"
-        )
-        if self.done == self.total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-
 def run_suite(
     suite: str | Path,
     out: str | Path,
@@ -238,6 +212,7 @@ def run_suite(
     """Run (or resume) a suite into ``out``; returns the summary table (markdown).
     ``limit``: stop after that many new rows (tests of the resume)."""
     from teleop_gym.benchreport import write_reports
+    from teleop_gym.progress import Progress
 
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
@@ -256,15 +231,21 @@ def run_suite(
         raise ConfigError(f"{results} holds rows of suite(s) {other}, not {name!r}")
     done = {row_key(r) for r in rows}
     todo = [e for e in specs if e.key not in done]
-    bar = Progress(len(specs), len(specs) - len(todo), enabled=progress)
+    before = len(specs) - len(todo)
+    bar = Progress(name, len(specs), " episodes", enabled=progress, start=before)
     if limit is not None:
         todo = todo[:limit]
     started = time.perf_counter()
     runner = _local(todo, jobs) if backend == "local" else _ray(todo, jobs, address)
-    for episode, row in zip(todo, runner, strict=False):
+    for k, (episode, row) in enumerate(zip(todo, runner, strict=False)):
         append_row(results, row)
-        bar.update(f"{episode.group} {' '.join(str(v) for v in episode.labels.values())}")
+        bar.update(before + k + 1, f"{episode.group} {' '.join(map(str, episode.labels.values()))}")
+    bar.close()
     wall = time.perf_counter() - started
     rows = read_rows(results)
     text = write_reports(name, rows, out, plots=plots)
-    return f"{text}\n{len(todo)} episode(s) run in {wall:.1f} s ({backend}, --jobs {jobs}); {out}/"
+    already = f", {before} already done" if before else ""
+    return (
+        f"{text}\n{len(todo)} of {len(specs)} episode(s) run in {wall:.1f} s{already} "
+        f"({backend}, --jobs {jobs}); {out}/"
+    )

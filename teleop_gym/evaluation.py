@@ -29,7 +29,8 @@ _T975 = (
     2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
     2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
 )  # fmt: skip
-METRICS = ("contour_error_rms_m", "contour_error_max_m", "progress_laps", "score")
+# the environment's running metrics an evaluation row keeps (the return is its own column)
+METRICS = ("contour_error_rms_m", "contour_error_max_m", "progress_laps")
 
 
 def t_quantile_975(df: int) -> float:
@@ -176,15 +177,23 @@ def evaluate_policy(
     episodes: int = 50,
     seed: int = 0,
     env=None,
+    progress: bool = False,
 ) -> dict:
-    """``episodes`` seeded episodes (seeds ``seed``, ``seed + 1``, ...) of a policy."""
+    """``episodes`` seeded episodes (seeds ``seed``, ``seed + 1``, ...) of a policy;
+    ``progress``: a progress line on stderr (:mod:`teleop_gym.progress`)."""
+    from teleop_gym.progress import Progress
     from teleop_gym.training import make_env
 
     own = env is None
     env = env or make_env(env_id, env_config)
+    line = Progress("evaluate", episodes, " episodes", enabled=progress)
     try:
         policy = make_policy(policy, env.unwrapped)
-        rows = [run_episode(env, policy, seed + k) for k in range(episodes)]
+        rows = []
+        for k in range(episodes):
+            rows.append(run_episode(env, policy, seed + k))
+            line.update(k + 1)
+        line.close()
     finally:
         if own:
             env.close()

@@ -140,21 +140,36 @@ def measure(
     vector_sizes=(1, 16, 64),
     loop_ticks: int = 20000,
     rounds: int = 5,
+    log=None,
 ) -> dict:
-    """Every figure of the module docstring, as one flat-ish dict."""
+    """Every figure of the module docstring, as one flat-ish dict; ``log(text)``: a
+    line as each stage starts (the CLI's progress on stderr)."""
+    import time
+
     from teleop_gym.timings import loop_speed
 
+    started = time.perf_counter()
+
+    def stage(text):
+        if log is not None:
+            log(f"perf: {text} ({time.perf_counter() - started:.0f} s so far)")
+
+    stage("single environments, every controller and world")
     result = {"env_steps_per_second": env_speeds(controllers, worlds, steps, repeats)}
+    stage("the bare simulator loop")
     result["loop_ticks_per_second"] = {
         k: v["ticks_per_second"] for k, v in loop_speed(controllers, loop_ticks, repeats).items()
     }
+    stage(f"the native vector env at N = {', '.join(map(str, vector_sizes))}")
     vector = vector_speeds(vector_sizes, max(20, steps // 5), repeats)
     result["vector_steps_per_second"] = {str(k): v for k, v in vector.items()}
     if 64 in vector_sizes:
         sync = vector_speeds((64,), max(20, steps // 5), repeats, mode="sync")
         result["vector_sync_steps_per_second"] = {"64": sync[64]}
+    stage("import and gym.make in fresh processes")
     result["import_s"] = _subprocess_time(IMPORT, repeats)
     result["warm_make_s"] = _subprocess_time(MAKE, repeats)
+    stage("Reacher-v5, then the paired ratios")
     reacher = reacher_speed(max(steps, 1000), repeats)
     result["reacher_v5_steps_per_second"] = reacher
     single = result["env_steps_per_second"]

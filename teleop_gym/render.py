@@ -134,7 +134,7 @@ class Renderer:
         text = (
             f"t = {sim.t:5.2f} s   {env.config['controller'].upper()}   "
             f"laps {m['progress_laps']:+.3f}   contour error "
-            f"{1000 * m['contour_error_max_m']:.1f} mm max   score {m['score']:8.1f}"
+            f"{1000 * m['contour_error_max_m']:.1f} mm max   return {m.get('return', m.get('score', 0.0)):8.1f}"
         )
         s.blit(self.font.render(text, True, (20, 20, 20)), (10, 9))
         x = 10

@@ -173,6 +173,17 @@ def run_logs(spec: dict) -> tuple[dict, dict]:
     return results, configs
 
 
+FIGURES_NEED = "figures need matplotlib: pip install 'teleop_gym[plot]'"
+
+
+def figures_possible() -> bool:
+    """Whether matplotlib is installed (the ``plot`` extra): without it a reproduction
+    writes its metrics and CSVs and skips its figures, saying so."""
+    import importlib.util
+
+    return importlib.util.find_spec("matplotlib") is not None
+
+
 def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
     from teleop_gym import plots
 
@@ -185,7 +196,7 @@ def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
     write_csv(out / "trajectory.csv", columns, main.columns(*columns))
     contour = build_contour(configs["main"])
     figures = []
-    for figure in spec["figures"]:
+    for figure in spec["figures"] if figures_possible() else []:
         figures.append(_draw(plots, figure, results, out, contour))
     metrics = {
         "name": name,
@@ -201,6 +212,8 @@ def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
         },
         "figures": figures,
     }
+    if not figures_possible():
+        metrics["figures_skipped"] = FIGURES_NEED
     write_json(out / "metrics.json", metrics)
     return metrics
 
@@ -285,13 +298,16 @@ def run_tracking(name: str, spec: dict, out: Path) -> dict:
         for label, log in logs.items()
     ]
     fig = cfg["figures"]
-    plots.tracking_figure(
-        runs, "error", f"{fig['title']}: position errors ([ZAS] Fig. 2)", out / fig["errors"]
-    )
-    plots.tracking_figure(
-        runs, "torque", f"{fig['title']}: control torques ([ZAS] Fig. 3)", out / fig["torques"]
-    )
-    metrics["figures"] = [fig["errors"], fig["torques"]]
+    if figures_possible():
+        plots.tracking_figure(
+            runs, "error", f"{fig['title']}: position errors ([ZAS] Fig. 2)", out / fig["errors"]
+        )
+        plots.tracking_figure(
+            runs, "torque", f"{fig['title']}: control torques ([ZAS] Fig. 3)", out / fig["torques"]
+        )
+        metrics["figures"] = [fig["errors"], fig["torques"]]
+    else:
+        metrics["figures"], metrics["figures_skipped"] = [], FIGURES_NEED
     names = list(metrics["controllers"])
     if len(names) == 2:
         a, b = (np.asarray(metrics["controllers"][n]["rms_error_10_20_rad"]) for n in names)
@@ -300,11 +316,17 @@ def run_tracking(name: str, spec: dict, out: Path) -> dict:
     return metrics
 
 
-def reproduce(name: str, out: str | os.PathLike) -> dict:
-    """Run one reproduction (or ``all``) and write its files under ``out/NAME``."""
+def reproduce(name: str, out: str | os.PathLike, log=None) -> dict:
+    """Run one reproduction (or ``all``) and write its files under ``out/NAME``;
+    ``log(text)``: a line as each run of ``all`` ends (the CLI's progress)."""
     if name == "all":
         started = time.perf_counter()
-        summary = {n: reproduce(n, out) for n in reproduction_names()}
+        names = reproduction_names()
+        summary = {}
+        for k, n in enumerate(names):
+            summary[n] = reproduce(n, out)
+            if log is not None:
+                log(f"reproduce: {k + 1}/{len(names)} {n} done, {time.perf_counter() - started:.0f} s")
         summary["wall_time_all_s"] = time.perf_counter() - started
         return summary
     stem, spec = load_reproduction(name)

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -96,6 +95,31 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(c["env"]["id"] in known, "env.id", f"one of {list(known)}")
 
 
+def check_hyperparameters(c: dict, where: str = "training config") -> None:
+    """Every key of ``hyperparameters`` is an argument of the algorithm's constructor
+    (a misspelling names the closest ones), checked before anything is written."""
+    import difflib
+    import inspect
+
+    from stable_baselines3 import PPO, SAC
+
+    algorithm = {"PPO": PPO, "SAC": SAC}[c["algorithm"]]
+    allowed = sorted(
+        name
+        for name in inspect.signature(algorithm.__init__).parameters
+        if name not in ("self", "policy", "env", "seed", "device", "verbose", "tensorboard_log")
+        and name != "_init_setup_model"
+    )
+    for key in c["hyperparameters"]:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=3)
+            hint = f"did you mean {' or '.join(close)}? " if close else ""
+            raise ConfigError(
+                f"{where}: hyperparameters.{key} is not a {c['algorithm']} argument; "
+                f"{hint}allowed: {allowed}"
+            )
+
+
 # -- atomic files -------------------------------------------------------------------------
 def write_atomically(path: Path, write) -> None:
     """``write(tmp_path)`` then rename onto ``path``: a reader sees the old or the new file."""
@@ -166,25 +190,21 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
         """Checkpoints, periodic evaluation and a progress line with the time left."""
 
         def _on_training_start(self):
+            from teleop_gym.progress import Progress
+
             self.t0 = time.perf_counter()
-            self.steps0 = self.model.num_timesteps
-            self.last_print = 0.0
+            self.steps0 = n = self.model.num_timesteps
+            # SB3 stops on a whole rollout: PPO collects n_steps x n_envs at a time
+            rollout = int(getattr(self.model, "n_steps", 1)) * int(self.model.n_envs)
+            end = n + -(-(total - n) // rollout) * rollout
+            self.line = Progress(f"seed {seed}", total, " steps", end=end, start=n)
             self.next_checkpoint = _next(self.model.num_timesteps, c["checkpoint_every"])
             self.next_eval = _next(self.model.num_timesteps, c["eval"]["every"])
 
         def _on_step(self) -> bool:
             n = self.model.num_timesteps
-            now = time.perf_counter()
-            if now - self.last_print > 2.0 or n >= total:
-                rate = (n - self.steps0) / max(now - self.t0, 1e-9)
-                left = (total - n) / max(rate, 1e-9)
-                bar = "#" * int(30 * n / total)
-                sys.stderr.write(
-                    f"\rseed {seed} [{bar:<30}] {n:,}/{total:,} steps, {rate:,.0f} steps/s, "
-                    f"{left / 60:.1f} min left  "
-                )
-                sys.stderr.flush()
-                self.last_print = now
+            rate = (n - self.steps0) / max(time.perf_counter() - self.t0, 1e-9)
+            self.line.update(n, f"{rate:,.0f} steps/s")
             if n >= self.next_eval:
                 self.next_eval = _next(n, c["eval"]["every"])
                 self._evaluate(n)
@@ -192,6 +212,9 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
                 self.next_checkpoint = _next(n, c["checkpoint_every"])
                 self._checkpoint(n)
             return True
+
+        def _on_training_end(self):
+            self.line.close()
 
         def _evaluate(self, n):
             result = evaluate_policy(
@@ -230,6 +253,7 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
+    check_hyperparameters(config)
     torch.set_num_threads(c_threads := config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
     out = Path(out)
@@ -305,7 +329,6 @@ def train(config: dict, out: str | Path, resume: bool = False, log=print) -> lis
                 reset_num_timesteps=False,
                 callback=_callbacks(run_dir, config, seed, config["timesteps"], wall_before),
             )
-            sys.stderr.write("\n")
         wall = wall_before + time.perf_counter() - started
         save_model_atomically(model, final)
         write_json_atomically(
@@ -338,7 +361,14 @@ def load_model(path: str | Path):
         raise ConfigError(f"model {path}: no such file")
     card = load_card(path)
     algorithm = {"PPO": PPO, "SAC": SAC}[card.get("algorithm", "PPO")]
-    return algorithm.load(path, device="cpu")
+    try:
+        return algorithm.load(path, device="cpu")
+    except Exception as error:  # a truncated or foreign zip fails deep inside SB3
+        detail = " ".join(str(error).split()) or type(error).__name__
+        raise ConfigError(
+            f"model {path}: not a readable stable-baselines3 {algorithm.__name__} zip "
+            f"({detail}); retrain it or copy it again"
+        ) from None
 
 
 def load_card(path: str | Path) -> dict:

@@ -6,6 +6,28 @@ import pytest
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
 
+@pytest.hookimpl(trylast=True)
+def pytest_configure(config):
+    """With xdist's workers (the README's ``-n auto``): compile every kernel first, in
+    one process per core, so that no two workers compile the same kernel (a cold
+    cache costs about 400 s of compiling, 200 s on 2 cores). A plain run compiles
+    lazily as before; TELEOP_GYM_WARMUP=1 / 0 forces it on / off."""
+    if hasattr(config, "workerinput") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        return
+    wanted = os.environ.get("TELEOP_GYM_WARMUP")
+    workers = config.getoption("numprocesses", None) if config.pluginmanager.has_plugin("xdist") else None
+    if wanted == "0" or (wanted != "1" and not workers):
+        return
+    from teleop_gym._jit import compiled_all
+    from teleop_gym.warmup import compile_all
+
+    if compiled_all():
+        return
+    reporter = config.pluginmanager.get_plugin("terminalreporter")
+    say = reporter.write_line if reporter is not None else print
+    compile_all(log=lambda text: say(f"teleop_gym: {text}"))
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)

@@ -154,10 +154,11 @@ def test_a_resumed_run_equals_an_uninterrupted_one(tmp_path):
     with open(tmp_path / "part" / "results.jsonl", "a") as f:
         f.write('{"suite": "suite", "gro')  # and the kill came mid-write
     text = run_suite(suite, tmp_path / "part", progress=False, plots=False)
-    assert "3 episode(s) run" in text
+    assert "3 of 4 episode(s) run" in text and "1 already done" in text
     whole = (tmp_path / "whole" / "results.jsonl").read_bytes()
     assert (tmp_path / "part" / "results.jsonl").read_bytes() == whole
-    assert "0 episode(s) run" in run_suite(suite, tmp_path / "part", progress=False, plots=False)
+    again = run_suite(suite, tmp_path / "part", progress=False, plots=False)
+    assert "0 of 4 episode(s) run" in again and "4 already done" in again
     assert (tmp_path / "part" / "results.jsonl").read_bytes() == whole
 
 

@@ -303,9 +303,13 @@ def test_human_render_mode_runs_headless(monkeypatch):
     ids=lambda p: p.stem,
 )
 def test_every_environment_file_makes_a_working_env(path):
+    import warnings
+
     from teleop_gym.envs import make_from_yaml
 
-    env = make_from_yaml(path)
+    with warnings.catch_warnings():  # the shipped files name current ids
+        warnings.simplefilter("error", DeprecationWarning)
+        env = make_from_yaml(path)
     obs, _ = env.reset(seed=0)
     for a in actions(env, 25):
         obs, _, terminated, truncated, _ = env.step(a)

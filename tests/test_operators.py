@@ -1,5 +1,10 @@
 """Operators: the scripted human with an intent and presets, pilots, policies, the mouse."""
 
+import os
+import shutil
+import subprocess
+import sys
+import time
 import warnings
 
 import gymnasium as gym
@@ -210,28 +215,131 @@ def test_a_trained_sb3_model_is_an_operator(tmp_path):
     assert np.all(np.abs(info["F_H"]) <= 10.0)
 
 
-def test_the_mouse_drives_the_master_headless(tmp_path):
+def _circling(frame):  # the cursor circles the master panel's centre at 0.95 m
+    angle = frame / 40.0
+    return (int(220 + 100 * np.cos(angle)), int(254 - 100 * np.sin(angle)))
+
+
+def test_the_mouse_drives_the_master_only_while_the_handle_is_held(tmp_path):
+    """0.5 s of motion without a button (and a press over the slave panel) moves
+    nothing; a press over the master panel grabs the handle, which then follows the
+    cursor; letting go rests the hand."""
     import pygame
 
     from teleop_gym.play import play
 
     frame = {"n": 0}
 
-    def events():  # the cursor circles the master panel's centre at 0.95 m
+    def events():  # one frame per agent step (20 ms)
         frame["n"] += 1
-        angle = frame["n"] / 40.0
-        position = (int(220 + 100 * np.cos(angle)), int(254 - 100 * np.sin(angle)))
-        return [pygame.event.Event(pygame.MOUSEMOTION, pos=position, rel=(0, 0), buttons=(0, 0, 0))]
+        n, position = frame["n"], _circling(frame["n"])
+        motion = pygame.event.Event(pygame.MOUSEMOTION, pos=position, rel=(0, 0), buttons=(0, 0, 0))
+        if n == 10:  # a press over the slave panel does not grab
+            return [pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=(660, 254), button=1)]
+        if n == 11:
+            return [pygame.event.Event(pygame.MOUSEBUTTONUP, pos=(660, 254), button=1)]
+        if n == 26:  # grab over the master panel
+            return [pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=position, button=1)]
+        if n == 76:  # let go
+            return [pygame.event.Event(pygame.MOUSEBUTTONUP, pos=position, button=1)]
+        return [motion]
 
     out = tmp_path / "play.csv"
     metrics = play(seconds=2.0, out=out, render_mode="rgb_array", events=events)
     assert metrics["termination_reason"] == "time_limit"
     scored = metrics["episode_score"]  # the benchmark's metrics, as for any episode
     assert scored["duration_s"] == pytest.approx(2.0) and 0.0 <= scored["score"] <= 100.0
+    assert np.isfinite(metrics["return"]) and "score" not in metrics  # the return is not a score
     lines = out.read_text().splitlines()
     assert lines[0].startswith("t,xm_x") and len(lines) == 2001
-    hand = np.loadtxt(out, delimiter=",", skiprows=1)[:, 25:27]
-    assert np.linalg.norm(hand, axis=1).max() > 1.0  # the cursor pulled the handle
+    header = lines[0].split(",")
+    log = np.loadtxt(out, delimiter=",", skiprows=1)
+    hand = np.linalg.norm(log[:, [header.index("FH_x"), header.index("FH_y")]], axis=1)
+    ticks = 20  # per frame
+    assert hand[: 25 * ticks].max() == 0.0  # not held: motion and a press elsewhere
+    assert hand[26 * ticks : 76 * ticks].max() > 1.0  # held: the cursor pulls
+    assert hand[77 * ticks :].max() == 0.0  # let go
+
+
+def test_play_without_a_display_says_so(monkeypatch):
+    from teleop_gym.play import NoDisplayError, play
+
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    with pytest.raises(NoDisplayError, match="no display.*xvfb-run.*--headless"):
+        play(seconds=1.0)
+
+
+def test_play_cli_without_a_display_exits_nonzero_with_one_line(tmp_path):
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
+    out = subprocess.run(
+        [sys.executable, "-m", "teleop_gym.cli", "play", "--out", str(tmp_path / "p.csv")],
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2
+    assert out.stderr.startswith("teleop-gym: error: play needs a window")
+    assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr
+
+
+def test_play_headless_on_purpose_runs_and_names_return_and_score(tmp_path):
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
+    command = [sys.executable, "-m", "teleop_gym.cli", "play", "--headless", "--seconds", "0.2"]
+    out = subprocess.run(
+        [*command, "--out", str(tmp_path / "p.csv")], env=env, capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    assert "return " in out.stdout and "/ 100" in out.stdout
+    assert "DeprecationWarning" not in out.stderr
+
+
+@pytest.mark.skipif(
+    not (shutil.which("Xvfb") and shutil.which("xdotool")),
+    reason="needs Xvfb and xdotool (apt-get install xvfb xdotool)",
+)
+def test_play_in_a_real_window_under_xvfb(tmp_path):
+    """A real pygame window on a virtual screen; xdotool presses over the master panel,
+    drags round the circle and lets go, as a person would."""
+    display = ":%d" % (90 + os.getpid() % 50)
+    server = subprocess.Popen(["Xvfb", display, "-screen", "0", "1024x768x24"])
+    try:
+        env = {**os.environ, "DISPLAY": display}
+        env.pop("SDL_VIDEODRIVER", None)
+        out = tmp_path / "play.csv"
+        command = [sys.executable, "-m", "teleop_gym.cli", "play", "--seconds", "4"]
+        game = subprocess.Popen(
+            [*command, "--out", str(out)], env=env, stdout=subprocess.PIPE, text=True
+        )
+        window = ""
+        for _ in range(200):  # the window appears once the env is made
+            found = subprocess.run(
+                ["xdotool", "search", "--name", "teleop"], env=env, capture_output=True, text=True
+            )
+            window = found.stdout.split()[0] if found.stdout.split() else ""
+            if window:
+                break
+            time.sleep(0.1)
+        assert window, "no window appeared"
+
+        def xdo(*args):
+            subprocess.run(["xdotool", *args], env=env, check=True)
+
+        xdo("mousemove", "--window", window, *map(str, _circling(0)))
+        xdo("mousedown", "1")
+        for k in range(1, 60):
+            xdo("mousemove", "--window", window, *map(str, _circling(2 * k)))
+            time.sleep(0.02)
+        xdo("mouseup", "1")
+        stdout, _ = game.communicate(timeout=120)
+        assert game.returncode == 0
+        assert "time_limit" in stdout and "/ 100" in stdout
+        header = out.read_text().splitlines()[0].split(",")
+        log = np.loadtxt(out, delimiter=",", skiprows=1)
+        hand = np.linalg.norm(log[:, [header.index("FH_x"), header.index("FH_y")]], axis=1)
+        assert hand.max() > 1.0 and hand[-200:].max() == 0.0  # pulled, then let go
+    finally:
+        server.terminate()
+        server.wait()
 
 
 def test_the_hand_limit_holds_in_the_plant():

@@ -102,27 +102,91 @@ def test_the_loop_runs_without_jit_and_agrees_with_the_compiled_loop():
 NO_SCIPY = """
 import sys
 sys.modules["scipy"] = None  # as on a machine without SciPy
-import numpy as np
-import pytest
-from teleop_gym.build import build
 from teleop_gym.arms import zas_arm
 from teleop_gym.controllers import make_controller
 from teleop_gym.tracking import track
-for c in ("mif", "umif", "spsd"):
-    config = {"controller": c}
-    if c == "umif":
-        config["gains"] = {"umif": {"paper_force_scaling": True}}
-    r = build(config, warn=False).run(0.05)
-    assert r.reason == "ok", (c, r.reason)
 log = track(zas_arm(), make_controller("spsd"), [0.7, 0, 1, 1, 1, 1, 0, 1.5], 0.05)
 print("ok", len(log))
 """
 
+# what numba hands to SciPy's BLAS when it meets it on 2-D arrays in a kernel
+_SCIPY_ROUTES = {"linalg", "dot", "matmul", "vdot", "inner", "outer", "kron", "tensordot"}
 
-@pytest.mark.slow
+
+def _kernel_functions():
+    """(module, function) of every kernel source: decorated with ``kernel``, or handed
+    to ``kernel`` / ``parallel_kernel`` / ``bind`` (the loops' bound sources)."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).parents[1] / "teleop_gym"
+    for path in sorted(root.rglob("*.py")):
+        tree = ast.parse(path.read_text())
+        handed = {
+            a.id
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Call)
+            and getattr(node.func, "id", None) in ("kernel", "parallel_kernel", "bind")
+            for a in node.args[:1]
+            if isinstance(a, ast.Name)
+        }
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.FunctionDef):
+                continue
+            names = {
+                getattr(d.func if isinstance(d, ast.Call) else d, "id", None)
+                for d in node.decorator_list
+            }
+            if "kernel" in names or "parallel_kernel" in names or node.name in handed:
+                yield path.relative_to(root).as_posix(), node
+
+
+def test_no_kernel_routes_through_scipy():
+    """A kernel that used ``@`` or ``np.linalg`` / ``np.dot`` would need SciPy, which
+    nobody declares. Every compile of the README's test command runs without SciPy
+    too (teleop_gym.warmup hides it in its pool), so such a kernel fails there."""
+    import ast
+
+    found, offending = 0, []
+    for module, function in _kernel_functions():
+        found += 1
+        for node in ast.walk(function):
+            if isinstance(node, ast.BinOp) and isinstance(node.op, ast.MatMult):
+                offending.append(f"{module}:{node.lineno} {function.name}: @")
+            if isinstance(node, ast.Attribute) and node.attr in _SCIPY_ROUTES:
+                offending.append(f"{module}:{node.lineno} {function.name}: .{node.attr}")
+    assert found > 50, found  # the scan sees the kernels
+    assert offending == []
+
+
+def test_the_scan_finds_a_matrix_product_in_a_kernel(tmp_path):
+    import ast
+
+    source = "@kernel\ndef f(a, b):\n    return np.linalg.solve(a, b) + a @ b\n"
+    function = ast.parse(source).body[0]
+    hits = [
+        n
+        for n in ast.walk(function)
+        if (isinstance(n, ast.BinOp) and isinstance(n.op, ast.MatMult))
+        or (isinstance(n, ast.Attribute) and n.attr in _SCIPY_ROUTES)
+    ]
+    assert len(hits) == 2
+
+
+def test_the_compile_pool_hides_scipy():
+    out = subprocess.run(
+        [sys.executable, "-c", "from teleop_gym.warmup import _hide_scipy\n_hide_scipy()\n"
+         "try:\n    import scipy\nexcept ImportError:\n    print('hidden')\n"],
+        capture_output=True, text=True, check=True,
+    )
+    assert out.stdout.split() == ["hidden"]
+
+
 def test_kernels_compile_and_run_without_scipy(tmp_path):
-    """numba sends 2-D ``@`` and ``np.linalg`` to SciPy's BLAS: the kernels must not."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}  # a fresh compile
+    """A fresh compile without SciPy (the [ZAS] tracking path: the arms' dynamics and
+    SP-SD+'s joint-space terms); the teleoperator loops compile without it in the
+    warm-up of every parallel test run."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "TELEOP_GYM_QUIET": "1"}
     env.pop("NUMBA_DISABLE_JIT", None)
     out = subprocess.run([sys.executable, "-c", NO_SCIPY], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-2000:]

@@ -232,4 +232,4 @@ def test_the_compiled_task_step_follows_the_documented_formulas(controller):
         np.testing.assert_allclose(mine, observation, rtol=1e-6, atol=1e-7)
         assert info["metrics"]["arc_length_m"] == pytest.approx(arc, rel=1e-12, abs=1e-15)
         score += reward
-    assert info["metrics"]["score"] == pytest.approx(score, rel=1e-12)
+    assert info["metrics"]["return"] == pytest.approx(score, rel=1e-12)

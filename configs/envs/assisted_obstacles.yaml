@@ -1,7 +1,6 @@
-# Shared autonomy around obstacles: a slower, shakier scripted operator.
-id: TeleopGym/AssistedContour-v1
+# Shared autonomy around obstacles: the assist helps a novice or a tired scripted
+# human (a preset drawn per episode) past the obstacles on the contour.
+id: TeleopGym/AssistedContour-v2
 config:
   world: {type: obstacles}
-  operator:
-    type: pursuit
-    pursuit: {delay: 0.2, tremor: 0.5, max_force: 6.0}
+  human_presets: [novice, fatigued]

@@ -1,6 +1,6 @@
 # The operator's task under UMIF (force reflection, no force sensor) with a wall at
 # the top of the circle to slide along.
-id: TeleopGym/ContourFollowing-v1
+id: TeleopGym/ContourFollowing-v2
 config:
   controller: umif
   world: {type: wall}

@@ -26,4 +26,7 @@ def make_from_yaml(path: str | Path, **kwargs):
     known = teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
     if data["id"] not in known:
         raise ConfigError(f"{path}: id = {data['id']!r}; known ids: {list(known)}")
-    return gym.make(data["id"], config=data.get("config") or {}, **kwargs)
+    try:
+        return gym.make(data["id"], config=data.get("config") or {}, **kwargs)
+    except ConfigError as error:  # name the file as well as the key
+        raise ConfigError(f"{path}: {error}") from None

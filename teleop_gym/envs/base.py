@@ -332,7 +332,7 @@ class TeleopEnv(gym.Env):
         reward = float(sum(weights[k] * v for k, v in terms.items()))
         if self.role.intent_may_change and hasattr(task, "set_intent"):  # a human's mind
             task.set_intent(*self.role.intent(self))
-        task.add_score(reward)
+        task.add_return(reward)
         self.previous_action = a
         extra = {
             "reward_terms": terms,

@@ -67,7 +67,7 @@ class ContourFollowingEnv(TeleopEnv):
     ## Info
     ``t``, ``metrics`` (arc length, laps, contour error max and RMS, tracking and
     coordination error max, passivity integral and its minimum, peak joint torques,
-    peak contact force, score = the return so far), ``F_H``, ``F_E``,
+    peak contact force, return = the reward summed so far; the benchmark score is docs/scoring.md's), ``F_H``, ``F_E``,
     ``controller_signals``, ``world`` (pymunk scenes), ``reward_terms``,
     ``reward_weights``.
 

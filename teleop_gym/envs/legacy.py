@@ -109,7 +109,7 @@ class LegacyEpisodeTask:
             m["peak_contact_force_N"], float(np.linalg.norm(rows[:, i["FE"]], axis=1).max())
         )
 
-    def add_score(self, reward: float) -> None:
+    def add_return(self, reward: float) -> None:
         self.metrics["score"] += reward
 
     def metrics_view(self, steps: int) -> dict:

@@ -70,7 +70,7 @@ def step_statistics(rows, fe, e12, e11, tau, passivity):
 
 
 M_ARC, M_LAPS, M_CONTOUR_MAX, M_CONTOUR_SQ, M_TRACKING_MAX, M_COORDINATION_MAX = range(6)
-M_PASSIVITY, M_PASSIVITY_MIN, M_TAU_MASTER, M_TAU_SLAVE, M_CONTACT, M_SCORE = 6, 7, 8, 10, 12, 13
+M_PASSIVITY, M_PASSIVITY_MIN, M_TAU_MASTER, M_TAU_SLAVE, M_CONTACT, M_RETURN = 6, 7, 8, 10, 12, 13
 METRIC_LAYOUT = (  # the running metrics (the first release's names): index, entries
     ("arc_length_m", M_ARC, 1),
     ("progress_laps", M_LAPS, 1),
@@ -83,7 +83,7 @@ METRIC_LAYOUT = (  # the running metrics (the first release's names): index, ent
     ("peak_tau_master_Nm", M_TAU_MASTER, 2),
     ("peak_tau_slave_Nm", M_TAU_SLAVE, 2),
     ("peak_contact_force_N", M_CONTACT, 1),
-    ("score", M_SCORE, 1),
+    ("return", M_RETURN, 1),  # the reward summed so far (the benchmark score is docs/scoring.md's)
 )
 METRICS_SIZE = 14
 
@@ -352,8 +352,8 @@ class EpisodeTask:
         """The running metrics (a snapshot: ``metric_vector`` is the live store)."""
         return metrics_dict(self.metric_vector)
 
-    def add_score(self, reward: float) -> None:
-        self.metric_vector[M_SCORE] += reward
+    def add_return(self, reward: float) -> None:
+        self.metric_vector[M_RETURN] += reward
 
     def potential(self, arc: float) -> float:
         return float(_potential(self.state, arc))

@@ -31,7 +31,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from teleop_gym.envs.task import (
-    M_SCORE,
+    M_RETURN,
     R_CONTACT,
     R_CONTOUR_ERROR,
     R_COORDINATION,
@@ -272,7 +272,7 @@ class TeleopVectorEnv(VectorEnv):
             or not (np.isfinite(observations).all() and np.isfinite(reward).all())
         ):  # a copy ends (or needs the safety net): each copy finishes its own step
             return self._finish_each(clipped, was_clipped, done)
-        task["metric_vector"][:, M_SCORE] += reward
+        task["metric_vector"][:, M_RETURN] += reward
         for i, env in enumerate(envs):
             env.clipped_actions += int(was_clipped[i])
             env.step_rows = env._log[: done[i]]

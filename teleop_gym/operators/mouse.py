@@ -1,9 +1,11 @@
 """A person at the mouse: the cursor pulls the master's handle through a spring.
 
-The cursor's position over the master panel of the pygame window (see
-:mod:`teleop_gym.render`) is the aim of an impedance
+While the person holds the handle (``teleop-gym play``: the left button pressed over
+the master panel of the pygame window, see :mod:`teleop_gym.render`), the cursor's
+position is the aim of an impedance
 ``F_H = stiffness (cursor - xm) - damping xm'``, limited to ``max_force``, which
-acts on the master inside every RK4 stage. ``teleop-gym play`` opens the window;
+acts on the master inside every RK4 stage; ``pointer`` returning None (let go)
+rests the hand. ``teleop-gym play`` opens the window;
 tests drive it headless with posted pygame events.
 """
 
@@ -35,11 +37,11 @@ class MouseOperator(Operator):
         self.cursor = None
 
     def hand_vector(self, view: OperatorView) -> np.ndarray:
-        cursor = self.pointer() if self.pointer is not None else None
-        if cursor is not None:
-            self.cursor = np.asarray(cursor, dtype=np.float64)
+        if self.pointer is not None:  # None: the person lets go of the handle
+            cursor = self.pointer()
+            self.cursor = None if cursor is None else np.asarray(cursor, dtype=np.float64)
         vector = np.zeros(HAND_SIZE)
-        if self.cursor is None:  # no cursor yet: the hand rests
+        if self.cursor is None:  # not held: the hand rests
             return vector
         vector[H_STIFFNESS], vector[H_DAMPING] = self.stiffness, self.damping
         vector[H_AIM : H_AIM + 2] = self.cursor
