@@ -11,7 +11,6 @@ import tempfile
 import time
 from pathlib import Path
 
-
 # folders this command made (the outermost of each): removed again if it fails and
 # leaves them empty, so that a typo leaves nothing behind
 _MADE: list[Path] = []
@@ -220,11 +219,10 @@ def _train(args) -> int:
 def _evaluate(args) -> int:
     import json
 
+    import teleop_gym
     from teleop_gym.config import load_yaml
     from teleop_gym.evaluation import evaluate_policy, format_summary
     from teleop_gym.training import load_card
-
-    import teleop_gym
 
     if args.model.endswith(".zip") and not Path(args.model).is_file():
         raise ValueError(f"model {args.model!r}: no such file")
@@ -388,7 +386,7 @@ def _one_line(error: BaseException) -> str:
     """An error as one line: our own errors (ValueError, ConfigError, OSError) as they
     are, anything else with its type and the hint to run with --debug."""
     text = " ".join(str(error).split()) or type(error).__name__
-    if isinstance(error, (ValueError, OSError)):
+    if isinstance(error, (ValueError, OSError)) or getattr(error, "user_facing", False):
         return text
     return f"{type(error).__name__}: {text} (teleop-gym --debug ... shows the traceback)"
 

@@ -29,7 +29,10 @@ GRAB_BUTTON = 1  # the left button holds the handle
 
 
 class NoDisplayError(RuntimeError):
-    """``teleop-gym play`` was started where no window can open."""
+    """``teleop-gym play`` was started where no window can open (its message says how
+    to get one)."""
+
+    user_facing = True  # the CLI prints the message alone
 
 
 def display_problem() -> str | None:
@@ -84,7 +87,9 @@ def _assistant(env, assist: str):
         return lambda obs: model.predict(obs, deterministic=True)[0]
     if not 0.0 <= gamma <= 1.0:
         raise ValueError(f"--assist {assist!r}: expected a gamma in [0, 1] or a policy path")
-    action = np.array([2.0 * gamma - 1.0, 0.0, 0.0], np.float32)
+    # AssistedContour-v2's levers: the field's pull (a0 + 1) / 2 and its drive a1, both
+    # at gamma; no correction force
+    action = np.array([2.0 * gamma - 1.0, gamma, 0.0, 0.0], np.float32)
     return lambda obs: action
 
 
@@ -133,6 +138,7 @@ def play(
             "world": {"type": world},
             "contour": {"shape": shape},
             "operator": {"type": "mouse"},
+            "human_presets": [],  # the person is the operator
             "episode_length": float(seconds),
             "randomize": {"enabled": False},
         },

@@ -5,7 +5,7 @@ arm in blue, the target point in green, F_H as a red arrow) and the **slave**
 (remote side: the world's shapes, walls and obstacles grey, movable objects amber,
 the proxy dark; the slave arm in orange, F_E as a purple arrow, and a faint ghost
 of the master for the coordination error). Both show the task contour. A line on
-top gives time, controller, progress and score.
+top gives time, controller, progress and the return so far.
 """
 
 from __future__ import annotations
@@ -131,10 +131,11 @@ class Renderer:
             pg.draw.circle(s, (50, 50, 50), self.to_px(item[1], 1), max(3, int(item[2] * scale)), 2)
         self._arrow(sim.slave_position(), FORCE_LENGTH * info["F_E"], ENVIRONMENT, 1)
         m = info["metrics"]
+        summed = m.get("return", m.get("score", 0.0))  # the legacy ids call it "score"
         text = (
             f"t = {sim.t:5.2f} s   {env.config['controller'].upper()}   "
             f"laps {m['progress_laps']:+.3f}   contour error "
-            f"{1000 * m['contour_error_max_m']:.1f} mm max   return {m.get('return', m.get('score', 0.0)):8.1f}"
+            f"{1000 * m['contour_error_max_m']:.1f} mm max   return {summed:8.1f}"
         )
         s.blit(self.font.render(text, True, (20, 20, 20)), (10, 9))
         x = 10

@@ -326,7 +326,8 @@ def reproduce(name: str, out: str | os.PathLike, log=None) -> dict:
         for k, n in enumerate(names):
             summary[n] = reproduce(n, out)
             if log is not None:
-                log(f"reproduce: {k + 1}/{len(names)} {n} done, {time.perf_counter() - started:.0f} s")
+                wall = time.perf_counter() - started
+                log(f"reproduce: {k + 1}/{len(names)} {n} done, {wall:.0f} s")
         summary["wall_time_all_s"] = time.perf_counter() - started
         return summary
     stem, spec = load_reproduction(name)

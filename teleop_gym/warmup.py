@@ -22,7 +22,7 @@ import os
 import sys
 import time
 
-CONTROLLERS = ("mif", "umif", "spsd")
+HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
 # every part, the longest first (seconds to compile, measured cold on 2 cores)
 PARTS = (
     "mif_scene",  # ~70 s: MIF's tick is inlined into each of its loops
@@ -118,11 +118,22 @@ def compile_all(jobs: int | None = None, parts=PARTS, log=None) -> float:
         )
     context = multiprocessing.get_context("spawn")  # no numba state inherited
     with context.Pool(min(jobs, len(parts)), initializer=_hide_scipy) as pool:
-        for k, (part, seconds) in enumerate(pool.imap_unordered(_timed, parts, chunksize=1)):
+        results = pool.imap_unordered(_timed, parts, chunksize=1)
+        done, last = 0, time.perf_counter()
+        while done < len(parts):
+            try:
+                part, seconds = results.next(timeout=1.0)
+            except multiprocessing.TimeoutError:
+                if log is not None and time.perf_counter() - last >= HEARTBEAT:
+                    last = time.perf_counter()
+                    log(f"still compiling ({done}/{len(parts)} parts, {last - started:.0f} s)")
+                continue
+            done += 1
+            last = time.perf_counter()
             if log is not None:
                 log(
-                    f"compiled {part} in {seconds:.0f} s ({k + 1}/{len(parts)}, "
-                    f"{time.perf_counter() - started:.0f} s so far)"
+                    f"compiled {part} in {seconds:.0f} s ({done}/{len(parts)}, "
+                    f"{last - started:.0f} s so far)"
                 )
     if tuple(sorted(parts)) == tuple(sorted(PARTS)):
         from teleop_gym._jit import mark_compiled_all

@@ -15,7 +15,9 @@ def pytest_configure(config):
     if hasattr(config, "workerinput") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
         return
     wanted = os.environ.get("TELEOP_GYM_WARMUP")
-    workers = config.getoption("numprocesses", None) if config.pluginmanager.has_plugin("xdist") else None
+    workers = (
+        config.getoption("numprocesses", None) if config.pluginmanager.has_plugin("xdist") else None
+    )
     if wanted == "0" or (wanted != "1" and not workers):
         return
     from teleop_gym._jit import compiled_all

@@ -19,6 +19,9 @@ from teleop_gym.arms import (
     zas_arm,
 )
 
+# the kernels' own tests: the README's second pass runs them as plain Python
+pytestmark = pytest.mark.kernels
+
 ARMS = [paper_arm(), zas_arm()]
 
 

@@ -5,6 +5,9 @@ import pytest
 
 from teleop_gym.contours import MAX_EXPONENT, contour_features, make_contour
 
+# the kernels' own tests: the README's second pass runs them as plain Python
+pytestmark = pytest.mark.kernels
+
 SHAPES = [
     ("circle", {}),
     ("ellipse", {"a": 1.2, "b": 0.7}),

@@ -13,6 +13,9 @@ from teleop_gym.controllers.saturation import FAMILY_SPSD, FAMILY_TANH, saturati
 from teleop_gym.controllers.spsd import spsd_teleop_control, spsd_torque
 from teleop_gym.controllers.umif import umif_control
 
+# the kernels' own tests: the README's second pass runs them as plain Python
+pytestmark = pytest.mark.kernels
+
 
 def _parameters(kernel):
     return set(inspect.signature(getattr(kernel, "py_func", kernel)).parameters)

@@ -6,6 +6,9 @@ import pytest
 from teleop_gym.contours import contour_features, make_contour
 from teleop_gym.velocity_field import VelocityField
 
+# the kernels' own tests: the README's second pass runs them as plain Python
+pytestmark = pytest.mark.kernels
+
 CONTOURS = {
     "circle": make_contour("circle", radius=1.0),
     "ellipse": make_contour("ellipse", center=(0.1, -0.2), a=1.2, b=0.8),

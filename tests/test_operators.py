@@ -300,7 +300,7 @@ def test_play_headless_on_purpose_runs_and_names_return_and_score(tmp_path):
 def test_play_in_a_real_window_under_xvfb(tmp_path):
     """A real pygame window on a virtual screen; xdotool presses over the master panel,
     drags round the circle and lets go, as a person would."""
-    display = ":%d" % (90 + os.getpid() % 50)
+    display = f":{90 + os.getpid() % 50}"
     server = subprocess.Popen(["Xvfb", display, "-screen", "0", "1024x768x24"])
     try:
         env = {**os.environ, "DISPLAY": display}
@@ -310,12 +310,16 @@ def test_play_in_a_real_window_under_xvfb(tmp_path):
         game = subprocess.Popen(
             [*command, "--out", str(out)], env=env, stdout=subprocess.PIPE, text=True
         )
+
+        def run(*args):
+            return subprocess.run(args, env=env, capture_output=True, text=True).stdout.split()
+
         window = ""
-        for _ in range(200):  # the window appears once the env is made
-            found = subprocess.run(
-                ["xdotool", "search", "--name", "teleop"], env=env, capture_output=True, text=True
-            )
-            window = found.stdout.split()[0] if found.stdout.split() else ""
+        for _ in range(300):  # the window appears once the env is made
+            # (with no window manager, xdotool's --name search misses SDL's title)
+            for candidate in run("xdotool", "search", "--onlyvisible", "--class", ""):
+                if " ".join(run("xdotool", "getwindowname", candidate)) == "teleop_gym":
+                    window = candidate
             if window:
                 break
             time.sleep(0.1)

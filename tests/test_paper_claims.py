@@ -105,3 +105,21 @@ def test_halving_the_tick_moves_the_mif_run_as_spec_7_reports():
     assert np.allclose(b.t[::2], a.t)
     moved = np.linalg.norm(a.pair("xm")[-1] - same_times[-1])
     assert 0.7e-3 < moved < 3e-3
+
+
+def test_without_matplotlib_a_reproduction_writes_its_metrics_and_says_so(
+    tmp_path, monkeypatch, capsys
+):
+    """A wheel without the plot extra: metrics and CSV written, no figure, one hint."""
+    import teleop_gym.reproduce as reproduction
+    from teleop_gym.cli import main
+
+    monkeypatch.setattr(reproduction, "figures_possible", lambda: False)
+    assert main(["reproduce", "umif-noassist", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "figures skipped" in err and "pip install 'teleop_gym[plot]'" in err
+    folder = tmp_path / "umif-noassist"
+    metrics = json.loads((folder / "metrics.json").read_text())
+    assert metrics["figures"] == [] and "teleop_gym[plot]" in metrics["figures_skipped"]
+    assert (folder / "trajectory.csv").stat().st_size > 0
+    assert not list(folder.glob("*.png"))

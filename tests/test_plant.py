@@ -1,6 +1,7 @@
 """docs/model.md 2: the coupled plant and the S transform."""
 
 import numpy as np
+import pytest
 
 from teleop_gym.arms import forward_kinematics, jacobian, jacobian_dot, paper_arm, zas_arm
 from teleop_gym.operators import PaperOperator
@@ -13,6 +14,9 @@ from teleop_gym.plant import (
     split_coordinated_forces,
 )
 from teleop_gym.tracking import _arm_derivative
+
+# the kernels' own tests: the README's second pass runs them as plain Python
+pytestmark = pytest.mark.kernels
 
 PAPER_HAND = PaperOperator().hand_vector()  # (-sin t, -cos t) of (185), HAND_SIZE long
 FREE = np.zeros(4)

@@ -24,6 +24,7 @@ def test_reset_restores_the_initial_run():
     assert np.array_equal(first, sim.run(0.5).log)
 
 
+@pytest.mark.kernels
 def test_a_run_into_the_workspace_boundary_stops_with_its_reason_and_no_nan():
     # a constant outward push drives the assist-off target out of reach
     sim = build(
@@ -42,6 +43,7 @@ def test_a_run_into_the_workspace_boundary_stops_with_its_reason_and_no_nan():
     assert sim.advance(10) == 0  # a stopped run stays stopped
 
 
+@pytest.mark.kernels
 def test_a_non_finite_input_stops_the_run_without_nan_output():
     sim = build(warn=False)
     sim.advance(100)
@@ -53,6 +55,7 @@ def test_a_non_finite_input_stops_the_run_without_nan_output():
     assert np.all(np.isfinite(sim.y))
 
 
+@pytest.mark.kernels
 def test_a_runaway_state_stops_the_run():
     sim = build({"max_joint_speed": 0.5}, warn=False)
     result = sim.run(5.0)
@@ -60,6 +63,7 @@ def test_a_runaway_state_stops_the_run():
     assert np.all(np.isfinite(result.log))
 
 
+@pytest.mark.kernels
 def test_spsd_target_outside_the_workspace_is_reported():
     sim = build(
         {
@@ -175,9 +179,15 @@ def test_the_scan_finds_a_matrix_product_in_a_kernel(tmp_path):
 
 def test_the_compile_pool_hides_scipy():
     out = subprocess.run(
-        [sys.executable, "-c", "from teleop_gym.warmup import _hide_scipy\n_hide_scipy()\n"
-         "try:\n    import scipy\nexcept ImportError:\n    print('hidden')\n"],
-        capture_output=True, text=True, check=True,
+        [
+            sys.executable,
+            "-c",
+            "from teleop_gym.warmup import _hide_scipy\n_hide_scipy()\n"
+            "try:\n    import scipy\nexcept ImportError:\n    print('hidden')\n",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert out.stdout.split() == ["hidden"]
 

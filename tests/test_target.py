@@ -8,6 +8,7 @@ from teleop_gym.target import advance_target
 from teleop_gym.velocity_field import VelocityField
 
 
+@pytest.mark.kernels
 def test_free_target_follows_the_papers_circle():
     """Fig. 1: gamma = 0, F = F_H = (-sin t, -cos t), M_T = 1 gives xi_d = (sin t, cos t)."""
     field = VelocityField().vector
@@ -21,6 +22,7 @@ def test_free_target_follows_the_papers_circle():
     assert np.allclose(state[0:2], [np.sin(t), np.cos(t)], atol=2e-3)
 
 
+@pytest.mark.kernels
 def test_stiff_field_is_integrated_stably_and_converges():
     field = VelocityField().vector
     results = []
@@ -70,6 +72,7 @@ def _rk4_sub_steps(state, n, accel, mass, damping, stiffness, dt, max_substep):
     return s
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("n", [2, 4])
 def test_the_linear_targets_tick_map_is_its_rk4_sub_steps(n):
     """Without the field the tick is one linear map (teleop_gym.target): the same RK4,
@@ -87,6 +90,7 @@ def test_the_linear_targets_tick_map_is_its_rk4_sub_steps(n):
         assert np.abs(mapped - expected).max() <= 1e-14 * max(1.0, np.abs(expected).max())
 
 
+@pytest.mark.kernels
 def test_the_kept_tick_map_is_made_again_when_the_target_changes():
     """A controller keeps the map in its parameters across ticks; a changed damping (or
     mass, stiffness, tick, sub-step) makes it again, so no tick uses a stale map."""

@@ -70,6 +70,7 @@ def test_quitting_scores_below_following(env_id):
     assert weights["alive"] == pytest.approx(costs)  # no step but backwards is negative
 
 
+@pytest.mark.kernels
 def test_a_ratchet_earns_less_progress_than_honest_following():
     env = gym.make("TeleopGym/ContourFollowing-v2").unwrapped
     env.reset(seed=0)
@@ -108,6 +109,7 @@ def test_a_ratchet_earns_less_progress_than_honest_following():
 LEVER_TORQUE_BOUND = 15.0  # [N m], docs/envs/rewards.md
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("controller", ["mif", "spsd"])
 def test_switching_the_assist_on_causes_no_torque_spike(controller):
     env = gym.make(
@@ -126,6 +128,7 @@ def test_switching_the_assist_on_causes_no_torque_spike(controller):
         assert peak < LEVER_TORQUE_BOUND, peak
 
 
+@pytest.mark.kernels
 def test_the_levers_move_at_their_rate():
     env = gym.make("TeleopGym/AssistedContour-v2").unwrapped
     env.reset(seed=0)
@@ -139,6 +142,7 @@ def test_the_levers_move_at_their_rate():
     np.testing.assert_allclose(info["levers"]["target_force"], [5.0, 5.0])
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("env_id", teleop_gym.ENV_IDS)
 def test_observations_are_bounded_and_an_episode_holds_a_lap(env_id):
     env = gym.make(env_id)
@@ -155,6 +159,7 @@ def test_observations_are_bounded_and_an_episode_holds_a_lap(env_id):
             break
 
 
+@pytest.mark.kernels
 def test_the_assist_does_not_see_the_humans_intent():
     """Episodes that differ only in the human's hidden direction start with the same
     observation; the direction shows only in what follows (the hand force, the motion)."""
@@ -173,6 +178,7 @@ def test_the_assist_does_not_see_the_humans_intent():
     assert not np.allclose(a_later, b_later, atol=0.05)
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("controller", ["mif", "umif"])
 def test_the_compiled_task_step_follows_the_documented_formulas(controller):
     """EpisodeTask.step (one compiled call) against docs/envs/rewards.md's terms and the

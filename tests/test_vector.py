@@ -166,6 +166,7 @@ def _same(a, b, where="info"):
             assert np.array_equal(x, y), f"{where}[{key}]"
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 @pytest.mark.parametrize("controller", ["mif", "umif"])
 def test_the_batched_operator_step_equals_the_copy_by_copy_step(mode, controller):

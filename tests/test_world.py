@@ -37,6 +37,7 @@ def test_scenes_are_listed():
         make_world("moon")
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_pressing_into_the_wall_settles_to_the_hand_force(controller):
     env, forces, infos = press(controller, 5.0, 6.0)
@@ -61,6 +62,7 @@ def test_a_slave_held_in_contact_does_not_oscillate_more_and_more(controller):
     assert energy < 0.5 * 5.0**2 / env.world.stiffness * 1.1  # the spring's static energy
 
 
+@pytest.mark.kernels
 def test_sliding_along_the_groove_gives_a_normal_and_a_bounded_tangential_force():
     env = gym.make("TeleopGym/ContourFollowing-v0", config={"world": {"type": "groove"}}).unwrapped
     obs, _ = env.reset(seed=0)
@@ -79,6 +81,7 @@ def test_sliding_along_the_groove_gives_a_normal_and_a_bounded_tangential_force(
     assert info["metrics"]["progress_laps"] > 0.05  # and it slides
 
 
+@pytest.mark.kernels
 @pytest.mark.parametrize("world", ["wall", "obstacles"])
 def test_the_proxy_never_tunnels_at_the_largest_hand_force(world):
     env = gym.make(
@@ -147,6 +150,7 @@ def test_breaking_the_proxy_condition_really_destabilises_the_proxy():
     assert energies[0.002] > 1.0
 
 
+@pytest.mark.kernels
 def test_umif_never_sees_the_measured_force_and_mif_does():
     """UMIF's observation carries the observer's estimate, MIF's the measurement."""
     for controller in ("mif", "umif"):
@@ -162,6 +166,7 @@ def test_umif_never_sees_the_measured_force_and_mif_does():
             assert np.linalg.norm(seen - measured) < 0.9
 
 
+@pytest.mark.kernels
 def test_world_force_is_the_law_the_plant_integrates():
     from teleop_gym.sim import COLUMN
 

@@ -42,7 +42,8 @@ class LegacyEpisodeTask:
 
     def reset(self, *_intent) -> None:
         self.position = self.sim.slave_position()
-        self.metrics = new_metrics()
+        # the first release called the summed reward "score" (the current ids: "return")
+        self.metrics = {("score" if k == "return" else k): v for k, v in new_metrics().items()}
 
     def features(self, row) -> tuple[float, np.ndarray, float]:
         """(signed distance [m], unit tangent, phase [rad]) of the slave at a log row."""

@@ -1,0 +1,174 @@
+"""The ``teleop-gym`` command as a newcomer meets it: one-line errors that name the
+bad value and what is allowed, no empty folders left by a failed command, a version,
+progress lines that stay short (README, docs/training.md)."""
+
+import io
+import json
+import subprocess
+import sys
+
+import pytest
+
+from teleop_gym import __version__
+from teleop_gym.cli import main
+from teleop_gym.progress import Progress
+
+
+def _error(capsys, *args) -> str:
+    """Run the CLI in this process; it must fail with one line on stderr."""
+    code = main(list(args))
+    captured = capsys.readouterr()
+    assert code == 2, (code, captured.err)
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("teleop-gym: error: "), captured.err
+    assert "Traceback" not in captured.err
+    return lines[0]
+
+
+def test_version():
+    out = subprocess.run(
+        [sys.executable, "-m", "teleop_gym.cli", "--version"], capture_output=True, text=True
+    )
+    assert out.returncode == 0 and out.stdout.strip() == f"teleop-gym {__version__}"
+
+
+def test_an_unknown_env_id_lists_the_known_ones(capsys):
+    line = _error(capsys, "evaluate", "zero", "--env", "TeleopGym/Nope-v0", "--episodes", "1")
+    assert "'TeleopGym/Nope-v0'" in line and "TeleopGym/ContourFollowing-v2" in line
+
+
+def test_a_missing_model_says_no_such_file(capsys, tmp_path):
+    line = _error(capsys, "evaluate", str(tmp_path / "nosuch" / "model.zip"))
+    assert "no such file" in line
+
+
+def test_a_truncated_model_zip_is_named(capsys, tmp_path):
+    model = tmp_path / "model.zip"
+    model.write_bytes(b"PK\x03\x04 not a whole zip")
+    (tmp_path / "card.json").write_text(json.dumps({"env_id": "TeleopGym/ContourFollowing-v2"}))
+    line = _error(capsys, "evaluate", str(model), "--episodes", "1")
+    assert str(model) in line and "not a readable stable-baselines3 PPO zip" in line
+
+
+def test_a_misspelled_hyperparameter_names_the_closest(capsys, tmp_path):
+    config = tmp_path / "train.yaml"
+    config.write_text("algorithm: PPO\nhyperparameters: {n_epoch: 3}\n")
+    out = tmp_path / "runs"
+    line = _error(capsys, "train", str(config), "--out", str(out))
+    assert "hyperparameters.n_epoch" in line and "did you mean n_epochs" in line
+    assert not out.exists()  # nothing written before the check
+
+
+def test_a_misspelled_key_in_an_env_file_names_the_file(capsys, tmp_path):
+    config = tmp_path / "env.yaml"
+    config.write_text("controler: mif\n")
+    line = _error(
+        capsys,
+        "evaluate",
+        "zero",
+        "--env",
+        "TeleopGym/ContourFollowing-v2",
+        "--config",
+        str(config),
+    )
+    assert str(config) in line and "controler" in line
+
+
+def test_make_from_yaml_names_the_file(tmp_path):
+    from teleop_gym.config import ConfigError
+    from teleop_gym.envs import make_from_yaml
+
+    path = tmp_path / "env.yaml"
+    path.write_text("id: TeleopGym/ContourFollowing-v2\nconfig: {contuor: {}}\n")
+    with pytest.raises(ConfigError, match=f"{path}.*contuor"):
+        make_from_yaml(path)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [("reproduce", "nosuch"), ("bench", "nosuch")],
+    ids=["reproduce", "bench"],
+)
+def test_a_bad_name_leaves_no_empty_output_folder(capsys, tmp_path, args):
+    out = tmp_path / "deep" / "out"
+    line = _error(capsys, *args, "--out", str(out))
+    assert "nosuch" in line
+    assert not (tmp_path / "deep").exists()
+
+
+def test_an_existing_output_folder_is_kept_on_failure(capsys, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    _error(capsys, "bench", "nosuch", "--out", str(out))
+    assert out.is_dir()
+
+
+def test_debug_shows_the_traceback(tmp_path):
+    with pytest.raises(ValueError, match="nosuch"):
+        main(["--debug", "reproduce", "nosuch", "--out", str(tmp_path / "o")])
+
+
+def test_an_unexpected_error_is_one_line_with_its_type(capsys, monkeypatch):
+    import teleop_gym.cli as cli
+
+    def broken(args):
+        raise KeyError("group")
+
+    monkeypatch.setattr(cli, "_conditions", broken)  # main() binds the name when called
+    line = _error(capsys, "conditions")
+    assert "KeyError: 'group'" in line and "--debug" in line
+
+
+# -- the progress line ------------------------------------------------------------------
+class _Clock:
+    def __init__(self):
+        self.now = 0.0
+
+    def __call__(self):
+        return self.now
+
+
+def test_the_progress_line_is_capped_and_sparse_into_a_file(monkeypatch):
+    clock = _Clock()
+    monkeypatch.setattr("teleop_gym.progress.time.perf_counter", clock)
+    stream = io.StringIO()
+    line = Progress("seed 0", 1, " steps", stream=stream, end=4096)
+    for n in range(1, 4097):  # a PPO rollout of 4,096 steps for --timesteps 1
+        clock.now = n * 0.01
+        line.update(n)
+    line.close()
+    text = stream.getvalue()
+    lines = text.splitlines()
+    assert len(lines) <= 2 + 41 / Progress.log_every  # a line per 10 s of 41 s, and the end
+    assert all(len(x) < 120 for x in lines)
+    assert all("1/1 steps" in x for x in lines)  # capped at the target
+    assert "\r" not in text
+
+
+def test_the_progress_line_redraws_in_place_on_a_terminal(monkeypatch):
+    clock = _Clock()
+    monkeypatch.setattr("teleop_gym.progress.time.perf_counter", clock)
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    stream = Terminal()
+    line = Progress("evaluate", 100, " episodes", stream=stream)
+    for n in range(1, 101):
+        clock.now = n * 0.1
+        line.update(n)
+    line.close()
+    text = stream.getvalue()
+    draws = text.count("\r")
+    assert 10 <= draws <= 10 / Progress.every + 2  # at most four redraws a second
+    assert text.endswith("\n") and "100/100 episodes" in text.splitlines()[-1]
+    first = text.split("\r")[1]
+    assert "left" in first  # the time left at the measured rate
+
+
+def test_the_time_left_counts_to_the_real_end():
+    line = Progress("seed 0", 1000, " steps", end=4096, start=0)
+    line.started = 0.0
+    text = line.line(2048, now=10.0)  # half of the rollout in 10 s: 10 s to go
+    assert "1,000/1,000 steps" in text and "about 10 s left" in text
