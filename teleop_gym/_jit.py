@@ -100,8 +100,9 @@ class _CompileNotice:
     fires none), nested once per kernel that a kernel calls: the depth counts them.
     """
 
-    def __init__(self, stream=None):
+    def __init__(self, stream=None, watch: bool = True):
         self.stream = stream
+        self.watch = watch  # False: no thread (tests call tick themselves)
         self.depth = 0
         self.kernels = 0  # outermost compiles finished in this process
         self.started = None  # time of the first compile
@@ -124,7 +125,8 @@ class _CompileNotice:
                 f"for all six environment ids on 2 cores, `teleop-gym compile` does it on "
                 f"every core); cache: {where}"
             )
-            threading.Thread(target=self._watch, name="compile-notice", daemon=True).start()
+            if self.watch:
+                threading.Thread(target=self._watch, name="compile-notice", daemon=True).start()
         self.depth += 1
 
     def on_end(self) -> None:

@@ -172,3 +172,49 @@ def test_the_time_left_counts_to_the_real_end():
     line.started = 0.0
     text = line.line(2048, now=10.0)  # half of the rollout in 10 s: 10 s to go
     assert "1,000/1,000 steps" in text and "about 10 s left" in text
+
+
+# -- the first compile says so ------------------------------------------------------------
+def test_the_compile_notice_speaks_once_then_every_few_seconds(monkeypatch):
+    from teleop_gym import _jit
+
+    stream = io.StringIO()
+    notice = _jit._CompileNotice(stream, watch=False)
+    clock = _Clock()
+    monkeypatch.setattr("teleop_gym._jit.time.perf_counter", clock)
+    notice.on_start("mif_loop")  # the outermost kernel
+    notice.on_start("mif_tick")  # a kernel it calls
+    first = stream.getvalue()
+    assert first.count("\n") == 1 and "compiling the numba kernels" in first
+    assert "cache:" in first
+    clock.now = 3.0
+    notice.tick(clock.now)
+    assert stream.getvalue() == first  # nothing new within 5 s
+    clock.now = 5.5
+    notice.tick(clock.now)
+    assert "still compiling: 0 kernel(s) done in 6 s, now mif_loop" in stream.getvalue()
+    notice.on_end()
+    notice.on_end()
+    clock.now = 20.0
+    notice.tick(clock.now)  # no compile going on: quiet
+    assert stream.getvalue().count("\n") == 2 and notice.kernels == 1
+
+
+def test_a_warm_process_prints_no_compile_notice():
+    """Loading cached kernels is quiet: the second of two identical processes."""
+    code = "from teleop_gym.build import build\nbuild({}, warn=False).run(0.01)\n"
+    env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_DISABLE_JIT"}
+    for _ in range(2):  # the first compiles if this cache is cold (and says so)
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-2000:]
+    assert "compiling the numba kernels" not in out.stderr
+
+
+def test_compile_names_what_it_allows():
+    from teleop_gym.warmup import PARTS, compile_all
+
+    with pytest.raises(ValueError, match=r"jobs = 0: expected a whole number >= 1"):
+        compile_all(0)
+    with pytest.raises(ValueError, match=r"compile part\(s\) \['nope'\]; allowed"):
+        compile_all(1, parts=("nope",))
+    assert {"mif", "umif", "spsd", "papers"} <= set(PARTS)
