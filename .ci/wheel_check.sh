@@ -6,7 +6,7 @@ set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-pip wheel --no-deps --no-build-isolation -w "$work/dist" "$repo" >/dev/null
+pip wheel --no-deps -q -w "$work/dist" "$repo"  # an isolated build: setuptools from the registry
 python -m venv "$work/venv"
 # without the plot extra first: a reproduction must still write its metrics
 "$work/venv/bin/pip" install -q "$work"/dist/teleop_gym-*.whl
