@@ -22,7 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 import teleop_gym  # noqa: F401
-from teleop_gym.resources import config_names
+from teleop_gym.core.resources import config_names
 
 T_975 = {5: 2.776, 10: 2.262, 20: 2.093, 30: 2.045, 50: 2.010}  # t quantiles, n - 1 dof
 

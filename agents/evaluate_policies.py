@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from teleop_gym.evaluation import best_constant, evaluate_policy, mean_ci
-from teleop_gym.training import write_json_atomically
+from teleop_gym.learning.evaluation import best_constant, evaluate_policy, mean_ci
+from teleop_gym.learning.training import write_json_atomically
 
 TASKS = {
     "operator": {

@@ -18,7 +18,7 @@ import json
 import shutil
 from pathlib import Path
 
-from teleop_gym.training import write_atomically, write_json_atomically
+from teleop_gym.learning.training import write_atomically, write_json_atomically
 
 ROOT = Path(__file__).resolve().parent
 
@@ -107,7 +107,7 @@ def main() -> None:
 | wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, {args.load}) |
 | best constant action of the sweep | `{report["best_constant"]["action"]}` |
 
-Load: `teleop_gym.training.load_model("agents/policies/{args.name}/model.zip")`;
+Load: `teleop_gym.learning.training.load_model("agents/policies/{args.name}/model.zip")`;
 evaluate: `teleop-gym evaluate agents/policies/{args.name}/model.zip --episodes 50`;
 the tables below: `python agents/evaluate_policies.py ... --model agents/policies/{args.name}/model.zip`.
 

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import functools
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 _CONTOUR = "teleop_gym.envs:ContourFollowingEnv"
 _ASSIST = "teleop_gym.envs:AssistedContourEnv"
 _INTENT = "teleop_gym.envs:AssistedIntentEnv"
-_CONTOUR_V1 = "teleop_gym.envs.legacy:LegacyContourFollowingEnv"
-_ASSIST_V1 = "teleop_gym.envs.legacy:LegacyAssistedContourEnv"
+_CONTOUR_V1 = "teleop_gym.envs.legacy.v1:LegacyContourFollowingEnv"
+_ASSIST_V1 = "teleop_gym.envs.legacy.v1:LegacyAssistedContourEnv"
 
 _FIXED_START = {"randomize": {"enabled": False}}
 _PAPER = {
@@ -110,3 +110,80 @@ def register_envs() -> None:
 
 
 register_envs()
+
+
+# -- the modules of the flat layout before 0.2, for one release --------------------------
+# (docs/architecture.md: the package in rooms); importing an old path warns once and
+# hands over the module at its new path (the same object).
+MOVED_MODULES = {
+    "teleop_gym._jit": "teleop_gym.core.jit",
+    "teleop_gym.config": "teleop_gym.core.config",
+    "teleop_gym.resources": "teleop_gym.core.resources",
+    "teleop_gym.progress": "teleop_gym.core.progress",
+    "teleop_gym.arms": "teleop_gym.model.arms",
+    "teleop_gym.linalg": "teleop_gym.model.linalg",
+    "teleop_gym.plant": "teleop_gym.model.plant",
+    "teleop_gym.contours": "teleop_gym.model.contours",
+    "teleop_gym.velocity_field": "teleop_gym.model.velocity_field",
+    "teleop_gym.target": "teleop_gym.model.target",
+    "teleop_gym.loop": "teleop_gym.model.loop",
+    "teleop_gym.analysis": "teleop_gym.model.analysis",
+    "teleop_gym.task": "teleop_gym.model.contour_task",
+    "teleop_gym.sim": "teleop_gym.simulation.sim",
+    "teleop_gym.build": "teleop_gym.simulation.build",
+    "teleop_gym.render": "teleop_gym.envs.render",
+    "teleop_gym.training": "teleop_gym.learning.training",
+    "teleop_gym.evaluation": "teleop_gym.learning.evaluation",
+    "teleop_gym.sb3vec": "teleop_gym.learning.sb3vec",
+    "teleop_gym.reproduce": "teleop_gym.papers.reproduce",
+    "teleop_gym.tracking": "teleop_gym.papers.tracking",
+    "teleop_gym.plots": "teleop_gym.papers.figures",
+    "teleop_gym.suites": "teleop_gym.benchmark.suites",
+    "teleop_gym.bench": "teleop_gym.benchmark.runner",
+    "teleop_gym.benchreport": "teleop_gym.benchmark.report",
+    "teleop_gym.perf": "teleop_gym.benchmark.perf",
+    "teleop_gym.timings": "teleop_gym.benchmark.perf",
+    "teleop_gym.cli": "teleop_gym.app.cli",
+    "teleop_gym.play": "teleop_gym.app.play",
+    "teleop_gym.warmup": "teleop_gym.app.warmup",
+}
+
+
+class _MovedModules:
+    """A meta-path finder and loader for :data:`MOVED_MODULES`."""
+
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        if name not in MOVED_MODULES:
+            return None
+        import importlib.util
+
+        return importlib.util.spec_from_loader(name, _MovedModules)
+
+    @staticmethod
+    def create_module(spec):
+        import importlib
+        import warnings
+
+        new = MOVED_MODULES[spec.name]
+        warnings.warn(
+            f"{spec.name} moved to {new} in teleop_gym 0.2; the old path goes in the "
+            "next release",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return importlib.import_module(new)
+
+    @staticmethod
+    def exec_module(module):
+        pass  # the module at the new path is already executed
+
+
+def _install_moved_modules() -> None:
+    import sys
+
+    if not any(finder is _MovedModules for finder in sys.meta_path):
+        sys.meta_path.append(_MovedModules)
+
+
+_install_moved_modules()

@@ -20,8 +20,8 @@ def pytest_configure(config):
     )
     if wanted == "0" or (wanted != "1" and not workers):
         return
-    from teleop_gym._jit import compiled_all
-    from teleop_gym.warmup import compile_all
+    from teleop_gym.app.warmup import compile_all
+    from teleop_gym.core.jit import compiled_all
 
     if compiled_all():
         return

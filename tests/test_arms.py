@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from teleop_gym.arms import (
+from teleop_gym.model.arms import (
     bias_torque,
     coriolis,
     forward_kinematics,

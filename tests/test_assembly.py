@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import teleop_gym
-from teleop_gym._jit import kernel
-from teleop_gym.build import build, resolve_config
 from teleop_gym.controllers import CONTROLLERS, Controller, register
-from teleop_gym.loop import O_E11, O_E12, O_EXTRA, O_T1, O_T2, O_XI_D, make_loop, measured
+from teleop_gym.core.jit import kernel
+from teleop_gym.model.loop import O_E11, O_E12, O_EXTRA, O_T1, O_T2, O_XI_D, make_loop, measured
+from teleop_gym.simulation.build import build, resolve_config
 
 
 @kernel(cache=False)
@@ -185,7 +185,7 @@ def test_no_import_circles():
 
 
 def test_configs_ship_with_the_package():
-    from teleop_gym.resources import config_dir, config_names
+    from teleop_gym.core.resources import config_dir, config_names
 
     assert {"mif", "umif", "spsd"} <= set(config_names("paper"))
     assert {"groove", "wall", "obstacles", "puck"} <= set(config_names("worlds"))

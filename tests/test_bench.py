@@ -11,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from teleop_gym.bench import append_row, policy_path, read_rows, run_suite
-from teleop_gym.benchreport import summary, summary_markdown
-from teleop_gym.config import ConfigError
-from teleop_gym.evaluation import mean_ci
+from teleop_gym.benchmark.report import summary, summary_markdown
+from teleop_gym.benchmark.runner import append_row, policy_path, read_rows, run_suite
+from teleop_gym.benchmark.suites import episodes, load_suite, suite_names
+from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.evaluation import mean_ci
 from teleop_gym.scoring import SCORE_VERSION
-from teleop_gym.suites import episodes, load_suite, suite_names
 
 SMALL = """
 version: 1
@@ -175,7 +175,7 @@ def test_a_killed_bench_resumes_to_the_same_file(tmp_path):
     """SIGKILL a real ``teleop-gym bench smoke`` run after its first rows, resume it."""
     run_suite("smoke", tmp_path / "whole", progress=False, plots=False)
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "teleop_gym.cli", "bench", "smoke", "--out", str(out)]
+    command = [sys.executable, "-m", "teleop_gym.app.cli", "bench", "smoke", "--out", str(out)]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     results = out / "results.jsonl"
     deadline = time.time() + 300

@@ -10,8 +10,8 @@ import sys
 import pytest
 
 from teleop_gym import __version__
-from teleop_gym.cli import main
-from teleop_gym.progress import Progress
+from teleop_gym.app.cli import main
+from teleop_gym.core.progress import Progress
 
 
 def _error(capsys, *args) -> str:
@@ -27,7 +27,7 @@ def _error(capsys, *args) -> str:
 
 def test_version():
     out = subprocess.run(
-        [sys.executable, "-m", "teleop_gym.cli", "--version"], capture_output=True, text=True
+        [sys.executable, "-m", "teleop_gym.app.cli", "--version"], capture_output=True, text=True
     )
     assert out.returncode == 0 and out.stdout.strip() == f"teleop-gym {__version__}"
 
@@ -75,7 +75,7 @@ def test_a_misspelled_key_in_an_env_file_names_the_file(capsys, tmp_path):
 
 
 def test_make_from_yaml_names_the_file(tmp_path):
-    from teleop_gym.config import ConfigError
+    from teleop_gym.core.config import ConfigError
     from teleop_gym.envs import make_from_yaml
 
     path = tmp_path / "env.yaml"
@@ -109,7 +109,7 @@ def test_debug_shows_the_traceback(tmp_path):
 
 
 def test_an_unexpected_error_is_one_line_with_its_type(capsys, monkeypatch):
-    import teleop_gym.cli as cli
+    import teleop_gym.app.cli as cli
 
     def broken(args):
         raise KeyError("group")
@@ -130,7 +130,7 @@ class _Clock:
 
 def test_the_progress_line_is_capped_and_sparse_into_a_file(monkeypatch):
     clock = _Clock()
-    monkeypatch.setattr("teleop_gym.progress.time.perf_counter", clock)
+    monkeypatch.setattr("teleop_gym.core.progress.time.perf_counter", clock)
     stream = io.StringIO()
     line = Progress("seed 0", 1, " steps", stream=stream, end=4096)
     for n in range(1, 4097):  # a PPO rollout of 4,096 steps for --timesteps 1
@@ -147,7 +147,7 @@ def test_the_progress_line_is_capped_and_sparse_into_a_file(monkeypatch):
 
 def test_the_progress_line_redraws_in_place_on_a_terminal(monkeypatch):
     clock = _Clock()
-    monkeypatch.setattr("teleop_gym.progress.time.perf_counter", clock)
+    monkeypatch.setattr("teleop_gym.core.progress.time.perf_counter", clock)
 
     class Terminal(io.StringIO):
         def isatty(self):
@@ -176,12 +176,12 @@ def test_the_time_left_counts_to_the_real_end():
 
 # -- the first compile says so ------------------------------------------------------------
 def test_the_compile_notice_speaks_once_then_every_few_seconds(monkeypatch):
-    from teleop_gym import _jit
+    from teleop_gym.core import jit as _jit
 
     stream = io.StringIO()
     notice = _jit._CompileNotice(stream, watch=False)
     clock = _Clock()
-    monkeypatch.setattr("teleop_gym._jit.time.perf_counter", clock)
+    monkeypatch.setattr("teleop_gym.core.jit.time.perf_counter", clock)
     notice.on_start("mif_loop")  # the outermost kernel
     notice.on_start("mif_tick")  # a kernel it calls
     first = stream.getvalue()
@@ -202,7 +202,7 @@ def test_the_compile_notice_speaks_once_then_every_few_seconds(monkeypatch):
 
 def test_a_warm_process_prints_no_compile_notice():
     """Loading cached kernels is quiet: the second of two identical processes."""
-    code = "from teleop_gym.build import build\nbuild({}, warn=False).run(0.01)\n"
+    code = "from teleop_gym.simulation.build import build\nbuild({}, warn=False).run(0.01)\n"
     env = {k: v for k, v in __import__("os").environ.items() if k != "NUMBA_DISABLE_JIT"}
     for _ in range(2):  # the first compiles if this cache is cold (and says so)
         out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
@@ -211,7 +211,7 @@ def test_a_warm_process_prints_no_compile_notice():
 
 
 def test_compile_names_what_it_allows():
-    from teleop_gym.warmup import PARTS, compile_all
+    from teleop_gym.app.warmup import PARTS, compile_all
 
     with pytest.raises(ValueError, match=r"jobs = 0: expected a whole number >= 1"):
         compile_all(0)

@@ -2,8 +2,8 @@
 
 import pytest
 
-from teleop_gym.build import build, resolve_config
-from teleop_gym.config import ConfigError, load_yaml
+from teleop_gym.core.config import ConfigError, load_yaml
+from teleop_gym.simulation.build import build, resolve_config
 
 
 @pytest.mark.parametrize(

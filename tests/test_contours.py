@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from teleop_gym.contours import MAX_EXPONENT, contour_features, make_contour
+from teleop_gym.model.contours import MAX_EXPONENT, contour_features, make_contour
 
 # the kernels' own tests: the README's second pass runs them as plain Python
 pytestmark = pytest.mark.kernels

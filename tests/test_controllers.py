@@ -6,12 +6,12 @@ import warnings
 import numpy as np
 import pytest
 
-from teleop_gym.arms import paper_arm, zas_arm
 from teleop_gym.controllers import ConditionWarning, make_controller
 from teleop_gym.controllers.mif import mif_control
 from teleop_gym.controllers.saturation import FAMILY_SPSD, FAMILY_TANH, saturation
 from teleop_gym.controllers.spsd import spsd_teleop_control, spsd_torque
 from teleop_gym.controllers.umif import umif_control
+from teleop_gym.model.arms import paper_arm, zas_arm
 
 # the kernels' own tests: the README's second pass runs them as plain Python
 pytestmark = pytest.mark.kernels
@@ -100,17 +100,17 @@ def test_saturation_is_a_generalized_saturation_function(family):
 def _umif_reference(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, dt, out):
     """UMIF's tick in vector form (the expressions its compiled tick writes out element
     by element), from the package's allocating kernels."""
-    from teleop_gym.arms import forward_kinematics, jacobian
     from teleop_gym.controllers import layout as L
     from teleop_gym.controllers.rise import (
         coordination_errors,
         rise_term,
         write_coordination_output,
     )
-    from teleop_gym.linalg import matvec
-    from teleop_gym.loop import O_EXTRA
-    from teleop_gym.plant import coupled_inverse_apply, coupled_model
-    from teleop_gym.target import advance_target, target_velocity_acceleration
+    from teleop_gym.model.arms import forward_kinematics, jacobian
+    from teleop_gym.model.linalg import matvec
+    from teleop_gym.model.loop import O_EXTRA
+    from teleop_gym.model.plant import coupled_inverse_apply, coupled_model
+    from teleop_gym.model.target import advance_target, target_velocity_acceleration
 
     field = params[L.P_FIELD : L.P_FIELD + 10]
     gamma, mass = params[L.P_GAMMA], params[L.P_MASS]
@@ -147,8 +147,8 @@ def _umif_reference(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot
 def test_umifs_compiled_tick_equals_its_vector_form_bit_for_bit(target_input, gamma):
     """The tick writes UMIF's vector expressions element by element into work space:
     the same arithmetic in the same order, so the same bits (outputs and state)."""
-    from teleop_gym.build import build
-    from teleop_gym.loop import CONTROL_WORK_SIZE, OUTPUT_SIZE
+    from teleop_gym.model.loop import CONTROL_WORK_SIZE, OUTPUT_SIZE
+    from teleop_gym.simulation.build import build
 
     config = {
         "controller": "umif",

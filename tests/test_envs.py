@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import teleop_gym
-from teleop_gym.config import ConfigError
+from teleop_gym.core.config import ConfigError
 
 CONTROLLERS = ["mif", "umif", "spsd"]
 CASES = [(env_id, c) for env_id in teleop_gym.ENV_IDS for c in CONTROLLERS]

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from teleop_gym.contours import contour_features, make_contour
-from teleop_gym.velocity_field import VelocityField
+from teleop_gym.model.contours import contour_features, make_contour
+from teleop_gym.model.velocity_field import VelocityField
 
 # the kernels' own tests: the README's second pass runs them as plain Python
 pytestmark = pytest.mark.kernels

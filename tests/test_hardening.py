@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import teleop_gym
-from teleop_gym.build import build
-from teleop_gym.config import ConfigError
 from teleop_gym.controllers import SamplingWarning
+from teleop_gym.core.config import ConfigError
 from teleop_gym.envs import ContourFollowingEnv
+from teleop_gym.simulation.build import build
 
 CURRENT = "TeleopGym/ContourFollowing-v1"
 
@@ -41,7 +41,7 @@ def test_perf_loop_ticks_are_checked(ticks, code):
         [
             sys.executable,
             "-m",
-            "teleop_gym.cli",
+            "teleop_gym.app.cli",
             "perf",
             "loop",
             "--controllers",
@@ -148,7 +148,7 @@ def test_a_tick_known_to_run_away_warns_and_the_default_does_not():
 # 7. the command line
 def _cli(*args):
     return subprocess.run(
-        [sys.executable, "-m", "teleop_gym.cli", *args], capture_output=True, text=True
+        [sys.executable, "-m", "teleop_gym.app.cli", *args], capture_output=True, text=True
     )
 
 
@@ -245,7 +245,7 @@ def test_the_episode_length_alone_sets_the_truncation_with_its_reason():
 
 @pytest.mark.slow
 def test_perf_reports_every_figure_it_promises():
-    from teleop_gym import perf
+    from teleop_gym.benchmark import perf
 
     result = perf.measure(
         steps=5,

@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 
 import teleop_gym  # noqa: F401
-from teleop_gym.build import build
-from teleop_gym.config import ConfigError
-from teleop_gym.contours import make_contour
+from teleop_gym.core.config import ConfigError
+from teleop_gym.model.contour_task import ContourTask
+from teleop_gym.model.contours import make_contour
+from teleop_gym.model.plant import H_AIM, H_LIMIT
 from teleop_gym.operators import LaggyPilot, OperatorPolicy, OperatorView, make_operator
-from teleop_gym.plant import H_AIM, H_LIMIT
-from teleop_gym.task import ContourTask
+from teleop_gym.simulation.build import build
 
 ASSISTED = "TeleopGym/AssistedContour-v1"
 OFF = np.array([-1.0, 0.0, 0.0], np.float32)  # the assistant does nothing (gamma 0)
@@ -226,7 +226,7 @@ def test_the_mouse_drives_the_master_only_while_the_handle_is_held(tmp_path):
     cursor; letting go rests the hand."""
     import pygame
 
-    from teleop_gym.play import play
+    from teleop_gym.app.play import play
 
     frame = {"n": 0}
 
@@ -262,7 +262,7 @@ def test_the_mouse_drives_the_master_only_while_the_handle_is_held(tmp_path):
 
 
 def test_play_without_a_display_says_so(monkeypatch):
-    from teleop_gym.play import NoDisplayError, play
+    from teleop_gym.app.play import NoDisplayError, play
 
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
     with pytest.raises(NoDisplayError, match="no display.*xvfb-run.*--headless"):
@@ -272,7 +272,7 @@ def test_play_without_a_display_says_so(monkeypatch):
 def test_play_cli_without_a_display_exits_nonzero_with_one_line(tmp_path):
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
     out = subprocess.run(
-        [sys.executable, "-m", "teleop_gym.cli", "play", "--out", str(tmp_path / "p.csv")],
+        [sys.executable, "-m", "teleop_gym.app.cli", "play", "--out", str(tmp_path / "p.csv")],
         env=env,
         capture_output=True,
         text=True,
@@ -284,7 +284,7 @@ def test_play_cli_without_a_display_exits_nonzero_with_one_line(tmp_path):
 
 def test_play_headless_on_purpose_runs_and_names_return_and_score(tmp_path):
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy"}
-    command = [sys.executable, "-m", "teleop_gym.cli", "play", "--headless", "--seconds", "0.2"]
+    command = [sys.executable, "-m", "teleop_gym.app.cli", "play", "--headless", "--seconds", "0.2"]
     out = subprocess.run(
         [*command, "--out", str(tmp_path / "p.csv")], env=env, capture_output=True, text=True
     )
@@ -306,7 +306,7 @@ def test_play_in_a_real_window_under_xvfb(tmp_path):
         env = {**os.environ, "DISPLAY": display}
         env.pop("SDL_VIDEODRIVER", None)
         out = tmp_path / "play.csv"
-        command = [sys.executable, "-m", "teleop_gym.cli", "play", "--seconds", "4"]
+        command = [sys.executable, "-m", "teleop_gym.app.cli", "play", "--seconds", "4"]
         game = subprocess.Popen(
             [*command, "--out", str(out)], env=env, stdout=subprocess.PIPE, text=True
         )

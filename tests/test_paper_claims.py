@@ -6,15 +6,20 @@ import json
 import numpy as np
 import pytest
 
-from teleop_gym.build import resolve_config
-from teleop_gym.config import merge
-from teleop_gym.reproduce import TRAJECTORY_COLUMNS, UMIF_COLUMNS, load_reproduction, reproduce
+from teleop_gym.core.config import merge
+from teleop_gym.papers.reproduce import (
+    TRAJECTORY_COLUMNS,
+    UMIF_COLUMNS,
+    load_reproduction,
+    reproduce,
+)
+from teleop_gym.simulation.build import resolve_config
 
 pytestmark = pytest.mark.paper
 
 
 def _run(name, override=None):
-    from teleop_gym.build import build
+    from teleop_gym.simulation.build import build
 
     _, spec = load_reproduction(name)
     config = merge(resolve_config(spec["simulation"]), override or {})
@@ -94,7 +99,7 @@ def test_reproduce_writes_metrics_trajectory_and_figures(tmp_path):
 def test_halving_the_tick_moves_the_mif_run_as_spec_7_reports():
     """docs/model.md 7: halving the tick moves xm by 1.4e-3 m at 5 s (the target drifts
     with F_E)."""
-    from teleop_gym.build import build
+    from teleop_gym.simulation.build import build
 
     a = build({"episode_length": 5.0}, warn=False).run(5.0)
     b = build(
@@ -111,8 +116,8 @@ def test_without_matplotlib_a_reproduction_writes_its_metrics_and_says_so(
     tmp_path, monkeypatch, capsys
 ):
     """A wheel without the plot extra: metrics and CSV written, no figure, one hint."""
-    import teleop_gym.reproduce as reproduction
-    from teleop_gym.cli import main
+    import teleop_gym.papers.reproduce as reproduction
+    from teleop_gym.app.cli import main
 
     monkeypatch.setattr(reproduction, "figures_possible", lambda: False)
     assert main(["reproduce", "umif-noassist", "--out", str(tmp_path)]) == 0

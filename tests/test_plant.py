@@ -3,9 +3,8 @@
 import numpy as np
 import pytest
 
-from teleop_gym.arms import forward_kinematics, jacobian, jacobian_dot, paper_arm, zas_arm
-from teleop_gym.operators import PaperOperator
-from teleop_gym.plant import (
+from teleop_gym.model.arms import forward_kinematics, jacobian, jacobian_dot, paper_arm, zas_arm
+from teleop_gym.model.plant import (
     HAND_SIZE,
     coordinated_forces,
     coupled_model,
@@ -13,7 +12,8 @@ from teleop_gym.plant import (
     plant_step,
     split_coordinated_forces,
 )
-from teleop_gym.tracking import _arm_derivative
+from teleop_gym.operators import PaperOperator
+from teleop_gym.papers.tracking import _arm_derivative
 
 # the kernels' own tests: the README's second pass runs them as plain Python
 pytestmark = pytest.mark.kernels
@@ -74,8 +74,8 @@ def test_s_transformed_dynamics_hold_at_random_states(rng):
 
 
 def test_paper_force_scaling_gives_the_arms_m1_fh_fe_and_m2_fh_2fe():
-    from teleop_gym.arms import task_inertia
-    from teleop_gym.plant import received_forces
+    from teleop_gym.model.arms import task_inertia
+    from teleop_gym.model.plant import received_forces
 
     arm = paper_arm().vector
     y = np.array([1.0, 1.5, 0.2, -0.1, 0.7, 1.4, -0.3, 0.4])

@@ -22,7 +22,7 @@ def test_the_operator_and_assist_policies_are_shipped():
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
 def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
-    from teleop_gym.training import load_model
+    from teleop_gym.learning.training import load_model
 
     card = json.loads((folder / "card.json").read_text())
     for key in ("algorithm", "env_id", "env_config", "seed", "timesteps", "wall_time_s"):
@@ -47,7 +47,7 @@ def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
 @pytest.mark.slow
 def test_the_operator_policy_tracks_closer_than_the_scripted_expert():
     """Three seeded episodes (the model card has fifty): lower contour error at the pace."""
-    from teleop_gym.evaluation import evaluate_policy
+    from teleop_gym.learning.evaluation import evaluate_policy
 
     folder = POLICIES / "operator_ppo"
     learned = evaluate_policy(str(folder / "model.zip"), "TeleopGym/ContourFollowing-v2", {}, 3, 0)
@@ -63,7 +63,7 @@ def test_the_assist_policy_beats_no_assist_and_the_full_field():
     """Three seeded episodes of AssistedIntent-v1 (the model card has fifty per preset
     set): a higher mean return than no assist and than the full field. (Not seed by
     seed: where the human goes the field's way round, the full field does as well.)"""
-    from teleop_gym.evaluation import evaluate_policy
+    from teleop_gym.learning.evaluation import evaluate_policy
 
     folder = POLICIES / "assist_intent_ppo"
     env_id = "TeleopGym/AssistedIntent-v1"

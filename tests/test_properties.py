@@ -9,8 +9,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import teleop_gym
-from teleop_gym.build import default_config
-from teleop_gym.config import ConfigError
+from teleop_gym.core.config import ConfigError
+from teleop_gym.simulation.build import default_config
 
 KEYS = set(default_config()) | {"max_hand_force", "termination", "randomize", "reward"}
 KEYS |= {"max_correction_force", "contour", "velocity_field"}

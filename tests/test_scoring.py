@@ -9,10 +9,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import teleop_gym  # noqa: F401
-from teleop_gym.contours import make_contour
-from teleop_gym.loop import BASE_COLUMNS
+from teleop_gym.model.contour_task import ContourTask
+from teleop_gym.model.contours import make_contour
+from teleop_gym.model.loop import BASE_COLUMNS
 from teleop_gym.scoring import SCORE_VERSION, EpisodeScore, episode_metrics, score, score_config
-from teleop_gym.task import ContourTask
 
 DT = 1e-3
 COLUMN = {name: i for i, name in enumerate(BASE_COLUMNS)}

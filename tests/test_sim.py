@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from teleop_gym.build import build
+from teleop_gym.simulation.build import build
 
 
 def test_same_config_same_run_bit_for_bit():
@@ -81,7 +81,7 @@ def test_spsd_target_outside_the_workspace_is_reported():
 
 SCRIPT = """
 import json, numpy as np
-from teleop_gym.build import build
+from teleop_gym.simulation.build import build
 out = {}
 for c in ("mif", "umif", "spsd"):
     r = build({"controller": c}, warn=False).run(0.3)
@@ -106,9 +106,9 @@ def test_the_loop_runs_without_jit_and_agrees_with_the_compiled_loop():
 NO_SCIPY = """
 import sys
 sys.modules["scipy"] = None  # as on a machine without SciPy
-from teleop_gym.arms import zas_arm
+from teleop_gym.model.arms import zas_arm
 from teleop_gym.controllers import make_controller
-from teleop_gym.tracking import track
+from teleop_gym.papers.tracking import track
 log = track(zas_arm(), make_controller("spsd"), [0.7, 0, 1, 1, 1, 1, 0, 1.5], 0.05)
 print("ok", len(log))
 """
@@ -148,7 +148,7 @@ def _kernel_functions():
 def test_no_kernel_routes_through_scipy():
     """A kernel that used ``@`` or ``np.linalg`` / ``np.dot`` would need SciPy, which
     nobody declares. Every compile of the README's test command runs without SciPy
-    too (teleop_gym.warmup hides it in its pool), so such a kernel fails there."""
+    too (teleop_gym.app.warmup hides it in its pool), so such a kernel fails there."""
     import ast
 
     found, offending = 0, []
@@ -182,7 +182,7 @@ def test_the_compile_pool_hides_scipy():
         [
             sys.executable,
             "-c",
-            "from teleop_gym.warmup import _hide_scipy\n_hide_scipy()\n"
+            "from teleop_gym.app.warmup import _hide_scipy\n_hide_scipy()\n"
             "try:\n    import scipy\nexcept ImportError:\n    print('hidden')\n",
         ],
         capture_output=True,

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from teleop_gym.build import build
-from teleop_gym.target import advance_target
-from teleop_gym.velocity_field import VelocityField
+from teleop_gym.model.target import advance_target
+from teleop_gym.model.velocity_field import VelocityField
+from teleop_gym.simulation.build import build
 
 
 @pytest.mark.kernels
@@ -75,7 +75,7 @@ def _rk4_sub_steps(state, n, accel, mass, damping, stiffness, dt, max_substep):
 @pytest.mark.kernels
 @pytest.mark.parametrize("n", [2, 4])
 def test_the_linear_targets_tick_map_is_its_rk4_sub_steps(n):
-    """Without the field the tick is one linear map (teleop_gym.target): the same RK4,
+    """Without the field the tick is one linear map (teleop_gym.model.target): the same RK4,
     its rounding only differs, to a few ulps of the state."""
     field = VelocityField().vector
     rng = np.random.default_rng(n)
@@ -95,7 +95,7 @@ def test_the_kept_tick_map_is_made_again_when_the_target_changes():
     """A controller keeps the map in its parameters across ticks; a changed damping (or
     mass, stiffness, tick, sub-step) makes it again, so no tick uses a stale map."""
     from teleop_gym.controllers.layout import P_PROPAGATOR
-    from teleop_gym.target import PROPAGATOR_SIZE, TARGET_WORK_SIZE, advance_target_into
+    from teleop_gym.model.target import PROPAGATOR_SIZE, TARGET_WORK_SIZE, advance_target_into
 
     field = VelocityField().vector
     cache = np.zeros(PROPAGATOR_SIZE)

@@ -9,7 +9,7 @@ import pytest
 
 import teleop_gym
 from teleop_gym.envs.task import K_POSITION
-from teleop_gym.evaluation import make_policy
+from teleop_gym.learning.evaluation import make_policy
 
 SHORT = {"episode_length": 6.0}  # 300 steps
 OPERATOR_IDS = [i for i in teleop_gym.ENV_IDS if "Assisted" not in i or "Following" in i]

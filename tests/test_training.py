@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import tomllib
 
-from teleop_gym.config import ConfigError
-from teleop_gym.evaluation import mean_ci, t_quantile_975
-from teleop_gym.training import load_training_config
+from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.evaluation import mean_ci, t_quantile_975
+from teleop_gym.learning.training import load_training_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,7 +32,7 @@ checkpoint_every: 256
 
 
 def cli(*args, **kwargs):
-    return [sys.executable, "-m", "teleop_gym.cli", *args]
+    return [sys.executable, "-m", "teleop_gym.app.cli", *args]
 
 
 @pytest.mark.slow
@@ -84,7 +84,7 @@ def test_training_survives_a_kill_resumes_and_evaluates(tmp_path):
 
 @pytest.mark.slow
 def test_sac_trains_and_saves_a_card(tmp_path):
-    from teleop_gym.training import train
+    from teleop_gym.learning.training import train
 
     config = tmp_path / "sac.yaml"
     config.write_text(
@@ -98,7 +98,7 @@ def test_sac_trains_and_saves_a_card(tmp_path):
     (path,) = train(load_training_config(config), tmp_path / "run", log=lambda *_: None)
     card = json.loads((path.parent / "card.json").read_text())
     assert card["algorithm"] == "SAC" and card["timesteps"] == 300
-    from teleop_gym.training import load_model
+    from teleop_gym.learning.training import load_model
 
     assert type(load_model(path)).__name__ == "SAC"
 

@@ -118,7 +118,7 @@ def test_sb3_trains_on_the_native_vector_env():
     import torch
     from stable_baselines3 import PPO
 
-    from teleop_gym.sb3vec import make_sb3_vec_env
+    from teleop_gym.learning.sb3vec import make_sb3_vec_env
 
     torch.set_num_threads(1)
     venv = make_sb3_vec_env("TeleopGym/ContourFollowing-v2", 4, {"episode_length": 0.5}, seed=3)

@@ -168,7 +168,7 @@ def test_umif_never_sees_the_measured_force_and_mif_does():
 
 @pytest.mark.kernels
 def test_world_force_is_the_law_the_plant_integrates():
-    from teleop_gym.sim import COLUMN
+    from teleop_gym.simulation.sim import COLUMN
 
     env, _, _ = press("mif", 5.0, 1.0)
     world, row = env.world, env.last_row

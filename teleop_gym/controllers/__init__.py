@@ -2,6 +2,8 @@
 
 The registry fills as the controller modules are imported: a new controller is
 one module and one import line below (docs/extending.md).
+
+May import: core, model.
 """
 
 from teleop_gym.controllers.base import (

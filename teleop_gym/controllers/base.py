@@ -3,7 +3,7 @@
 A controller holds its gains, its target system and its velocity-field assist,
 and fills the parameter and state vectors its kernel reads.  It owns everything
 the rest of the suite needs to know about it: its compiled loop (its tick in
-:func:`teleop_gym.loop.make_loop`), its extra log signals, its default target
+:func:`teleop_gym.model.loop.make_loop`), its extra log signals, its default target
 damping, which forces it observes, and its run metrics.  Nothing outside this
 package branches on a controller's name; docs/extending.md shows how to add one.
 
@@ -35,7 +35,7 @@ from teleop_gym.controllers.layout import (
     S_TARGET,
     STATE_SIZE,
 )
-from teleop_gym.velocity_field import C_O, DIRECTION, K_O, VelocityField, velocity_field
+from teleop_gym.model.velocity_field import C_O, DIRECTION, K_O, VelocityField, velocity_field
 
 
 class ConditionWarning(UserWarning):
@@ -105,7 +105,7 @@ class Controller:
     name: ClassVar[str]
     measures: ClassVar[tuple[str, ...]]
     default_gains: ClassVar[dict]
-    # the compiled loop with this controller's tick bound (teleop_gym.loop.make_loop)
+    # the compiled loop with this controller's tick bound (teleop_gym.model.loop.make_loop)
     loop: ClassVar
     # extra signals the tick writes after the base log columns (at most loop.MAX_EXTRA)
     log_signals: ClassVar[tuple[str, ...]] = ()
@@ -172,7 +172,8 @@ class Controller:
 
     @classmethod
     def run_metrics(cls, result) -> dict:
-        """Controller-specific metrics of a logged run (:class:`teleop_gym.sim.RunResult`)."""
+        """Controller-specific metrics of a logged run
+        (:class:`teleop_gym.simulation.sim.RunResult`)."""
         return {}
 
     # -- shared -----------------------------------------------------------------

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym.arms import ArmModel
 from teleop_gym.controllers.base import Condition
+from teleop_gym.model.arms import ArmModel
 
 
 def property_constants(arm: ArmModel, samples: int = 721) -> dict:

@@ -4,17 +4,17 @@ Controller classes fill these arrays by name and kernels read them by index;
 nothing outside ``teleop_gym.controllers`` uses the numbers (the simulator goes
 through :class:`~teleop_gym.controllers.base.Controller` methods).  The output
 vector that a controller's tick writes for the loop is laid out in
-:mod:`teleop_gym.loop`.
+:mod:`teleop_gym.model.loop`.
 """
 
 # controller parameter vector
 P_KS, P_BETA, P_ALPHA1, P_ALPHA2, P_GAMMA = 0, 1, 2, 3, 4
 P_MASS, P_DAMPING, P_STIFFNESS, P_TARGET_INPUT, P_SUBSTEP = 5, 6, 7, 8, 9
-P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.velocity_field
+P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.model.velocity_field
 P_SPSD = 20  # 16 entries: the SP-SD+ vector below
 P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
 P_TARGET_FORCE = 38  # 2 entries: an additive force on the target system's input [N]
-P_PROPAGATOR = 40  # 18 entries: the linear target's tick map (teleop_gym.target), kept
+P_PROPAGATOR = 40  # 18 entries: the linear target's tick map (teleop_gym.model.target), kept
 PARAMETER_SIZE = 58
 
 # SP-SD+ vector (relative to its start)

@@ -14,7 +14,6 @@ The target system (20)-(23) is driven by the measured F_H + F_E.
 
 from __future__ import annotations
 
-from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
     P_ALPHA1,
     P_ALPHA2,
@@ -35,8 +34,9 @@ from teleop_gym.controllers.rise import (
     rise_term_into,
     write_coordination_output,
 )
-from teleop_gym.loop import control_work, joint_torques_from_task_forces, make_loop, measured
-from teleop_gym.target import (
+from teleop_gym.core.jit import kernel
+from teleop_gym.model.loop import control_work, joint_torques_from_task_forces, make_loop, measured
+from teleop_gym.model.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
     advance_target_into,
@@ -49,7 +49,7 @@ def mif_control(
     params, state, xm, xm_dot, xs, xs_dot, hand_force, environment_force, dt, out, work
 ):
     """One MIF tick: writes T1, T2 (held over the tick) and advances the target; its
-    vectors live in ``work`` (:func:`teleop_gym.loop.control_work`): nothing allocated."""
+    vectors live in ``work`` (:func:`teleop_gym.model.loop.control_work`): nothing allocated."""
     field = params[P_FIELD : P_FIELD + 10]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
@@ -87,7 +87,7 @@ def mif_control(
 
 @kernel(inline=True)
 def mif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
-    """The loop's tick (teleop_gym.loop): MIF measures positions, velocities and forces."""
+    """The loop's tick (teleop_gym.model.loop): MIF measures positions, velocities and forces."""
     xm, xm_dot, xs, xs_dot, jm, js, fh, fe = measured(meas)
     mif_control(params, state, xm, xm_dot, xs, xs_dot, fh, fe, dt, out, control_work(meas))
     joint_torques_from_task_forces(out, jm, js)
@@ -141,6 +141,6 @@ class MIFController(Controller):
 
     @classmethod
     def run_metrics(cls, result) -> dict:
-        from teleop_gym.analysis import force_ripple
+        from teleop_gym.model.analysis import force_ripple
 
         return {"force_ripple": force_ripple(result)}

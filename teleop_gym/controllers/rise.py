@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym._jit import kernel
 from teleop_gym.controllers.layout import (
     S_E2_0,
     S_E2_PREV,
@@ -19,7 +18,8 @@ from teleop_gym.controllers.layout import (
     S_SGN_PREV,
     S_STARTED,
 )
-from teleop_gym.loop import O_E11, O_E12, O_T1, O_T2, O_XI_D, O_XI_D_DOT
+from teleop_gym.core.jit import kernel
+from teleop_gym.model.loop import O_E11, O_E12, O_T1, O_T2, O_XI_D, O_XI_D_DOT
 
 
 @kernel(inline=True)

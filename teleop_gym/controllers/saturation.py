@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym._jit import kernel
+from teleop_gym.core.jit import kernel
 
 FAMILY_SPSD, FAMILY_TANH = 0, 1
 FAMILIES = {"spsd": FAMILY_SPSD, "sk01": FAMILY_TANH}

@@ -20,15 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from teleop_gym._jit import kernel
-from teleop_gym.arms import (
-    bias_torque,
-    forward_kinematics,
-    inertia,
-    inverse_kinematics,
-    jacobian,
-    jacobian_dot,
-)
 from teleop_gym.controllers.layout import (
     P_DAMPING,
     P_FIELD,
@@ -59,8 +50,17 @@ from teleop_gym.controllers.layout import (
     SPSD_SIZE,
 )
 from teleop_gym.controllers.saturation import saturation
-from teleop_gym.linalg import inverse2, matvec
-from teleop_gym.loop import (
+from teleop_gym.core.jit import kernel
+from teleop_gym.model.arms import (
+    bias_torque,
+    forward_kinematics,
+    inertia,
+    inverse_kinematics,
+    jacobian,
+    jacobian_dot,
+)
+from teleop_gym.model.linalg import inverse2, matvec
+from teleop_gym.model.loop import (
     O_E11,
     O_E12,
     O_EXTRA,
@@ -75,7 +75,7 @@ from teleop_gym.loop import (
     measured,
     task_forces_from_joint_torques,
 )
-from teleop_gym.target import (
+from teleop_gym.model.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
     advance_target_into,
@@ -244,7 +244,7 @@ def spsd_teleop_control(
 
 @kernel
 def spsd_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
-    """The loop's tick (teleop_gym.loop): SP-SD+ measures joint positions (its admittance
+    """The loop's tick (teleop_gym.model.loop): SP-SD+ measures joint positions (its admittance
     target the measured F_H + F_E); T = J^-T tau is computed for the log only."""
     _, _, _, _, jm, js, fh, fe = measured(meas)
     spsd_teleop_control(params, state, arm_master, arm_slave, y[0:2], y[4:6], fh, fe, dt, out)

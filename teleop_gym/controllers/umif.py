@@ -21,8 +21,6 @@ import warnings
 
 import numpy as np
 
-from teleop_gym._jit import kernel
-from teleop_gym.arms import fk_xy, jacobian4
 from teleop_gym.controllers.layout import (
     P_ALPHA1,
     P_BETA,
@@ -45,8 +43,10 @@ from teleop_gym.controllers.rise import (
     rise_term_into,
     write_coordination_output,
 )
-from teleop_gym.linalg import matvec_into
-from teleop_gym.loop import (
+from teleop_gym.core.jit import kernel
+from teleop_gym.model.arms import fk_xy, jacobian4
+from teleop_gym.model.linalg import matvec_into
+from teleop_gym.model.loop import (
     CONTROL_WORK_SIZE,
     O_EXTRA,
     control_work,
@@ -54,14 +54,14 @@ from teleop_gym.loop import (
     make_loop,
     measured,
 )
-from teleop_gym.plant import coupled_inverse_apply_into, coupled_model_into
-from teleop_gym.target import (
+from teleop_gym.model.plant import coupled_inverse_apply_into, coupled_model_into
+from teleop_gym.model.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
     advance_target_into,
     target_derivative_into,
 )
-from teleop_gym.velocity_field import velocity_field_jacobian
+from teleop_gym.model.velocity_field import velocity_field_jacobian
 
 UMIF_WORK_SIZE = 108 + TARGET_WORK_SIZE  # the vectors below and the target's stages
 assert UMIF_WORK_SIZE <= CONTROL_WORK_SIZE
@@ -154,7 +154,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
 
 @kernel
 def umif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
-    """The loop's tick (teleop_gym.loop): UMIF measures joint positions and velocities."""
+    """The loop's tick (teleop_gym.model.loop): UMIF measures joint positions and velocities."""
     _, _, _, _, jm, js, _, _ = measured(meas)
     work = control_work(meas)
     umif_control(
@@ -239,7 +239,7 @@ class UMIFController(Controller):
 
     @classmethod
     def run_metrics(cls, result) -> dict:
-        from teleop_gym.analysis import at_times, max_in
+        from teleop_gym.model.analysis import at_times, max_in
 
         fhat = result.columns(*cls.log_signals)
         fbar = result.columns(*(f"Fbar_{i}" for i in range(1, 5)))

@@ -1,4 +1,12 @@
-"""Gymnasium environments: the agent as the operator, or as the assist."""
+"""Gymnasium environments: the agent as the operator, or as the assist.
+
+``TeleopEnv`` (base.py) = a Simulation + an ``EpisodeTask`` (task.py: the contour
+task's terms, ends, metrics and observation) + a role (roles.py: operator or
+assist); the entry points (contour.py, assist.py), the native vector env
+(vector.py), the pygame frames (render.py) and, in ``legacy/``, the earlier ids.
+
+May import: core, model, controllers, world, operators, simulation.
+"""
 
 from __future__ import annotations
 
@@ -15,7 +23,7 @@ def make_from_yaml(path: str | Path, **kwargs):
     import gymnasium as gym
 
     import teleop_gym
-    from teleop_gym.config import ConfigError, load_yaml
+    from teleop_gym.core.config import ConfigError, load_yaml
 
     data = load_yaml(path)
     unknown = sorted(set(data) - {"id", "config"})

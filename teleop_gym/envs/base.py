@@ -2,15 +2,15 @@
 
 ``TeleopEnv`` composes, as panda-gym composes a robot and a task:
 
-- the **simulator** (:class:`teleop_gym.sim.Simulation`, from the same
-  :func:`teleop_gym.build.build_resolved` the reproductions use);
+- the **simulator** (:class:`teleop_gym.simulation.sim.Simulation`, from the same
+  :func:`teleop_gym.simulation.build.build_resolved` the reproductions use);
 - the **task** (:class:`teleop_gym.envs.task.EpisodeTask`: contour features,
   progress, shared reward terms, termination, metrics);
 - the **role** (:mod:`teleop_gym.envs.roles`: action space, how an action reaches
   the plant, the role's observations and reward terms).
 
 No physics lives here.  The configuration is the simulation schema of
-:func:`teleop_gym.build.default_config` plus the task and role keys below.
+:func:`teleop_gym.simulation.build.default_config` plus the task and role keys below.
 """
 
 from __future__ import annotations
@@ -21,19 +21,19 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from teleop_gym.build import (
+from teleop_gym.core.config import ConfigError, load_yaml, merge, require, upgrade
+from teleop_gym.envs.roles import Role
+from teleop_gym.envs.task import R_OBSERVATION, EpisodeTask, result_features
+from teleop_gym.model.contours import contour_point
+from teleop_gym.simulation.build import (
     build_operator,
     build_resolved,
     check_config,
     contour_start_joints,
 )
-from teleop_gym.build import (
+from teleop_gym.simulation.build import (
     default_config as simulation_config,
 )
-from teleop_gym.config import ConfigError, load_yaml, merge, require, upgrade
-from teleop_gym.contours import contour_point
-from teleop_gym.envs.roles import Role
-from teleop_gym.envs.task import R_OBSERVATION, EpisodeTask, result_features
 
 
 def base_config() -> dict:
@@ -105,7 +105,7 @@ class TeleopEnv(gym.Env):
             if key.endswith("_scale"):
                 require(value > 0, f"reward.{key}", value, "> 0 (a scale divides the term)")
         if "human_presets" in c:
-            from teleop_gym.resources import config_names
+            from teleop_gym.core.resources import config_names
 
             presets = c["human_presets"]
             known = config_names("operators")
@@ -214,7 +214,7 @@ class TeleopEnv(gym.Env):
 
     @property
     def task(self):
-        """The contour, its direction and pace (:class:`teleop_gym.task.ContourTask`)."""
+        """The contour, its direction and pace (:class:`teleop_gym.model.contour_task.ContourTask`)."""
         return self.sim.task
 
     @property
@@ -413,7 +413,7 @@ class TeleopEnv(gym.Env):
             gym.logger.warn("render() called without a render_mode; pass render_mode= to make")
             return None
         if self._renderer is None:
-            from teleop_gym.render import Renderer
+            from teleop_gym.envs.render import Renderer
 
             self._renderer = Renderer(self.render_mode, self.metadata["render_fps"])
         return self._renderer.draw(self)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym.envs.task import FORCE_SCALE
-from teleop_gym.plant import H_LIMIT, hand_force
+from teleop_gym.model.plant import H_LIMIT, hand_force
 
 
 def squared_norm(a) -> float:

@@ -1,7 +1,7 @@
 """The contour-following task of an episode (ids -v2 and AssistedIntent-v0, -v1).
 
 The geometry (contour, direction, pace, closest points) is
-:class:`teleop_gym.task.ContourTask`; this adds what an episode needs, read from the
+:class:`teleop_gym.model.contour_task.ContourTask`; this adds what an episode needs, read from the
 ticks' log through the simulator's named columns (docs/envs/rewards.md):
 
 - **progress** is potential-based: the difference over the step of
@@ -34,9 +34,9 @@ import math
 import numpy as np
 from numba import prange
 
-from teleop_gym._jit import kernel, parallel_kernel
-from teleop_gym.contours import closest_point, contour_features
-from teleop_gym.sim import Simulation
+from teleop_gym.core.jit import kernel, parallel_kernel
+from teleop_gym.model.contours import closest_point, contour_features
+from teleop_gym.simulation.sim import Simulation
 
 FORCE_SCALE = 10.0  # [N] observation scale of forces
 DISTANCE_SCALE = 0.05  # [m] observation scale of the contour distance

@@ -4,13 +4,13 @@
 vectorization_mode="vector_entry_point", config={...})`` gives a
 :class:`TeleopVectorEnv`. Each step hands every copy its action (the levers reach
 the plants), then advances all N simulations in one compiled call whose copies run
-on every core (:func:`teleop_gym.sim.advance_batch`; the pymunk scenes, which react
+on every core (:func:`teleop_gym.simulation.sim.advance_batch`; the pymunk scenes, which react
 every tick, are advanced one by one), then finishes each copy's step (task, reward,
 observation). For operator copies (the ContourFollowing ids) in the field worlds
 the whole step is batched: hand forces, ticks, the task's step (one parallel
 compiled call), rewards, observations and the stacked info over all copies at once
 (a step in which a copy ends or resets goes copy by copy). The simulations' and
-tasks' arrays live in stacked arrays across steps (:class:`teleop_gym.sim.Stacked`).
+tasks' arrays live in stacked arrays across steps (:class:`teleop_gym.simulation.sim.Stacked`).
 Every copy runs exactly the single environment's arithmetic, so
 the results equal N single environments under the same seeds, bit for bit (a test
 checks it). Autoreset is Gymnasium 1.x's default, next-step: the step after a copy's
@@ -18,7 +18,7 @@ episode ends resets it and returns its first observation, reward 0, and neither
 terminated nor truncated. ``autoreset_mode=AutoresetMode.SAME_STEP`` resets it in the
 step that ends it instead (its last observation and info in ``info["final_obs"]`` and
 ``info["final_info"]``), which is what stable-baselines3 expects
-(:class:`teleop_gym.sb3vec.VectorEnvForSB3`).
+(:class:`teleop_gym.learning.sb3vec.VectorEnvForSB3`).
 """
 
 from __future__ import annotations
@@ -122,7 +122,7 @@ class TeleopVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         **kwargs,
     ):
-        from teleop_gym.sim import BatchState, Stacked, batchable
+        from teleop_gym.simulation.sim import BatchState, Stacked, batchable
 
         try:
             self.autoreset_mode = AutoresetMode(autoreset_mode)
@@ -197,7 +197,7 @@ class TeleopVectorEnv(VectorEnv):
         resets in this step or an action is bad (:meth:`step_each` then does the step,
         or raises); where a copy's episode ends in it, each copy finishes its own step
         (:meth:`_finish_each`)."""
-        from teleop_gym.sim import advance_batch
+        from teleop_gym.simulation.sim import advance_batch
 
         envs, n = self.envs, self.num_envs
         first = envs[0]
@@ -356,7 +356,7 @@ class TeleopVectorEnv(VectorEnv):
             infos.append(info)
         self._autoreset[:] = False
         if options:  # a config in the options may have changed a controller or a world
-            from teleop_gym.sim import batchable
+            from teleop_gym.simulation.sim import batchable
 
             self._batched = batchable([e.sim for e in self.envs])
             self._fast_key = None  # and whether the operator step can be batched
@@ -364,7 +364,7 @@ class TeleopVectorEnv(VectorEnv):
 
     def step_each(self, actions):
         """:meth:`step` with the infos as a list of each environment's dict."""
-        from teleop_gym.sim import advance_batch
+        from teleop_gym.simulation.sim import advance_batch
 
         actions = np.asarray(actions)
         if actions.shape[0] != self.num_envs:

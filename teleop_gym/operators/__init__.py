@@ -8,6 +8,8 @@
 - ``policy``: a trained stable-baselines3 operator, from a path;
 - ``mouse``: a person at the mouse in the pygame window;
 - pilots (``operator.pilot``): ``laggy`` and ``noisy`` wrappers on any of them.
+
+May import: core, model.
 """
 
 from teleop_gym.operators.base import (

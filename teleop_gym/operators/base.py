@@ -2,7 +2,7 @@
 
 An operator is a *hand source*, as robosuite's ``Device`` is an input source. It
 is reset with the episode's random generator and the task, and returns the hand
-vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]`` of :mod:`teleop_gym.plant` for
+vector ``[h0x, h0y, hsx, hsy, hcx, hcy, omega]`` of :mod:`teleop_gym.model.plant` for
 the coming period: ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t)`` acts
 continuously inside the plant's RK4 steps.  A *static* operator (the paper's
 force, a harmonic or constant force) returns one vector for the whole run; any
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teleop_gym.plant import HAND_SIZE
+from teleop_gym.model.plant import HAND_SIZE
 
 
 @dataclass

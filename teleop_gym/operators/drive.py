@@ -10,8 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop_gym.model.plant import (
+    H_AIM,
+    H_AIM_VELOCITY,
+    H_DAMPING,
+    H_LIMIT,
+    H_STIFFNESS,
+    hand_force,
+)
 from teleop_gym.operators.base import Operator, make_operator
-from teleop_gym.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS, hand_force
 
 
 def held_force(vector: np.ndarray, t: float, xm: np.ndarray, xm_dot: np.ndarray) -> np.ndarray:

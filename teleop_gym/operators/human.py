@@ -36,9 +36,9 @@ from collections import deque
 
 import numpy as np
 
-from teleop_gym.contours import contour_features, polar_point
+from teleop_gym.model.contours import contour_features, polar_point
+from teleop_gym.model.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
 from teleop_gym.operators.base import Operator, OperatorView, register_operator
-from teleop_gym.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
 
 HUMAN_DEFAULTS = {
     "delay": 0.15,  # [s] perception and reaction delay (0.1-0.25 s)
@@ -74,8 +74,8 @@ def point_on(contour: np.ndarray, phase: float) -> np.ndarray:
 
 def preset_options(name: str) -> dict:
     """The human options of configs/operators/<name>.yaml."""
-    from teleop_gym.config import ConfigError, load_yaml, merge
-    from teleop_gym.resources import config_dir, config_names
+    from teleop_gym.core.config import ConfigError, load_yaml, merge
+    from teleop_gym.core.resources import config_dir, config_names
 
     if name not in config_names("operators"):
         raise ConfigError(
@@ -102,7 +102,7 @@ class HumanOperator(Operator):
     default_options = {"preset": None, **HUMAN_DEFAULTS}
 
     def __init__(self, preset: str | None = None, **options):
-        from teleop_gym.config import merge
+        from teleop_gym.core.config import merge
 
         base = preset_options(preset) if preset else dict(HUMAN_DEFAULTS)
         given = {k: v for k, v in options.items() if HUMAN_DEFAULTS.get(k, object()) != v}

@@ -1,7 +1,7 @@
 """A person at the mouse: the cursor pulls the master's handle through a spring.
 
 While the person holds the handle (``teleop-gym play``: the left button pressed over
-the master panel of the pygame window, see :mod:`teleop_gym.render`), the cursor's
+the master panel of the pygame window, see :mod:`teleop_gym.envs.render`), the cursor's
 position is the aim of an impedance
 ``F_H = stiffness (cursor - xm) - damping xm'``, limited to ``max_force``, which
 acts on the master inside every RK4 stage; ``pointer`` returning None (let go)
@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop_gym.model.plant import H_AIM, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
 from teleop_gym.operators.base import Operator, OperatorView, register_operator
-from teleop_gym.plant import H_AIM, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
 
 
 @register_operator

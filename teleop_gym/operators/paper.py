@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
+from teleop_gym.model.plant import HAND_SIZE
 from teleop_gym.operators.base import Operator, register_operator
-from teleop_gym.plant import HAND_SIZE
 
 
 def _finite(name: str, values, allowed: str = "finite numbers [N]") -> np.ndarray:

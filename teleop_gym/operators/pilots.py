@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
+from teleop_gym.model.plant import HAND_SIZE
 from teleop_gym.operators.base import Operator, OperatorView
-from teleop_gym.plant import HAND_SIZE
 
 PILOTS = ("none", "laggy", "noisy")
 PILOT_DEFAULTS = {"type": "none", "probability": 0.8, "max_force": 10.0}

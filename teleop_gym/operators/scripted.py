@@ -16,7 +16,7 @@ from collections import deque
 
 import numpy as np
 
-from teleop_gym.contours import contour_features
+from teleop_gym.model.contours import contour_features
 from teleop_gym.operators.base import Operator, OperatorView, register_operator
 
 

@@ -2,6 +2,8 @@
 
 ``free`` (F_E = 0), ``paper_spring`` ([TMDB] (185)) and the pymunk scenes of
 ``configs/worlds/`` (a proxy disc joined to the slave by a virtual coupling).
+
+May import: core, model, controllers (a scene binds a controller's tick into its loop).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ FIELD_WORLDS = ("free", "paper_spring")
 
 def scene_names() -> list[str]:
     """The pymunk scenes shipped in ``configs/worlds/``."""
-    from teleop_gym.resources import config_names
+    from teleop_gym.core.resources import config_names
 
     return config_names("worlds")
 

@@ -2,11 +2,11 @@
 
 A world hands the plant a *force-law vector* ``[k_e, b_e, f0x, f0y]``, the law
 ``F_E = -k_e xs - b_e xs' + f0`` that acts continuously inside the tick's RK4
-step (:mod:`teleop_gym.plant`).  A static world (free space, a spring field) keeps
+step (:mod:`teleop_gym.model.plant`).  A static world (free space, a spring field) keeps
 one vector, so the loop runs many ticks per kernel call; a pymunk scene sets the
 vector from its proxy every tick (a virtual coupling to a proxy held over the
 tick is exactly such a law) and then steps its space with the opposite force.
-The simulator (:class:`teleop_gym.sim.Simulation`) does that exchange.
+The simulator (:class:`teleop_gym.simulation.sim.Simulation`) does that exchange.
 """
 
 from __future__ import annotations

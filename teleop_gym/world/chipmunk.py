@@ -28,8 +28,8 @@ import sys
 
 import numpy as np
 
-from teleop_gym._jit import _cache_location, kernel
-from teleop_gym.loop import L_XS, L_XS_DOT, STATUS_OK, bind, derived_loop
+from teleop_gym.core.jit import _cache_location, kernel
+from teleop_gym.model.loop import L_XS, L_XS_DOT, STATUS_OK, bind, derived_loop
 
 # -- the scene's state, one float64 vector the kernel and Python share -----------------
 C_STIFFNESS, C_DAMPING, C_DT = 0, 1, 2  # k_v, b_v, the tick
@@ -272,7 +272,7 @@ def _scene_loop(
 
 def make_scene_loop(loop, name: str):
     """:func:`_scene_loop` compiled with a controller's ``loop`` bound (as
-    :func:`teleop_gym.loop.make_batch_loop` binds it)."""
+    :func:`teleop_gym.model.loop.make_batch_loop` binds it)."""
     return kernel(bind(_scene_loop, name, loop=loop))
 
 

@@ -41,10 +41,10 @@ from pathlib import Path
 import numpy as np
 import pymunk
 
-from teleop_gym.config import ConfigError, load_yaml, merge
-from teleop_gym.contours import contour_point
 from teleop_gym.controllers.base import ConditionWarning
-from teleop_gym.resources import config_dir
+from teleop_gym.core.config import ConfigError, load_yaml, merge
+from teleop_gym.core.resources import config_dir
+from teleop_gym.model.contours import contour_point
 from teleop_gym.world.base import World
 from teleop_gym.world.chipmunk import (
     A_BODY,
@@ -148,7 +148,7 @@ class PymunkScene(World):
         self.spec = merge(SCENE_DEFAULTS, spec, f"worlds.{name}")
         self.shapes_spec = [self._shape_spec(s, i) for i, s in enumerate(self.spec["shapes"])]
         if contour is None:
-            from teleop_gym.contours import make_contour
+            from teleop_gym.model.contours import make_contour
 
             contour = make_contour("circle", radius=1.0)
         self.contour = contour

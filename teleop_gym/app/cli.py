@@ -1,0 +1,400 @@
+"""The ``teleop-gym`` command: reproduce the papers, run benchmark suites, train and
+evaluate policies, measure speed, play, check conditions."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+# folders this command made (the outermost of each): removed again if it fails and
+# leaves them empty, so that a typo leaves nothing behind
+_MADE: list[Path] = []
+
+
+def _writable_folder(path: str) -> Path:
+    """``path`` as a folder this process can write into (made if missing), or an error."""
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"--out {path!r} is a file, not a folder")
+    missing = folder
+    while not missing.parent.exists() and missing.parent != missing:
+        missing = missing.parent
+    if not folder.exists():
+        _MADE.append(missing)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise ValueError(f"--out {path!r} is not a writable folder ({error.strerror})") from None
+    return folder
+
+
+def _remove_empty_made() -> None:
+    """Remove the folders this command made if nothing was written into them."""
+    for folder in reversed(_MADE):
+        if folder.is_dir() and not any(p.is_file() for p in folder.rglob("*")):
+            for sub in sorted(folder.rglob("*"), key=lambda p: -len(p.parts)):
+                sub.rmdir()
+            folder.rmdir()
+    _MADE.clear()
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not allowed: expected a whole number >= 1")
+    return value
+
+
+def _reproduce(args) -> int:
+    from teleop_gym.papers.reproduce import (
+        FIGURES_NEED,
+        figures_possible,
+        load_reproduction,
+        reproduce,
+    )
+
+    if args.name != "all":
+        load_reproduction(args.name)  # a bad name fails before any folder is made
+    _writable_folder(args.out)
+    if not figures_possible():
+        print(f"teleop-gym: figures skipped ({FIGURES_NEED})", file=sys.stderr)
+    started = time.perf_counter()
+    result = reproduce(args.name, args.out, log=lambda text: print(text, file=sys.stderr))
+    wall = time.perf_counter() - started
+    runs = result if args.name == "all" else {args.name: result}
+    for name, metrics in runs.items():
+        if not isinstance(metrics, dict):
+            continue
+        if "main" in metrics:
+            m = metrics["main"]
+            print(
+                f"{name:15s} {m['reason']:20s} t_end = {m['t_end_s']:6.3f} s  "
+                f"|e11|(10 s) = {m['e11_at_s']['10']}  peak |T1| = {m['peak_T1_N']:.3g} N"
+            )
+        else:
+            for label, m in metrics["controllers"].items():
+                print(
+                    f"{name + '/' + label:15s} rms error [10, 20] s = "
+                    f"{m['rms_error_10_20_rad']}  peak tau = {m['peak_tau_Nm']}"
+                )
+    print(f"wrote {args.out}/ in {wall:.1f} s")
+    return 0
+
+
+def _timings(args) -> dict:
+    from teleop_gym.benchmark import perf as timings
+
+    results = {}
+    unknown = sorted(set(args.what) - {"loop", "envs", "worlds"})
+    if unknown:
+        raise ValueError(f"unknown timing(s) {unknown}; allowed: loop, envs, worlds")
+    if "loop" in args.what:
+        results["loop"] = timings.loop_speed(args.controllers, args.ticks)
+        timings.print_rows("bare loop (compiled), free space:", results["loop"])
+    if "envs" in args.what:
+        results["envs"] = timings.env_speed(controllers=args.controllers)
+        timings.print_rows("environment steps (20 ticks each), random actions:", results["envs"])
+    if "worlds" in args.what:
+        results["worlds"] = timings.world_costs()
+        timings.print_rows(
+            "worlds, MIF, pushing with 5 N (ripple over the last 3 s):", results["worlds"]
+        )
+    return results
+
+
+def _perf(args) -> int:
+    from teleop_gym.benchmark import perf
+
+    if args.what:  # the older, separate timings
+        result = _timings(args)
+        if args.json:
+            print(json.dumps(result))
+        return 0
+    result = perf.measure(
+        steps=args.steps,
+        repeats=args.repeats,
+        controllers=args.controllers,
+        worlds=args.worlds,
+        vector_sizes=tuple(args.vector_sizes),
+        rounds=args.rounds,
+        log=lambda text: print(text, file=sys.stderr, flush=True),
+    )
+    if args.json:
+        print(json.dumps(result))
+    else:
+        perf.print_result(result)
+    return 0
+
+
+def _bench(args) -> int:
+    from teleop_gym.benchmark import runner as bench
+
+    _writable_folder(args.out)
+    summary = bench.run_suite(
+        args.suite,
+        args.out,
+        jobs=args.jobs,
+        backend=args.backend,
+        address=args.address,
+        plots=not args.no_plots,
+    )
+    print(summary)
+    return 0
+
+
+def _conditions(args) -> int:
+    from teleop_gym.core.config import load_yaml
+    from teleop_gym.simulation.build import build_arms, build_controller, resolve_config
+
+    override = load_yaml(args.config) if args.config else {"controller": args.controller}
+    config = resolve_config(override)
+    for condition in build_controller(config).conditions(build_arms(config)):
+        print(condition)
+    return 0
+
+
+def _play(args) -> int:
+    from teleop_gym.app.play import play
+
+    out = Path(args.out)
+    _writable_folder(str(out.parent if str(out.parent) else "."))
+    metrics = play(
+        args.controller,
+        args.world,
+        args.shape,
+        args.assist,
+        args.seconds,
+        out,
+        headless=args.headless,
+    )
+    scored = metrics.get("episode_score", {})
+    score = f"score {scored['score']:.1f} / 100" if "score" in scored else "no score (no ticks)"
+    print(
+        f"{metrics['termination_reason']}: contour error RMS "
+        f"{1000 * metrics['contour_error_rms_m']:.1f} mm, max "
+        f"{1000 * metrics['contour_error_max_m']:.1f} mm, {metrics['progress_laps']:.2f} laps, "
+        f"return {metrics['return']:.1f}, {score} (docs/scoring.md); log in {out}"
+    )
+    return 0
+
+
+def _compile(args) -> int:
+    from teleop_gym.app.warmup import PARTS, compile_all
+    from teleop_gym.core.jit import cache_folder
+
+    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+        raise ValueError("NUMBA_DISABLE_JIT is set: there is nothing to compile")
+    wall = compile_all(
+        args.jobs, tuple(args.parts or PARTS), log=lambda text: print(text, file=sys.stderr)
+    )
+    print(f"compiled in {wall:.0f} s; cache: {cache_folder() or 'NUMBA_CACHE_DIR'}")
+    return 0
+
+
+def _train(args) -> int:
+    from teleop_gym.learning.training import (
+        check_hyperparameters,
+        check_training_config,
+        load_training_config,
+        train,
+    )
+
+    config = load_training_config(args.config)
+    if args.timesteps is not None:
+        config["timesteps"] = args.timesteps
+    if args.seeds is not None:
+        config["seeds"] = args.seeds
+    check_training_config(config, args.config)
+    check_hyperparameters(config, args.config)
+    out = _writable_folder(args.out or str(Path("runs") / Path(args.config).stem))
+    train(config, out, resume=args.resume)
+    return 0
+
+
+def _evaluate(args) -> int:
+    import json
+
+    import teleop_gym
+    from teleop_gym.core.config import load_yaml
+    from teleop_gym.learning.evaluation import evaluate_policy, format_summary
+    from teleop_gym.learning.training import load_card
+
+    if args.model.endswith(".zip") and not Path(args.model).is_file():
+        raise ValueError(f"model {args.model!r}: no such file")
+    card = load_card(args.model) if args.model.endswith(".zip") else {}
+    env_id = args.env or card.get("env_id")
+    if env_id is None:
+        raise ValueError(f"{args.model}: no card names its environment; pass --env ID")
+    known = teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
+    if env_id not in known:
+        raise ValueError(f"--env {env_id!r}: not a teleop_gym id; known: {', '.join(known)}")
+    config = dict(card.get("env_config") or {})
+    if args.config:
+        config = load_yaml(args.config)
+    from teleop_gym.core.config import ConfigError
+    from teleop_gym.learning.training import make_env
+
+    try:
+        env = make_env(env_id, config)
+    except ConfigError as error:  # name the file as well as the key
+        raise ConfigError(f"{args.config or 'the card'}: {error}") from None
+    try:
+        result = evaluate_policy(
+            args.model, env_id, config, args.episodes, args.seed, env=env, progress=True
+        )
+    finally:
+        env.close()
+    if args.json:
+        print(json.dumps(result["summary"]))
+    else:
+        print(f"{env_id}, {args.episodes} episodes from seed {args.seed} (mean +- 95% CI):")
+        print(format_summary(Path(args.model).name, result["summary"]))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    from teleop_gym import __version__
+
+    parser = argparse.ArgumentParser(prog="teleop-gym", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"teleop-gym {__version__}")
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an error (default: one line)"
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("reproduce", help="reproduce a paper run and write its figures")
+    p.add_argument(
+        "name",
+        help="mif, mif-noassist, umif, umif-noassist, umif-reflect, spsd, all, or a YAML path",
+    )
+    p.add_argument("--out", default="out", help="output folder (default: out)")
+    p.set_defaults(func=_reproduce)
+    p = sub.add_parser("perf", help="the speed benchmark (medians in one process)")
+    p.add_argument(
+        "what", nargs="*", help="only the older timings: any of loop, envs, worlds (default: perf)"
+    )
+    p.add_argument(
+        "--steps", type=_positive_int, default=1000, help="steps per timing (default: 1000)"
+    )
+    p.add_argument(
+        "--repeats",
+        type=_positive_int,
+        default=3,
+        help="timings per figure, the median reported (default: 3)",
+    )
+    p.add_argument(
+        "--controllers",
+        nargs="+",
+        default=["mif", "umif", "spsd"],
+        help="controllers to time (default: mif umif spsd)",
+    )
+    p.add_argument("--worlds", nargs="+", help="worlds to time (default: every world)")
+    p.add_argument(
+        "--vector-sizes",
+        nargs="+",
+        type=_positive_int,
+        default=[1, 16, 64],
+        help="numbers of copies N for the native vector env (default: 1 16 64)",
+    )
+    p.add_argument(
+        "--ticks", type=_positive_int, default=20000, help="ticks per loop timing (default: 20000)"
+    )
+    p.add_argument(
+        "--rounds", type=_positive_int, default=5, help="paired rounds of each ratio (median)"
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_perf)
+    p = sub.add_parser("bench", help="run a benchmark suite: scored episodes, summary, plots")
+    p.add_argument("suite", help="smoke, paper, operators, policies, or a suite YAML path")
+    p.add_argument("--out", required=True, help="results folder (a rerun resumes it)")
+    p.add_argument("--jobs", type=_positive_int, default=1, help="parallel episodes")
+    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument("--address", help="a Ray cluster's address (default: a local instance)")
+    p.add_argument("--no-plots", action="store_true", help="skip the matplotlib figures")
+    p.set_defaults(func=_bench)
+    p = sub.add_parser(
+        "play",
+        help="drive the master with the mouse in a pygame window (hold the left button "
+        "over the master panel to grab the handle)",
+    )
+    p.add_argument("--controller", default="mif")
+    p.add_argument("--world", default="free", help="free, paper_spring or a scene")
+    p.add_argument("--shape", default="circle", help="circle, ellipse or superellipse")
+    p.add_argument("--assist", default="0", help="a gamma in [0, 1] or an assistant policy zip")
+    p.add_argument("--seconds", type=float, default=60.0, help="the episode's length [s]")
+    p.add_argument("--out", default="play.csv", help="the episode's log (CSV)")
+    p.add_argument(
+        "--headless",
+        action="store_true",
+        help="run --seconds without a window on purpose (otherwise no display is an error)",
+    )
+    p.set_defaults(func=_play)
+    p = sub.add_parser("conditions", help="a controller's sufficient conditions")
+    p.add_argument("--controller", default="mif")
+    p.add_argument("--config", help="a simulation config YAML")
+    p.set_defaults(func=_conditions)
+    p = sub.add_parser(
+        "compile", help="compile every numba kernel now, on every core (once per machine)"
+    )
+    p.add_argument("parts", nargs="*", help="only these parts (default: all)")
+    p.add_argument("--jobs", type=_positive_int, help="processes (default: one per core)")
+    p.set_defaults(func=_compile)
+    p = sub.add_parser("train", help="train an SB3 policy from a configs/train/ YAML")
+    p.add_argument("config", help="a training YAML (configs/train/)")
+    p.add_argument("--out", help="output folder (default: runs/<config name>)")
+    p.add_argument("--resume", action="store_true", help="continue from the checkpoints")
+    p.add_argument(
+        "--timesteps",
+        type=_positive_int,
+        help="override the file's timesteps; a run ends on a whole rollout (PPO: n_steps x "
+        "n_envs steps), so it may run past this to the next multiple",
+    )
+    p.add_argument("--seeds", type=int, nargs="+", help="override the file's seeds")
+    p.set_defaults(func=_train)
+    p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
+    p.add_argument(
+        "model",
+        help="a model .zip, or zero, random, constant:a0,..., human:PRESET, no_assist, full_assist",
+    )
+    p.add_argument("--env", help="environment id (default: the model card's)")
+    p.add_argument("--config", help="an environment config YAML (default: the card's)")
+    p.add_argument("--episodes", type=_positive_int, default=50)
+    p.add_argument("--seed", type=int, default=0, help="episode k resets with seed + k")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=_evaluate)
+    args = parser.parse_args(argv)
+    _MADE.clear()
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        _remove_empty_made()
+        print("teleop-gym: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:
+        _remove_empty_made()
+        if args.debug:
+            raise
+        print(f"teleop-gym: error: {_one_line(error)}", file=sys.stderr)
+        return 2
+
+
+def _one_line(error: BaseException) -> str:
+    """An error as one line: our own errors (ValueError, ConfigError, OSError) as they
+    are, anything else with its type and the hint to run with --debug."""
+    text = " ".join(str(error).split()) or type(error).__name__
+    if isinstance(error, (ValueError, OSError)) or getattr(error, "user_facing", False):
+        return text
+    return f"{type(error).__name__}: {text} (teleop-gym --debug ... shows the traceback)"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

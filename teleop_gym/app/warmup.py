@@ -1,0 +1,148 @@
+"""``teleop-gym compile``: compile every kernel once, ahead of use, on every core.
+
+A first run on a machine compiles the numba kernels as it meets them, one core, a
+minute or more for each controller's loop (numba's typing of the loop with its
+inlined tick is most of it). This command meets them all at once instead: a pool of
+``jobs`` processes takes the parts below, the longest first, each part a path
+through the suite (a controller's field loop through every current id, its pymunk
+scene loop through the groove, its batched loop through the native vector env, and
+the papers' runs). What they compile lands in the cache of :mod:`teleop_gym.core.jit`,
+which every later process loads. The test suite calls it before its workers start
+(tests/conftest.py), so that no two workers compile the same kernel.
+
+The pool's processes run with SciPy hidden (as on a machine without it): numba
+would send a kernel's 2-D ``@`` or ``np.linalg`` to SciPy's BLAS, a dependency
+nobody declared, and such a kernel fails to compile here instead of on a user's
+machine.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
+# every part, the longest first (seconds to compile, measured cold on 2 cores)
+PARTS = (
+    "mif_scene",  # ~70 s: MIF's tick is inlined into each of its loops
+    "umif",  # ~70 s
+    "mif",  # ~55 s
+    "spsd",  # ~55 s
+    "spsd_scene",  # ~45 s
+    "umif_scene",  # ~40 s
+    "mif_batch",  # ~10 s each
+    "umif_batch",
+    "spsd_batch",
+    "papers",  # ~5 s: the [ZAS] tracking experiment
+)
+FIELD_IDS = (
+    "TeleopGym/ContourFollowing-v2",
+    "TeleopGym/ContourFollowingAssisted-v2",
+    "TeleopGym/ContourFollowingPaper-v1",
+    "TeleopGym/AssistedContour-v2",
+    "TeleopGym/AssistedIntent-v1",
+)
+SCENE_IDS = ("TeleopGym/ContourFollowingGroove-v2",)
+
+
+def _steps(env, count: int = 2) -> None:
+    import numpy as np
+
+    env.reset(seed=0)
+    action = np.zeros(env.action_space.shape, np.float32)
+    for _ in range(count):
+        env.step(action)
+    env.close()
+
+
+def warm_part(part: str) -> None:
+    """Meet every kernel of one part (see :data:`PARTS`)."""
+    import gymnasium as gym
+
+    import teleop_gym  # noqa: F401  (registers the ids)
+
+    if part not in PARTS:
+        raise ValueError(f"compile part {part!r}; allowed: {list(PARTS)}")
+    if part == "papers":
+        from teleop_gym.controllers import make_controller
+        from teleop_gym.model.arms import zas_arm
+        from teleop_gym.papers.tracking import track
+
+        track(zas_arm(), make_controller("spsd"), [0.7, 0, 1, 1, 1, 1, 0, 1.5], 0.01)
+        return
+    controller, _, kind = part.partition("_")
+    config = {"controller": controller}
+    if kind == "":
+        from teleop_gym.simulation.build import build
+
+        build(config, warn=False).run(0.01)
+        for env_id in FIELD_IDS:
+            _steps(gym.make(env_id, config=config))
+    elif kind == "scene":
+        for env_id in SCENE_IDS:
+            _steps(gym.make(env_id, config=config))
+    else:  # the native vector env's batched loop
+        for env_id in FIELD_IDS:
+            _steps(gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config))
+
+
+def _hide_scipy() -> None:
+    sys.modules["scipy"] = None  # as on a machine without SciPy
+    os.environ["TELEOP_GYM_QUIET"] = "1"  # the pool reports for its processes
+
+
+def _timed(part: str) -> tuple[str, float]:
+    started = time.perf_counter()
+    warm_part(part)
+    return part, time.perf_counter() - started
+
+
+def compile_all(jobs: int | None = None, parts=PARTS, log=None) -> float:
+    """Compile the kernels of ``parts`` in a pool of ``jobs`` processes (default: one
+    per core); returns the wall time [s]. A part that fails raises its error: a
+    kernel that does not compile (without SciPy) is a bug."""
+    import multiprocessing
+
+    jobs = (os.cpu_count() or 1) if jobs is None else jobs
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs = {jobs!r}: expected a whole number >= 1")
+    unknown = sorted(set(parts) - set(PARTS))
+    if unknown:
+        raise ValueError(f"compile part(s) {unknown}; allowed: {list(PARTS)}")
+    started = time.perf_counter()
+    if log is not None:
+        log(
+            f"compiling {len(parts)} parts of the kernels in {min(jobs, len(parts))} "
+            "process(es) (a few minutes on 2 cores, once per machine and release)"
+        )
+    context = multiprocessing.get_context("spawn")  # no numba state inherited
+    with context.Pool(min(jobs, len(parts)), initializer=_hide_scipy) as pool:
+        results = pool.imap_unordered(_timed, parts, chunksize=1)
+        done, last = 0, time.perf_counter()
+        while done < len(parts):
+            try:
+                part, seconds = results.next(timeout=1.0)
+            except multiprocessing.TimeoutError:
+                if log is not None and time.perf_counter() - last >= HEARTBEAT:
+                    last = time.perf_counter()
+                    log(f"still compiling ({done}/{len(parts)} parts, {last - started:.0f} s)")
+                continue
+            done += 1
+            last = time.perf_counter()
+            if log is not None:
+                log(
+                    f"compiled {part} in {seconds:.0f} s ({done}/{len(parts)}, "
+                    f"{last - started:.0f} s so far)"
+                )
+    if tuple(sorted(parts)) == tuple(sorted(PARTS)):
+        from teleop_gym.core.jit import mark_compiled_all
+
+        mark_compiled_all()
+    return time.perf_counter() - started
+
+
+if __name__ == "__main__":  # python -m teleop_gym.app.warmup [PART ...]: one process
+    _hide_scipy()
+    for name in sys.argv[1:] or PARTS:
+        warm_part(name)

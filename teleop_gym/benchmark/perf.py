@@ -1,0 +1,337 @@
+"""``teleop-gym perf``: the project's speed benchmark (the figures speed work is judged by).
+
+Every figure is a median over ``repeats`` runs in this one process, with pre-drawn
+actions (a gymnasium ``Box.sample()`` costs about as much as a cheap step) and one
+warm-up step first (compilation excluded):
+
+- single-environment steps per second of ContourFollowing-v2 for each controller
+  in free space, in the spring field and in each pymunk scene (1 ms tick, 20 ms step);
+- ticks per second of the bare simulator (``loop_speed``);
+- aggregate steps per second of the native vector environment (``gym.make_vec`` in
+  ``vector_entry_point`` mode) at N = 1, 16, 64 (256 with ``vector_sizes``), of
+  Gymnasium's SyncVectorEnv at 64 for reference, and ``vector_speedup_64``: native
+  at 64 over one ``gym.make`` environment (MIF, free space);
+- the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
+- where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
+  run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``.
+
+Every ratio is **paired**: its two figures are measured back to back, ``rounds``
+times, and the ratio is the median of the rounds' ratios (``*_rounds`` lists them).
+On a shared machine whose speed drifts by a factor of two within a minute, a ratio
+of figures taken minutes apart measures the drift more than the code.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+
+ENV_ID = "TeleopGym/ContourFollowing-v2"
+CONTROLLERS = ("mif", "umif", "spsd")
+
+
+def _steps_per_second(env, actions: np.ndarray, repeats: int) -> float:
+    env.reset(seed=0)
+    env.step(actions[0])  # warm-up: compile, fill caches
+    rates = []
+    for _ in range(repeats):
+        env.reset(seed=0)
+        started = time.perf_counter()
+        for action in actions:
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+        rates.append(len(actions) / (time.perf_counter() - started))
+    return statistics.median(rates)
+
+
+def _actions(count: int, size: int, scale: float = 0.3) -> np.ndarray:
+    rng = np.random.default_rng(0)
+    return rng.uniform(-scale, scale, (count, size)).astype(np.float32)
+
+
+def env_speeds(controllers=CONTROLLERS, worlds=None, steps: int = 1000, repeats: int = 3) -> dict:
+    """{controller/world: steps per second} of ContourFollowing-v2."""
+    import gymnasium as gym
+
+    from teleop_gym.world import world_names
+
+    rows = {}
+    for world in worlds or world_names():
+        for controller in controllers:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                env = gym.make(
+                    ENV_ID,
+                    config={
+                        "controller": controller,
+                        "world": {"type": world},
+                        "randomize": {"enabled": False},
+                        "termination": {"max_contour_error": 2.0},
+                    },
+                )
+            rows[f"{controller}/{world}"] = _steps_per_second(env, _actions(steps, 2), repeats)
+    return rows
+
+
+def vector_speeds(
+    sizes=(1, 16, 64), steps: int = 200, repeats: int = 3, mode: str = "vector_entry_point"
+) -> dict:
+    """{N: aggregate steps per second} of gym.make_vec(ENV_ID, N, mode): the native
+    vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv)."""
+    import gymnasium as gym
+
+    rows = {}
+    for n in sizes:
+        envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode=mode)
+        actions = _actions(steps * n, 2).reshape(steps, n, 2)
+        envs.reset(seed=0)
+        envs.step(actions[0])
+        rates = []
+        for _ in range(repeats):
+            envs.reset(seed=0)
+            started = time.perf_counter()
+            for action in actions:
+                envs.step(action)
+            rates.append(steps * n / (time.perf_counter() - started))
+        rows[n] = statistics.median(rates)
+        envs.close()
+    return rows
+
+
+def _subprocess_time(code: str, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        run = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        )
+        times.append(float(run.stdout.strip().splitlines()[-1]))
+    return statistics.median(times)
+
+
+IMPORT = "import time; t = time.perf_counter(); import teleop_gym; print(time.perf_counter() - t)"
+MAKE = (
+    "import time, warnings; warnings.simplefilter('ignore'); import gymnasium as gym, teleop_gym; "
+    f"t = time.perf_counter(); gym.make('{ENV_ID}').reset(seed=0); print(time.perf_counter() - t)"
+)
+
+
+def reacher_speed(steps: int = 5000, repeats: int = 3) -> float | None:
+    """Reacher-v5's steps per second, or None without gymnasium[mujoco]."""
+    import gymnasium as gym
+
+    try:
+        env = gym.make("Reacher-v5")
+    except Exception:  # noqa: BLE001 - mujoco missing or broken: no anchor
+        return None
+    return _steps_per_second(env, _actions(steps, 2, 1.0), repeats)
+
+
+def measure(
+    steps: int = 1000,
+    repeats: int = 3,
+    controllers=CONTROLLERS,
+    worlds=None,
+    vector_sizes=(1, 16, 64),
+    loop_ticks: int = 20000,
+    rounds: int = 5,
+    log=None,
+) -> dict:
+    """Every figure of the module docstring, as one flat-ish dict; ``log(text)``: a
+    line as each stage starts (the CLI's progress on stderr)."""
+    import time
+
+    started = time.perf_counter()
+
+    def stage(text):
+        if log is not None:
+            log(f"perf: {text} ({time.perf_counter() - started:.0f} s so far)")
+
+    stage("single environments, every controller and world")
+    result = {"env_steps_per_second": env_speeds(controllers, worlds, steps, repeats)}
+    stage("the bare simulator loop")
+    result["loop_ticks_per_second"] = {
+        k: v["ticks_per_second"] for k, v in loop_speed(controllers, loop_ticks, repeats).items()
+    }
+    stage(f"the native vector env at N = {', '.join(map(str, vector_sizes))}")
+    vector = vector_speeds(vector_sizes, max(20, steps // 5), repeats)
+    result["vector_steps_per_second"] = {str(k): v for k, v in vector.items()}
+    if 64 in vector_sizes:
+        sync = vector_speeds((64,), max(20, steps // 5), repeats, mode="sync")
+        result["vector_sync_steps_per_second"] = {"64": sync[64]}
+    stage("import and gym.make in fresh processes")
+    result["import_s"] = _subprocess_time(IMPORT, repeats)
+    result["warm_make_s"] = _subprocess_time(MAKE, repeats)
+    stage("Reacher-v5, then the paired ratios")
+    reacher = reacher_speed(max(steps, 1000), repeats)
+    result["reacher_v5_steps_per_second"] = reacher
+    single = result["env_steps_per_second"]
+    if reacher:
+        for key, world in (("mif_spring", "paper_spring"), ("groove", "groove")):
+            if f"mif/{world}" in single:
+                ratio, ratios = paired_ratio(
+                    lambda w=world: env_speeds(("mif",), (w,), steps, 1)[f"mif/{w}"],
+                    lambda: reacher_speed(max(steps, 1000), 1),
+                    rounds,
+                )
+                result[f"ratio_vs_reacher_{key}"] = ratio
+                result[f"ratio_vs_reacher_{key}_rounds"] = ratios
+    if 64 in vector:  # against one environment of the same id, made by gym.make
+        vector_steps = max(20, steps // 5)
+        ratio, ratios = paired_ratio(
+            lambda: vector_speeds((64,), vector_steps, 1)[64],
+            lambda: env_speeds(("mif",), ("free",), steps, 1)["mif/free"],
+            rounds,
+        )
+        result["vector_speedup_64"] = ratio
+        result["vector_speedup_64_rounds"] = ratios
+    return result
+
+
+def paired_ratio(numerator, denominator, rounds: int = 5) -> tuple[float, list[float]]:
+    """The median over ``rounds`` of ``numerator() / denominator()``, each pair measured
+    back to back (see the module docstring); also the rounds' ratios."""
+    ratios = [numerator() / denominator() for _ in range(rounds)]
+    return statistics.median(ratios), ratios
+
+
+def print_result(result: dict) -> None:
+    print("ContourFollowing-v2 steps per second (20 ticks of 1 ms a step):")
+    for cell, rate in result["env_steps_per_second"].items():
+        print(f"  {cell:24s} {rate:10,.0f}")
+    print("bare simulator ticks per second:")
+    for controller, rate in result["loop_ticks_per_second"].items():
+        print(f"  {controller:24s} {rate:10,.0f}")
+    print("gym.make_vec (the native vector env), aggregate steps per second:")
+    for n, rate in result["vector_steps_per_second"].items():
+        print(f"  N = {n:20s} {rate:10,.0f}")
+    for n, rate in result.get("vector_sync_steps_per_second", {}).items():
+        print(f"  N = {n} (sync, for reference) {rate:10,.0f}")
+    print(
+        f"import teleop_gym: {result['import_s']:.3f} s; warm gym.make + reset: "
+        f"{result['warm_make_s']:.3f} s"
+    )
+    reacher = result["reacher_v5_steps_per_second"]
+    if reacher is None:
+        print("Reacher-v5: not measured (pip install 'gymnasium[mujoco]')")
+    else:
+        print(f"Reacher-v5: {reacher:,.0f} steps per second")
+    for key in ("ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove", "vector_speedup_64"):
+        if key in result:
+            rounds = ", ".join(f"{r:.2f}" for r in result[f"{key}_rounds"])
+            print(f"{key}: {result[key]:.3f} (median of paired rounds: {rounds})")
+
+
+# -- the single timings of ``teleop-gym perf loop | envs | worlds`` --------------------
+def loop_speed(controllers=CONTROLLERS, ticks: int = 20000, repeat: int = 3) -> dict:
+    """Ticks per second of the bare compiled loop, in free space on the contour."""
+    from teleop_gym.simulation.build import build
+
+    rows = {}
+    for controller in controllers:
+        config = {
+            "controller": controller,
+            "target_system": {"start": "aligned", "damping": 2.0},
+            "initial": {"slave_q": [np.pi / 3, np.pi / 2]},
+            "gains": {"umif": {"target_input": "estimated_forces"}},
+        }
+        sim = build(config, warn=False)
+        log = sim.new_log(ticks)
+        sim.advance(min(10, ticks), log)  # compile and warm up
+        best = float("inf")
+        for _ in range(repeat):
+            sim.reset()
+            started = time.perf_counter()
+            done = sim.advance(ticks, log)
+            best = min(best, (time.perf_counter() - started) / max(done, 1))
+        rows[controller] = {
+            "ticks_per_second": 1.0 / best,
+            "us_per_tick": best * 1e6,
+            "realtime_factor": sim.dt / best,
+        }
+    return rows
+
+
+def env_speed(env_ids=None, controllers=CONTROLLERS, steps: int = 2000) -> dict:
+    """Environment steps per second with random pre-drawn actions."""
+    import gymnasium as gym
+
+    import teleop_gym
+
+    rows = {}
+    for env_id in env_ids or teleop_gym.ENV_IDS:
+        for controller in controllers:
+            env = gym.make(env_id, config={"controller": controller})
+            rng = np.random.default_rng(0)
+            actions = rng.uniform(-0.3, 0.3, (steps, env.action_space.shape[0]))
+            actions = actions.astype(np.float32)
+            env.reset(seed=0)
+            env.step(actions[0])
+            started = time.perf_counter()
+            for a in actions:
+                _, _, terminated, truncated, _ = env.step(a)
+                if terminated or truncated:
+                    env.reset()
+            elapsed = time.perf_counter() - started
+            rows[f"{env_id}[{controller}]"] = {"steps_per_second": steps / elapsed}
+    return rows
+
+
+WORLD_PUSH = {  # scene -> the hand's direction of push from the top of the circle
+    "wall": (0.0, 1.0),  # into the wall
+    "groove": (0.0, 1.0),  # into the outer wall
+    "obstacles": (-0.88, -0.47),  # toward the disc at 135 degrees (inside the circle)
+    "puck": (-0.986, -0.165),  # toward the puck at 1.9 rad, then pushing it
+}
+
+
+def world_costs(seconds: float = 6.0, force: float = 5.0) -> dict:
+    """Per scene: cost per tick, force ripple and penetration while pushing (MIF)."""
+    import gymnasium as gym
+
+    import teleop_gym  # noqa: F401
+
+    rows = {}
+    for world in ("free", "paper_spring", *WORLD_PUSH):
+        env = gym.make(
+            "TeleopGym/ContourFollowing-v2",
+            config={
+                "world": {"type": world},
+                "termination": {"max_contour_error": 2.0},
+                "randomize": {"enabled": False},  # push from the top of the circle
+            },
+        ).unwrapped
+        env.reset(seed=0)
+        direction = np.asarray(WORLD_PUSH.get(world, (0.0, 0.0)))
+        action = direction * force / env.config["max_hand_force"]
+        steps = int(seconds / env.config["dt_agent"])
+        magnitudes = []
+        started = time.perf_counter()
+        for _ in range(steps):
+            _, _, terminated, _, info = env.step(action)
+            magnitudes.append(np.linalg.norm(info["F_E"]))
+            if terminated:
+                break
+        elapsed = time.perf_counter() - started
+        late = np.array(magnitudes[len(magnitudes) // 2 :])
+        row = {
+            "us_per_tick": elapsed / (len(magnitudes) * env.ticks_per_step) * 1e6,
+            "mean_F_E_N": float(late.mean()),
+            "ripple_pp_N": float(np.ptp(late)),
+        }
+        if not env.world.static:
+            row["max_penetration_m"] = env.world.max_penetration
+        rows[world] = row
+    return rows
+
+
+def print_rows(title: str, rows: dict) -> None:
+    print(title)
+    for name, row in rows.items():
+        values = "  ".join(f"{k} = {v:,.4g}" for k, v in row.items())
+        print(f"  {name:48s} {values}")

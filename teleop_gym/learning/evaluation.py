@@ -1,0 +1,249 @@
+"""Evaluation of policies and baselines over seeded episodes, with 95% confidence
+intervals: ``teleop-gym evaluate MODEL --episodes N`` (docs/training.md).
+
+A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
+
+- ``zero``: the zero action;  ``random``: uniform in the action box (seeded);
+- ``constant:a0,a1,...``: one action throughout;
+- ``human:PRESET`` (operator ids): the scripted human of that preset as the operator
+  (:class:`teleop_gym.operators.drive.OperatorPolicy`);
+- ``no_assist`` / ``full_assist`` (assist ids): the levers off / the whole field on;
+  ``scripted_assist``: the field's pull, and its drive following the slave's motion.
+
+Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
+same starts, humans and draws.  Torch is imported only to load a model.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from teleop_gym.core.config import ConfigError
+
+# two-sided 95% quantiles of Student's t for 1..30 degrees of freedom
+_T975 = (
+    12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+    2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+)  # fmt: skip
+# the environment's running metrics an evaluation row keeps (the return is its own column)
+METRICS = ("contour_error_rms_m", "contour_error_max_m", "progress_laps")
+
+
+def t_quantile_975(df: int) -> float:
+    """The 97.5% quantile of Student's t (df >= 1): table to 30, then a series in 1/df."""
+    if df < 1:
+        return float("nan")
+    if df <= 30:
+        return _T975[df - 1]
+    z = 1.959964
+    return z + (z**3 + z) / (4 * df) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * df**2)
+
+
+def mean_ci(values) -> tuple[float, float]:
+    """(mean, half-width of its 95% confidence interval) by Student's t."""
+    v = np.asarray(list(values), dtype=np.float64)
+    if len(v) == 0:
+        return float("nan"), float("nan")
+    if len(v) == 1:
+        return float(v[0]), float("nan")
+    return float(v.mean()), float(t_quantile_975(len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v)))
+
+
+class ConstantPolicy:
+    def __init__(self, action):
+        self.action = np.asarray(action, dtype=np.float32)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return self.action.copy(), state
+
+
+class RandomPolicy:
+    def __init__(self, space, seed: int = 0):
+        self.space, self.rng = space, np.random.default_rng(seed)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        low, high = self.space.low, self.space.high
+        return self.rng.uniform(low, high).astype(np.float32), state
+
+
+class ScriptedAssist:
+    """A hand-written assist for the assist ids: the field's full pull onto the contour,
+    and its drive along the contour in the way and at the speed the slave already moves
+    (read from the observation's tangential velocity, index 5), so it follows the human
+    rather than leading it."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        speed = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # v_t / pace
+        drive = float(np.clip(speed, -1.0, 1.0)) if abs(speed) > 0.2 else 0.0
+        return np.array([1.0, drive, 0.0, 0.0], np.float32), state
+
+
+def make_policy(spec, env):
+    """A policy for ``env`` from a spec string (module docstring), a path or a model."""
+    if hasattr(spec, "predict"):
+        return spec
+    spec = str(spec)
+    size = env.action_space.shape[0]
+    if spec == "zero":
+        return ConstantPolicy(np.zeros(size))
+    if spec == "random":
+        return RandomPolicy(env.action_space)
+    if spec in ("no_assist", "full_assist"):
+        if size != 4:
+            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
+        off = np.array([-1.0, 0.0, 0.0, 0.0]) if spec == "no_assist" else np.array([1, 1, 0, 0])
+        return ConstantPolicy(off)
+    if spec == "scripted_assist":
+        if size != 4:
+            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
+        return ScriptedAssist()
+    if spec.startswith("constant:"):
+        try:
+            values = [float(v) for v in spec.split(":", 1)[1].split(",")]
+        except ValueError:
+            raise ConfigError(f"policy {spec!r}: expected constant:a0,a1,...") from None
+        if len(values) != size or not all(-1 <= v <= 1 for v in values):
+            raise ConfigError(f"policy {spec!r}: needs {size} values in [-1, 1]")
+        return ConstantPolicy(values)
+    if spec.startswith("human:"):
+        from teleop_gym.operators.drive import OperatorPolicy
+
+        if size != 2:
+            raise ConfigError(f"policy {spec!r} drives an operator id (2 actions), not {size}")
+        return OperatorPolicy(env, "human", preset=spec.split(":", 1)[1])
+    if Path(spec).suffix == ".zip" or Path(spec).is_file():
+        from teleop_gym.learning.models import load_model
+
+        return load_model(spec)
+    raise ConfigError(
+        f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
+        "human:PRESET, no_assist, full_assist or scripted_assist"
+    )
+
+
+def run_episode(env, policy, seed: int, deterministic: bool = True) -> dict:
+    """One seeded episode; its return, length, end and the environment's metrics."""
+    observation, info = env.reset(seed=seed)
+    if isinstance(policy, RandomPolicy):
+        policy.rng = np.random.default_rng(seed)
+    total, steps, terms = 0.0, 0, {}
+    while True:
+        action, _ = policy.predict(observation, deterministic=deterministic)
+        observation, reward, terminated, truncated, info = env.step(action)
+        total += float(reward)
+        steps += 1
+        for key, value in info.get("reward_terms", {}).items():
+            weight = info["reward_weights"][key]
+            terms[key] = terms.get(key, 0.0) + weight * value
+        if terminated or truncated:
+            break
+    metrics = info["metrics"]
+    row = {
+        "seed": seed,
+        "return": total,
+        "steps": steps,
+        "termination_reason": info.get("termination_reason"),
+        "failed": bool(terminated),
+        "terms": terms,
+    }
+    for key in METRICS:
+        if key in metrics:
+            row[key] = float(metrics[key])
+    if "human_preset" in info:
+        row["human_preset"] = info["human_preset"]
+    return row
+
+
+def summarize(rows: list[dict]) -> dict:
+    """Mean and 95% CI half-width of the return and the metrics over episodes."""
+    out = {"episodes": len(rows)}
+    for key in ("return", *METRICS):
+        if rows and key in rows[0]:
+            mean, half = mean_ci(r[key] for r in rows)
+            out[key] = mean
+            out[f"{key}_ci95"] = half
+    out["failure_rate"] = float(np.mean([r["failed"] for r in rows])) if rows else float("nan")
+    return out
+
+
+def evaluate_policy(
+    policy,
+    env_id: str,
+    env_config: dict | None = None,
+    episodes: int = 50,
+    seed: int = 0,
+    env=None,
+    progress: bool = False,
+) -> dict:
+    """``episodes`` seeded episodes (seeds ``seed``, ``seed + 1``, ...) of a policy;
+    ``progress``: a progress line on stderr (:mod:`teleop_gym.core.progress`)."""
+    from teleop_gym.core.progress import Progress
+    from teleop_gym.learning.models import make_env
+
+    own = env is None
+    env = env or make_env(env_id, env_config)
+    line = Progress("evaluate", episodes, " episodes", enabled=progress)
+    try:
+        policy = make_policy(policy, env.unwrapped)
+        rows = []
+        for k in range(episodes):
+            rows.append(run_episode(env, policy, seed + k))
+            line.update(k + 1)
+        line.close()
+    finally:
+        if own:
+            env.close()
+    return {"episodes": rows, "summary": summarize(rows)}
+
+
+def constant_grid(size: int, levels: int = 3) -> list[np.ndarray]:
+    """Every action of a grid with ``levels`` values per axis over [-1, 1]."""
+    axis = np.linspace(-1.0, 1.0, levels)
+    mesh = np.meshgrid(*[axis] * size, indexing="ij")
+    return [np.array(a) for a in np.stack([m.ravel() for m in mesh], 1)]
+
+
+def best_constant(
+    env_id: str,
+    env_config: dict | None = None,
+    levels: int = 3,
+    episodes: int = 5,
+    seed: int = 50_000,
+) -> tuple[np.ndarray, list[tuple[float, list]]]:
+    """The constant action of a grid sweep with the highest mean return over
+    ``episodes`` episodes from seeds *apart from* an evaluation's (no selection on
+    the seeds it is then evaluated on); returns (best, [(mean return, action), ...])."""
+    from teleop_gym.learning.models import make_env
+
+    env = make_env(env_id, env_config)
+    table = []
+    try:
+        for action in constant_grid(env.action_space.shape[0], levels):
+            result = evaluate_policy(
+                ConstantPolicy(action), env_id, episodes=episodes, seed=seed, env=env
+            )
+            table.append((result["summary"]["return"], action.tolist()))
+    finally:
+        env.close()
+    table.sort(key=lambda x: -x[0])
+    return np.array(table[0][1]), table
+
+
+def format_summary(name: str, summary: dict) -> str:
+    """One line: return and the main metrics, mean +- 95% CI."""
+
+    def cell(key, scale=1.0, digits=1):
+        if key not in summary:
+            return "-"
+        half = summary.get(f"{key}_ci95", float("nan"))
+        return f"{summary[key] * scale:.{digits}f} +- {half * scale:.{digits}f}"
+
+    return (
+        f"{name:<28} return {cell('return'):>18}   contour RMS [mm] "
+        f"{cell('contour_error_rms_m', 1e3, 2):>14}   laps {cell('progress_laps', 1, 3):>15}   "
+        f"failures {summary['failure_rate']:.0%}"
+    )

@@ -1,0 +1,345 @@
+"""Training of stable-baselines3 policies: ``teleop-gym train CONFIG`` (docs/training.md).
+
+A training file (``configs/train/*.yaml``) names the algorithm (PPO or SAC), the
+environment id and its config (for the assist ids, ``human_presets``), the
+timesteps, the seeds, the hyperparameters and the parallel environments.  Each seed
+trains into ``OUT/seed_<s>/``:
+
+- ``checkpoint.zip`` and ``checkpoint.json`` every ``checkpoint_every`` steps, each
+  written to a temporary file and renamed (a kill never leaves a half-written one);
+  ``--resume`` continues from them (the rollout in flight when killed is lost);
+- ``evaluations.jsonl``: every ``eval.every`` steps, the deterministic policy's
+  mean return and metrics over ``eval.episodes`` seeded episodes (one line each);
+- ``model.zip`` (the final policy) and ``card.json`` (config, seed, steps, wall time).
+
+Torch and SB3 are imported here only, never by ``import teleop_gym``; torch runs on
+``threads`` (default 1) threads: on 2 cores it collapses when anything else uses one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+from teleop_gym.core.config import ConfigError, load_yaml, merge
+from teleop_gym.learning.models import load_card, load_model, make_env  # noqa: F401 (public here)
+
+ALGORITHMS = ("PPO", "SAC")
+
+TRAIN_DEFAULTS = {
+    "algorithm": "PPO",
+    "env": {"id": "TeleopGym/ContourFollowing-v2", "config": {}},
+    "timesteps": 200_000,
+    "seeds": [0],
+    "n_envs": 1,  # environments stepped per rollout
+    "vec_env": "dummy",  # dummy: in this process; subproc: one process each; native: one batch
+    "normalize_reward": False,  # SB3's VecNormalize on the reward only (the policy never sees it)
+    "policy": "MlpPolicy",
+    "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
+    "eval": {"every": 20_000, "episodes": 5, "seed": 100_000},
+    "checkpoint_every": 20_000,
+    "tensorboard": False,
+    "threads": 1,
+    "description": "",
+}
+
+
+def load_training_config(path: str | Path) -> dict:
+    """A training file merged over :data:`TRAIN_DEFAULTS` (an unknown key is an error)."""
+    data = load_yaml(path) or {}
+    # free-form parts, checked by SB3 and by the environment: taken as given
+    free = {"seeds": data.pop("seeds", [0]), "hyperparameters": data.pop("hyperparameters", {})}
+    env = data.get("env")
+    env_config = env.pop("config", {}) if isinstance(env, dict) else {}
+    config = merge(TRAIN_DEFAULTS, data, str(path))
+    config.update(free)
+    config["env"]["config"] = env_config or {}
+    check_training_config(config, str(path))
+    return config
+
+
+def check_training_config(c: dict, where: str = "training config") -> None:
+    def need(ok, key, allowed):
+        if not ok:
+            value = c
+            for part in key.split("."):
+                value = value[part]
+            raise ConfigError(f"{where}: {key} = {value!r}: expected {allowed}")
+
+    need(c["algorithm"] in ALGORITHMS, "algorithm", f"one of {list(ALGORITHMS)}")
+    need(isinstance(c["timesteps"], int) and c["timesteps"] > 0, "timesteps", "an integer > 0")
+    need(
+        isinstance(c["seeds"], list) and c["seeds"] and all(isinstance(s, int) for s in c["seeds"]),
+        "seeds",
+        "a non-empty list of integers",
+    )
+    need(isinstance(c["hyperparameters"], dict), "hyperparameters", "a mapping")
+    need(isinstance(c["env"]["config"], dict), "env.config", "a mapping")
+    need(isinstance(c["n_envs"], int) and c["n_envs"] >= 1, "n_envs", "an integer >= 1")
+    need(c["vec_env"] in ("dummy", "subproc", "native"), "vec_env", "dummy, subproc or native")
+    need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
+    need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
+    for key in ("checkpoint_every",):
+        need(isinstance(c[key], int) and c[key] > 0, key, "an integer > 0")
+    need(isinstance(c["eval"]["every"], int) and c["eval"]["every"] > 0, "eval.every", "> 0")
+    need(
+        isinstance(c["eval"]["episodes"], int) and c["eval"]["episodes"] >= 1,
+        "eval.episodes",
+        "an integer >= 1",
+    )
+    import teleop_gym
+
+    known = teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
+    need(c["env"]["id"] in known, "env.id", f"one of {list(known)}")
+
+
+def check_hyperparameters(c: dict, where: str = "training config") -> None:
+    """Every key of ``hyperparameters`` is an argument of the algorithm's constructor
+    (a misspelling names the closest ones), checked before anything is written."""
+    import difflib
+    import inspect
+
+    from stable_baselines3 import PPO, SAC
+
+    algorithm = {"PPO": PPO, "SAC": SAC}[c["algorithm"]]
+    allowed = sorted(
+        name
+        for name in inspect.signature(algorithm.__init__).parameters
+        if name not in ("self", "policy", "env", "seed", "device", "verbose", "tensorboard_log")
+        and name != "_init_setup_model"
+    )
+    for key in c["hyperparameters"]:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=3)
+            hint = f"did you mean {' or '.join(close)}? " if close else ""
+            raise ConfigError(
+                f"{where}: hyperparameters.{key} is not a {c['algorithm']} argument; "
+                f"{hint}allowed: {allowed}"
+            )
+
+
+# -- atomic files -------------------------------------------------------------------------
+def write_atomically(path: Path, write) -> None:
+    """``write(tmp_path)`` then rename onto ``path``: a reader sees the old or the new file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(handle)
+    try:
+        write(tmp)
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def write_json_atomically(path: Path, data: dict) -> None:
+    def write(tmp):
+        with open(tmp, "w") as f:
+            json.dump(data, f, indent=1, default=_jsonable)
+
+    write_atomically(path, write)
+
+
+def save_model_atomically(model, path: Path) -> None:
+    def write(tmp):
+        model.save(tmp)
+        if os.path.exists(tmp + ".zip"):  # SB3 appends .zip to a name without it
+            os.replace(tmp + ".zip", tmp)
+
+    write_atomically(path, write)
+
+
+def append_line(path: Path, data: dict) -> None:
+    """One JSON line appended and flushed to disk."""
+    with open(path, "a") as f:
+        f.write(json.dumps(data, default=_jsonable) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _jsonable(value):
+    import numpy as np
+
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+# -- training -----------------------------------------------------------------------------
+def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from teleop_gym.learning.evaluation import evaluate_policy
+
+    class Progress(BaseCallback):
+        """Checkpoints, periodic evaluation and a progress line with the time left."""
+
+        def _on_training_start(self):
+            from teleop_gym.core.progress import Progress
+
+            self.t0 = time.perf_counter()
+            self.steps0 = n = self.model.num_timesteps
+            # SB3 stops on a whole rollout: PPO collects n_steps x n_envs at a time
+            rollout = int(getattr(self.model, "n_steps", 1)) * int(self.model.n_envs)
+            end = n + -(-(total - n) // rollout) * rollout
+            self.line = Progress(f"seed {seed}", total, " steps", end=end, start=n)
+            self.next_checkpoint = _next(self.model.num_timesteps, c["checkpoint_every"])
+            self.next_eval = _next(self.model.num_timesteps, c["eval"]["every"])
+
+        def _on_step(self) -> bool:
+            n = self.model.num_timesteps
+            rate = (n - self.steps0) / max(time.perf_counter() - self.t0, 1e-9)
+            self.line.update(n, f"{rate:,.0f} steps/s")
+            if n >= self.next_eval:
+                self.next_eval = _next(n, c["eval"]["every"])
+                self._evaluate(n)
+            if n >= self.next_checkpoint:
+                self.next_checkpoint = _next(n, c["checkpoint_every"])
+                self._checkpoint(n)
+            return True
+
+        def _on_training_end(self):
+            self.line.close()
+
+        def _evaluate(self, n):
+            result = evaluate_policy(
+                self.model,
+                c["env"]["id"],
+                c["env"]["config"],
+                c["eval"]["episodes"],
+                c["eval"]["seed"],
+            )
+            row = {"timesteps": n, "wall_time_s": time.perf_counter() - self.t0}
+            row.update(result["summary"])
+            append_line(run_dir / "evaluations.jsonl", row)
+
+        def _checkpoint(self, n):
+            save_model_atomically(self.model, run_dir / "checkpoint.zip")
+            venv = self.model.get_env()
+            if hasattr(venv, "ret_rms"):  # the reward normalizer's running statistics
+                write_atomically(run_dir / "reward_normalizer.pkl", venv.save)
+            wall = wall_before + time.perf_counter() - self.t0
+            write_json_atomically(
+                run_dir / "checkpoint.json",
+                {"timesteps": n, "wall_time_s": wall, "seed": seed},
+            )
+
+    return Progress()
+
+
+def _next(n: int, every: int) -> int:
+    return (n // every + 1) * every
+
+
+def train(config: dict, out: str | Path, resume: bool = False, log=print) -> list[Path]:
+    """Train every seed of ``config`` into ``out/seed_<s>``; returns the model paths."""
+    import torch
+    from stable_baselines3 import PPO, SAC
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    check_hyperparameters(config)
+    torch.set_num_threads(c_threads := config["threads"])
+    algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
+    out = Path(out)
+    paths = []
+    for seed in config["seeds"]:
+        run_dir = out / f"seed_{seed}"
+        run_dir.mkdir(parents=True, exist_ok=True)
+        final = run_dir / "model.zip"
+        if resume and final.exists() and (run_dir / "card.json").exists():
+            log(f"seed {seed}: done before ({final}), skipped")
+            paths.append(final)
+            continue
+
+        def factory(rank, seed=seed):
+            def make():
+                env = Monitor(make_env(config["env"]["id"], config["env"]["config"]))
+                env.reset(seed=seed * 1000 + rank)
+                return env
+
+            return make
+
+        if config["vec_env"] == "native":  # the native vector env (docs/training.md)
+            from teleop_gym.learning.sb3vec import make_sb3_vec_env
+
+            venv = make_sb3_vec_env(
+                config["env"]["id"], config["n_envs"], config["env"]["config"], seed * 1000
+            )
+        else:
+            kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+            venv = kind([factory(i) for i in range(config["n_envs"])])
+        stats = run_dir / "reward_normalizer.pkl"
+        if config["normalize_reward"]:
+            gamma = config["hyperparameters"].get("gamma", 0.99)
+            if resume and stats.exists():
+                venv = VecNormalize.load(str(stats), venv)
+            else:
+                venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
+        venv.seed(seed)
+        tensorboard = None
+        if config["tensorboard"]:
+            try:
+                import tensorboard as _  # noqa: F401
+            except ImportError:
+                raise ConfigError(
+                    "tensorboard: true needs the tensorboard package (pip install tensorboard)"
+                ) from None
+            tensorboard = str(run_dir / "tensorboard")
+        checkpoint = run_dir / "checkpoint.zip"
+        wall_before = 0.0
+        if resume and checkpoint.exists():
+            model = algorithm.load(checkpoint, env=venv, device="cpu")
+            marker = json.loads((run_dir / "checkpoint.json").read_text())
+            wall_before = float(marker.get("wall_time_s", 0.0))
+            log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
+        else:
+            model = algorithm(
+                config["policy"],
+                venv,
+                seed=seed,
+                verbose=0,
+                device="cpu",
+                tensorboard_log=tensorboard,
+                **config["hyperparameters"],
+            )
+            for stale in ("evaluations.jsonl",):
+                if (run_dir / stale).exists():
+                    (run_dir / stale).unlink()
+        remaining = config["timesteps"] - model.num_timesteps
+        started = time.perf_counter()
+        if remaining > 0:
+            model.learn(
+                total_timesteps=remaining,
+                reset_num_timesteps=False,
+                callback=_callbacks(run_dir, config, seed, config["timesteps"], wall_before),
+            )
+        wall = wall_before + time.perf_counter() - started
+        save_model_atomically(model, final)
+        write_json_atomically(
+            run_dir / "card.json",
+            {
+                "algorithm": config["algorithm"],
+                "env_id": config["env"]["id"],
+                "env_config": config["env"]["config"],
+                "seed": seed,
+                "timesteps": int(model.num_timesteps),
+                "wall_time_s": round(wall, 1),
+                "threads": c_threads,
+                "n_envs": config["n_envs"],
+                "hyperparameters": config["hyperparameters"],
+                "teleop_gym": __import__("teleop_gym").__version__,
+            },
+        )
+        log(f"seed {seed}: {model.num_timesteps:,} steps in {wall / 60:.1f} min -> {final}")
+        paths.append(final)
+        venv.close()
+    return paths
