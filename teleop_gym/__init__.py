@@ -167,8 +167,7 @@ class _MovedModules:
 
         new = MOVED_MODULES[spec.name]
         warnings.warn(
-            f"{spec.name} moved to {new} in teleop_gym 0.2; the old path goes in the "
-            "next release",
+            f"{spec.name} moved to {new} in teleop_gym 0.2; the old path goes in the next release",
             DeprecationWarning,
             stacklevel=2,
         )
