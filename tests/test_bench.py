@@ -210,3 +210,42 @@ def test_jobs_and_the_ray_backend_agree_row_for_row(tmp_path):
     assert len(outputs["jobs1"].splitlines()) == 8
     for figure in ("score_by_controller_assist.png", "contour_error_distribution.png"):
         assert (tmp_path / "jobs2" / figure).stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "damage, what",
+    [
+        ('{"suite": "suite", "group": "g", "env_id"\n', "not a JSON row"),  # cut, then ended
+        ("garbage{\n", "not a JSON row"),
+        ("[1, 2]\n", "a list, not a row"),
+        ('{"suite": "suite"}\n', "a row without ['group'"),
+    ],
+    ids=["cut-line", "garbage", "list", "no-group"],
+)
+def test_a_damaged_results_file_names_its_file_and_line_and_the_way_out(tmp_path, damage, what):
+    suite = write(tmp_path, SMALL)
+    out = tmp_path / "out"
+    run_suite(suite, out, progress=False, plots=False, limit=1)
+    results = out / "results.jsonl"
+    with open(results, "a") as f:
+        f.write(damage)
+    with pytest.raises(ConfigError) as raised:
+        run_suite(suite, out, progress=False, plots=False)
+    message = str(raised.value)
+    assert f"{results}, line 2: {what}" in message and "move the damaged line(s) aside" in message
+    # doing what it says recovers: the damaged line moved aside, the run resumes
+    lines = results.read_text().splitlines(keepends=True)
+    results.write_text(lines[0])
+    text = run_suite(suite, out, progress=False, plots=False)
+    assert "3 of 4 episode(s) run" in text
+
+
+def test_the_cli_says_it_in_one_line(tmp_path, capsys):
+    from teleop_gym.app.cli import main
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.jsonl").write_text("garbage{\n")
+    assert main(["bench", "smoke", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "results.jsonl, line 1: not a JSON row" in err[0]

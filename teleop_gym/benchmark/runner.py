@@ -139,7 +139,35 @@ def read_rows(path: Path) -> list[dict]:
         with open(path, "r+b") as f:
             f.truncate(end)
         data = data[:end]
-    return [json.loads(line) for line in data.decode().splitlines() if line.strip()]
+    rows = []
+    for number, line in enumerate(data.decode(errors="replace").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as error:
+            raise ConfigError(_damaged(path, number, f"not a JSON row ({error.msg})")) from None
+        if not isinstance(row, dict):
+            raise ConfigError(_damaged(path, number, f"a {type(row).__name__}, not a row"))
+        rows.append(row)
+    return rows
+
+
+def _damaged(path: Path, number: int, what: str) -> str:
+    return (
+        f"{path}, line {number}: {what}. To recover, move the damaged line(s) aside "
+        f"(for example into {path.name}.damaged) and run the same command again: it "
+        "resumes and runs the episodes they held"
+    )
+
+
+def check_rows(rows: list[dict], path: Path) -> None:
+    """Every row has the keys that place it in its suite (a damaged row says where)."""
+    needed = ("group", "env_id", *AXES, "seed")
+    for number, row in enumerate(rows, 1):
+        missing = [k for k in needed if k not in row]
+        if missing:
+            raise ConfigError(_damaged(path, number, f"a row without {missing}"))
 
 
 def append_row(path: Path, row: dict) -> None:
@@ -229,6 +257,7 @@ def run_suite(
     other = sorted({r["suite"] for r in rows} - {name})
     if other:
         raise ConfigError(f"{results} holds rows of suite(s) {other}, not {name!r}")
+    check_rows(rows, results)
     done = {row_key(r) for r in rows}
     todo = [e for e in specs if e.key not in done]
     before = len(specs) - len(todo)
