@@ -316,3 +316,13 @@ def test_every_environment_file_makes_a_working_env(path):
         assert np.all(np.isfinite(obs))
         if terminated or truncated:
             break
+
+
+def test_the_paper_id_keeps_the_papers_start_whatever_the_seed():
+    """docs/envs/ContourFollowingPaper.md: every seed replays the same episode."""
+    env = gym.make("TeleopGym/ContourFollowingPaper-v1")
+    first, _ = env.reset(seed=0)
+    again, _ = env.reset(seed=1)
+    assert np.array_equal(first, again)
+    other = gym.make("TeleopGym/ContourFollowing-v2")  # the other ids draw the start
+    assert not np.array_equal(other.reset(seed=0)[0], other.reset(seed=1)[0])

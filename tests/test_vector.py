@@ -206,3 +206,65 @@ def test_the_batched_operator_step_equals_the_copy_by_copy_step(mode, controller
         clipped = max(clipped, int(a[4]["clipped_actions"].max()))
     assert terminations >= 1 and truncations >= 1 and clipped >= 1
     assert sum(batched_steps) > 45  # most steps took the batched path
+
+
+# -- actions: exactly the space's shape and real numbers; a failed step changes nothing --
+@pytest.mark.parametrize(
+    "bad",
+    [
+        0.5,
+        None,
+        np.zeros((4, 2, 1)),
+        np.zeros((2, 4)),
+        [["0.5", "1"]] * 4,
+        np.zeros((4, 2), complex),
+    ],
+    ids=["scalar", "none", "extra-axis", "transposed", "strings", "complex"],
+)
+def test_a_bad_vector_action_is_refused_with_the_shapes(bad):
+    vector = gym.make_vec(
+        "TeleopGym/ContourFollowing-v2", 4, vectorization_mode="vector_entry_point"
+    )
+    vector.reset(seed=0)
+    with pytest.raises(ValueError, match=r"expected shape \(4, 2\) of real numbers"):
+        vector.step(bad)
+
+
+@pytest.mark.parametrize("bad", [np.zeros((2, 1)), np.zeros((1, 2)), ["0.5", "1"], [1 + 0j, 0]])
+def test_a_bad_single_action_is_refused_with_the_shapes(bad):
+    env = gym.make("TeleopGym/ContourFollowing-v2")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"expected shape \(2,\) of real numbers"):
+        env.step(bad)
+
+
+@pytest.mark.parametrize(
+    "env_id, config",
+    [
+        ("TeleopGym/AssistedContour-v2", {}),  # the copy-by-copy step (scripted humans)
+        ("TeleopGym/ContourFollowing-v2", {"episode_length": 0.04}),  # ends, then autoresets
+    ],
+)
+def test_a_vector_step_that_raises_changes_no_copy(env_id, config):
+    """NaN in one copy's action: the step raises before any copy moves or autoresets;
+    the next steps equal those of a vector env that never saw the bad call."""
+
+    def make():
+        v = gym.make_vec(env_id, 6, vectorization_mode="vector_entry_point", config=config)
+        v.reset(seed=0)
+        return v
+
+    hit, clean = make(), make()
+    size = hit.single_action_space.shape[0]
+    good = np.full((6, size), 0.3, np.float32)
+    for v in (hit, clean):  # with 0.04 s episodes every copy ends here: autoreset next
+        v.step(good)
+        v.step(good)
+    bad = good.copy()
+    bad[5, 0] = np.nan
+    with pytest.raises(ValueError, match=r"copies \[5\] are not finite"):
+        hit.step(bad)
+    for _ in range(3):
+        a, b = hit.step(good), clean.step(good)
+        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+        assert np.array_equal(a[2], b[2]) and np.array_equal(a[3], b[3])

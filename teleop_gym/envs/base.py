@@ -60,6 +60,21 @@ def base_config() -> dict:
     return config
 
 
+REAL_KINDS = "fiu"  # numpy dtype kinds of real numbers: float, signed and unsigned int
+
+
+def checked_actions(action, shape: tuple) -> np.ndarray:
+    """``action`` as float64 of exactly ``shape``, or a ``ValueError`` that names the
+    shape and type received and those expected (no reshaping: a (2, 1) action for a
+    (2,) space is a mistake, not a vector; strings, booleans and complex numbers are
+    refused)."""
+    a = np.asarray(action)
+    if a.shape != shape or a.dtype.kind not in REAL_KINDS:
+        got = f"shape {a.shape} and dtype {a.dtype}"
+        raise ValueError(f"action has {got}; expected shape {shape} of real numbers in [-1, 1]")
+    return a.astype(np.float64, copy=False)
+
+
 class TeleopEnv(gym.Env):
     """Base of the contour environments; subclasses choose the role and its defaults."""
 
@@ -275,11 +290,7 @@ class TeleopEnv(gym.Env):
         return observation, self._info({})
 
     def _check_action(self, action) -> np.ndarray:
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (self.action_size,):
-            raise ValueError(
-                f"action has shape {np.shape(action)}; expected ({self.action_size},) in [-1, 1]"
-            )
+        a = checked_actions(action, (self.action_size,))
         values = a.tolist()  # a few floats: Python's own arithmetic beats numpy's calls
         if not all(math.isfinite(x) for x in values):
             raise ValueError(f"action {values} is not finite; expected values in [-1, 1]")

@@ -18,8 +18,8 @@ class ContourFollowingEnv(TeleopEnv):
 
     ## Action space
     ``Box(-1, 1, (2,), float32)``: the hand force ``F_H = max_hand_force * a`` [N]
-    (default 10 N) on the master, in the base frame.  A NaN or infinite action raises
-    ``ValueError``; an action outside the box is clipped and counted
+    (default 10 N) on the master, in the base frame.  A NaN or infinite action, or one of another shape or not of real
+    numbers, raises ``ValueError`` (naming what it got and expected); an action outside the box is clipped and counted
     (``info["clipped_actions"]``).
 
     ## Observation space

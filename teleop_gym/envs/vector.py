@@ -30,6 +30,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from teleop_gym.envs.base import checked_actions
 from teleop_gym.envs.task import (
     M_RETURN,
     R_CONTACT,
@@ -172,6 +173,14 @@ class TeleopVectorEnv(VectorEnv):
         return observations, stack_infos(infos, self.num_envs)
 
     def step(self, actions):
+        # every copy's action checked before any copy moves or resets: a step that
+        # raises changes nothing
+        actions = checked_actions(actions, (self.num_envs, self.single_action_space.shape[0]))
+        bad = np.flatnonzero(~np.isfinite(actions).all(axis=1))
+        if len(bad):
+            raise ValueError(
+                f"actions of copies {bad.tolist()} are not finite; expected values in [-1, 1]"
+            )
         if self._operators_batched():
             fast = self._step_operators(actions)
             if fast is not None:
