@@ -249,3 +249,44 @@ def test_the_cli_says_it_in_one_line(tmp_path, capsys):
     assert main(["bench", "smoke", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "results.jsonl, line 1: not a JSON row" in err[0]
+
+
+HOLD = """
+import sys, time
+from teleop_gym.core.lock import FolderLock
+with FolderLock(sys.argv[1], "bench"):
+    print("held", flush=True)
+    time.sleep(120)
+"""
+
+
+def test_a_second_run_into_a_folder_in_use_is_refused_and_a_killed_one_leaves_no_stale_lock(
+    tmp_path,
+):
+    suite = write(tmp_path, SMALL)
+    out = tmp_path / "out"
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLD, str(out)], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(
+            ConfigError, match=rf"in use by teleop-gym bench \(process {holder.pid}"
+        ):
+            run_suite(suite, out, progress=False, plots=False)
+        assert not (out / "results.jsonl").exists()  # nothing written
+    finally:
+        holder.kill()  # as a kill -9 would: no cleanup runs
+        holder.wait()
+    assert (out / ".lock").exists()  # the file stays, the lock went with the process
+    assert "4 of 4 episode(s) run" in run_suite(suite, out, progress=False, plots=False)
+
+
+def test_train_holds_its_folder(tmp_path):
+    from teleop_gym.core.lock import FolderLock
+    from teleop_gym.learning.training import TRAIN_DEFAULTS, train
+
+    config = {**TRAIN_DEFAULTS, "timesteps": 64}
+    with FolderLock(tmp_path, "train"):
+        with pytest.raises(ConfigError, match="in use by teleop-gym train"):
+            train(config, tmp_path)

@@ -25,6 +25,7 @@ import numpy as np
 
 from teleop_gym.benchmark.suites import AXES, Episode, episodes, load_suite
 from teleop_gym.core.config import ConfigError
+from teleop_gym.core.lock import FolderLock
 from teleop_gym.papers.reproduce import jsonable
 
 
@@ -239,8 +240,6 @@ def run_suite(
 ) -> str:
     """Run (or resume) a suite into ``out``; returns the summary table (markdown).
     ``limit``: stop after that many new rows (tests of the resume)."""
-    from teleop_gym.benchmark.report import write_reports
-    from teleop_gym.core.progress import Progress
 
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
@@ -252,9 +251,18 @@ def run_suite(
     specs = [replace(e, source=policy_path(e.policy)) for e in episodes(name, data)]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    with FolderLock(out, "bench"):  # one run at a time writes into a folder
+        return _run_rows(name, specs, out, jobs, backend, address, plots, progress, limit)
+
+
+def _run_rows(name, specs, out, jobs, backend, address, plots, progress, limit) -> str:
+    """:func:`run_suite` once it holds the folder: resume, run, report."""
+    from teleop_gym.benchmark.report import write_reports
+    from teleop_gym.core.progress import Progress
+
     results = out / "results.jsonl"
     rows = read_rows(results)
-    other = sorted({r["suite"] for r in rows} - {name})
+    other = sorted({str(r.get("suite")) for r in rows} - {name})
     if other:
         raise ConfigError(f"{results} holds rows of suite(s) {other}, not {name!r}")
     check_rows(rows, results)

@@ -240,13 +240,22 @@ def _next(n: int, every: int) -> int:
 
 
 def train(config: dict, out: str | Path, resume: bool = False, log=print) -> list[Path]:
-    """Train every seed of ``config`` into ``out/seed_<s>``; returns the model paths."""
+    """Train every seed of ``config`` into ``out/seed_<s>``; returns the model paths.
+    One process at a time trains into a folder (a second is refused while the first
+    runs: :class:`teleop_gym.core.lock.FolderLock`)."""
+    from teleop_gym.core.lock import FolderLock
+
+    check_hyperparameters(config)
+    with FolderLock(out, "train"):
+        return _train(config, out, resume, log)
+
+
+def _train(config: dict, out: str | Path, resume: bool, log) -> list[Path]:
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
-    check_hyperparameters(config)
     torch.set_num_threads(c_threads := config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
     out = Path(out)
