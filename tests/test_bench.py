@@ -290,3 +290,10 @@ def test_train_holds_its_folder(tmp_path):
     with FolderLock(tmp_path, "train"):
         with pytest.raises(ConfigError, match="in use by teleop-gym train"):
             train(config, tmp_path)
+
+
+def test_a_shipped_policy_is_found_from_any_folder(tmp_path, monkeypatch):
+    """``policy:NAME`` falls back to the repository's agents/policies/ (not the cwd's)."""
+    monkeypatch.chdir(tmp_path)
+    path = Path(policy_path("policy:operator_ppo"))
+    assert path.is_file() and path.parts[-3:] == ("policies", "operator_ppo", "model.zip")

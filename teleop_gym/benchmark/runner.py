@@ -31,7 +31,7 @@ from teleop_gym.papers.reproduce import jsonable
 
 # -- one episode -------------------------------------------------------------------
 def _repository_root() -> Path:
-    return Path(__file__).resolve().parents[1]
+    return Path(__file__).resolve().parents[2]  # teleop_gym/benchmark/runner.py -> the repository
 
 
 def policy_path(spec: str) -> str:
@@ -240,7 +240,6 @@ def run_suite(
 ) -> str:
     """Run (or resume) a suite into ``out``; returns the summary table (markdown).
     ``limit``: stop after that many new rows (tests of the resume)."""
-
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:

@@ -16,7 +16,7 @@ def config_dir() -> Path:
     try:
         import teleop_gym.configs as package
     except ImportError:
-        return Path(__file__).resolve().parent.parent / "configs"
+        return Path(__file__).resolve().parents[2] / "configs"  # teleop_gym/core/ -> the tree
     return Path(next(iter(package.__path__)))
 
 
