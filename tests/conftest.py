@@ -12,7 +12,9 @@ def pytest_configure(config):
     one process per core, so that no two workers compile the same kernel (a cold
     cache costs about 400 s of compiling, 200 s on 2 cores). A plain run compiles
     lazily as before; TELEOP_GYM_WARMUP=1 / 0 forces it on / off."""
-    if hasattr(config, "workerinput") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+    import numba
+
+    if hasattr(config, "workerinput") or numba.config.DISABLE_JIT:
         return
     wanted = os.environ.get("TELEOP_GYM_WARMUP")
     workers = (

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import tempfile
 import time
@@ -189,10 +188,12 @@ def _play(args) -> int:
 
 
 def _compile(args) -> int:
+    import numba
+
     from teleop_gym.app.warmup import PARTS, compile_all
     from teleop_gym.core.jit import cache_folder
 
-    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+    if numba.config.DISABLE_JIT:
         raise ValueError("NUMBA_DISABLE_JIT is set: there is nothing to compile")
     wall = compile_all(
         args.jobs, tuple(args.parts or PARTS), log=lambda text: print(text, file=sys.stderr)

@@ -156,12 +156,10 @@ def play(
             grip.handle(event, pygame)
         return grip.cursor
 
-    operator = env.sim.operator
-    operator.pointer = pointer
-    rows, assist_off, total = [], True, 0.0
+    env.sim.operator.pointer = pointer
+    rows, assist_off = [], True
     while not grip.quit:
         obs, reward, terminated, truncated, info = env.step(act(obs))
-        total += float(reward)
         rows.append(env.step_rows.copy())
         assist_off = assist_off and env.sim.gamma == 0.0
         if terminated or truncated:
@@ -172,7 +170,6 @@ def play(
     metrics = dict(info["metrics"])
     reason = info.get("termination_reason", "quit")
     metrics["termination_reason"] = reason
-    metrics["return"] = total
     if len(log):  # the benchmark's metrics and score, by the function every episode uses
         metrics["episode_score"] = env_episode_metrics(env, log, reason, assist_off)
     return metrics

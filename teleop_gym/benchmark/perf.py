@@ -144,8 +144,6 @@ def measure(
 ) -> dict:
     """Every figure of the module docstring, as one flat-ish dict; ``log(text)``: a
     line as each stage starts (the CLI's progress on stderr)."""
-    import time
-
     started = time.perf_counter()
 
     def stage(text):
@@ -267,18 +265,9 @@ def env_speed(env_ids=None, controllers=CONTROLLERS, steps: int = 2000) -> dict:
     for env_id in env_ids or teleop_gym.ENV_IDS:
         for controller in controllers:
             env = gym.make(env_id, config={"controller": controller})
-            rng = np.random.default_rng(0)
-            actions = rng.uniform(-0.3, 0.3, (steps, env.action_space.shape[0]))
-            actions = actions.astype(np.float32)
-            env.reset(seed=0)
-            env.step(actions[0])
-            started = time.perf_counter()
-            for a in actions:
-                _, _, terminated, truncated, _ = env.step(a)
-                if terminated or truncated:
-                    env.reset()
-            elapsed = time.perf_counter() - started
-            rows[f"{env_id}[{controller}]"] = {"steps_per_second": steps / elapsed}
+            actions = _actions(steps, env.action_space.shape[0])
+            rate = _steps_per_second(env, actions, repeats=1)
+            rows[f"{env_id}[{controller}]"] = {"steps_per_second": rate}
     return rows
 
 

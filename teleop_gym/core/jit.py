@@ -150,7 +150,7 @@ class _CompileNotice:
 
 
 def _install_notice() -> _CompileNotice | None:
-    if os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0"):
+    if numba.config.DISABLE_JIT:  # numba's own reading of NUMBA_DISABLE_JIT
         return None
     if os.environ.get("TELEOP_GYM_QUIET", "0") not in ("", "0"):
         return None

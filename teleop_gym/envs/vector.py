@@ -202,21 +202,16 @@ class TeleopVectorEnv(VectorEnv):
         """:meth:`step` for operator copies with every copy's task, reward, observation
         and info computed over all copies at once (the same arithmetic as each copy's
         ``_end_step``, element by element: the results are those of N single
-        environments, bit for bit). Returns None, before touching anything, where a copy
-        resets in this step or an action is bad (:meth:`step_each` then does the step,
-        or raises); where a copy's episode ends in it, each copy finishes its own step
-        (:meth:`_finish_each`)."""
+        environments, bit for bit). ``actions``: float64, checked by :meth:`step`
+        (shape, type, finite). Returns None, before touching anything, where a copy
+        resets in this step (:meth:`step_each` then does the step); where a copy's
+        episode ends in it, each copy finishes its own step (:meth:`_finish_each`)."""
         from teleop_gym.simulation.sim import advance_batch
 
         envs, n = self.envs, self.num_envs
         first = envs[0]
-        a = np.asarray(actions, dtype=np.float64)
-        if (
-            a.shape != (n, first.action_size)
-            or self._autoreset.any()
-            or not np.isfinite(a).all()
-            or any(e._ended is not None for e in envs)
-        ):
+        a = actions
+        if self._autoreset.any() or any(e._ended is not None for e in envs):
             return None
         clipped = a.clip(-1.0, 1.0)
         was_clipped = (clipped != a).any(axis=1)

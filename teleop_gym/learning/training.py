@@ -96,6 +96,12 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(c["env"]["id"] in known, "env.id", f"one of {list(known)}")
 
 
+# constructor arguments that train() sets itself (not hyperparameters of the file)
+_SET_BY_TRAIN = frozenset(
+    "self policy env seed device verbose tensorboard_log _init_setup_model".split()
+)
+
+
 def check_hyperparameters(c: dict, where: str = "training config") -> None:
     """Every key of ``hyperparameters`` is an argument of the algorithm's constructor
     (a misspelling names the closest ones), checked before anything is written."""
@@ -108,8 +114,7 @@ def check_hyperparameters(c: dict, where: str = "training config") -> None:
     allowed = sorted(
         name
         for name in inspect.signature(algorithm.__init__).parameters
-        if name not in ("self", "policy", "env", "seed", "device", "verbose", "tensorboard_log")
-        and name != "_init_setup_model"
+        if name not in _SET_BY_TRAIN
     )
     for key in c["hyperparameters"]:
         if key not in allowed:
