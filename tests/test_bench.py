@@ -297,3 +297,24 @@ def test_a_shipped_policy_is_found_from_any_folder(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     path = Path(policy_path("policy:operator_ppo"))
     assert path.is_file() and path.parts[-3:] == ("policies", "operator_ppo", "model.zip")
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [  # a bad cell after a good one: nothing may run before the error
+        (("[mif, spsd]", "[mif, pid]"), r"group 'g' \(controller=pid.*'controller' = 'pid'"),
+        (
+            (
+                "    axes:",
+                "    axes:\n      assist: {good: {config: {}},"
+                " bad: {config: {gains: {mif: {ks: -1}}}}}",
+            ),
+            r"group 'g' \(controller=mif, assist=bad.*ks",
+        ),
+    ],
+)
+def test_every_cell_is_validated_before_the_first_episode(tmp_path, change, message):
+    path = write(tmp_path, SMALL.replace(*change))
+    with pytest.raises(ConfigError, match=message):
+        run_suite(path, tmp_path / "out", progress=False, plots=False)
+    assert not (tmp_path / "out" / "results.jsonl").exists()

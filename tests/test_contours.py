@@ -53,3 +53,15 @@ def test_the_reported_superellipse_cases():
 def test_the_exponent_is_bounded(exponent):
     with pytest.raises(ValueError, match="exponent must be in"):
         make_contour("superellipse", exponent=exponent)
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e-12, 1e-9, 1e-6, 1e-4])
+def test_at_and_near_a_circles_centre_the_distance_is_minus_the_radius(offset):
+    """At the centre every point of a circle is closest: the distance is -r, and near
+    it -(r - rho), with a unit tangent (Newton's first step from there overshoots by
+    r^2 / rho)."""
+    contour = make_contour("circle", center=(0.3, -0.2), radius=0.5)
+    p = np.array([0.3 + offset, -0.2 + 0.5 * offset])
+    dist, tangent, _ = contour_features(contour.vector, p, 1.0)
+    assert dist == pytest.approx(-(0.5 - np.hypot(offset, 0.5 * offset)), abs=1e-12)
+    assert np.hypot(*tangent) == pytest.approx(1.0, abs=1e-9)

@@ -138,11 +138,74 @@ def test_the_coupling_warning_states_the_condition_it_needs():
 
 
 def test_a_tick_known_to_run_away_warns_and_the_default_does_not():
-    with pytest.warns(SamplingWarning, match="dt_control = 0.05 s"):
-        gym.make(CURRENT, config={"dt_control": 0.05, "dt_agent": 0.05})
+    config = {"controller": "umif", "dt_control": 0.015, "dt_agent": 0.03}  # in range, untried
+    with pytest.warns(SamplingWarning, match="dt_control = 0.015 s"):
+        gym.make(CURRENT, config=config)
     with warnings.catch_warnings():
         warnings.simplefilter("error", SamplingWarning)
         gym.make(CURRENT)
+    with pytest.raises(ConfigError, match=r"gains.mif.ks = 100 cannot run at dt_control = 0.05"):
+        gym.make(CURRENT, config={"dt_control": 0.05, "dt_agent": 0.05})  # out of range
+
+
+ID = "TeleopGym/ContourFollowing-v2"
+
+
+@pytest.mark.parametrize(
+    "env_id, config, message",
+    [  # each of these ran, and every episode ended at its first steps
+        (ID, {"gains": {"mif": {"ks": 1e12}}}, r"gains.mif.ks = 1e\+12 .*needs gains.mif.ks < 564"),
+        (ID, {"gains": {"mif": {"ks": 1e300}}}, r"gains.mif.ks = 1e\+300"),
+        (ID, {"gains": {"mif": {"beta": 1e12}}}, r"'runaway'.*gains.mif.beta = 1e\+12"),
+        (ID, {"controller": "umif", "gains": {"umif": {"ks": 1e12}}}, r"gains.umif.ks < 1999"),
+        (ID, {"controller": "umif", "gains": {"umif": {"alpha": 1e9}}}, r"gains.umif.alpha < 2000"),
+        (ID, {"max_hand_force": 1e12}, r"'runaway'.*max_hand_force = 1e\+12"),
+        (ID, {"target_system": {"mass": 1e-12}}, r"target_system: mass = 1e-12.*2.785e\+04"),
+        (ID, {"target_system": {"damping": 1e12}}, r"target_system: .*damping = 1e\+12"),
+        (ID, {"controller": "umif", "target_system": {"mass": 0.01}}, r"target_system.mass = 0.01"),
+        (ID, {"episode_length": 0.001}, r"'episode_length' = 0.001.*>= dt_agent = 0.02"),
+        ("TeleopGym/AssistedContour-v2", {"assist_rates": {"gain": 0}}, r"assist_rates.gain"),
+        ("TeleopGym/AssistedContour-v2", {"assist_rates": {"force": -1}}, r"assist_rates.force"),
+    ],
+)
+def test_a_config_that_cannot_run_fails_at_construction_naming_its_key(env_id, config, message):
+    with pytest.raises(ConfigError, match=message):
+        gym.make(env_id, config=config)
+
+
+@pytest.mark.parametrize(
+    "controller, key, limit",
+    [
+        ("mif", "ks", 564.0),
+        ("mif", "alpha2", 2000.0),
+        ("umif", "ks", 1999.0),
+        ("umif", "alpha", 2000.0),
+    ],
+)
+def test_the_derived_ranges_are_where_the_loop_runs_away(controller, key, limit, monkeypatch):
+    """The ranges of docs/configuration.md are the measured edges: 5 % inside, 100
+    steps with a 10 N hand run; just outside, the config is refused (and forced past
+    the checks, the loop runs away: what the check spares a user)."""
+    import teleop_gym.envs.base as base
+    import teleop_gym.simulation.build as building
+
+    def episode(value):
+        config = {"controller": controller, "gains": {controller: {key: value}}}
+        env = gym.make(ID, config=config).unwrapped
+        env.reset(seed=0)
+        for _ in range(100):
+            *_, terminated, truncated, info = env.step(np.array([1.0, 0.0]))
+            if terminated or truncated:
+                return info["termination_reason"]
+        return "ok"
+
+    warnings.simplefilter("ignore")
+    assert episode(0.95 * limit) in ("ok", "left_contour")
+    with pytest.raises(ConfigError, match=f"gains.{controller}.{key}"):
+        episode(1.05 * limit)
+    monkeypatch.setattr(building, "check_sampled_loop", lambda *args: None)
+    monkeypatch.setattr(base, "probe_start", lambda *args: None)
+    assert episode(1.05 * limit) == "runaway"
 
 
 # 7. the command line

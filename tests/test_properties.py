@@ -134,3 +134,85 @@ def test_a_failed_reset_changes_nothing(bad, env_id):
     assert env.config is config and env.sim is sim and env.observation_space is space
     again, _ = env.reset(seed=3)
     assert np.array_equal(first, again)
+
+
+# the paper id has no world axis; the groove (1.3 s to build: its starts are checked
+# against the scene) has its own vector test, and the wall scene is drawn here
+VECTOR_IDS = [i for i in teleop_gym.ENV_IDS if "Paper" not in i and "Groove" not in i]
+
+
+@st.composite
+def vector_runs(draw):
+    """A vector env to build (id, N, controller, world, episode length, seed) and what
+    to do with it: a list of steps, each an action, a bad action or a pickling."""
+    env_id = draw(st.sampled_from(VECTOR_IDS))
+    config = {
+        "controller": draw(st.sampled_from(["mif", "umif", "spsd"])),
+        "world": {"type": draw(st.sampled_from(["free", "paper_spring", "free", "wall"]))},
+        "episode_length": draw(st.sampled_from([0.04, 0.1, 0.2])),
+    }
+    n = draw(st.integers(1, 3))
+    size = 4 if "Assisted" in env_id and "Following" not in env_id else 2
+    action = st.lists(st.floats(-1.5, 1.5), min_size=n * size, max_size=n * size)
+    bad = st.sampled_from(["nan", "shape", "string"])
+    steps = draw(st.lists(st.one_of(action, action, action, action, bad), min_size=4, max_size=20))
+    for at in sorted(draw(st.sets(st.integers(0, len(steps) - 1), min_size=1, max_size=3)))[::-1]:
+        steps.insert(at, "pickle")  # one to three picklings, each followed by steps
+    return env_id, config, n, size, draw(st.integers(0, 2**31 - 1)), steps
+
+
+def _bad_action(kind, n, size):
+    if kind == "nan":
+        a = np.zeros((n, size))
+        a[n - 1, size - 1] = np.nan
+        return a
+    return np.zeros((n, size + 1)) if kind == "shape" else [["0.5"] * size] * n
+
+
+@settings(max_examples=100, suppress_health_check=[HealthCheck.too_slow], deadline=None)
+@given(run=vector_runs())
+def test_the_vector_env_equals_single_envs_under_drawn_faults_and_pickling(run):
+    """Drawn ids, N, controllers, worlds, seeds and action sequences with rare NaN,
+    wrong-shape or string steps and picklings at drawn steps: the native vector env
+    equals N single envs (next-step autoreset) throughout, and a step that raises
+    changes nothing."""
+    import pickle
+
+    env_id, config, n, size, seed, steps = run
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        vector = gym.make_vec(env_id, n, vectorization_mode="vector_entry_point", config=config)
+        singles = [gym.make(env_id, config=config).unwrapped for _ in range(n)]
+    observations, _ = vector.reset(seed=seed)
+    for i, env in enumerate(singles):
+        assert np.array_equal(observations[i], env.reset(seed=seed + i)[0])
+    restart = np.zeros(n, dtype=bool)
+    for step in steps:
+        if step == "pickle":
+            vector = pickle.loads(pickle.dumps(vector))
+            continue
+        if isinstance(step, str):
+            bad = _bad_action(step, n, size)
+            for i, env in enumerate(singles):  # a single env refuses it too, unchanged
+                if not restart[i]:
+                    try:
+                        env.step(np.asarray(_bad_action(step, 1, size))[0])
+                    except ValueError:
+                        pass
+                    else:
+                        raise AssertionError(f"a single env accepted a {step} action")
+            try:
+                vector.step(bad)
+            except ValueError:
+                continue
+            raise AssertionError(f"a {step} action was accepted")
+        actions = np.array(step).reshape(n, size)
+        observations, rewards, terminated, truncated, _ = vector.step(actions)
+        for i, env in enumerate(singles):
+            if restart[i]:
+                expected, reward, term, trunc = env.reset()[0], 0.0, False, False
+            else:
+                expected, reward, term, trunc, _ = env.step(actions[i])
+            assert np.array_equal(observations[i], expected)
+            assert (rewards[i], terminated[i], truncated[i]) == (reward, term, trunc)
+        restart = terminated | truncated

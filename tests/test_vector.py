@@ -268,3 +268,48 @@ def test_a_vector_step_that_raises_changes_no_copy(env_id, config):
         a, b = hit.step(good), clean.step(good)
         assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
         assert np.array_equal(a[2], b[2]) and np.array_equal(a[3], b[3])
+
+
+@pytest.mark.parametrize("copy_with", ["pickle", "deepcopy"])
+@pytest.mark.parametrize(
+    "env_id, config",
+    [
+        ("TeleopGym/ContourFollowing-v2", {"controller": "mif", "episode_length": 0.2}),
+        ("TeleopGym/AssistedIntent-v1", {"episode_length": 0.2}),
+    ],
+)
+def test_a_pickled_or_copied_vector_env_is_an_independent_exact_copy(copy_with, env_id, config):
+    """The copy's simulations and tasks keep their arrays, not their being views of
+    the stacks: it must rebuild its stacks, step like a fresh env through autoresets
+    and leave the original alone."""
+    import copy
+    import pickle
+
+    def make():
+        return gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config)
+
+    size = make().single_action_space.shape[0]
+    original = make()
+    original.reset(seed=0)
+    original.step(np.full((2, size), 0.5))
+    if copy_with == "pickle":
+        twin = pickle.loads(pickle.dumps(original))
+    else:
+        twin = copy.deepcopy(original)
+    after = original.step(np.full((2, size), 0.25))[0]  # the original goes on as before
+    reference = make()
+    reference.reset(seed=0)
+    reference.step(np.full((2, size), 0.5))
+    assert np.array_equal(after, reference.step(np.full((2, size), 0.25))[0])
+    fresh = make()
+    twin.reset(seed=3)
+    fresh.reset(seed=3)
+    rng = np.random.default_rng(1)
+    ends = 0
+    for _ in range(25):  # 10-step episodes: two autoresets per copy
+        a = rng.uniform(-1, 1, (2, size))
+        got, want = twin.step(a), fresh.step(a)
+        for x, y in zip(got[:4], want[:4], strict=True):
+            assert np.array_equal(x, y)
+        ends += int(got[2].sum() + got[3].sum())
+    assert ends >= 4

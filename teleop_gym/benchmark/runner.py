@@ -104,6 +104,44 @@ def _run_reproduction(episode: Episode) -> dict:
     return {"steps": len(result.log), **run_metrics(result, config)}
 
 
+def validate_cells(name: str, specs: list[Episode]) -> None:
+    """Build every distinct cell of a suite (its environment with the cell's config and
+    its policy, or its reproduction's config) once, so that a cell that cannot run
+    fails with its group and labels before any episode runs or any row is written."""
+    import gymnasium as gym
+
+    import teleop_gym  # noqa: F401
+    from teleop_gym.learning.evaluation import make_policy
+
+    seen = set()
+    for e in specs:
+        key = (e.kind, e.env_id, e.run, json.dumps(e.config, sort_keys=True, default=str), e.source)
+        if key in seen:
+            continue
+        seen.add(key)
+        labels = ", ".join(f"{k}={v}" for k, v in e.labels.items())
+        where = f"suite {name}: group {e.group!r} ({labels})"
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the episode's row records the warnings
+                if e.kind == "reproduction":
+                    from teleop_gym.papers.reproduce import load_reproduction
+                    from teleop_gym.simulation.build import build_resolved, resolve_config
+
+                    build_resolved(resolve_config(load_reproduction(e.run)[1]["simulation"]))
+                    continue
+                env = gym.make(e.env_id, config=e.config)
+                try:
+                    source = e.source or e.policy
+                    if not source.endswith(".zip"):  # a model file was found by policy_path
+                        make_policy(source, env.unwrapped)
+                finally:
+                    env.close()
+        except (ConfigError, ValueError, TypeError, KeyError) as error:
+            message = str(error.args[0]) if error.args else str(error)
+            raise ConfigError(f"{where}: {message}") from None
+
+
 def run_episode(episode: Episode) -> dict:
     """The row of one episode (the function every backend calls)."""
     with warnings.catch_warnings(record=True) as caught:
@@ -248,6 +286,7 @@ def run_suite(
     # shipped policies resolved here, so that a worker on any machine or in any folder
     # loads the same file (a row keeps the suite's name for it)
     specs = [replace(e, source=policy_path(e.policy)) for e in episodes(name, data)]
+    validate_cells(name, specs)  # every cell builds before the first episode runs
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with FolderLock(out, "bench"):  # one run at a time writes into a folder

@@ -144,6 +144,13 @@ class Controller:
         """The paper's sufficient conditions for these gains (and the plant's arms)."""
         return []
 
+    def sampled_limits(self, dt_control: float, arms=(), joints=None) -> list[tuple]:
+        """The gains' ranges that the sampled loop needs, as ``(key, value, limit,
+        why)`` with ``value < limit`` required (docs/configuration.md, "Ranges that
+        run"); ``joints`` the start's 8 joint coordinates. Broken, the episode cannot
+        get past its first steps."""
+        return []
+
     def warn_sampling(self, dt_control: float) -> bool:
         """Warn (SamplingWarning) where ``dt_control`` exceeds :attr:`max_stable_tick`."""
         if dt_control <= self.max_stable_tick:

@@ -101,3 +101,38 @@ def spsd_conditions(
                 )
             )
     return found
+
+
+# -- sampled-data stability (docs/configuration.md, "Ranges that run") -----------------
+RK4_REAL_LIMIT = 2.785293563405282  # RK4 is stable on the real axis for -2.785 <= h lambda <= 0
+RK4_IMAGINARY_LIMIT = 2.8284271247461903  # and on the imaginary axis for |h omega| <= 2 sqrt 2
+
+
+def rk4_growth(z: complex) -> float:
+    """|R(z)|, RK4's growth per step on y' = lambda y with z = h lambda."""
+    return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
+
+
+def target_substep(dt_control: float, max_substep: float) -> float:
+    """The target system's RK4 sub-step h: the tick cut into equal steps <= max_substep."""
+    return dt_control / max(1, int(np.ceil(dt_control / max_substep - 1e-9)))
+
+
+def target_growth(mass: float, damping: float, stiffness: float, h: float) -> float:
+    """The largest RK4 growth |R(h lambda)| over the target system's two eigenvalues
+    lambda of M_T s^2 + B_T s + K_T = 0 (at most 1: the sampled target is stable)."""
+    roots = np.roots([mass, damping, stiffness]) if stiffness or damping else np.zeros(1)
+    return max(rk4_growth(complex(h * r)) for r in roots)
+
+
+def coupled_inertia_min(arms, joints) -> float:
+    """The smallest eigenvalue [kg] of the coupled arms' inertia in the coordination
+    coordinates x = (xm, xm - xs): [[L_m + L_s, -L_s], [-L_s, L_s]], L an arm's
+    task-space inertia J^-T D J^-1 at ``joints`` (qm, qm', qs, qs')."""
+    from teleop_gym.model.arms import task_inertia
+
+    joints = np.asarray(joints, dtype=np.float64)
+    lm = task_inertia(arms[0].vector, joints[0:2])
+    ls = task_inertia(arms[1].vector, joints[4:6])
+    coupled = np.block([[lm + ls, -ls], [-ls, ls]])
+    return float(np.linalg.eigvalsh(coupled).min())

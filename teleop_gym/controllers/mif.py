@@ -125,6 +125,38 @@ class MIFController(Controller):
         params[P_ALPHA1] = self.gains["alpha1"]
         params[P_ALPHA2] = self.gains["alpha2"]
 
+    def sampled_limits(self, dt_control, arms=(), joints=None):
+        """ubar feeds the velocity error back with (ks + 1) on the coupled plant, whose
+        inertia in x = (xm, xm - xs) is M_x = [[L_m + L_s, -L_s], [-L_s, L_s]] (L: an
+        arm's task-space inertia): held over a tick, the velocity loop is
+        v+ = (1 - (ks + 1) dt / mu) v, stable for (ks + 1) dt < 2 mu_min(M_x); the
+        first-order e1 loop (alpha2) and the integral (alpha1) need alpha dt < 2."""
+        from teleop_gym.controllers.conditions import coupled_inertia_min
+
+        found = []
+        if arms and joints is not None:
+            mu = coupled_inertia_min(arms, joints)
+            found.append(
+                (
+                    "gains.mif.ks",
+                    self.gains["ks"],
+                    2.0 * mu / dt_control - 1.0,
+                    f"(ks + 1) dt_control < 2 mu_min: the velocity loop held over a tick, "
+                    f"mu_min = {mu:.4g} kg the coupled arms' smallest task-space inertia "
+                    "at the start",
+                )
+            )
+        for key in ("alpha1", "alpha2"):
+            found.append(
+                (
+                    f"gains.mif.{key}",
+                    self.gains[key],
+                    2.0 / dt_control,
+                    f"{key} dt_control < 2: its first-order loop held over a tick",
+                )
+            )
+        return found
+
     def conditions(self, arms=()):
         found = []
         for key in ("alpha1", "alpha2"):

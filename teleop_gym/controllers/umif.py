@@ -218,6 +218,26 @@ class UMIFController(Controller):
                 f"{self.gains['paper_force_scaling']!r}"
             )
 
+    def sampled_limits(self, dt_control, arms=(), joints=None):
+        """The observer (61) gives e2' = Fhat - Fbar with Fhat = -(ks + 1) e2 + ...
+        and e2 = Mbar (e1' + alpha e1): held over a tick, the loop on e2 is
+        e2+ = (1 - (ks + 1) dt) e2, stable for (ks + 1) dt < 2 whatever the inertia,
+        and the e1 loop needs alpha dt < 2."""
+        return [
+            (
+                "gains.umif.ks",
+                self.gains["ks"],
+                2.0 / dt_control - 1.0,
+                "(ks + 1) dt_control < 2: the observer's loop held over a tick",
+            ),
+            (
+                "gains.umif.alpha",
+                self.gains["alpha"],
+                2.0 / dt_control,
+                "alpha dt_control < 2: the e1 loop held over a tick",
+            ),
+        ]
+
     @property
     def force_scaling(self) -> float:
         return self.target.mass if self.gains["paper_force_scaling"] else 0.0

@@ -75,6 +75,48 @@ def checked_actions(action, shape: tuple) -> np.ndarray:
     return a.astype(np.float64, copy=False)
 
 
+PROBE_SECONDS = 0.1  # [s] the start run at construction (:func:`probe_start`)
+PROBE_FAILURES = ("runaway", "non_finite")  # stops that no episode of the config gets past
+
+
+def changed_keys(config: dict, defaults: dict, prefix: str = "") -> list[str]:
+    """The dotted keys whose numbers differ from ``defaults`` (for an error's hint)."""
+    out = []
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        base = defaults.get(key) if isinstance(defaults, dict) else None
+        if isinstance(value, dict):
+            out += changed_keys(value, base if isinstance(base, dict) else {}, f"{name}.")
+        elif isinstance(value, (int, float)) and not isinstance(value, bool) and value != base:
+            out.append(f"{name} = {value:g}")
+    return out
+
+
+def probe_start(config: dict, sim, defaults: dict) -> None:
+    """Run ``sim`` (a fresh one, built for this) from the config's start for
+    PROBE_SECONDS twice, with no hand force and with ``max_hand_force`` along the
+    contour; a ``runaway`` or ``non_finite`` stop there is a config that no episode
+    gets past: ConfigError with the keys changed from the defaults. The analytic
+    ranges (:func:`teleop_gym.simulation.build.check_sampled_loop`) come first; this
+    catches what they cannot say (a hand force or target mass the loop cannot hold)."""
+    ticks = max(1, int(round(PROBE_SECONDS / config["dt_control"])))
+    sim.operator = None  # the probe holds the hand itself
+    for scale in (0.0, 1.0):
+        sim.reset()
+        tangent = sim.task.features(sim.master_position())[1]
+        force = scale * config["max_hand_force"] * tangent
+        sim.set_hand_force(force)
+        sim.advance(ticks)
+        if sim.reason in PROBE_FAILURES:
+            hand = f"F_H = {scale * config['max_hand_force']:g} N along the contour"
+            keys = changed_keys(config, defaults) or ["none"]
+            raise ConfigError(
+                f"this config cannot run: from its start, with {hand}, the loop stops with "
+                f"{sim.reason!r} after {sim.t:.3g} s; keys changed from the defaults: "
+                f"{', '.join(keys)} (the ranges that run: docs/configuration.md)"
+            )
+
+
 class TeleopEnv(gym.Env):
     """Base of the contour environments; subclasses choose the role and its defaults."""
 
@@ -114,6 +156,12 @@ class TeleopEnv(gym.Env):
     def _check(self, c: dict) -> None:
         check_config(c)
         require(c["max_hand_force"] > 0, "max_hand_force", c["max_hand_force"], "> 0 [N]")
+        require(
+            c["episode_length"] >= c["dt_agent"],
+            "episode_length",
+            c["episode_length"],
+            f">= dt_agent = {c['dt_agent']:g} s (at least one step)",
+        )
         for key, value in c["termination"].items():
             require(value > 0, f"termination.{key}", value, "> 0")
         for key, value in c["reward"].items():
@@ -136,6 +184,10 @@ class TeleopEnv(gym.Env):
                 presets,
                 f"[] unless operator.type is 'human' (it is {c['operator']['type']!r})",
             )
+        for key, unit in (("gain", "1/s"), ("force", "N/s")):  # the assist's lever rates
+            if "assist_rates" in c:
+                value = c["assist_rates"][key]
+                require(value > 0, f"assist_rates.{key}", value, f"> 0 [{unit}] (a lever's rate)")
         if "max_correction_force" in c:
             require(
                 c["max_correction_force"] > 0,
@@ -195,6 +247,7 @@ class TeleopEnv(gym.Env):
         self._check(config)
         sim = build_resolved(config, warn=False)
         self._check_starts(config, sim)
+        probe_start(config, build_resolved(config, warn=False), self.default_config())
         task = self.task_class(sim, config)
         role = self.role_class(config)
         humans = {}  # one operator per preset, drawn per episode at reset

@@ -172,20 +172,24 @@ class TeleopVectorEnv(VectorEnv):
         observations, infos = self.reset_each(seeds, options)
         return observations, stack_infos(infos, self.num_envs)
 
-    def step(self, actions):
-        # every copy's action checked before any copy moves or resets: a step that
-        # raises changes nothing
+    def _checked(self, actions) -> np.ndarray:
+        """Every copy's action checked (shape, real type, finite) before any copy moves
+        or resets: a step that raises changes nothing."""
         actions = checked_actions(actions, (self.num_envs, self.single_action_space.shape[0]))
         bad = np.flatnonzero(~np.isfinite(actions).all(axis=1))
         if len(bad):
             raise ValueError(
                 f"actions of copies {bad.tolist()} are not finite; expected values in [-1, 1]"
             )
+        return actions
+
+    def step(self, actions):
+        actions = self._checked(actions)
         if self._operators_batched():
             fast = self._step_operators(actions)
             if fast is not None:
                 return fast
-        observations, rewards, terminated, truncated, infos = self.step_each(actions)
+        observations, rewards, terminated, truncated, infos = self._step_each(actions)
         return observations, rewards, terminated, truncated, stack_infos(infos, self.num_envs)
 
     # -- the batched operator step -------------------------------------------------------
@@ -368,14 +372,12 @@ class TeleopVectorEnv(VectorEnv):
 
     def step_each(self, actions):
         """:meth:`step` with the infos as a list of each environment's dict."""
+        return self._step_each(self._checked(actions))
+
+    def _step_each(self, actions):
+        """:meth:`step_each` for actions that :meth:`_checked` passed."""
         from teleop_gym.simulation.sim import advance_batch
 
-        actions = np.asarray(actions)
-        if actions.shape[0] != self.num_envs:
-            raise ValueError(
-                f"actions have shape {actions.shape}; expected ({self.num_envs}, "
-                f"{self.single_action_space.shape[0]})"
-            )
         n = self.num_envs
         observations = [None] * n
         rewards = np.zeros(n, dtype=np.float64)

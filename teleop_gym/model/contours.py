@@ -120,6 +120,16 @@ def closest_point(contour, p):
     minimum, a golden-section search refines it to about 1e-13 rad.
     """
     if contour[2] == contour[3] and contour[4] == 2.0:
+        r = contour[2]
+        dx, dy = p[0] - contour[0], p[1] - contour[1]
+        rho = np.sqrt(dx * dx + dy * dy)
+        if rho < 1e-3 * r:  # Newton's first step from near the centre overshoots by
+            x = np.empty(2)  # r^2 / rho and 30 steps do not come back: project radially
+            if rho == 0.0:  # the centre: every point is closest; take phase 0
+                dx, rho = 1.0, 1.0
+            x[0] = contour[0] + r * dx / rho
+            x[1] = contour[1] + r * dy / rho
+            return x
         return _newton_projection(contour, p)
     step = 2.0 * np.pi / SEARCH_SAMPLES
     best, best_theta = np.inf, 0.0

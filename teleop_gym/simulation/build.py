@@ -334,6 +334,38 @@ def initial_joints(config: dict, arms, controller, contour=None) -> np.ndarray:
     return y
 
 
+def check_sampled_loop(config: dict, controller, arms, joints) -> None:
+    """ConfigError where the sampled loop cannot run (docs/configuration.md, "Ranges
+    that run"): the target system's RK4 sub-steps must not grow (|R(h lambda)| <= 1
+    for both roots of M_T s^2 + B_T s + K_T), and the controller's gains must keep
+    its loops, held over a tick, stable (:meth:`Controller.sampled_limits`)."""
+    from teleop_gym.controllers.conditions import (
+        RK4_IMAGINARY_LIMIT,
+        RK4_REAL_LIMIT,
+        target_growth,
+        target_substep,
+    )
+
+    dt, t = config["dt_control"], controller.target
+    h = target_substep(dt, t.max_substep)
+    growth = target_growth(t.mass, t.damping, t.stiffness, h)
+    if not growth <= 1.0 + 1e-12:
+        raise ConfigError(
+            f"target_system: mass = {t.mass:g}, damping = {t.damping:g}, stiffness = "
+            f"{t.stiffness:g} grow by {growth:.4g} per RK4 sub-step of h = {h:g} s; the "
+            f"target runs with damping / mass < {RK4_REAL_LIMIT:.3f} / h = "
+            f"{RK4_REAL_LIMIT / h:.4g} 1/s and sqrt(stiffness / mass) < "
+            f"{RK4_IMAGINARY_LIMIT:.3f} / h = {RK4_IMAGINARY_LIMIT / h:.4g} 1/s "
+            "(raise target_system.mass or lower target_system.max_substep)"
+        )
+    for key, value, limit, why in controller.sampled_limits(dt, arms, joints):
+        if not value < limit:
+            raise ConfigError(
+                f"{key} = {value:g} cannot run at dt_control = {dt:g} s: needs {key} < "
+                f"{limit:.4g} ({why})"
+            )
+
+
 def build(override: dict | None = None, warn: bool = True) -> Simulation:
     """A ready Simulation from a config (defaults merged): controller, arms, world,
     operator and task; warns (ConditionWarning) where a paper's condition fails."""
@@ -348,6 +380,8 @@ def build_resolved(config: dict, warn: bool = True) -> Simulation:
     arms = build_arms(config, controller)
     if warn:
         controller.warn_conditions(arms)
+    joints = initial_joints(config, arms, controller, contour)
+    check_sampled_loop(config, controller, arms, joints)
     controller.warn_sampling(config["dt_control"])  # whatever warn says: a runaway ahead
     t = config["target_system"]
     return Simulation(
@@ -362,7 +396,7 @@ def build_resolved(config: dict, warn: bool = True) -> Simulation:
         plant_substeps=config["plant_substeps"],
         singularity_margin=config["singularity_margin"],
         max_joint_speed=config["max_joint_speed"],
-        initial_joints=initial_joints(config, arms, controller, contour),
+        initial_joints=joints,
         target_start=t["start"],
         xi0=t["xi0"],
         eta0=t["eta0"],

@@ -427,6 +427,15 @@ class Stacked:
                     setattr(item, key, view)
         return self.stack
 
+    # a pickle or a deep copy keeps each object's array but not its being a view of the
+    # stack (numpy copies a view on its own): the copy starts with no stacks and builds
+    # them from its objects' arrays on its first call
+    def __getstate__(self):
+        return {"keys": self.keys, "objects": []}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
     def _build(self, objects) -> None:
         self.objects = list(objects)
         self.stack = {key: np.stack([getattr(s, key) for s in objects]) for key in self.keys}
