@@ -372,3 +372,36 @@ def test_a_reproduction_run_takes_any_operator():
     assert result.reason == "ok" and np.all(np.isfinite(result.log))
     moved = np.linalg.norm(result.pair("xs")[-1] - result.pair("xs")[0])
     assert moved > 0.2  # about 0.25 m/s for 2 s along the contour
+
+
+@pytest.mark.parametrize("pilot", ["laggy", "noisy"])
+def test_a_pilots_human_is_scored_along_its_own_intent(pilot):
+    """AssistedIntent-v1 draws the human's direction and pace per episode; inside a
+    pilot the role, the reward's task and the score must read them from the human,
+    not fall back to the task's (+1 at 0.25 m/s)."""
+    config = {"operator": {"pilot": {"type": pilot}}}
+    env = gym.make("TeleopGym/AssistedIntent-v1", config=config).unwrapped
+    seen = set()
+    for seed in range(8):
+        env.reset(seed=seed)
+        human = env.sim.operator.inner
+        assert env.sim.operator.name.startswith(pilot)
+        for _ in range(30):  # the human may reverse or change its pace on the way
+            env.step(np.zeros(4, np.float32))
+            intent = (human.direction, human.pace)
+            assert env.role.intent(env) == intent
+            assert (env.episode_task.direction, env.episode_task.pace) == intent
+        seen.add(human.direction * env.task.direction)
+    assert seen == {1.0, -1.0}  # both ways were drawn: the task's alone would fail
+
+
+def test_the_intent_is_found_through_stacked_wrappers():
+    from teleop_gym.operators import NoisyPilot
+    from teleop_gym.operators.base import intent_holder
+
+    task = ContourTask(make_contour("circle"), 1.0, 0.25)
+    human = make_operator("human", reverse_start=1.0, pace_spread=0.3)
+    stacked = LaggyPilot(NoisyPilot(human, 0.3), 0.8)
+    stacked.reset(np.random.default_rng(2), task)
+    assert intent_holder(stacked) is human and human.direction == -1.0
+    assert intent_holder(make_operator("paper")) is None

@@ -15,6 +15,7 @@ import numpy as np
 
 from teleop_gym.envs.task import FORCE_SCALE
 from teleop_gym.model.plant import H_LIMIT, hand_force
+from teleop_gym.operators.base import intent_holder
 
 
 def squared_norm(a) -> float:
@@ -133,19 +134,17 @@ class AssistantRole(Role):
         self.field = env.sim.field_velocity(env.sim.target_position())
 
     def intent(self, env) -> tuple[float, float]:
-        """The human's own (direction, pace); an operator without one: the task's."""
-        operator = env.sim.operator
-        direction = getattr(operator, "direction", None)
-        pace = getattr(operator, "pace", None)
-        if direction is None or pace is None:
+        """The human's own (direction, pace), inside any pilot
+        (:func:`teleop_gym.operators.base.intent_holder`); without one: the task's."""
+        holder = intent_holder(env.sim.operator)
+        if holder is None:
             return super().intent(env)
-        return float(direction), float(pace)
+        return float(holder.direction), float(holder.pace)
 
     def intended_velocity(self, env, tangent) -> np.ndarray:
         """What the human means the slave to do now: along the contour at its pace in
         its direction, or stand still while it pauses."""
-        operator = env.sim.operator
-        if env.sim.t < getattr(operator, "pause_until", -1.0):
+        if env.sim.t < getattr(intent_holder(env.sim.operator), "pause_until", -1.0):
             return np.zeros(2)
         direction, pace = self.intent(env)
         return pace * direction * env.task.direction * np.asarray(tangent)

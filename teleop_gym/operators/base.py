@@ -62,6 +62,22 @@ class Operator:
 OPERATORS: dict[str, type[Operator]] = {}
 
 
+def intent_holder(operator):
+    """The operator whose intent counts: ``operator``, or the first inside its stack of
+    wrappers (each holds the next as ``inner``, as the pilots do) with an intent
+    (``direction`` and ``pace``); None where none has one. A pilot corrupts what
+    reaches the master, never what the human means, so the role, the reward and the
+    score read the intent here."""
+    while operator is not None:
+        if (
+            getattr(operator, "direction", None) is not None
+            and getattr(operator, "pace", None) is not None
+        ):
+            return operator
+        operator = getattr(operator, "inner", None)
+    return None
+
+
 def register_operator(cls):
     OPERATORS[cls.name] = cls
     return cls
