@@ -139,3 +139,48 @@ def test_agents_is_not_installed_as_a_top_level_package():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())
     packages = project["tool"]["setuptools"]["packages"]
     assert all(p == "teleop_gym" or p.startswith("teleop_gym.") for p in packages)
+
+
+@pytest.mark.slow
+def test_seeds_train_at_once_resume_each_and_evaluate_as_a_folder(tmp_path):
+    """``--seeds 0,1 --jobs 2``: two seeds in two processes, each its own folder and
+    card; a --resume finds both done; ``evaluate FOLDER`` evaluates each seed and
+    aggregates them (IQM with a bootstrap interval, as rliable does)."""
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY.replace("timesteps: 4096", "timesteps: 512"))
+    out = tmp_path / "run"
+    args = ("train", str(config), "--out", str(out), "--seeds", "0,1", "--jobs", "2")
+    done = subprocess.run(cli(*args), cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
+    for seed in (0, 1):
+        card = json.loads((out / f"seed_{seed}" / "card.json").read_text())
+        assert card["seed"] == seed and card["timesteps"] >= 512
+    first = (out / "seed_0" / "model.zip").read_bytes()
+    again = subprocess.run(
+        cli(*args, "--resume"), cwd=tmp_path, capture_output=True, text=True, timeout=900
+    )
+    assert again.returncode == 0, again.stderr
+    assert (out / "seed_0" / "model.zip").read_bytes() == first  # done: not trained again
+    evaluated = subprocess.run(
+        cli("evaluate", str(out), "--episodes", "2", "--json"),
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert evaluated.returncode == 0, evaluated.stderr
+    result = json.loads(evaluated.stdout)
+    assert sorted(result["seeds"]) == ["seed_0", "seed_1"] and result["metric"] == "return"
+    means = [r["return"] for r in result["seeds"].values()]
+    aggregate = result["aggregate"]
+    assert aggregate["seeds"] == 2 and aggregate["iqm"] == pytest.approx(np.mean(means))
+    assert aggregate["iqm_ci95"][0] <= aggregate["iqm"] <= aggregate["iqm_ci95"][1]
+
+
+def test_the_interquartile_mean_trims_a_quarter_each_side():
+    from teleop_gym.learning.evaluation import interquartile_mean, seed_aggregate
+
+    assert interquartile_mean([0, 1, 2, 3, 100, -50, 4, 5]) == pytest.approx(2.5)
+    assert interquartile_mean([1.0, 2.0, 9.0]) == pytest.approx(4.0)  # 3 seeds: none cut
+    low, high = seed_aggregate([1.0, 2.0, 3.0, 4.0])["iqm_ci95"]
+    assert 1.0 <= low < high <= 4.0

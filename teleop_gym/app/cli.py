@@ -4,6 +4,8 @@ evaluate policies, measure speed, play, check conditions."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import sys
 import tempfile
@@ -214,11 +216,76 @@ def _train(args) -> int:
     if args.timesteps is not None:
         config["timesteps"] = args.timesteps
     if args.seeds is not None:
-        config["seeds"] = args.seeds
+        config["seeds"] = [s for group in args.seeds for s in group]
+        if len(set(config["seeds"])) != len(config["seeds"]):
+            raise ValueError(f"--seeds {config['seeds']}: each seed once")
     check_training_config(config, args.config)
     check_hyperparameters(config, args.config)
     out = _writable_folder(args.out or str(Path("runs") / Path(args.config).stem))
-    train(config, out, resume=args.resume)
+    train(
+        config, out, resume=args.resume, jobs=args.jobs, backend=args.backend, address=args.address
+    )
+    return 0
+
+
+def _evaluate_seeds(args) -> int:
+    """``teleop-gym evaluate FOLDER``: every ``seed_*/model.zip`` of a training folder,
+    each seed's mean, and over the seeds the IQM with its bootstrap interval."""
+    import json
+
+    from teleop_gym.learning.evaluation import seed_aggregate
+
+    models = sorted(Path(args.model).glob("seed_*/model.zip"))
+    if not models:
+        raise ValueError(f"{args.model}: a folder without seed_*/model.zip (train writes them)")
+    rows = {}
+    for model in models:
+        one = argparse.Namespace(**{**vars(args), "model": str(model), "json": True})
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            _evaluate(one)
+        rows[model.parent.name] = json.loads(printed.getvalue().strip().splitlines()[-1])
+    key = "normalised" if all("normalised" in r for r in rows.values()) else "return"
+    aggregate = seed_aggregate(r[key] for r in rows.values())
+    if args.json:
+        print(json.dumps({"seeds": rows, "metric": key, "aggregate": aggregate}))
+        return 0
+    for name, r in rows.items():
+        print(
+            f"{name:<10} {key} {r[key]:10.1f} +- {r[key + '_ci95']:.1f} ({args.episodes} episodes)"
+        )
+    low, high = aggregate["iqm_ci95"]
+    print(
+        f"over {aggregate['seeds']} seeds: IQM {key} {aggregate['iqm']:.1f} "
+        f"[{low:.1f}, {high:.1f}] (95% bootstrap), mean {aggregate['mean']:.1f} "
+        f"+- {aggregate['mean_ci95']:.1f}"
+    )
+    return 0
+
+
+def _seed_list(text: str) -> list[int]:
+    """``0,1,2`` (or one seed) as a list of whole numbers >= 0."""
+    try:
+        seeds = [int(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected seeds like 0,1,2") from None
+    if not seeds or min(seeds) < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected seeds >= 0 like 0,1,2")
+    return seeds
+
+
+def _references(args) -> int:
+    import teleop_gym
+    from teleop_gym.learning.references import generate_references
+
+    assist = [e for e in teleop_gym.ENV_IDS if e.split("/")[-1].startswith("Assisted")]
+    env_ids = args.env or assist
+    for env_id in env_ids:
+        if env_id not in teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS:
+            raise ValueError(f"--env {env_id!r}: not a teleop_gym id; assist ids: {assist}")
+    root = Path(args.out) if args.out else None
+    for path in generate_references(env_ids, args.episodes, args.jobs, root):
+        print(f"wrote {path}")
     return 0
 
 
@@ -230,6 +297,8 @@ def _evaluate(args) -> int:
     from teleop_gym.learning.evaluation import evaluate_policy, format_summary
     from teleop_gym.learning.training import load_card
 
+    if Path(args.model).is_dir():  # a folder of seeds: each evaluated, then aggregated
+        return _evaluate_seeds(args)
     if args.model.endswith(".zip") and not Path(args.model).is_file():
         raise ValueError(f"model {args.model!r}: no such file")
     card = load_card(args.model) if args.model.endswith(".zip") else {}
@@ -359,8 +428,21 @@ def main(argv: list[str] | None = None) -> int:
         help="override the file's timesteps; a run ends on a whole rollout (PPO: n_steps x "
         "n_envs steps), so it may run past this to the next multiple",
     )
-    p.add_argument("--seeds", type=int, nargs="+", help="override the file's seeds")
+    p.add_argument(
+        "--seeds", type=_seed_list, nargs="+", help="override the file's seeds: 0,1,2 or 0 1 2"
+    )
+    p.add_argument("--jobs", type=_positive_int, default=1, help="seeds trained at once")
+    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument("--address", help="a Ray cluster's address (--backend ray)")
     p.set_defaults(func=_train)
+    p = sub.add_parser(
+        "references", help="the assist ids' reference returns of the normalised score"
+    )
+    p.add_argument("--env", nargs="+", help="assist ids (default: every current one)")
+    p.add_argument("--episodes", type=_positive_int, default=50, help="seeds 0 .. N-1")
+    p.add_argument("--jobs", type=_positive_int, default=1, help="processes")
+    p.add_argument("--out", help="folder of the files (default: configs/references/)")
+    p.set_defaults(func=_references)
     p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
     p.add_argument(
         "model",

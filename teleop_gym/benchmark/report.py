@@ -20,6 +20,8 @@ from teleop_gym.papers.reproduce import write_atomic
 CELL_FIELDS = ("suite", "group", "env_id", *AXES)
 METRICS = (  # (metric, factor to the unit shown, unit, digits)
     ("score", 1.0, "", 1),
+    ("return", 1.0, "", 0),
+    ("normalised", 1.0, "", 1),  # the assist ids' normalised score (docs/scoring.md)
     ("contour_error_rms_m", 1e3, "mm", 2),
     ("coordination_error_rms_m", 1e3, "mm", 3),
     ("pace_fraction", 1.0, "", 3),

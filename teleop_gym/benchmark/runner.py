@@ -86,8 +86,14 @@ def _run_env_episode(episode: Episode) -> dict:
         steps += 1
         if terminated or truncated:
             break
+    from teleop_gym.learning.evaluation import cell_reference
+    from teleop_gym.learning.references import normalised
+
+    ref = cell_reference(episode.env_id, env.unwrapped)
     env.close()
     extra = {"return": total, "steps": steps}
+    if ref is not None:  # docs/scoring.md: 0 no assist, 100 the oracle of the cell
+        extra["normalised"] = normalised(total, ref)
     if "human_preset" in info:
         extra["human_preset"] = info["human_preset"]
     return {**extra, **info["episode_score"]}

@@ -12,10 +12,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from teleop_gym.envs.assist import AssistedContourEnv, AssistedIntentEnv
+from teleop_gym.envs.assist import AssistedContourEnv, AssistedGoalEnv, AssistedIntentEnv
 from teleop_gym.envs.contour import ContourFollowingEnv
 
-__all__ = ["AssistedContourEnv", "AssistedIntentEnv", "ContourFollowingEnv", "make_from_yaml"]
+__all__ = [
+    "AssistedContourEnv",
+    "AssistedGoalEnv",
+    "AssistedIntentEnv",
+    "ContourFollowingEnv",
+    "make_from_yaml",
+]
 
 
 def make_from_yaml(path: str | Path, **kwargs):

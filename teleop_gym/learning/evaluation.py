@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.references import cell_key, normalised, reference
 
 # two-sided 95% quantiles of Student's t for 1..30 degrees of freedom
 _T975 = (
@@ -82,6 +83,53 @@ class ScriptedAssist:
         return np.array([1.0, drive, 0.0, 0.0], np.float32), state
 
 
+class OracleAssist:
+    """The 100 of the normalised scale (docs/scoring.md): the scripted assist's
+    structure (the field's full pull onto the contour, its drive along it) with the
+    human's hidden intent read through the privileged channel
+    :meth:`teleop_gym.envs.assist.AssistedContourEnv.hidden_intent` (never the
+    observation): the drive at the human's pace in the human's direction, none while
+    it pauses, and the target-force lever for the part of the pace the drive cannot
+    give (a pace above the task's), ``B_T`` times the missing speed along the contour.
+    ``feedback`` adds the intended minus the measured tangential speed (in task paces)
+    to the drive; ``lead`` [1/s] adds the human's intended point's lead on the slave
+    (privileged too) over the task pace, so that the slave closes on where the human
+    means it to be (the default, 1; the variants tried are in docs/scoring.md)."""
+
+    def __init__(
+        self, env, feedback=0.0, force=True, pace_gain=1.0, lead=1.0, pull=1.0, via_force=0.0
+    ):
+        if not hasattr(env, "hidden_intent"):
+            name = env.spec.id if env.spec else type(env).__name__
+            raise ConfigError(
+                f"policy 'oracle_assist' needs an assist id's hidden intent; {name} has none"
+            )
+        self.env, self.feedback, self.force = env, float(feedback), bool(force)
+        self.pace_gain, self.lead = float(pace_gain), float(lead)
+        self.pull, self.via_force = float(pull), float(via_force)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        intent = self.env.hidden_intent()
+        task_pace = intent["task_pace"]
+        want = 0.0 if intent["pausing"] else intent["direction"] * intent["pace"] / task_pace
+        want *= self.pace_gain
+        drive = want + self.lead * intent["lead"] / task_pace
+        if self.feedback:
+            measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))
+            drive = want + self.feedback * (want - measured)
+        lever = float(np.clip(drive, -1.0, 1.0)) * (1.0 - self.via_force)
+        action = np.array([2.0 * self.pull - 1.0, lever, 0.0, 0.0], np.float32)
+        if self.force and abs(drive - lever) > 1e-12:  # the pace the field's drive does not give
+            config = self.env.config
+            damping = config["target_system"]["damping"]
+            if damping is None:
+                damping = self.env.sim.controller.target.damping
+            force = damping * (drive - lever) * task_pace  # [N] along the task's tangent
+            scale = force / config["max_correction_force"]
+            action[2:4] = np.clip(scale * np.asarray(observation[1:3], np.float64), -1.0, 1.0)
+        return action, state
+
+
 def make_policy(spec, env):
     """A policy for ``env`` from a spec string (module docstring), a path or a model."""
     if hasattr(spec, "predict"):
@@ -101,6 +149,16 @@ def make_policy(spec, env):
         if size != 4:
             raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
         return ScriptedAssist()
+    if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
+        from teleop_gym.learning.references import oracle_for
+
+        if not hasattr(env, "hidden_intent"):
+            return OracleAssist(env)  # refused there, with the reason
+        return OracleAssist(env, **oracle_for(env.spec.id if env.spec else "", env))
+    if spec.startswith("oracle_assist:"):  # oracle_assist:feedback:pace_gain:lead:pull:via_force
+        values = [float(v) for v in spec.split(":")[1:]]
+        names = ("feedback", "pace_gain", "lead", "pull", "via_force")
+        return OracleAssist(env, **dict(zip(names, values, strict=False)))
     if spec.startswith("constant:"):
         try:
             values = [float(v) for v in spec.split(":", 1)[1].split(",")]
@@ -189,15 +247,56 @@ def evaluate_policy(
     line = Progress("evaluate", episodes, " episodes", enabled=progress)
     try:
         policy = make_policy(policy, env.unwrapped)
+        ref = cell_reference(env_id, env.unwrapped)
         rows = []
         for k in range(episodes):
-            rows.append(run_episode(env, policy, seed + k))
+            row = run_episode(env, policy, seed + k)
+            if ref is not None:
+                row["normalised"] = normalised(row["return"], ref)
+            rows.append(row)
             line.update(k + 1)
         line.close()
     finally:
         if own:
             env.close()
-    return {"episodes": rows, "summary": summarize(rows)}
+    summary = summarize(rows)
+    if ref is not None:  # the cell's normalised score (docs/scoring.md)
+        summary["normalised"], summary["normalised_ci95"] = mean_ci(r["normalised"] for r in rows)
+        summary["reference"] = {"cell": cell_key(env.unwrapped.config, env_id), **ref}
+    return {"episodes": rows, "summary": summary}
+
+
+def interquartile_mean(values) -> float:
+    """The mean of the middle half (``scipy.stats.trim_mean(x, 0.25)``, rliable's IQM)."""
+    v = np.sort(np.asarray(list(values), dtype=np.float64))
+    cut = int(0.25 * len(v))
+    return float(v[cut : len(v) - cut].mean())
+
+
+def seed_aggregate(values, resamples: int = 2000, seed: int = 0) -> dict:
+    """Over training seeds (one value each: a seed's mean score): the IQM and its 95%
+    percentile-bootstrap interval over resampled seeds (rliable's method for one task,
+    Agarwal et al. 2021), and the mean with its Student t interval."""
+    v = np.asarray(list(values), dtype=np.float64)
+    rng = np.random.default_rng(seed)
+    boot = [interquartile_mean(rng.choice(v, len(v))) for _ in range(resamples)]
+    mean, half = mean_ci(v)
+    low, high = np.percentile(boot, [2.5, 97.5])
+    return {
+        "seeds": len(v),
+        "iqm": interquartile_mean(v),
+        "iqm_ci95": [float(low), float(high)],
+        "mean": mean,
+        "mean_ci95": half,
+    }
+
+
+def cell_reference(env_id: str, env) -> dict | None:
+    """The normalised score's references of an assist env's cell, or None (an
+    operator id, or a cell ``teleop-gym references`` has not computed)."""
+    if not hasattr(env, "hidden_intent"):
+        return None
+    return reference(env_id, env.config)
 
 
 def constant_grid(size: int, levels: int = 3) -> list[np.ndarray]:
@@ -242,8 +341,9 @@ def format_summary(name: str, summary: dict) -> str:
         half = summary.get(f"{key}_ci95", float("nan"))
         return f"{summary[key] * scale:.{digits}f} +- {half * scale:.{digits}f}"
 
+    score = f"   normalised {cell('normalised'):>14}" if "normalised" in summary else ""
     return (
-        f"{name:<28} return {cell('return'):>18}   contour RMS [mm] "
+        f"{name:<28} return {cell('return'):>18}{score}   contour RMS [mm] "
         f"{cell('contour_error_rms_m', 1e3, 2):>14}   laps {cell('progress_laps', 1, 3):>15}   "
         f"failures {summary['failure_rate']:.0%}"
     )

@@ -244,18 +244,63 @@ def _next(n: int, every: int) -> int:
     return (n // every + 1) * every
 
 
-def train(config: dict, out: str | Path, resume: bool = False, log=print) -> list[Path]:
+def train(
+    config: dict,
+    out: str | Path,
+    resume: bool = False,
+    log=print,
+    jobs: int = 1,
+    backend: str = "local",
+    address: str | None = None,
+) -> list[Path]:
     """Train every seed of ``config`` into ``out/seed_<s>``; returns the model paths.
     One process at a time trains into a folder (a second is refused while the first
-    runs: :class:`teleop_gym.core.lock.FolderLock`)."""
+    runs: :class:`teleop_gym.core.lock.FolderLock`). ``jobs`` > 1 trains that many
+    seeds at once in fresh processes; ``backend="ray"`` trains each seed as a Ray task
+    (on the cluster at ``address``, or a local instance). Each seed resumes on its own."""
     from teleop_gym.core.lock import FolderLock
 
     check_hyperparameters(config)
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ConfigError(f"jobs = {jobs!r}: expected a whole number >= 1")
+    seeds = list(config["seeds"])
     with FolderLock(out, "train"):
-        return _train(config, out, resume, log)
+        if backend == "ray":
+            return _train_ray(config, out, resume, seeds, address, log)
+        if jobs == 1 or len(seeds) == 1:
+            return [train_seed(config, out, s, resume, log) for s in seeds]
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        context = multiprocessing.get_context("spawn")  # torch in a forked child can hang
+        with ProcessPoolExecutor(min(jobs, len(seeds)), mp_context=context) as pool:
+            futures = [pool.submit(train_seed, config, out, s, resume, None) for s in seeds]
+            paths = [f.result() for f in futures]
+        for seed, path in zip(seeds, paths, strict=True):
+            log(f"seed {seed}: {path}")
+        return paths
 
 
-def _train(config: dict, out: str | Path, resume: bool, log) -> list[Path]:
+def _train_ray(config, out, resume, seeds, address, log) -> list[Path]:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--backend ray needs ray (pip install -e '.[ray]')") from None
+    if not ray.is_initialized():
+        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    task = ray.remote(num_cpus=config["threads"])(train_seed)
+    paths = ray.get([task.remote(config, str(out), s, resume, None) for s in seeds])
+    for seed, path in zip(seeds, paths, strict=True):
+        log(f"seed {seed}: {path}")
+    return [Path(p) for p in paths]
+
+
+def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print) -> Path:
+    """Train one seed into ``out/seed_<seed>`` (or resume it); the final model's path.
+    ``log`` None: quiet (a worker process)."""
+    log = log or (lambda *_: None)
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.monitor import Monitor
@@ -264,96 +309,92 @@ def _train(config: dict, out: str | Path, resume: bool, log) -> list[Path]:
     torch.set_num_threads(c_threads := config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
     out = Path(out)
-    paths = []
-    for seed in config["seeds"]:
-        run_dir = out / f"seed_{seed}"
-        run_dir.mkdir(parents=True, exist_ok=True)
-        final = run_dir / "model.zip"
-        if resume and final.exists() and (run_dir / "card.json").exists():
-            log(f"seed {seed}: done before ({final}), skipped")
-            paths.append(final)
-            continue
+    run_dir = out / f"seed_{seed}"
+    run_dir.mkdir(parents=True, exist_ok=True)
+    final = run_dir / "model.zip"
+    if resume and final.exists() and (run_dir / "card.json").exists():
+        log(f"seed {seed}: done before ({final}), skipped")
+        return final
 
-        def factory(rank, seed=seed):
-            def make():
-                env = Monitor(make_env(config["env"]["id"], config["env"]["config"]))
-                env.reset(seed=seed * 1000 + rank)
-                return env
+    def factory(rank, seed=seed):
+        def make():
+            env = Monitor(make_env(config["env"]["id"], config["env"]["config"]))
+            env.reset(seed=seed * 1000 + rank)
+            return env
 
-            return make
+        return make
 
-        if config["vec_env"] == "native":  # the native vector env (docs/training.md)
-            from teleop_gym.learning.sb3vec import make_sb3_vec_env
+    if config["vec_env"] == "native":  # the native vector env (docs/training.md)
+        from teleop_gym.learning.sb3vec import make_sb3_vec_env
 
-            venv = make_sb3_vec_env(
-                config["env"]["id"], config["n_envs"], config["env"]["config"], seed * 1000
-            )
-        else:
-            kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
-            venv = kind([factory(i) for i in range(config["n_envs"])])
-        stats = run_dir / "reward_normalizer.pkl"
-        if config["normalize_reward"]:
-            gamma = config["hyperparameters"].get("gamma", 0.99)
-            if resume and stats.exists():
-                venv = VecNormalize.load(str(stats), venv)
-            else:
-                venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
-        venv.seed(seed)
-        tensorboard = None
-        if config["tensorboard"]:
-            try:
-                import tensorboard as _  # noqa: F401
-            except ImportError:
-                raise ConfigError(
-                    "tensorboard: true needs the tensorboard package (pip install tensorboard)"
-                ) from None
-            tensorboard = str(run_dir / "tensorboard")
-        checkpoint = run_dir / "checkpoint.zip"
-        wall_before = 0.0
-        if resume and checkpoint.exists():
-            model = algorithm.load(checkpoint, env=venv, device="cpu")
-            marker = json.loads((run_dir / "checkpoint.json").read_text())
-            wall_before = float(marker.get("wall_time_s", 0.0))
-            log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
-        else:
-            model = algorithm(
-                config["policy"],
-                venv,
-                seed=seed,
-                verbose=0,
-                device="cpu",
-                tensorboard_log=tensorboard,
-                **config["hyperparameters"],
-            )
-            for stale in ("evaluations.jsonl",):
-                if (run_dir / stale).exists():
-                    (run_dir / stale).unlink()
-        remaining = config["timesteps"] - model.num_timesteps
-        started = time.perf_counter()
-        if remaining > 0:
-            model.learn(
-                total_timesteps=remaining,
-                reset_num_timesteps=False,
-                callback=_callbacks(run_dir, config, seed, config["timesteps"], wall_before),
-            )
-        wall = wall_before + time.perf_counter() - started
-        save_model_atomically(model, final)
-        write_json_atomically(
-            run_dir / "card.json",
-            {
-                "algorithm": config["algorithm"],
-                "env_id": config["env"]["id"],
-                "env_config": config["env"]["config"],
-                "seed": seed,
-                "timesteps": int(model.num_timesteps),
-                "wall_time_s": round(wall, 1),
-                "threads": c_threads,
-                "n_envs": config["n_envs"],
-                "hyperparameters": config["hyperparameters"],
-                "teleop_gym": __import__("teleop_gym").__version__,
-            },
+        venv = make_sb3_vec_env(
+            config["env"]["id"], config["n_envs"], config["env"]["config"], seed * 1000
         )
-        log(f"seed {seed}: {model.num_timesteps:,} steps in {wall / 60:.1f} min -> {final}")
-        paths.append(final)
-        venv.close()
-    return paths
+    else:
+        kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
+        venv = kind([factory(i) for i in range(config["n_envs"])])
+    stats = run_dir / "reward_normalizer.pkl"
+    if config["normalize_reward"]:
+        gamma = config["hyperparameters"].get("gamma", 0.99)
+        if resume and stats.exists():
+            venv = VecNormalize.load(str(stats), venv)
+        else:
+            venv = VecNormalize(venv, norm_obs=False, norm_reward=True, gamma=gamma)
+    venv.seed(seed)
+    tensorboard = None
+    if config["tensorboard"]:
+        try:
+            import tensorboard as _  # noqa: F401
+        except ImportError:
+            raise ConfigError(
+                "tensorboard: true needs the tensorboard package (pip install tensorboard)"
+            ) from None
+        tensorboard = str(run_dir / "tensorboard")
+    checkpoint = run_dir / "checkpoint.zip"
+    wall_before = 0.0
+    if resume and checkpoint.exists():
+        model = algorithm.load(checkpoint, env=venv, device="cpu")
+        marker = json.loads((run_dir / "checkpoint.json").read_text())
+        wall_before = float(marker.get("wall_time_s", 0.0))
+        log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
+    else:
+        model = algorithm(
+            config["policy"],
+            venv,
+            seed=seed,
+            verbose=0,
+            device="cpu",
+            tensorboard_log=tensorboard,
+            **config["hyperparameters"],
+        )
+        for stale in ("evaluations.jsonl",):
+            if (run_dir / stale).exists():
+                (run_dir / stale).unlink()
+    remaining = config["timesteps"] - model.num_timesteps
+    started = time.perf_counter()
+    if remaining > 0:
+        model.learn(
+            total_timesteps=remaining,
+            reset_num_timesteps=False,
+            callback=_callbacks(run_dir, config, seed, config["timesteps"], wall_before),
+        )
+    wall = wall_before + time.perf_counter() - started
+    save_model_atomically(model, final)
+    write_json_atomically(
+        run_dir / "card.json",
+        {
+            "algorithm": config["algorithm"],
+            "env_id": config["env"]["id"],
+            "env_config": config["env"]["config"],
+            "seed": seed,
+            "timesteps": int(model.num_timesteps),
+            "wall_time_s": round(wall, 1),
+            "threads": c_threads,
+            "n_envs": config["n_envs"],
+            "hyperparameters": config["hyperparameters"],
+            "teleop_gym": __import__("teleop_gym").__version__,
+        },
+    )
+    log(f"seed {seed}: {model.num_timesteps:,} steps in {wall / 60:.1f} min -> {final}")
+    venv.close()
+    return final

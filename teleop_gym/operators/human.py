@@ -63,8 +63,16 @@ HUMAN_DEFAULTS = {
     "fatigue_floor": 0.5,  # what is left of the gains and the force limit
     "lapse_rate": 0.0,  # [1/s] lapses of attention
     "lapse_time": [1.0, 2.0],  # [s] during a lapse perception is frozen
+    # goals (0: off): the human goes from station to station of ``goals`` evenly spaced
+    # on the contour from its start phase, each trip to one drawn among the others and
+    # hidden, the shorter way round (either at the opposite one), holds there for a
+    # time in ``goal_dwell``, then draws the next; ``goal_change`` [1/s] changes its
+    # mind on the way (a new goal drawn among the others)
+    "goals": 0,
+    "goal_dwell": [1.0, 2.0],  # [s]
+    "goal_change": 0.0,  # [1/s]
 }
-INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time")
+INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time", "goal_dwell")
 
 
 def point_on(contour: np.ndarray, phase: float) -> np.ndarray:
@@ -126,6 +134,12 @@ class HumanOperator(Operator):
         need(0 <= o["pace_spread"] < 1, "pace_spread", "in [0, 1)")
         need(0 <= o["reverse_start"] <= 1, "reverse_start", "a probability in [0, 1]")
         need(0 < o["fatigue_floor"] <= 1, "fatigue_floor", "in (0, 1]")
+        need(
+            isinstance(o["goals"], int) and (o["goals"] == 0 or 3 <= o["goals"] <= 24),
+            "goals",
+            "0 (off) or a whole number of stations in [3, 24]",
+        )
+        need(o["goal_change"] >= 0, "goal_change", ">= 0 [1/s]")
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")
@@ -151,6 +165,28 @@ class HumanOperator(Operator):
         self.detour_offset = 0.0
         self.frozen = None
         self.events: list[tuple[float, str]] = []  # (t, kind) of every intent change
+        self.goal = self.goal_phase = None  # the station it is after (goals mode)
+        self.station, self.start_phase = 0, None  # it starts on station 0: where the slave is
+
+    # -- goals ----------------------------------------------------------------------------
+    def station_phase(self, k: int) -> float:
+        """Station k's polar angle: ``goals`` evenly spaced from the start phase."""
+        return self.start_phase + 2.0 * math.pi * k / self.options["goals"]
+
+    def _draw_goal(self, t: float, phase: float) -> None:
+        """A new goal among the stations but the one it is at (or last left), reached
+        the shorter way round from ``phase`` (the unwrapped intended phase)."""
+        o = self.options
+        others = [k for k in range(o["goals"]) if k != self.station]
+        self.goal = others[int(self.rng.integers(len(others)))]
+        gap = (self.station_phase(self.goal) - phase) % (2.0 * math.pi)  # [0, 2 pi)
+        if abs(gap - math.pi) < 1e-9:  # the opposite station: either way
+            sense = 1.0 if self.rng.random() < 0.5 else -1.0
+        else:
+            sense = 1.0 if gap < math.pi else -1.0
+        self.direction = sense
+        self.goal_phase = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
+        self.events.append((t, f"goal {self.goal}"))
 
     def _perceive(self, view: OperatorView):
         """The view ``delay`` late (and frozen during a lapse)."""
@@ -171,6 +207,15 @@ class HumanOperator(Operator):
 
     def _change_intent(self, t: float, dt: float) -> None:
         o = self.options
+        if (
+            o["goals"]
+            and o["goal_change"] > 0
+            and self.goal_phase is not None
+            and self.phase is not None
+        ):
+            if self.rng.random() < 1.0 - math.exp(-o["goal_change"] * dt):  # a change of mind
+                self.station = self.goal  # never back to the one it was after
+                self._draw_goal(t, self.phase)
         if o["change_rate"] <= 0 or self.rng.random() >= 1.0 - math.exp(-o["change_rate"] * dt):
             return
         kind = ("reversal", "pause", "detour")[int(self.rng.integers(3))]
@@ -192,14 +237,25 @@ class HumanOperator(Operator):
         slave_phase = math.atan2(xs[1] - center[1], xs[0] - center[0])
         if self.phase is None:
             self.phase = slave_phase
+            if self.options["goals"]:  # the stations from where it starts, station 0
+                self.start_phase = slave_phase
+                self._draw_goal(t, self.phase)
         ahead = point_on(contour, self.phase)
         behind = point_on(contour, slave_phase)
         gap = float(np.hypot(*(ahead - behind)))
+        goals = self.options["goals"]
+        if goals and t >= self.pause_until and self.goal_phase is None:  # it dwelt: on
+            self._draw_goal(t, self.phase)
         if t < self.pause_until or gap > self.options["max_lead"]:
             return
         step = 1e-3
         speed = float(np.hypot(*(point_on(contour, self.phase + step) - ahead))) / step
         self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
+        if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:  # arrived
+            self.phase, self.station = self.goal_phase, self.goal
+            self.goal_phase = None
+            self.pause_until = t + self.rng.uniform(*self.options["goal_dwell"])
+            self.events.append((t, f"at {self.goal}"))
 
     def _intended_aim(self, seen: OperatorView, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(aim on the master side [m], its velocity [m/s]): the intended point, the

@@ -1,0 +1,250 @@
+"""Reference returns and the normalised score of the assist ids (docs/scoring.md).
+
+As D4RL stores the returns of its reference policies, ``configs/references/`` holds,
+per assist id and cell, the mean return of two references on fixed seeds: **no
+assist** (the 0 of the scale) and the **oracle** assist
+(:class:`teleop_gym.learning.evaluation.OracleAssist`, which reads the human's
+hidden intent: the 100). A policy's normalised score on an episode of that cell is
+
+    100 * (R - R_none) / (R_oracle - R_none)
+
+so a constant part of the return cancels and the gap that only knowing the intent
+closes is the scale. ``teleop-gym references`` regenerates the files.
+
+A **cell** is what the references depend on: the controller, the human presets the
+episodes draw from, the pilot and the world (:func:`cell_key`). A cell without a
+reference has no normalised score (None), never a guessed one.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from teleop_gym.core.config import ConfigError
+
+REFERENCE_VERSION = 1  # bump when the oracle or the reference seeds change
+NONE_POLICY, ORACLE_POLICY = "no_assist", "oracle_assist"
+REFERENCE_SEEDS = 50  # episodes with seeds 0 .. 49: `teleop-gym evaluate`'s default
+
+
+AXIS_KEYS = ("controller", "human_presets", "operator.pilot.type", "world.type")
+
+
+def _flat(config: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in config.items():
+        if isinstance(value, dict):
+            out.update(_flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+@lru_cache(maxsize=16)
+def _id_defaults(env_id: str) -> dict:
+    import warnings
+
+    import gymnasium as gym
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return _flat(gym.make(env_id).unwrapped.config)
+
+
+def cell_key(config: dict, env_id: str | None = None) -> str:
+    """``controller/presets/pilot/world`` of an assist env's resolved config; with
+    ``env_id``, followed by a fingerprint of every other key that differs from the
+    id's defaults (an episode length or a reward weight changes the returns: such a
+    cell has references of its own, never the default cell's)."""
+    presets = config.get("human_presets") or [config["operator"]["human"].get("preset") or "custom"]
+    pilot = config["operator"].get("pilot", {}).get("type", "none")
+    key = f"{config['controller']}/{'+'.join(presets)}/{pilot}/{config['world']['type']}"
+    if env_id is None:
+        return key
+    defaults, flat = _id_defaults(env_id), _flat(config)
+    changed = {
+        k: v
+        for k, v in sorted(flat.items())
+        if k not in AXIS_KEYS and k != "operator.human.preset" and defaults.get(k, None) != v
+    }
+    if not changed:
+        return key
+    digest = hashlib.sha1(json.dumps(changed, default=str).encode()).hexdigest()[:8]
+    return f"{key} {digest}"
+
+
+def reference_path(env_id: str, root: Path | None = None) -> Path:
+    """``root`` (or the folder in ``TELEOP_GYM_REFERENCES``, or configs/references/)
+    / ``<id name>.yaml``."""
+    from teleop_gym.core.resources import config_dir
+
+    if root is None:
+        root = Path(os.environ.get("TELEOP_GYM_REFERENCES") or config_dir() / "references")
+    return Path(root) / (env_id.split("/")[-1] + ".yaml")
+
+
+def load_references(env_id: str, root: Path | None = None) -> dict:
+    """The cells of ``env_id``'s reference file ({} where there is none)."""
+    path = reference_path(env_id, root)
+    if not path.is_file():
+        return {}
+    data = yaml.safe_load(path.read_text()) or {}
+    if data.get("version") != REFERENCE_VERSION or data.get("env_id") != env_id:
+        raise ConfigError(
+            f"{path}: version {data.get('version')!r} for {data.get('env_id')!r}; expected "
+            f"version {REFERENCE_VERSION} for {env_id!r} (`teleop-gym references` rewrites it)"
+        )
+    return data["cells"]
+
+
+def reference(env_id: str, config: dict, root: Path | None = None) -> dict | None:
+    """The cell's references ``{"none": R_none, "oracle": R_oracle, ...}`` or None."""
+    return load_references(env_id, root).get(cell_key(config, env_id))
+
+
+def has_scale(ref: dict) -> bool:
+    """Whether the oracle beats no assist by more than their intervals combined
+    (sqrt(ci_none^2 + ci_oracle^2)): below it the cell has nothing measurable to
+    assist, and a scale over that gap would be noise."""
+    margin = float(np.hypot(ref.get("none_ci95", 0.0), ref.get("oracle_ci95", 0.0)))
+    return ref["oracle"] - ref["none"] > max(margin, 1e-9)
+
+
+def normalised(value: float, ref: dict | None) -> float | None:
+    """100 (R - R_none) / (R_oracle - R_none), or None without a reference or where
+    the cell has no scale (:func:`has_scale`)."""
+    if ref is None or not has_scale(ref):
+        return None
+    return 100.0 * (float(value) - ref["none"]) / (ref["oracle"] - ref["none"])
+
+
+# the cells `teleop-gym references` computes for every assist id: each controller with
+# the id's default presets, and MIF with each preset alone and with each pilot
+def default_cells() -> dict[str, dict]:
+    cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
+    for preset in ("expert", "novice", "fatigued", "distracted"):
+        cells[f"mif {preset}"] = {"human_presets": [preset]}
+    for pilot in ("laggy", "noisy"):
+        cells[f"mif {pilot}"] = {"operator": {"pilot": {"type": pilot}}}
+    return cells
+
+
+# the oracle's variants (OracleAssist's arguments): the field's pull in full, half or
+# not at all, and the drive at the human's pace by the field or by the target force.
+# Which one knowing the intent makes best depends on the cell (with UMIF on the light
+# device the pull fights the human), so each cell's oracle is the best of these on
+# SELECTION_SEEDS, apart from the reference seeds (docs/scoring.md)
+ORACLE_VARIANTS = {
+    f"pull {pull:g}, drive by {'force' if via else 'field'}": {"pull": pull, "via_force": via}
+    for pull in (1.0, 0.5, 0.0)
+    for via in (0.0, 1.0)
+}
+SELECTION_SEEDS = (10_000, 10)  # first seed, episodes
+
+
+def oracle_for(env_id: str, env) -> dict:
+    """OracleAssist's arguments for an env's cell: the variant its reference chose,
+    or the first variant where the cell has no reference."""
+    ref = reference(env_id, env.config)
+    name = ref["oracle_variant"] if ref else next(iter(ORACLE_VARIANTS))
+    return dict(ORACLE_VARIANTS[name])
+
+
+def _cell_returns(job) -> tuple[str, dict]:
+    import warnings
+
+    from teleop_gym.learning.evaluation import OracleAssist, evaluate_policy, mean_ci
+    from teleop_gym.learning.models import make_env
+
+    env_id, config, episodes, (first, count) = job
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = make_env(env_id, config)
+        try:
+            key = cell_key(env.unwrapped.config, env_id)
+            tried = {}
+            for name, options in ORACLE_VARIANTS.items():
+                oracle = OracleAssist(env.unwrapped, **options)
+                rows = evaluate_policy(oracle, env_id, config, count, first, env=env)["episodes"]
+                tried[name] = float(np.mean([r["return"] for r in rows]))
+            best = max(tried, key=tried.get)
+            out = {"oracle_variant": best}
+            policies = (
+                ("none", NONE_POLICY),
+                ("oracle", OracleAssist(env.unwrapped, **ORACLE_VARIANTS[best])),
+            )
+            for name, policy in policies:
+                rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env)["episodes"]
+                mean, half = mean_ci([r["return"] for r in rows])
+                out[name], out[f"{name}_ci95"] = float(mean), float(half)
+            out["selection"] = {k: round(v, 1) for k, v in tried.items()}
+        finally:
+            env.close()
+    return key, out
+
+
+def generate_references(
+    env_ids,
+    episodes: int = REFERENCE_SEEDS,
+    jobs: int = 1,
+    root: Path | None = None,
+    log=print,
+    cells: dict | None = None,
+    selection: tuple[int, int] = SELECTION_SEEDS,
+) -> list[Path]:
+    """Compute and write (atomically) the reference file of each id over ``cells``
+    (:func:`default_cells`); ``jobs`` processes run the cells; ``selection`` the
+    (first seed, episodes) on which each cell's oracle variant is chosen."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    cells = default_cells() if cells is None else cells
+    work = [(e, cfg, episodes, selection) for e in env_ids for cfg in cells.values()]
+    results: dict[str, dict] = {e: {} for e in env_ids}
+    if jobs > 1:
+        with ProcessPoolExecutor(jobs) as pool:
+            done = pool.map(_cell_returns, work)
+            for (env_id, _, _), (key, out) in zip(work, done, strict=True):
+                results[env_id][key] = out
+                log(f"{env_id} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
+    else:
+        for job in work:
+            key, out = _cell_returns(job)
+            results[job[0]][key] = out
+            log(f"{job[0]} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
+    paths = []
+    for env_id, cells in results.items():
+        path = reference_path(env_id, root)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        data = {
+            "version": REFERENCE_VERSION,
+            "env_id": env_id,
+            "seeds": f"0..{episodes - 1}",
+            "none": NONE_POLICY,
+            "oracle": f"{ORACLE_POLICY}, the cell's best variant on seeds "
+            f"{selection[0]}..{selection[0] + selection[1] - 1}",
+            "cells": dict(sorted(cells.items())),
+        }
+        text = (
+            "# the reference returns of the normalised score (docs/scoring.md); written by\n"
+            "# `teleop-gym references`: do not edit\n" + yaml.safe_dump(data, sort_keys=False)
+        )
+        tmp = path.with_suffix(".yaml.tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+        paths.append(path)
+    return paths
+
+
+def normalised_summary(values) -> tuple[float, float]:
+    """Mean and 95% CI half-width of per-episode normalised scores."""
+    from teleop_gym.learning.evaluation import mean_ci
+
+    values = [v for v in values if v is not None and np.isfinite(v)]
+    return mean_ci(values) if values else (float("nan"), float("nan"))
