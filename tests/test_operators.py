@@ -405,3 +405,34 @@ def test_the_intent_is_found_through_stacked_wrappers():
     stacked.reset(np.random.default_rng(2), task)
     assert intent_holder(stacked) is human and human.direction == -1.0
     assert intent_holder(make_operator("paper")) is None
+
+
+def test_the_goals_human_goes_station_to_station_the_shorter_way_and_holds():
+    """operator.human.goals: each trip to a station drawn among the others, the shorter
+    way round, a hold of goal_dwell there, then the next; the oracle reads the goal."""
+    from teleop_gym.learning.evaluation import OracleAssist
+
+    human = {"goals": 6, "goal_dwell": [0.5, 0.5], "pace_factor": 2.0, "pace_spread": 0.0}
+    env = gym.make("TeleopGym/AssistedIntent-v1", config={"operator": {"human": human}}).unwrapped
+    observation, _ = env.reset(seed=4)
+    oracle = OracleAssist(env)
+    trips, arrived = [], []
+    for _ in range(800):
+        action, _ = oracle.predict(observation)
+        intent = env.hidden_intent()
+        observation, *_ = env.step(action)
+        person = env.sim.operator
+        if person.goal_phase is not None and (not trips or trips[-1][0] != person.goal):
+            gap = (person.station_phase(person.goal) - person.station_phase(person.station)) % (
+                2 * np.pi
+            )
+            trips.append((person.goal, person.station, person.direction, gap))
+        if "goal_arc" in intent and intent["pausing"]:
+            arrived.append(abs(intent["goal_arc"]))
+    assert len(trips) >= 3
+    for goal, station, direction, gap in trips:
+        assert goal != station
+        if abs(gap - np.pi) > 1e-6:  # not the opposite station: the shorter way
+            assert direction == (1.0 if gap < np.pi else -1.0)
+    assert arrived and np.median(arrived) < 0.05  # it holds at the station, the slave there
+    assert person.pace == pytest.approx(2.0 * env.task.pace)  # pace_factor, no spread

@@ -12,12 +12,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from teleop_gym.envs.assist import AssistedContourEnv, AssistedGoalEnv, AssistedIntentEnv
+from teleop_gym.envs.assist import AssistedContourEnv, AssistedIntentEnv
 from teleop_gym.envs.contour import ContourFollowingEnv
 
 __all__ = [
     "AssistedContourEnv",
-    "AssistedGoalEnv",
     "AssistedIntentEnv",
     "ContourFollowingEnv",
     "make_from_yaml",

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 from teleop_gym.envs.base import TeleopEnv, base_config
 from teleop_gym.envs.roles import AssistantRole
-from teleop_gym.envs.task import EpisodeTask
 from teleop_gym.operators.base import intent_holder
 
 HUMAN_PRESETS = ["expert", "novice", "fatigued"]  # the default training set
@@ -90,13 +91,27 @@ class AssistedContourEnv(TeleopEnv):
             xs = self.last_row[self.sim.signal_index("xs")]
             tangent = self.last_features[1]
             lead = float((point_on(self.task.vector, holder.phase) - xs) @ tangent)
-        return {
+        out = {
             "direction": float(direction) * float(self.task.direction),
             "pace": float(pace),
             "pausing": bool(pausing),
             "lead": lead,
             "task_pace": float(self.task.pace),
         }
+        if getattr(holder, "options", {}).get("goals") and holder.start_phase is not None:
+            # the goal station's arc from the slave, along the task's direction [m]
+            goal = holder.station if holder.goal_phase is None else holder.goal
+            xs = self.last_row[self.sim.signal_index("xs")]
+            center = self.task.vector[0:2]
+            here = math.atan2(xs[1] - center[1], xs[0] - center[0])
+            gap = (holder.station_phase(goal) - here + math.pi) % (2.0 * math.pi) - math.pi
+            if abs(gap) > 0.9 * math.pi and holder.goal_phase is not None:  # the far side
+                gap = abs(gap) * holder.direction
+            out["goal"], out["goal_arc"] = (
+                goal,
+                gap * float(self.task.vector[2]) * float(self.task.direction),
+            )
+        return out
 
     @classmethod
     def default_config(cls) -> dict:
@@ -152,72 +167,4 @@ class AssistedIntentEnv(AssistedContourEnv):
         config = super().default_config()
         config["operator"]["human"]["reverse_start"] = 0.5
         config["operator"]["human"]["pace_spread"] = 0.4
-        return config
-
-
-class GoalTask(EpisodeTask):
-    """The task of AssistedGoal: no constant term, so a failure forfeits the cost of
-    every step left at its worst (each cost term at -1): quitting never pays."""
-
-    def failure(self, terms: dict, weights: dict, steps_done: int) -> float:
-        worst = sum(
-            weights[k] for k in COST_WEIGHTS if k in terms and k != "failure"
-        )  # a step's reward at its worst
-        return -worst * max(self.max_steps - steps_done, 0) / weights["failure"]
-
-
-COST_WEIGHTS = (
-    "speed",
-    "contour_error",
-    "coordination",
-    "human_effort",
-    "disagreement",
-    "lever_rate",
-    "field_jolt",
-)
-
-
-class AssistedGoalEnv(AssistedContourEnv):
-    """The assist must work out which station the human is after.
-
-    Six stations lie evenly on the contour from the start. The scripted human goes
-    from station to station: each trip to one drawn among the others and hidden, the
-    shorter way round, at its own pace; it holds there for 1-2 s, then draws the next;
-    on the way it changes its mind at random (0.1 per second). The observation is
-    AssistedContour's: the assist sees the motion and the hand force, never the goal.
-    A drive that carries the slave past the station the human stops at makes the
-    human brake against it; one that stops short makes it push. Inference over time
-    decides: the way the human sets off leaves two or three candidates, and which one
-    shows only as the slave passes them.
-
-    Reward: the assist role's costs (contour error, coordination, the human's effort,
-    the disagreement between the slave's motion and the human's intended one, the
-    levers' rate and jolt), each in [-1, 0]; no constant term, no progress term. A
-    failure costs every remaining step at its worst. The full page: docs/envs/.
-    """
-
-    task_class = GoalTask
-
-    @classmethod
-    def default_config(cls) -> dict:
-        config = super().default_config()
-        human = config["operator"]["human"]
-        human.update({"goals": 6, "goal_dwell": [1.0, 2.0], "goal_change": 0.1})
-        human["pace_spread"] = 0.2
-        config["target_system"]["damping"] = 40.0  # the heavy device of AssistedIntent-v1
-        config["randomize"]["start_phase"] = 0.0  # the stations stay where they are
-        config["reward"] = {
-            "progress": 0.0,
-            "alive": 0.0,
-            "speed": 0.0,
-            "contour_error": 1.0,
-            "coordination": 0.2,
-            "failure": 1.0,
-            "human_effort": 1.0,
-            "disagreement": 2.0,
-            "lever_rate": 0.05,
-            "field_jolt": 0.1,
-            "contour_error_scale": 0.5,  # [m] the termination distance
-            "coordination_scale": 0.005,  # [m]
-        }
         return config

@@ -111,6 +111,8 @@ class OracleAssist:
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         intent = self.env.hidden_intent()
         task_pace = intent["task_pace"]
+        if "goal_arc" in intent:  # a goal to reach: there as fast as the levers go
+            return self._to_goal(intent, observation), state
         want = 0.0 if intent["pausing"] else intent["direction"] * intent["pace"] / task_pace
         want *= self.pace_gain
         drive = want + self.lead * intent["lead"] / task_pace
@@ -128,6 +130,22 @@ class OracleAssist:
             scale = force / config["max_correction_force"]
             action[2:4] = np.clip(scale * np.asarray(observation[1:3], np.float64), -1.0, 1.0)
         return action, state
+
+    GOAL_TIME = 0.5  # [s] the goal mode's time constant: the speed is the arc left over it
+
+    def _to_goal(self, intent, observation) -> np.ndarray:
+        """Goal mode (a human with ``goals``): a speed toward the goal station of its arc over
+        GOAL_TIME, the drive up to the task pace and the target force beyond it, to
+        the levers' limits (the field's pull in full)."""
+        speed = intent["goal_arc"] / self.GOAL_TIME / intent["task_pace"]  # in task paces
+        lever = float(np.clip(speed, -1.0, 1.0))
+        action = np.array([1.0, lever, 0.0, 0.0], np.float32)
+        config = self.env.config
+        damping = self.env.sim.controller.target.damping
+        force = damping * (speed - lever) * intent["task_pace"]
+        push = force / config["max_correction_force"] * np.asarray(observation[1:3], np.float64)
+        action[2:4] = push / max(1.0, float(np.abs(push).max()))  # along the tangent
+        return action
 
 
 def make_policy(spec, env):

@@ -69,6 +69,7 @@ HUMAN_DEFAULTS = {
     # time in ``goal_dwell``, then draws the next; ``goal_change`` [1/s] changes its
     # mind on the way (a new goal drawn among the others)
     "goals": 0,
+    "pace_factor": 1.0,  # its preferred pace over the task's (before pace_spread)
     "goal_dwell": [1.0, 2.0],  # [s]
     "goal_change": 0.0,  # [1/s]
 }
@@ -140,6 +141,7 @@ class HumanOperator(Operator):
             "0 (off) or a whole number of stations in [3, 24]",
         )
         need(o["goal_change"] >= 0, "goal_change", ">= 0 [1/s]")
+        need(0 < o["pace_factor"] <= 4, "pace_factor", "in (0, 4]")
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")
@@ -151,7 +153,8 @@ class HumanOperator(Operator):
         self.task = task
         reverse = rng.random() < o["reverse_start"]
         self.direction = float(task.direction) * (-1.0 if reverse else 1.0)
-        self.pace = float(task.pace) * (1.0 + rng.uniform(-1, 1) * o["pace_spread"])
+        pace = float(task.pace) * o["pace_factor"]  # x 1.0 is exact: the default's bits
+        self.pace = pace * (1.0 + rng.uniform(-1, 1) * o["pace_spread"])
         self.frequency = rng.uniform(*o["tremor_band"])  # [Hz]
         self.tremor_phase = rng.uniform(0, 2 * np.pi, 2)
         axes = rng.normal(size=(2, 2))
@@ -246,6 +249,24 @@ class HumanOperator(Operator):
         goals = self.options["goals"]
         if goals and t >= self.pause_until and self.goal_phase is None:  # it dwelt: on
             self._draw_goal(t, self.phase)
+        self.carried = 0.0
+        if goals and self.goal_phase is not None and t >= self.pause_until:
+            # going to a goal, it accepts being carried: where the slave (as it predicts
+            # it over its delay from the seen velocity) is ahead of the intended point
+            # on the way and short of the goal, the point is there and the hand goes
+            # along at the slave's speed
+            v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
+            p = xs + v * self.options["delay"]
+            predicted = math.atan2(p[1] - center[1], p[0] - center[0])
+            ahead_by = (predicted - self.phase + math.pi) % (2.0 * math.pi) - math.pi
+            short = (self.goal_phase - (self.phase + ahead_by)) * self.direction
+            speed = float(np.hypot(*v))
+            radius = max(float(np.hypot(*(p - center))), 1e-9)
+            ahead_by += self.direction * speed * self.options["lag"] / radius  # past its lag
+            if ahead_by * self.direction > 0 and short > 0:
+                self.phase += min(ahead_by * self.direction, short) * self.direction
+                ahead, gap = point_on(contour, self.phase), 0.0
+                self.carried = speed
         if t < self.pause_until or gap > self.options["max_lead"]:
             return
         step = 1e-3
@@ -269,7 +290,8 @@ class HumanOperator(Operator):
         aim = point - o["correction"] * distance * outward + self.drift_state
         if t < self.detour_until:
             aim = aim + self.detour_offset * outward
-        velocity = np.zeros(2) if t < self.pause_until else self.pace * tangent
+        speed = max(self.pace, getattr(self, "carried", 0.0))  # carried: the slave's speed
+        velocity = np.zeros(2) if t < self.pause_until else speed * tangent
         return aim + (seen.xm - xs), velocity  # the hand aims the master where the slave should go
 
     def hand_vector(self, view: OperatorView) -> np.ndarray:
