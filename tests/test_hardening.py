@@ -313,20 +313,24 @@ def test_perf_reports_every_figure_it_promises():
     result = perf.measure(
         steps=5,
         repeats=1,
-        controllers=("mif",),
-        worlds=("paper_spring", "groove"),
-        vector_sizes=(1, 64),
+        controllers=("mif", "spsd"),
+        worlds=("free", "paper_spring", "groove"),
+        vector_sizes=(1, 16, 64),
         loop_ticks=50,
         rounds=3,
     )
-    assert set(result["env_steps_per_second"]) == {"mif/paper_spring", "mif/groove"}
+    assert {"mif/paper_spring", "mif/groove", "spsd/free"} <= set(result["env_steps_per_second"])
+    assert result["assist_steps_per_second"] > 0
+    assert set(result["vector_assist_steps_per_second"]) == {"1", "16", "64"}
+    assert 0.0 < result["step_overhead_fraction"] < 1.0
     assert all(v > 0 for v in result["env_steps_per_second"].values())
     assert result["loop_ticks_per_second"]["mif"] > 0
-    assert set(result["vector_steps_per_second"]) == {"1", "64"}
+    assert set(result["vector_steps_per_second"]) == {"1", "16", "64"}
     assert result["vector_speedup_64"] > 0 and 0 < result["import_s"] < 60
-    keys = ["vector_speedup_64"]
+    keys = ["vector_speedup_64", "vector_assist_speedup_16"]
     if result["reacher_v5_steps_per_second"] is not None:  # with gymnasium[mujoco]
         keys += ["ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove"]
+        keys += ["ratio_vs_reacher_spsd_free", "ratio_vs_reacher_assist_intent"]
     for key in keys:  # each ratio the median of its paired rounds
         rounds = result[f"{key}_rounds"]
         assert len(rounds) == 3 and all(r > 0 for r in rounds)

@@ -1,5 +1,6 @@
 # policies: the shipped policies of agents/policies/ against the scripted baselines,
-# on the tasks they were trained for, full-length episodes (30 s), 5 seeds.
+# on the tasks they were trained for, full-length episodes (30 s), 5 seeds; the assist
+# cells' rows carry the normalised score where configs/references/ has the cell.
 version: 1
 description: "the shipped operator and assist policies against the scripted baselines"
 groups:
@@ -23,4 +24,5 @@ groups:
         field: {policy: full_assist}
         scripted: {policy: scripted_assist}
         policy: {policy: "policy:assist_intent_ppo"}
+        oracle: {policy: oracle_assist}  # reads the hidden intent: the 100 of the scale
       operator: [expert, novice, fatigued, tremor, distracted]

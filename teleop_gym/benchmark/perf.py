@@ -13,7 +13,12 @@ warm-up step first (compilation excluded):
   at 64 over one ``gym.make`` environment (MIF, free space);
 - the import time of ``teleop_gym`` and a warm ``gym.make`` + ``reset`` (subprocesses);
 - where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
-  run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``.
+  run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``,
+  ``ratio_vs_reacher_spsd_free`` and ``ratio_vs_reacher_assist_intent`` (one
+  AssistedIntent-v1 environment, scripted humans);
+- the assist id's native vector env at the same N (``vector_assist_steps_per_second``)
+  and ``vector_assist_speedup_16`` (at 16 over one of its environments);
+- ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field).
 
 Every ratio is **paired**: its two figures are measured back to back, ``rounds``
 times, and the ratio is the median of the rounds' ratios (``*_rounds`` lists them).
@@ -104,6 +109,79 @@ def vector_speeds(
     return rows
 
 
+ASSIST_ID = "TeleopGym/AssistedIntent-v1"  # the current assist id the speed work targets
+
+
+def assist_speed(steps: int = 1000, repeats: int = 3) -> float:
+    """One AssistedIntent environment's steps per second (scripted humans, MIF)."""
+    import gymnasium as gym
+
+    env = gym.make(ASSIST_ID)
+    return _steps_per_second(env, _actions(steps, 4), repeats)
+
+
+def vector_assist_speeds(sizes=(1, 16, 64), steps: int = 100, repeats: int = 3) -> dict:
+    """{N: aggregate steps per second} of the native vector env of the assist id."""
+    import gymnasium as gym
+
+    rows = {}
+    for n in sizes:
+        envs = gym.make_vec(ASSIST_ID, num_envs=n, vectorization_mode="vector_entry_point")
+        actions = _actions(steps * n, 4).reshape(steps, n, 4)
+        envs.reset(seed=0)
+        envs.step(actions[0])
+        rates = []
+        for _ in range(repeats):
+            envs.reset(seed=0)
+            started = time.perf_counter()
+            for action in actions:
+                envs.step(action)
+            rates.append(steps * n / (time.perf_counter() - started))
+        rows[n] = statistics.median(rates)
+        envs.close()
+    return rows
+
+
+def step_overhead(steps: int = 1000, repeats: int = 3) -> dict:
+    """Where one step's time goes (ContourFollowing-v2, MIF, the spring field): the
+    ticks (the simulator's compiled call) against the whole ``env.step``;
+    ``step_overhead_fraction`` = 1 - ticks / step, the median over ``repeats``."""
+    import gymnasium as gym
+
+    env = gym.make(ENV_ID, config={"controller": "mif", "world": {"type": "paper_spring"}})
+    sim = env.unwrapped.sim
+    advance, spent = sim.advance_into, [0.0]
+
+    def timed(count, log):
+        started = time.perf_counter()
+        done = advance(count, log)
+        spent[0] += time.perf_counter() - started
+        return done
+
+    sim.advance_into = timed  # this instance only
+    actions = _actions(steps, 2)
+    env.reset(seed=0)
+    env.step(actions[0])
+    fractions, step_us, tick_us = [], [], []
+    for _ in range(repeats):
+        env.reset(seed=0)
+        spent[0] = 0.0
+        started = time.perf_counter()
+        for action in actions:
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                env.reset()
+        total = time.perf_counter() - started
+        fractions.append(1.0 - spent[0] / total)
+        step_us.append(total / steps * 1e6)
+        tick_us.append(spent[0] / steps * 1e6)
+    return {
+        "step_overhead_fraction": statistics.median(fractions),
+        "step_us": statistics.median(step_us),
+        "ticks_us_per_step": statistics.median(tick_us),
+    }
+
+
 def _subprocess_time(code: str, repeats: int) -> float:
     times = []
     for _ in range(repeats):
@@ -162,6 +240,12 @@ def measure(
     if 64 in vector_sizes:
         sync = vector_speeds((64,), max(20, steps // 5), repeats, mode="sync")
         result["vector_sync_steps_per_second"] = {"64": sync[64]}
+    stage("the assist id: one environment and the native vector env")
+    result["assist_steps_per_second"] = assist_speed(steps, repeats)
+    assist_vector = vector_assist_speeds(vector_sizes, max(10, steps // 10), repeats)
+    result["vector_assist_steps_per_second"] = {str(k): v for k, v in assist_vector.items()}
+    stage("where a step's time goes")
+    result.update(step_overhead(steps, repeats))
     stage("import and gym.make in fresh processes")
     result["import_s"] = _subprocess_time(IMPORT, repeats)
     result["warm_make_s"] = _subprocess_time(MAKE, repeats)
@@ -179,6 +263,28 @@ def measure(
                 )
                 result[f"ratio_vs_reacher_{key}"] = ratio
                 result[f"ratio_vs_reacher_{key}_rounds"] = ratios
+        ratio, ratios = paired_ratio(
+            lambda: assist_speed(steps, 1), lambda: reacher_speed(max(steps, 1000), 1), rounds
+        )
+        result["ratio_vs_reacher_assist_intent"] = ratio
+        result["ratio_vs_reacher_assist_intent_rounds"] = ratios
+        if "spsd/free" in single:
+            ratio, ratios = paired_ratio(
+                lambda: env_speeds(("spsd",), ("free",), steps, 1)["spsd/free"],
+                lambda: reacher_speed(max(steps, 1000), 1),
+                rounds,
+            )
+            result["ratio_vs_reacher_spsd_free"] = ratio
+            result["ratio_vs_reacher_spsd_free_rounds"] = ratios
+    if 16 in assist_vector:  # the assist id's native vector env against one of its envs
+        vector_steps = max(10, steps // 10)
+        ratio, ratios = paired_ratio(
+            lambda: vector_assist_speeds((16,), vector_steps, 1)[16],
+            lambda: assist_speed(steps, 1),
+            rounds,
+        )
+        result["vector_assist_speedup_16"] = ratio
+        result["vector_assist_speedup_16_rounds"] = ratios
     if 64 in vector:  # against one environment of the same id, made by gym.make
         vector_steps = max(20, steps // 5)
         ratio, ratios = paired_ratio(
@@ -219,7 +325,22 @@ def print_result(result: dict) -> None:
         print("Reacher-v5: not measured (pip install 'gymnasium[mujoco]')")
     else:
         print(f"Reacher-v5: {reacher:,.0f} steps per second")
-    for key in ("ratio_vs_reacher_mif_spring", "ratio_vs_reacher_groove", "vector_speedup_64"):
+    print(f"AssistedIntent-v1: {result['assist_steps_per_second']:,.0f} steps per second; vector:")
+    for n, rate in result["vector_assist_steps_per_second"].items():
+        print(f"  N = {n:20s} {rate:10,.0f}")
+    print(
+        f"a step (MIF, spring field): {result['step_us']:.0f} us, of which the ticks "
+        f"{result['ticks_us_per_step']:.0f} us; step_overhead_fraction "
+        f"{result['step_overhead_fraction']:.3f}"
+    )
+    for key in (
+        "ratio_vs_reacher_mif_spring",
+        "ratio_vs_reacher_groove",
+        "ratio_vs_reacher_spsd_free",
+        "ratio_vs_reacher_assist_intent",
+        "vector_speedup_64",
+        "vector_assist_speedup_16",
+    ):
         if key in result:
             rounds = ", ".join(f"{r:.2f}" for r in result[f"{key}_rounds"])
             print(f"{key}: {result[key]:.3f} (median of paired rounds: {rounds})")
