@@ -184,3 +184,18 @@ def test_the_interquartile_mean_trims_a_quarter_each_side():
     assert interquartile_mean([1.0, 2.0, 9.0]) == pytest.approx(4.0)  # 3 seeds: none cut
     low, high = seed_aggregate([1.0, 2.0, 3.0, 4.0])["iqm_ci95"]
     assert 1.0 <= low < high <= 4.0
+
+
+@pytest.mark.slow
+def test_seeds_train_as_ray_tasks(tmp_path):
+    """``--backend ray``: each seed a Ray task on a local instance, into its folder."""
+    pytest.importorskip("ray")
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY.replace("timesteps: 4096", "timesteps: 256"))
+    out = tmp_path / "run"
+    args = ("train", str(config), "--out", str(out), "--seeds", "4", "--backend", "ray")
+    done = subprocess.run(cli(*args), cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
+    card = json.loads((out / "seed_4" / "card.json").read_text())
+    assert card["seed"] == 4 and card["timesteps"] >= 256
+    assert "seed 4:" in done.stdout
