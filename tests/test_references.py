@@ -7,13 +7,8 @@ import pytest
 import teleop_gym  # noqa: F401
 from teleop_gym.core.config import ConfigError
 from teleop_gym.learning.evaluation import OracleAssist, evaluate_policy, make_policy, mean_ci
-from teleop_gym.learning.references import (
-    cell_key,
-    generate_references,
-    load_references,
-    normalised,
-    reference,
-)
+from teleop_gym.learning.reference_runs import generate_references
+from teleop_gym.learning.references import cell_key, load_references, normalised, reference
 
 INTENT = "TeleopGym/AssistedIntent-v1"
 SHORT = {"controller": "mif", "episode_length": 2.0}

@@ -276,7 +276,7 @@ def _seed_list(text: str) -> list[int]:
 
 def _references(args) -> int:
     import teleop_gym
-    from teleop_gym.learning.references import generate_references
+    from teleop_gym.learning.reference_runs import generate_references
 
     assist = [e for e in teleop_gym.ENV_IDS if e.split("/")[-1].startswith("Assisted")]
     env_ids = args.env or assist
