@@ -94,7 +94,10 @@ class OracleAssist:
     ``feedback`` adds the intended minus the measured tangential speed (in task paces)
     to the drive; ``lead`` [1/s] adds the human's intended point's lead on the slave
     (privileged too) over the task pace, so that the slave closes on where the human
-    means it to be (the default, 1; the variants tried are in docs/scoring.md)."""
+    means it to be (the default, 1; the variants tried are in docs/scoring.md);
+    ``pull`` is the field's pull lever (1: in full) and ``via_force`` the share of the
+    drive given by the target force instead of the field (each cell's reference picks
+    among these: :data:`teleop_gym.learning.references.ORACLE_VARIANTS`)."""
 
     def __init__(
         self, env, feedback=0.0, force=True, pace_gain=1.0, lead=1.0, pull=1.0, via_force=0.0
@@ -118,7 +121,7 @@ class OracleAssist:
         drive = want + self.lead * intent["lead"] / task_pace
         if self.feedback:
             measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))
-            drive = want + self.feedback * (want - measured)
+            drive += self.feedback * (want - measured)
         lever = float(np.clip(drive, -1.0, 1.0)) * (1.0 - self.via_force)
         action = np.array([2.0 * self.pull - 1.0, lever, 0.0, 0.0], np.float32)
         if self.force and abs(drive - lever) > 1e-12:  # the pace the field's drive does not give
