@@ -85,16 +85,21 @@ def env_speeds(controllers=CONTROLLERS, worlds=None, steps: int = 1000, repeats:
 
 
 def vector_speeds(
-    sizes=(1, 16, 64), steps: int = 200, repeats: int = 3, mode: str = "vector_entry_point"
+    sizes=(1, 16, 64),
+    steps: int = 200,
+    repeats: int = 3,
+    mode: str = "vector_entry_point",
+    env_id: str = ENV_ID,
 ) -> dict:
-    """{N: aggregate steps per second} of gym.make_vec(ENV_ID, N, mode): the native
+    """{N: aggregate steps per second} of gym.make_vec(env_id, N, mode): the native
     vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv)."""
     import gymnasium as gym
 
     rows = {}
     for n in sizes:
-        envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode=mode)
-        actions = _actions(steps * n, 2).reshape(steps, n, 2)
+        envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode)
+        size = envs.single_action_space.shape[0]
+        actions = _actions(steps * n, size).reshape(steps, n, size)
         envs.reset(seed=0)
         envs.step(actions[0])
         rates = []
@@ -122,24 +127,7 @@ def assist_speed(steps: int = 1000, repeats: int = 3) -> float:
 
 def vector_assist_speeds(sizes=(1, 16, 64), steps: int = 100, repeats: int = 3) -> dict:
     """{N: aggregate steps per second} of the native vector env of the assist id."""
-    import gymnasium as gym
-
-    rows = {}
-    for n in sizes:
-        envs = gym.make_vec(ASSIST_ID, num_envs=n, vectorization_mode="vector_entry_point")
-        actions = _actions(steps * n, 4).reshape(steps, n, 4)
-        envs.reset(seed=0)
-        envs.step(actions[0])
-        rates = []
-        for _ in range(repeats):
-            envs.reset(seed=0)
-            started = time.perf_counter()
-            for action in actions:
-                envs.step(action)
-            rates.append(steps * n / (time.perf_counter() - started))
-        rows[n] = statistics.median(rates)
-        envs.close()
-    return rows
+    return vector_speeds(sizes, steps, repeats, env_id=ASSIST_ID)
 
 
 def step_overhead(steps: int = 1000, repeats: int = 3) -> dict:

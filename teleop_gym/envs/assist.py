@@ -84,11 +84,11 @@ class AssistedContourEnv(TeleopEnv):
         direction, pace = self.role.intent(self)
         holder = intent_holder(self.sim.operator)
         pausing = self.sim.t < getattr(holder, "pause_until", -1.0)
+        xs = self.last_row[self.sim.signal_index("xs")]  # the slave now
         lead = 0.0  # [m] the human's intended point ahead of the slave, along the task
         if getattr(holder, "phase", None) is not None:
             from teleop_gym.operators.human import point_on
 
-            xs = self.last_row[self.sim.signal_index("xs")]
             tangent = self.last_features[1]
             lead = float((point_on(self.task.vector, holder.phase) - xs) @ tangent)
         out = {
@@ -101,7 +101,6 @@ class AssistedContourEnv(TeleopEnv):
         if getattr(holder, "options", {}).get("goals") and holder.start_phase is not None:
             # the goal station's arc from the slave, along the task's direction [m]
             goal = holder.station if holder.goal_phase is None else holder.goal
-            xs = self.last_row[self.sim.signal_index("xs")]
             center = self.task.vector[0:2]
             here = math.atan2(xs[1] - center[1], xs[0] - center[0])
             gap = (holder.station_phase(goal) - here + math.pi) % (2.0 * math.pi) - math.pi
