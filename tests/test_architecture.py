@@ -18,6 +18,7 @@ ROOMS = (
     "controllers",
     "world",
     "operators",
+    "channel",
     "simulation",
     "envs",
     "scoring",

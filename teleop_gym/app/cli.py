@@ -82,6 +82,16 @@ def _reproduce(args) -> int:
                 f"{name:15s} {m['reason']:20s} t_end = {m['t_end_s']:6.3f} s  "
                 f"|e11|(10 s) = {m['e11_at_s']['10']}  peak |T1| = {m['peak_T1_N']:.3g} N"
             )
+        elif "stability_boundary" in metrics:  # the delay sweep
+            for label, b in metrics["stability_boundary"].items():
+                first, last = b["first_unstable_delay"], b["last_stable_delay"]
+                said = (
+                    "stable at every delay swept"
+                    if first is None
+                    else f"first unstable at {first * 1e3:g} ms"
+                    + ("" if last is None else f", stable up to {last * 1e3:g} ms")
+                )
+                print(f"{name + '/' + label:15s} press {said}")
         else:
             for label, m in metrics["controllers"].items():
                 print(

@@ -5,7 +5,8 @@ minute or more for each controller's loop (numba's typing of the loop with its
 inlined tick is most of it). This command meets them all at once instead: a pool of
 ``jobs`` processes takes the parts below, the longest first, each part a path
 through the suite (a controller's field loop through every current id, its pymunk
-scene loop through the groove, its batched loop through the native vector env, and
+scene loop through the groove, its batched loop through the native vector env, its
+two sites over a channel (free and in a scene), and
 the papers' runs). What they compile lands in the cache of :mod:`teleop_gym.core.jit`,
 which every later process loads. The test suite calls it before its workers start
 (tests/conftest.py), so that no two workers compile the same kernel.
@@ -25,6 +26,9 @@ import time
 HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
 # every part, the longest first (seconds to compile, measured cold on 2 cores)
 PARTS = (
+    "mif_channel",  # the two sites over the channel (teleop_gym.channel): free and a scene
+    "umif_channel",
+    "spsd_channel",
     "mif_scene",  # ~70 s: MIF's tick is inlined into each of its loops
     "umif",  # ~70 s
     "mif",  # ~55 s
@@ -73,7 +77,13 @@ def warm_part(part: str) -> None:
         return
     controller, _, kind = part.partition("_")
     config = {"controller": controller}
-    if kind == "":
+    if kind == "channel":
+        from teleop_gym.simulation.build import build
+
+        for world in ("free", "wall"):
+            channel = {"two_sites": True}
+            build({**config, "world": {"type": world}, "channel": channel}, warn=False).run(0.01)
+    elif kind == "":
         from teleop_gym.simulation.build import build
 
         build(config, warn=False).run(0.01)

@@ -5,6 +5,6 @@
 - ``report``: the summary tables; ``plots``: its figures;
 - ``perf``: ``teleop-gym perf`` (paired ratios, and the single timings).
 
-May import: core, model, controllers, world, operators, simulation, envs, scoring,
+May import: core, model, controllers, world, channel, operators, simulation, envs, scoring,
 learning, papers.
 """

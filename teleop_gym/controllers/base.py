@@ -115,6 +115,10 @@ class Controller:
     # (ContourFollowing, 150 steps of random hand forces up to 3 N); longer ticks warn
     max_stable_tick: ClassVar[float] = 2.5e-3
     target_dimension: ClassVar[int] = 2
+    # what the two sites exchange over a channel (docs/model.md 10): motion-force (the
+    # slave follows the master's motion, the master feels the measured F_E: waves and
+    # the channel's own two-port apply), position-position or force-force
+    channel_exchange: ClassVar[str] = "position-position"
 
     def __init__(
         self,

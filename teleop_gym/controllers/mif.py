@@ -114,6 +114,7 @@ class MIFController(Controller):
     max_stable_tick = 5e-3  # [s] measured: at 10 ms the loop ran away
     default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("xm", "xm_dot", "xs", "xs_dot", "F_H", "F_E")
+    channel_exchange = "motion-force"  # docs/model.md 10: over a channel, waves or TDPA
     default_gains = {"ks": 100.0, "beta": 100.0, "alpha1": 2.0, "alpha2": 2.0}
 
     def validate(self) -> None:

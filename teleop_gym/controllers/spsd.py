@@ -278,6 +278,7 @@ class SPSDController(Controller):
     loop = staticmethod(spsd_loop)
     log_signals = ("limited",)  # 1 where the joint-space limiter acted this tick
     max_stable_tick = 2e-2  # [s] measured: the longest tick tried (stable)
+    channel_exchange = "force-force"  # each arm follows the target; the sites share forces
     default_target_damping = 10.0  # [N s/m] against a pymunk coupling (docs/worlds.md)
     measures = ("qm", "qs", "F_H + F_E (target only)")
     default_gains = {

@@ -5,7 +5,7 @@ task's terms, ends, metrics and observation) + a role (roles.py: operator or
 assist); the entry points (contour.py, assist.py), the native vector env
 (vector.py), the pygame frames (render.py) and, in ``legacy/``, the earlier ids.
 
-May import: core, model, controllers, world, operators, simulation.
+May import: core, model, controllers, world, channel, operators, simulation.
 """
 
 from __future__ import annotations

@@ -441,6 +441,8 @@ class TeleopEnv(gym.Env):
             info["world"] = self.world.info()
         if self.humans:
             info["human_preset"] = self.human_preset
+        if sim.channel is not None:  # the episode's packets and energies (docs/scoring.md)
+            info["channel"] = sim.channel_metrics()
         info.update(self.role.info())
         info.update(extra)
         return info

@@ -5,5 +5,5 @@
 - ``models``: an env by id, a model and its card (what both of them load);
 - ``sb3vec``: the native vector env as an SB3 ``VecEnv``.
 
-May import: core, model, controllers, world, operators, simulation, envs, scoring.
+May import: core, model, controllers, world, channel, operators, simulation, envs, scoring.
 """

@@ -4,5 +4,5 @@
 - ``tracking``: the single-arm tracking experiment of [ZAS] section V;
 - ``figures``: the papers' kind of figure (matplotlib, imported lazily).
 
-May import: core, model, controllers, world, operators, simulation, scoring.
+May import: core, model, controllers, world, channel, operators, simulation, scoring.
 """

@@ -127,3 +127,133 @@ def tracking_figure(runs: list[tuple[str, np.ndarray]], kind: str, title: str, p
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     _save(fig, path)
+
+
+# -- the delayed channel (teleop_gym.papers.delay) ---------------------------------------
+TOOL_STYLE = {"none": ("tab:red", "o"), "wave": ("tab:blue", "s"), "tdpa": ("tab:green", "^")}
+
+
+def passive_energy(row: dict) -> str:
+    """The energy that a run's tool keeps non-negative (docs/model.md 10): the wave line's,
+    the channel's own two-port's (motion forward, force back), else the network's."""
+    if row["passivity"] == "wave":
+        return "lowest_wave_energy"
+    if row["exchange"] == "motion-force":
+        return "lowest_channel_energy"
+    return "lowest_network_energy"
+
+
+def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path) -> list:
+    """The delay sweep's figures; returns their file names."""
+    plt = _pyplot()
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    names = []
+
+    # 1. the network's lowest energy and the contact's spread against delay
+    fig, axes = plt.subplots(2, len(controllers), figsize=(4.2 * len(controllers), 6.4))
+    axes = np.atleast_2d(axes).reshape(2, len(controllers))
+    for j, c in enumerate(controllers):
+        for tool, (color, marker) in TOOL_STYLE.items():
+            mine = [r for r in rows if r["controller"] == c and r["passivity"] == tool]
+            if not mine:
+                continue
+            d = np.array([r["delay"] for r in mine]) * 1e3
+            energy = [r["press"]["channel"][passive_energy(r)] for r in mine]
+            spread = [r["press"]["contact_force_spread"] for r in mine]
+            axes[0, j].plot(d, energy, marker=marker, color=color, label=tool)
+            axes[1, j].plot(d, spread, marker=marker, color=color, label=tool)
+        axes[0, j].set_title(c)
+        axes[0, j].set_yscale("symlog", linthresh=1e-2)
+        axes[0, j].axhline(0.0, color="k", lw=0.6)
+        axes[1, j].set_yscale("symlog", linthresh=1e-1)
+        axes[1, j].axhline(sweep["stable_spread"] * sweep["push"], color="k", lw=0.6, ls="--")
+        axes[1, j].set_xlabel("one-way delay [ms]")
+        for ax in axes[:, j]:
+            ax.set_xscale("symlog", linthresh=10)
+            ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("lowest channel energy [J]")
+    axes[1, 0].set_ylabel("contact force spread [N]")
+    axes[0, 0].legend()
+    fig.suptitle(
+        "Pressing the wall over a delayed channel: the channel's lowest energy (waves: the "
+        "wave line's; MIF: the channel's own two-port; UMIF, SP-SD+: the network between "
+        "the arms), the contact force's spread (dashed: the stability limit)",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    _save(fig, out / "delay_energy_stability.png")
+    names.append("delay_energy_stability.png")
+
+    # 2. the contact force over time, MIF, three delays, each tool
+    shown = [d for d in sweep["delays"] if d in (0.0, 0.05, 0.25)] or sweep["delays"][:3]
+    c = controllers[0]
+    fig, axes = plt.subplots(len(shown), 1, figsize=(8, 2.4 * len(shown)), sharex=True)
+    for ax, delay in zip(np.atleast_1d(axes), shown, strict=False):
+        for tool, (color, _) in TOOL_STYLE.items():
+            key = f"{c}/{tool}/{delay:g}"
+            if key in traces:
+                t, fe = traces[key]
+                ax.plot(t, -fe, color=color, lw=0.8, label=tool)
+        ax.set_ylabel("contact force [N]")
+        ax.set_title(f"{c}, one-way delay {delay * 1e3:g} ms", fontsize=10)
+        ax.axhline(sweep["push"], color="k", lw=0.6, ls=":")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("t [s]")
+    np.atleast_1d(axes)[0].legend(loc="upper right")
+    fig.tight_layout()
+    _save(fig, out / "delay_contact_force.png")
+    names.append("delay_contact_force.png")
+
+    # 3. transparency: the stiffness felt at the master and the drift, against delay
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for r_c in controllers:
+        for tool, (color, marker) in TOOL_STYLE.items():
+            mine = [r for r in rows if r["controller"] == r_c and r["passivity"] == tool]
+            if not mine:
+                continue
+            d = np.array([r["delay"] for r in mine]) * 1e3
+            felt = [min(r["press"]["stiffness_felt"], 1e5) for r in mine]
+            drift = [r["press"]["drift"] for r in mine]
+            style = {"mif": "-", "umif": "--", "spsd": ":"}.get(r_c, "-")
+            label = f"{r_c} {tool}"
+            axes[0].plot(d, felt, style, marker=marker, color=color, label=label)
+            axes[1].plot(d, drift, style, marker=marker, color=color, label=label)
+    axes[0].set_ylabel("stiffness felt at the master [N/m]")
+    axes[1].set_ylabel("master - slave at the end [m]")
+    for ax in axes:
+        ax.set_xscale("symlog", linthresh=10)
+        ax.set_yscale("log")
+        ax.set_xlabel("one-way delay [ms]")
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=7, ncol=2)
+    fig.suptitle("Transparency: what the operator feels of the wall, and the drift")
+    fig.tight_layout()
+    _save(fig, out / "delay_transparency.png")
+    names.append("delay_transparency.png")
+
+    # 4. the Z-width of the coupling against delay
+    if zwidth:
+        delays = sorted({z["delay"] for z in zwidth})
+        fig, axes = plt.subplots(1, len(delays), figsize=(3.6 * len(delays), 3.4), sharey=True)
+        for ax, delay in zip(np.atleast_1d(axes), delays, strict=False):
+            mine = [z for z in zwidth if z["delay"] == delay]
+            for z in mine:
+                ok = z["stable"] > 0
+                ax.scatter(
+                    z["damping"],
+                    z["stiffness"],
+                    marker="o" if ok else "x",
+                    color="tab:green" if ok else "tab:red",
+                    s=50,
+                )
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_title(f"delay {delay * 1e3:g} ms", fontsize=10)
+            ax.set_xlabel("coupling damping [N s/m]")
+            ax.grid(alpha=0.3)
+        np.atleast_1d(axes)[0].set_ylabel("coupling stiffness [N/m]")
+        fig.suptitle("Z-width: the couplings pressed stably (o) or not (x)")
+        fig.tight_layout()
+        _save(fig, out / "delay_zwidth.png")
+        names.append("delay_zwidth.png")
+    return names

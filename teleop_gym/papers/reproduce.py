@@ -11,9 +11,7 @@ writes what it has.  Every file is written atomically.
 
 from __future__ import annotations
 
-import json
 import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -23,6 +21,14 @@ from teleop_gym.controllers import CONTROLLERS
 from teleop_gym.core.config import ConfigError, load_yaml, merge, upgrade
 from teleop_gym.core.resources import config_dir
 from teleop_gym.model.analysis import at_times, max_in, norms
+from teleop_gym.papers.files import (  # noqa: F401 (the names before they moved)
+    FIGURES_NEED,
+    figures_possible,
+    jsonable,
+    write_atomic,
+    write_csv,
+    write_json,
+)
 from teleop_gym.scoring import run_metrics
 from teleop_gym.simulation.build import build_contour, build_resolved, resolve_config
 from teleop_gym.simulation.sim import RunResult
@@ -53,7 +59,11 @@ REPRODUCTION_KEYS = {
     "runs": {},
     "figures": [],
     "tracking": {},
+    "sweep": {},
 }
+
+
+KINDS = ("teleoperator", "tracking", "delay")
 
 
 def reproduction_names() -> list[str]:
@@ -72,47 +82,9 @@ def load_reproduction(name_or_path: str) -> tuple[str, dict]:
     unknown = sorted(set(data) - set(REPRODUCTION_KEYS))
     if unknown:
         raise ConfigError(f"{path}: unknown key(s) {unknown}; allowed: {sorted(REPRODUCTION_KEYS)}")
-    if data.get("kind", "teleoperator") not in ("teleoperator", "tracking"):
-        raise ConfigError(f"{path}: kind = {data['kind']!r}; allowed: ['teleoperator', 'tracking']")
+    if data.get("kind", "teleoperator") not in KINDS:
+        raise ConfigError(f"{path}: kind = {data['kind']!r}; allowed: {list(KINDS)}")
     return path.stem, {**REPRODUCTION_KEYS, **data}
-
-
-# -- writing ---------------------------------------------------------------------------
-def write_atomic(path: Path, text: str) -> None:
-    handle, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    os.chmod(tmp, 0o644)  # mkstemp makes it private; results are for everyone
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def write_csv(path: Path, header, rows: np.ndarray) -> None:
-    lines = [",".join(header)]
-    lines += [",".join(f"{v:.10g}" for v in row) for row in rows]
-    write_atomic(path, "\n".join(lines) + "\n")
-
-
-def jsonable(value):
-    """``value`` with numpy scalars and arrays as Python ones, non-finite floats as None."""
-    if isinstance(value, dict):
-        return {k: jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [jsonable(v) for v in value]
-    if isinstance(value, (np.floating, float)):
-        return None if not np.isfinite(value) else float(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
-def write_json(path: Path, data: dict) -> None:
-    write_atomic(path, json.dumps(jsonable(data), indent=2) + "\n")
 
 
 # -- metrics ---------------------------------------------------------------------------
@@ -171,17 +143,6 @@ def run_logs(spec: dict) -> tuple[dict, dict]:
         configs[run_name] = config
         results[run_name] = sim.run(config["episode_length"])
     return results, configs
-
-
-FIGURES_NEED = "figures need matplotlib: pip install 'teleop_gym[plot]'"
-
-
-def figures_possible() -> bool:
-    """Whether matplotlib is installed (the ``plot`` extra): without it a reproduction
-    writes its metrics and CSVs and skips its figures, saying so."""
-    import importlib.util
-
-    return importlib.util.find_spec("matplotlib") is not None
 
 
 def run_teleoperator(name: str, spec: dict, out: Path) -> dict:
@@ -335,4 +296,8 @@ def reproduce(name: str, out: str | os.PathLike, log=None) -> dict:
     target.mkdir(parents=True, exist_ok=True)
     if spec["kind"] == "tracking":
         return run_tracking(stem, spec, target)
+    if spec["kind"] == "delay":
+        from teleop_gym.papers.delay import run_delay
+
+        return run_delay(stem, spec, target, log=log)
     return run_teleoperator(stem, spec, target)

@@ -9,7 +9,7 @@ puts both in ``info["episode_score"]`` at the end of every episode, as Gymnasium
 ``RecordEpisodeStatistics`` does with its return. A change of the formula is a new
 :data:`SCORE_VERSION`; every result carries it.
 
-May import: core, model, controllers, world, operators, simulation.
+May import: core, model, controllers, world, channel, operators, simulation.
 """
 
 from __future__ import annotations

@@ -4,5 +4,5 @@
   controller, world, operator and task from their registries;
 - ``sim``: ``Simulation`` (named access to the loop's state) and ``RunResult``.
 
-May import: core, model, controllers, world, operators.
+May import: core, model, controllers, world, operators, channel.
 """

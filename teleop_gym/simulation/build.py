@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from teleop_gym.channel import CHANNEL_DEFAULTS, Channel
 from teleop_gym.controllers import CONTROLLERS, FieldAssist, TargetSystem, make_controller
 from teleop_gym.core.config import ConfigError, merge, require, upgrade
 from teleop_gym.model.arms import inverse_kinematics, jacobian, make_arm
@@ -113,6 +114,8 @@ def default_config() -> dict:
                 "damping": PAPER_SPRING_DAMPING,  # [N s/m] paper_spring
                 "coupling": {"stiffness": None, "damping": None},  # pymunk scenes; null: scene's
             },
+            # the network between the sites (docs/model.md 10): perfect by default
+            "channel": dict(CHANNEL_DEFAULTS),
         }
     )
 
@@ -181,6 +184,7 @@ def check_config(c: dict) -> None:
     for key, unit in (("stiffness", "N/m"), ("damping", "N s/m")):
         value = c["world"][key]
         require(value >= 0, f"world.{key}", value, f">= 0 [{unit}]")
+    Channel.from_config(c["channel"])
 
 
 # -- the parts -----------------------------------------------------------------------
@@ -400,6 +404,7 @@ def build_resolved(config: dict, warn: bool = True) -> Simulation:
         target_start=t["start"],
         xi0=t["xi0"],
         eta0=t["eta0"],
+        channel=Channel.from_config(config["channel"]),
     )
 
 

@@ -66,6 +66,7 @@ class Simulation:
         target_start="given",
         xi0=(0.0, 1.0),
         eta0=(1.0, 0.0),
+        channel=None,
     ):
         from teleop_gym.world import FreeSpace
 
@@ -92,6 +93,14 @@ class Simulation:
         self.force_law = np.zeros(FORCE_LAW_SIZE)
         self._arm_vectors = (arm_master.vector, arm_slave.vector)
         self.params = controller.parameter_vector()
+        # the channel between the sites (docs/model.md 10): the two-site loop where it
+        # is not perfect, else the one-computer loop
+        self.channel = channel if channel is not None and channel.active else None
+        if self.channel is not None:
+            self.channel.check(controller, self.dt)
+            self.params = np.concatenate(
+                [self.params, self.channel.parameter_vector(controller, self.dt)]
+            )
         self.force_scaling = controller.force_scaling
         self.columns = log_columns(controller.log_signals)
         self.column = {name: i for i, name in enumerate(self.columns)}
@@ -122,6 +131,8 @@ class Simulation:
             self.operator.reset(rng if rng is not None else np.random.default_rng(0), self.task)
             if self.operator.static:
                 self.hand[:] = self.operator.hand_vector(None)
+        if self.channel is not None:  # its draws after every other's: the rest unchanged
+            self.cstate = self.channel.initial_state(self.cstate, self.dt, rng)
         self.last_row = self._initial_row()
 
     def _initial_row(self) -> np.ndarray:
@@ -164,6 +175,22 @@ class Simulation:
     def set_target_force(self, force) -> None:
         """An additive force [N] on the target system's input (an assistant's lever)."""
         self.controller.set_target_force(self.params, force)
+
+    @property
+    def loop(self):
+        """The compiled loop: the controller's, or its two sites over the channel."""
+        if self.channel is None:
+            return self.controller.loop
+        from teleop_gym.channel.sites import channel_loop
+
+        return channel_loop(self.controller.loop)
+
+    def channel_metrics(self) -> dict:
+        """What the channel did in this episode (:meth:`teleop_gym.channel.Channel.metrics`);
+        empty without two sites."""
+        if self.channel is None:
+            return {}
+        return self.channel.metrics(self.cstate, self.dt)
 
     def target_position(self) -> np.ndarray:
         """xi_d (master part) [m] now."""
@@ -294,7 +321,7 @@ class Simulation:
         )
 
     def _run(self, count: int, log: np.ndarray) -> int:
-        done, status = self.controller.loop(*self._loop_arguments(self.t, count, log))
+        done, status = self.loop(*self._loop_arguments(self.t, count, log))
         self._finish_run(int(done), int(status))
         return int(done)
 
@@ -303,7 +330,7 @@ class Simulation:
         (:mod:`teleop_gym.world.chipmunk`): the same exchange as the Python tick."""
         from teleop_gym.world.chipmunk import scene_loop
 
-        done, status = scene_loop(self.controller.loop)(
+        done, status = scene_loop(self.loop)(
             *self._loop_arguments(self.ticks, count, log),
             scene,
             addresses,
@@ -384,7 +411,7 @@ def batchable(sims) -> bool:
     first = sims[0]
     return all(
         s.world.static
-        and s.controller.loop is first.controller.loop
+        and s.loop is first.loop
         and s.log_width == first.log_width
         and s.params.shape == first.params.shape
         and s.cstate.shape == first.cstate.shape
@@ -493,7 +520,7 @@ def advance_batch(
     )
     ticks = np.zeros(len(sims), np.int64)
     status = np.zeros(len(sims), np.int64)
-    _batch_loop(first.controller.loop)(
+    _batch_loop(first.loop)(
         stack["params"],
         stack["cstate"],
         first._arm_vectors[0],

@@ -1,0 +1,322 @@
+"""The classic results of teleoperation over a delayed channel: ``teleop-gym reproduce delay``.
+
+A ``kind: delay`` reproduction (``configs/paper/delay.yaml``) runs every controller
+with every passivity tool (``none``, ``wave``, ``tdpa``) at every one-way delay of
+its sweep in two tasks:
+
+- **press**: the slave pressed onto the wall scene by a constant hand force; the
+  contact is *stable* when the run ends without a stop and the contact force's
+  spread over the last half is under ``stable_spread`` of the push;
+- **groove**: the scripted human traces the contour inside the groove scene; the
+  slave's distance from the contour and the walls' peak force say how well.
+
+Per run it records the channel's energy (the network's, from the passivity
+observer, and the wave channel's), what the dampers dissipated, the packets, the
+transparency (the stiffness the operator feels at the master against the one the
+slave meets) and the drift between the arms. It then finds, per controller and
+tool, the shortest delay at which the contact is not stable (the stability
+boundary), and sweeps the virtual coupling's stiffness and damping per delay for
+the Z-width (Colgate and Brown 1994): the couplings the delayed loop renders
+stably. Files: ``metrics.json``, ``runs.csv``, ``zwidth.csv`` and the figures.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from teleop_gym.core.config import ConfigError, merge
+from teleop_gym.simulation.build import build_resolved, resolve_config
+
+SWEEP_KEYS = {
+    "delays": [0.0, 0.01, 0.05, 0.1, 0.25, 0.5],  # [s] one way
+    "controllers": ["mif", "umif", "spsd"],
+    "passivity": ["none", "wave", "tdpa"],
+    "press": {},  # a simulation config over the common one
+    "groove": {},
+    "press_seconds": 4.0,
+    "groove_seconds": 10.0,
+    "push": 5.0,  # [N] the press's hand force (+y)
+    "surface": 1.0,  # [m] y where the proxy touches the wall
+    "stable_spread": 0.2,  # the contact force's spread over the push, at most
+    "zwidth": {
+        "controller": "mif",
+        "passivity": "none",
+        "delays": [0.0, 0.01, 0.05],
+        "stiffness": [100.0, 300.0, 1000.0, 3000.0],
+        "damping": [2.0, 10.0, 30.0],
+    },
+}
+
+
+def _config(spec: dict, task: str, controller: str, passivity: str, delay: float) -> dict:
+    config = merge(spec["simulation_defaults"], spec["sweep"][task], task)
+    config = copy.deepcopy(config)
+    config["controller"] = controller
+    if "damping" not in spec["sweep"][task].get("target_system", {}):
+        from teleop_gym.controllers import CONTROLLERS  # against a pymunk coupling
+
+        config["target_system"]["damping"] = CONTROLLERS[controller].default_target_damping
+    config["channel"] = {  # two sites at every delay: the observer runs at 0 too (same bits)
+        **config.get("channel", {}),
+        "delay": delay,
+        "passivity": passivity,
+        "two_sites": True,
+    }
+    return config
+
+
+def run_one(config: dict, seconds: float, seed: int = 0):
+    """(run, metrics) of one channel run, with the network's lowest energy over it (read
+    every operator period, when a scripted operator is asked for its force)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the papers' conditions; the sweep runs past them
+        sim = build_resolved(resolve_config(config), warn=False)
+    sim.reset(rng=np.random.default_rng(seed))
+    count = int(round(seconds / sim.dt))
+    chunk = max(1, int(round(sim.operator_period / sim.dt)))
+    log = sim.new_log(count)
+    done, lowest, lowest_wave, lowest_channel = 0, 0.0, 0.0, 0.0
+    while done < count and sim.status == 0:
+        if sim.operator is not None and not sim.operator.static:
+            sim.set_hand(sim.operator.hand_vector(sim.operator_view()))
+        n = min(chunk, count - done)
+        got = sim.advance(n, log[done : done + n])
+        done += got
+        m = sim.channel_metrics()
+        if m:
+            lowest = min(lowest, m["network_energy"])
+            lowest_wave = min(lowest_wave, m["wave_energy"])
+            lowest_channel = min(lowest_channel, m["channel_energy"])
+        if got < n:
+            break
+    from teleop_gym.simulation.sim import RunResult
+
+    run = RunResult(log[:done].copy(), sim.reason, sim.t, sim.columns)
+    metrics = dict(sim.channel_metrics())
+    metrics["lowest_network_energy"] = lowest
+    metrics["lowest_wave_energy"] = lowest_wave
+    metrics["lowest_channel_energy"] = lowest_channel
+    return run, metrics
+
+
+def press_metrics(run, spec: dict, seconds: float) -> dict:
+    push, surface = spec["sweep"]["push"], spec["sweep"]["surface"]
+    fe = run.pair("FE")[:, 1]
+    xm, xs = run.pair("xm"), run.pair("xs")
+    half = slice(len(fe) // 2, None)
+    finished = run.reason == "ok" and run.t_end >= seconds - 1e-9
+    spread = float(np.std(fe[half])) if len(fe) else float("nan")
+    depth_m = float(np.mean(xm[half, 1]) - surface) if len(fe) else float("nan")
+    depth_s = float(np.mean(xs[half, 1]) - surface) if len(fe) else float("nan")
+    return {
+        "reason": run.reason,
+        "t_end": float(run.t_end),
+        "stable": bool(finished and spread < spec["sweep"]["stable_spread"] * push),
+        "contact_force_mean": float(-np.mean(fe[half])) if len(fe) else float("nan"),
+        "contact_force_spread": spread,
+        "peak_contact_force": float(np.max(np.abs(fe))) if len(fe) else float("nan"),
+        # the stiffness each side meets: the push over the depth past the surface
+        "stiffness_felt": push / depth_m if depth_m > 1e-6 else float("inf"),
+        "stiffness_slave": push / depth_s if depth_s > 1e-6 else float("inf"),
+        "drift": float(np.linalg.norm(xm[-1] - xs[-1])) if len(fe) else float("nan"),
+    }
+
+
+def groove_metrics(run, config: dict, seconds: float) -> dict:
+    from teleop_gym.model.contours import contour_features
+    from teleop_gym.simulation.build import build_contour
+
+    contour = build_contour(config)
+    xs = run.pair("xs")
+    distance = np.array([abs(contour_features(contour.vector, p, 1.0)[0]) for p in xs[::10]])
+    fe = np.linalg.norm(run.pair("FE"), axis=1)
+    return {
+        "reason": run.reason,
+        "t_end": float(run.t_end),
+        "finished": bool(run.reason == "ok" and run.t_end >= seconds - 1e-9),
+        "rms_distance": float(np.sqrt(np.mean(distance**2))) if len(xs) else float("nan"),
+        "peak_wall_force": float(np.max(fe)) if len(fe) else float("nan"),
+        "drift": float(np.linalg.norm(run.pair("xm")[-1] - xs[-1])) if len(xs) else float("nan"),
+    }
+
+
+def _known(defaults: dict, given: dict, where: str) -> dict:
+    """``given`` over ``defaults`` (lists of any length), unknown keys named."""
+    if not isinstance(given, dict):
+        raise ConfigError(f"{where} = {given!r}: expected a mapping")
+    unknown = sorted(set(given) - set(defaults))
+    if unknown:
+        raise ConfigError(f"unknown key(s) {unknown} in {where}; allowed: {sorted(defaults)}")
+    return {**copy.deepcopy(defaults), **copy.deepcopy(given)}
+
+
+def check_spec(spec: dict) -> dict:
+    sweep = _known(SWEEP_KEYS, spec.get("sweep") or {}, "sweep")
+    sweep["zwidth"] = _known(SWEEP_KEYS["zwidth"], sweep["zwidth"], "sweep.zwidth")
+    if not sweep["delays"] or any(d < 0 for d in sweep["delays"]):
+        raise ConfigError(f"sweep.delays = {sweep['delays']!r}: expected delays >= 0 [s]")
+    return {**spec, "sweep": sweep, "simulation_defaults": resolve_config(spec["simulation"])}
+
+
+def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
+    """The sweep of the module docstring into ``out``; returns its metrics."""
+    from teleop_gym.controllers import CONTROLLERS
+    from teleop_gym.papers.files import figures_possible, write_atomic, write_csv, write_json
+
+    started = time.perf_counter()
+    spec = check_spec(spec)
+    sweep = spec["sweep"]
+    rows, table, traces = [], {}, {}
+    for controller in sweep["controllers"]:
+        for passivity in sweep["passivity"]:
+            if passivity == "wave" and CONTROLLERS[controller].channel_exchange != "motion-force":
+                continue  # no motion forward and force back to send as waves
+            for delay in sweep["delays"]:
+                key = f"{controller}/{passivity}/{delay:g}"
+                entry = {
+                    "controller": controller,
+                    "exchange": CONTROLLERS[controller].channel_exchange,
+                    "passivity": passivity,
+                    "delay": delay,
+                }
+                for task in ("press", "groove"):
+                    config = _config(spec, task, controller, passivity, delay)
+                    seconds = sweep[f"{task}_seconds"]
+                    run, channel = run_one(config, seconds)
+                    if task == "press":
+                        found = press_metrics(run, spec, seconds)
+                        traces[key] = (run.t, run.pair("FE")[:, 1].copy())
+                    else:
+                        found = groove_metrics(run, spec["simulation_defaults"], seconds)
+                    entry[task] = {**found, "channel": channel}
+                table[key] = entry
+                rows.append(entry)
+                if log is not None:
+                    p = entry["press"]
+                    log(
+                        f"delay: {key}: press {'stable' if p['stable'] else 'unstable'} "
+                        f"({p['reason']}, spread {p['contact_force_spread']:.2f} N), "
+                        f"groove rms {entry['groove']['rms_distance'] * 1e3:.1f} mm"
+                    )
+    boundary = stability_boundary(rows, sweep)
+    zwidth = z_width(spec)
+    metrics = {
+        "name": name,
+        "description": spec["description"],
+        "runs": table,
+        "stability_boundary": boundary,
+        "zwidth": zwidth,
+        "wall_time_s": time.perf_counter() - started,
+    }
+    lines = [",".join(RUN_COLUMNS)] + [",".join(_row(r)) for r in rows]
+    write_atomic(out / "runs.csv", "\n".join(lines) + "\n")
+    write_csv(
+        out / "zwidth.csv",
+        ("delay", "stiffness", "damping", "stable", "lowest_network_energy"),
+        np.array(
+            [[z["delay"], z["stiffness"], z["damping"], z["stable"], z["energy"]] for z in zwidth]
+        ),
+    )
+    if figures_possible():
+        from teleop_gym.papers import figures as plots
+
+        metrics["figures"] = plots.delay_figures(rows, traces, zwidth, sweep, out)
+    else:
+        from teleop_gym.papers.files import FIGURES_NEED
+
+        metrics["figures"], metrics["figures_skipped"] = [], FIGURES_NEED
+    write_json(out / "metrics.json", metrics)
+    return metrics
+
+
+RUN_COLUMNS = (
+    "controller",
+    "passivity",
+    "delay_s",
+    "press_stable",
+    "contact_force_spread_N",
+    "stiffness_felt_N_per_m",
+    "stiffness_slave_N_per_m",
+    "press_drift_m",
+    "press_network_energy_J",
+    "press_lowest_network_energy_J",
+    "press_lowest_channel_energy_J",
+    "press_dissipated_J",
+    "press_wave_energy_J",
+    "groove_finished",
+    "groove_rms_distance_m",
+    "groove_peak_wall_force_N",
+)
+
+
+def _row(entry: dict) -> list[str]:
+    p, g = entry["press"], entry["groove"]
+    values = [
+        entry["delay"],
+        float(p["stable"]),
+        p["contact_force_spread"],
+        p["stiffness_felt"],
+        p["stiffness_slave"],
+        p["drift"],
+        p["channel"]["network_energy"],
+        p["channel"]["lowest_network_energy"],
+        p["channel"]["lowest_channel_energy"],
+        p["channel"]["dissipated"],
+        p["channel"]["wave_energy"],
+        float(g["finished"]),
+        g["rms_distance"],
+        g["peak_wall_force"],
+    ]
+    return [entry["controller"], entry["passivity"], *(f"{v:.10g}" for v in values)]
+
+
+def stability_boundary(rows: list, sweep: dict) -> dict:
+    """Per controller and tool: the shortest delay with an unstable press (None: stable
+    at every delay of the sweep) and the longest stable one below it."""
+    found = {}
+    for r in rows:
+        k = f"{r['controller']}/{r['passivity']}"
+        found.setdefault(k, []).append((r["delay"], r["press"]["stable"]))
+    out = {}
+    for k, points in found.items():
+        points.sort()
+        unstable = [d for d, ok in points if not ok]
+        first = unstable[0] if unstable else None
+        stable_below = [d for d, ok in points if ok and (first is None or d < first)]
+        out[k] = {
+            "first_unstable_delay": first,
+            "last_stable_delay": stable_below[-1] if stable_below else None,
+        }
+    return out
+
+
+def z_width(spec: dict) -> list:
+    """The press with the scene's coupling set to each (stiffness, damping) per delay."""
+    z = spec["sweep"]["zwidth"]
+    found = []
+    for delay in z["delays"]:
+        for k in z["stiffness"]:
+            for b in z["damping"]:
+                config = _config(spec, "press", z["controller"], z["passivity"], delay)
+                config["world"] = {
+                    **config.get("world", {}),
+                    "coupling": {"stiffness": k, "damping": b},
+                }
+                seconds = spec["sweep"]["press_seconds"]
+                run, channel = run_one(config, seconds)
+                p = press_metrics(run, spec, seconds)
+                found.append(
+                    {
+                        "delay": delay,
+                        "stiffness": k,
+                        "damping": b,
+                        "stable": float(p["stable"]),
+                        "energy": channel["lowest_network_energy"],
+                    }
+                )
+    return found

@@ -1,0 +1,298 @@
+"""The network between the sites (docs/model.md 10): two sites over a channel with delay,
+jitter and loss, and the passivity tools."""
+
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from teleop_gym.channel import Channel
+from teleop_gym.core.config import ConfigError
+from teleop_gym.simulation.build import build
+
+pytestmark = pytest.mark.kernels  # the two-site tick is a kernel: both passes run these
+
+WALL = {
+    "world": {"type": "wall"},
+    "initial": {"placement": "contour"},
+    "velocity_field": {"gamma": 0.0},
+    "target_system": {"damping": 10.0},
+    "operator": {"type": "constant", "constant": {"force": [0.0, 5.0]}},
+}
+
+
+def _sim(channel=None, controller="mif", world=None, **extra):
+    config = {"controller": controller, **(world or {}), **extra}
+    if channel is not None:
+        config["channel"] = channel
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return build(config, warn=False)
+
+
+@pytest.mark.parametrize("controller", ["mif", "umif", "spsd"])
+def test_a_perfect_channel_between_two_sites_is_the_one_computer_loop(controller):
+    one = _sim(controller=controller).run(0.3)
+    two_sim = _sim({"two_sites": True}, controller=controller)
+    assert two_sim.channel is not None
+    two = two_sim.run(0.3)
+    assert np.array_equal(one.log, two.log)
+
+
+def test_two_sites_in_a_pymunk_scene_are_the_one_computer_loop():
+    one = _sim(world=WALL).run(0.3)
+    two = _sim({"two_sites": True}, world=WALL).run(0.3)
+    assert np.array_equal(one.log, two.log)
+
+
+def test_the_default_channel_runs_the_controllers_own_loop():
+    sim = _sim()
+    assert sim.channel is None and sim.loop is sim.controller.loop
+    assert sim.channel_metrics() == {}
+
+
+@pytest.mark.parametrize("k", [1, 7, 30])
+def test_a_delay_of_k_ticks_shifts_what_the_other_site_receives_by_k_ticks(k):
+    sim = _sim({"delay": k * 1e-3})
+    xm, xs, got_xm, got_xs, sent = [], [], [], [], []
+    for _ in range(60):
+        log = sim.new_log(1)
+        assert sim.advance(1, log) == 1
+        xm.append(log[0, [sim.column["xm_x"], sim.column["xm_y"]]])
+        xs.append(log[0, [sim.column["xs_x"], sim.column["xs_y"]]])
+        forward = sim.channel.held(sim.cstate, sim.dt, "forward")
+        back = sim.channel.held(sim.cstate, sim.dt, "back")
+        got_xm.append(forward["x"])
+        got_xs.append(back["x"])
+        sent.append(forward["sent"])
+    for n in range(60):
+        if n < k:  # nothing has arrived yet: the start's handshake is held
+            assert sent[n] == -1
+            assert np.array_equal(got_xm[n], xm[0]) and np.array_equal(got_xs[n], xs[0])
+        else:
+            assert sent[n] == n - k
+            assert np.array_equal(got_xm[n], xm[n - k])
+            assert np.array_equal(got_xs[n], xs[n - k])
+
+
+def test_a_lost_packet_leaves_the_last_one_held():
+    sim = _sim({"delay": 2e-3, "loss": 0.5})
+    sim.reset(rng=np.random.default_rng(3))
+    xm, held, sent = [], [], []
+    for _ in range(400):
+        log = sim.new_log(1)
+        sim.advance(1, log)
+        xm.append(log[0, [sim.column["xm_x"], sim.column["xm_y"]]].copy())
+        packet = sim.channel.held(sim.cstate, sim.dt, "forward")
+        held.append(packet["x"])
+        sent.append(packet["sent"])
+    changes = 0
+    for n in range(3, 400):
+        if sent[n] == sent[n - 1]:  # lost: the same packet held
+            assert np.array_equal(held[n], held[n - 1])
+        else:
+            assert sent[n] == n - 2 and np.array_equal(held[n], xm[n - 2])
+            changes += 1
+    metrics = sim.channel_metrics()
+    assert metrics["packets_sent"] == 800
+    assert 0.4 < metrics["packets_lost"] / metrics["packets_sent"] < 0.6
+    assert 0.4 < changes / 397 < 0.6
+
+
+def test_gilbert_elliott_losses_come_in_bursts():
+    sim = _sim({"burst": {"enter": 0.02, "exit": 0.2, "loss": 1.0}})
+    sim.reset(rng=np.random.default_rng(5))
+    sent = []
+    for _ in range(3000):
+        sim.advance(1, sim.new_log(1))
+        sent.append(sim.channel.held(sim.cstate, sim.dt, "forward")["sent"])
+    lost = np.diff(sent) == 0
+    runs, length = [], 0
+    for flag in lost:
+        if flag:
+            length += 1
+        elif length:
+            runs.append(length)
+            length = 0
+    # bursts last 1 / exit = 5 packets on average; Bernoulli losses at the same rate
+    # (enter / (enter + exit) = 9 %) would average 1.1
+    assert len(runs) > 20
+    assert 3.0 < np.mean(runs) < 7.5
+    assert 0.05 < lost.mean() < 0.14
+
+
+def test_a_channel_with_jitter_and_loss_replays_under_its_seed():
+    def run(seed):
+        sim = _sim({"delay": 5e-3, "jitter": 8e-3, "loss": 0.2}, world=WALL)
+        sim.reset(rng=np.random.default_rng(seed))
+        return sim.run(0.3).log, sim.channel_metrics()
+
+    (a, ma), (b, mb), (c, _) = run(11), run(11), run(12)
+    assert np.array_equal(a, b) and ma == mb
+    assert not np.array_equal(a, c)
+
+
+def test_jitter_never_lets_an_older_packet_replace_a_newer_one():
+    sim = _sim({"delay": 1e-3, "jitter": 20e-3})
+    sim.reset(rng=np.random.default_rng(2))
+    sent = []
+    for _ in range(300):
+        sim.advance(1, sim.new_log(1))
+        sent.append(sim.channel.held(sim.cstate, sim.dt, "back")["sent"])
+    assert all(b >= a for a, b in zip(sent, sent[1:], strict=False))
+    assert len(set(sent)) < 300  # some were overtaken and dropped
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    delay=st.integers(0, 60),
+    jitter=st.integers(0, 20),
+    loss=st.sampled_from([0.0, 0.1, 0.5]),
+    force=st.tuples(st.floats(-8, 8), st.floats(-8, 8)),
+    controller=st.sampled_from(["mif", "umif", "spsd"]),
+    seed=st.integers(0, 2**16),
+)
+def test_tdpa_keeps_the_networks_energy_non_negative_at_every_tick(
+    delay, jitter, loss, force, controller, seed
+):
+    channel = {"delay": delay * 1e-3, "jitter": jitter * 1e-3, "loss": loss, "passivity": "tdpa"}
+    world = {**WALL, "operator": {"type": "constant", "constant": {"force": list(force)}}}
+    sim = _sim(channel, controller=controller, world=world)
+    sim.reset(rng=np.random.default_rng(seed))
+    # the two-port TDPA keeps passive: the channel's own where the motion goes forward
+    # and the force back (MIF), else the network of both controllers and the channel
+    own = sim.controller.channel_exchange == "motion-force"
+    key = "channel_energy" if own else "network_energy"
+    for _ in range(40):  # 40 steps of 5 ticks: the energy after each tick
+        for _ in range(5):
+            if sim.advance(1, sim.new_log(1)) == 0:
+                break
+            energy = sim.channel_metrics()[key]
+            assert energy >= -1e-9, energy
+        if sim.status:
+            break
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.01, 0.05, 0.2])
+def test_the_wave_channel_is_passive_for_a_constant_delay(delay):
+    sim = _sim({"delay": delay, "passivity": "wave", "wave_filter": 20.0}, world=WALL)
+    lowest = np.inf
+    for _ in range(300):
+        sim.advance(5, sim.new_log(5))
+        lowest = min(lowest, sim.channel_metrics()["wave_energy"])
+    assert sim.reason == "ok"
+    assert lowest >= -1e-9
+
+
+def test_without_the_tools_the_delayed_contact_oscillates_and_the_tools_hold_it():
+    def contact(passivity):
+        sim = _sim({"delay": 0.05, "passivity": passivity, "wave_filter": 20.0}, world=WALL)
+        run = sim.run(2.0)
+        fe = run.pair("FE")[1000:, 1]
+        return run.reason, fe.std(), sim.channel_metrics()
+
+    reason, spread, metrics = contact("none")
+    assert metrics["network_energy"] < -0.5  # the delayed channel generated energy
+    assert spread > 3.0  # [N] the contact force swings (5 N pressed)
+    reason, spread, metrics = contact("wave")
+    assert reason == "ok" and spread < 0.5 and metrics["wave_energy"] >= 0.0
+    reason, spread, metrics = contact("tdpa")
+    assert reason == "ok" and metrics["channel_energy"] >= 0.0 and metrics["dissipated"] > 0
+
+
+@pytest.mark.parametrize(
+    ("channel", "words"),
+    [
+        ({"delay": -0.1}, "channel.delay"),
+        ({"delay": 3.0}, "channel.delay"),
+        ({"delay": "fast"}, "channel.delay"),
+        ({"loss": 1.0}, "channel.loss"),
+        ({"jitter": float("nan")}, "channel.jitter"),
+        ({"passivity": "magic"}, "channel.passivity"),
+        ({"rate": 0}, "channel.rate"),
+        ({"rate": 5000.0}, "channel.rate"),
+        ({"wave_impedance": 0}, "channel.wave_impedance"),
+        ({"burst": {"exit": 0}}, "channel.burst.exit"),
+        ({"burst": {"often": 1}}, "channel.burst.often"),
+        ({"latency": 0.1}, "channel.latency"),
+    ],
+)
+def test_a_bad_channel_is_refused_with_its_key(channel, words):
+    with pytest.raises(ConfigError, match=words.replace(".", r"\.")):
+        _sim(channel)
+
+
+@pytest.mark.parametrize("controller", ["umif", "spsd"])
+def test_waves_need_the_motion_forward_and_the_force_back(controller):
+    with pytest.raises(ConfigError, match="tdpa"):
+        _sim({"delay": 0.01, "passivity": "wave"}, controller=controller)
+
+
+def test_the_channels_own_energy_is_zero_without_delay_and_negative_with_it():
+    def energy(delay):
+        sim = _sim({"delay": delay, "two_sites": True}, world=WALL)
+        sim.run(2.0)
+        return sim.channel_metrics()["channel_energy"]
+
+    assert energy(0.0) == 0.0  # at zero delay what goes in at one port comes out at the other
+    assert energy(0.05) < -0.1  # the delayed exchange generated energy
+
+
+def test_a_lower_packet_rate_holds_each_packet_for_its_period():
+    sim = _sim({"rate": 250.0})  # one packet every 4 ticks
+    sent = []
+    for _ in range(20):
+        sim.advance(1, sim.new_log(1))
+        sent.append(sim.channel.held(sim.cstate, sim.dt, "forward")["sent"])
+    assert sent == [4 * (n // 4) for n in range(20)]
+    assert sim.channel_metrics()["packets_sent"] == 10
+
+
+def test_channel_from_config_defaults_are_perfect():
+    channel = Channel.from_config({})
+    assert channel.perfect and not channel.active
+    assert Channel.from_config({"two_sites": True}).active
+
+
+def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
+    import json
+
+    from teleop_gym.papers.reproduce import reproduce
+
+    spec = (
+        "description: a small delay sweep\n"
+        "kind: delay\n"
+        "simulation: {initial: {placement: contour}, velocity_field: {gamma: 0.0},\n"
+        "  target_system: {start: aligned}, channel: {wave_filter: 20.0}}\n"
+        "sweep:\n"
+        "  delays: [0.0, 0.05]\n"
+        "  controllers: [mif, spsd]\n"
+        "  press: {world: {type: wall}, operator: {type: constant, constant: {force: [0, 5]}}}\n"
+        "  groove: {world: {type: groove}, operator: {type: human}}\n"
+        "  press_seconds: 0.5\n"
+        "  groove_seconds: 0.3\n"
+        "  zwidth: {delays: [0.0], stiffness: [300.0], damping: [10.0]}\n"
+    )
+    path = tmp_path / "small.yaml"
+    path.write_text(spec)
+    metrics = reproduce(str(path), tmp_path / "out")
+    folder = tmp_path / "out" / "small"
+    # waves are skipped for SP-SD+ (force-force): 3 tools for MIF, 2 for SP-SD+, 2 delays
+    assert len(metrics["runs"]) == 10
+    assert set(metrics["stability_boundary"]) == {
+        "mif/none",
+        "mif/wave",
+        "mif/tdpa",
+        "spsd/none",
+        "spsd/tdpa",
+    }
+    rows = (folder / "runs.csv").read_text().splitlines()
+    assert len(rows) == 11 and rows[1].startswith("mif,none,0,")
+    assert len((folder / "zwidth.csv").read_text().splitlines()) == 2
+    saved = json.loads((folder / "metrics.json").read_text())
+    run = saved["runs"]["mif/tdpa/0.05"]["press"]["channel"]
+    assert run["lowest_channel_energy"] >= -1e-9 and run["packets_sent"] == 1000
+    for name in metrics["figures"]:
+        assert (folder / name).stat().st_size > 10_000
