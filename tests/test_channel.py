@@ -296,3 +296,36 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
     assert run["lowest_channel_energy"] >= -1e-9 and run["packets_sent"] == 1000
     for name in metrics["figures"]:
         assert (folder / name).stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    ("env_id", "controller"),
+    [
+        ("TeleopGym/ContourFollowing-v2", "mif"),
+        ("TeleopGym/ContourFollowing-v2", "umif"),
+        ("TeleopGym/ContourFollowing-v2", "spsd"),
+        ("TeleopGym/AssistedIntent-v1", "mif"),
+        ("TeleopGym/ContourFollowingGroove-v2", "mif"),
+    ],
+)
+def test_a_seeded_episode_over_two_sites_and_a_perfect_channel_is_todays(env_id, controller):
+    import gymnasium as gym
+
+    import teleop_gym  # noqa: F401
+
+    def episode(config):
+        env = gym.make(env_id, config={"controller": controller, **config})
+        obs, _ = env.reset(seed=7)
+        actions = np.random.default_rng(1).uniform(-1, 1, (25, *env.action_space.shape))
+        seen = [obs]
+        for a in actions:
+            obs, reward, terminated, truncated, info = env.step(a.astype(np.float32))
+            seen.append(np.append(obs, reward))
+            if terminated or truncated:
+                break
+        return np.concatenate(seen), env.unwrapped.sim
+
+    today, sim = episode({})
+    two, two_sim = episode({"channel": {"two_sites": True}})
+    assert sim.channel is None and two_sim.channel is not None
+    assert np.array_equal(today, two)

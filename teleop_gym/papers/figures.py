@@ -170,16 +170,12 @@ def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path
         axes[1, j].set_xlabel("one-way delay [ms]")
         for ax in axes[:, j]:
             ax.set_xscale("symlog", linthresh=10)
+            ax.set_xlim(-1.0, 1.3e3 * max(sweep["delays"]))
             ax.grid(alpha=0.3)
     axes[0, 0].set_ylabel("lowest channel energy [J]")
     axes[1, 0].set_ylabel("contact force spread [N]")
     axes[0, 0].legend()
-    fig.suptitle(
-        "Pressing the wall over a delayed channel: the channel's lowest energy (waves: the "
-        "wave line's; MIF: the channel's own two-port; UMIF, SP-SD+: the network between "
-        "the arms), the contact force's spread (dashed: the stability limit)",
-        fontsize=9,
-    )
+    fig.suptitle("Pressing the wall over a delayed channel (dashed: the stability limit)")
     fig.tight_layout()
     _save(fig, out / "delay_energy_stability.png")
     names.append("delay_energy_stability.png")
@@ -212,8 +208,9 @@ def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path
             if not mine:
                 continue
             d = np.array([r["delay"] for r in mine]) * 1e3
-            felt = [min(r["press"]["stiffness_felt"], 1e5) for r in mine]
-            drift = [r["press"]["drift"] for r in mine]
+            # only where the contact held: an oscillating contact renders nothing
+            felt = [r["press"]["stiffness_felt"] if r["press"]["stable"] else np.nan for r in mine]
+            drift = [r["press"]["drift"] if r["press"]["stable"] else np.nan for r in mine]
             style = {"mif": "-", "umif": "--", "spsd": ":"}.get(r_c, "-")
             label = f"{r_c} {tool}"
             axes[0].plot(d, felt, style, marker=marker, color=color, label=label)
@@ -222,11 +219,14 @@ def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path
     axes[1].set_ylabel("master - slave at the end [m]")
     for ax in axes:
         ax.set_xscale("symlog", linthresh=10)
+        ax.set_xlim(-1.0, 1.3e3 * max(sweep["delays"]))
         ax.set_yscale("log")
         ax.set_xlabel("one-way delay [ms]")
         ax.grid(alpha=0.3)
     axes[1].legend(fontsize=7, ncol=2)
-    fig.suptitle("Transparency: what the operator feels of the wall, and the drift")
+    fig.suptitle(
+        "Transparency where the contact held: what the master feels of the wall, the drift"
+    )
     fig.tight_layout()
     _save(fig, out / "delay_transparency.png")
     names.append("delay_transparency.png")
@@ -248,6 +248,9 @@ def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path
                 )
             ax.set_xscale("log")
             ax.set_yscale("log")
+            ticks = sorted({z["damping"] for z in mine})
+            ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+            ax.set_xticks([], minor=True)
             ax.set_title(f"delay {delay * 1e3:g} ms", fontsize=10)
             ax.set_xlabel("coupling damping [N s/m]")
             ax.grid(alpha=0.3)
