@@ -14,6 +14,8 @@ __version__ = "0.2.0"
 _CONTOUR = "teleop_gym.envs:ContourFollowingEnv"
 _ASSIST = "teleop_gym.envs:AssistedContourEnv"
 _INTENT = "teleop_gym.envs:AssistedIntentEnv"
+_CONTOUR_DELAY = "teleop_gym.envs.remote:ContourFollowingDelayEnv"
+_INTENT_DELAY = "teleop_gym.envs.remote:AssistedIntentDelayEnv"
 _CONTOUR_V1 = "teleop_gym.envs.legacy.v1:LegacyContourFollowingEnv"
 _ASSIST_V1 = "teleop_gym.envs.legacy.v1:LegacyAssistedContourEnv"
 
@@ -48,6 +50,10 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # the human cannot keep the pace alone, a drive the wrong way fights it (the
     # shipped assist policy's task)
     "TeleopGym/AssistedIntent-v1": (_INTENT, _HEAVY),
+    # the agent at the master site, the slave across a channel whose one-way delay is
+    # drawn per episode in [0, 0.2] s: it sees the slave late (docs/delay.md)
+    "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
+    "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task, and

@@ -329,3 +329,59 @@ def test_a_seeded_episode_over_two_sites_and_a_perfect_channel_is_todays(env_id,
     two, two_sim = episode({"channel": {"two_sites": True}})
     assert sim.channel is None and two_sim.channel is not None
     assert np.array_equal(today, two)
+
+
+def _delay_env(env_id="TeleopGym/ContourFollowingDelay-v0", **config):
+    import gymnasium as gym
+
+    import teleop_gym  # noqa: F401
+
+    return gym.make(env_id, config=config).unwrapped
+
+
+def test_the_delay_ids_draw_their_delay_per_episode_and_replay_it_under_the_seed():
+    env = _delay_env(delay_range=[0.02, 0.15])
+    delays = [env.reset(seed=s)[1]["delay"] for s in range(12)]
+    assert all(0.02 <= d <= 0.15 for d in delays) and len(set(delays)) == 12
+    assert env.reset(seed=3)[1]["delay"] == delays[3]
+    assert env.sim.params[-12:][0] == round(delays[3] / 1e-3)  # the channel's delay in ticks
+    with pytest.raises(ConfigError, match="delay_range"):
+        _delay_env(delay_range=[0.2, 0.1])
+
+
+@pytest.mark.parametrize(
+    ("delayed", "today"),
+    [
+        ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/ContourFollowing-v2"),
+        ("TeleopGym/AssistedIntentDelay-v0", "TeleopGym/AssistedIntent-v1"),
+    ],
+)
+def test_without_a_delay_the_master_sites_view_is_the_ids_own(delayed, today):
+    a = _delay_env(delayed, delay_range=[0.0, 0.0])
+    b = _delay_env(today)
+    actions = np.random.default_rng(4).uniform(-1, 1, (20, *a.action_space.shape))
+    oa, ob = a.reset(seed=5)[0], b.reset(seed=5)[0]
+    assert np.array_equal(oa[:-1], ob) and oa[-1] == 0.0
+    for action in actions.astype(np.float32):
+        oa, ra, *_ = a.step(action)
+        ob, rb, *_ = b.step(action)
+        assert np.array_equal(oa[:-1], ob) and ra == rb
+
+
+def test_the_agent_at_the_master_site_sees_the_slave_as_it_was_a_delay_ago():
+    env = _delay_env(delay_range=[0.1, 0.1])  # 100 ticks: five steps
+    env.reset(seed=2)
+    rows = []
+    action = np.array([0.4, 0.2], np.float32)
+    for _ in range(12):
+        observation, *_ = env.step(action)
+        rows.append(env.step_rows.copy())
+    log = np.concatenate(rows)
+    xs = log[:, [env.sim.column["xs_x"], env.sim.column["xs_y"]]]
+    then = xs[len(log) - 1 - 100]  # the slave 100 ticks before the last one
+    phase = np.arctan2(then[1] - env.task.contour.center[1], then[0] - env.task.contour.center[0])
+    assert observation[3] == pytest.approx(np.cos(phase), abs=1e-6)
+    assert observation[4] == pytest.approx(np.sin(phase), abs=1e-6)
+    now = xs[-1]
+    assert np.linalg.norm(now - then) > 0.01  # the slave has moved since
+    assert observation[-1] == 1.0

@@ -1,7 +1,7 @@
 # operators: who is helped by what, on which controller. The heavy device of
 # AssistedIntent-v1 (target damping 40 N s/m; the human's direction and pace drawn
 # and hidden), 10 s episodes; every controller x assist x operator x world x 5 seeds
-# (630 rows).
+# (630 rows), and three groups over a delayed channel (150 rows).
 #   assist: off (no field), field (the papers' velocity field in full, along the
 #   task's direction: it knows the contour, not the human), policy (the shipped assist
 #   policy, agents/policies/assist_intent_ppo, which infers the human's intent).
@@ -30,3 +30,36 @@ groups:
         expert_laggy: {config: {human_presets: [expert], operator: {pilot: {type: laggy}}}}
         expert_noisy: {config: {human_presets: [expert], operator: {pilot: {type: noisy}}}}
       world: [free, groove]
+  # over a delayed channel (docs/delay.md): the one-way delay drawn per episode in
+  # [0, 0.2] s, the agent (here: the scripted human, or an assist beside it) at the
+  # master site, seeing the slave late
+  - name: delay_operator
+    env: TeleopGym/ContourFollowingDelay-v0
+    config: {episode_length: 10.0}
+    seeds: 5
+    axes:
+      controller: [mif, umif, spsd]
+      operator: [expert, novice]
+  # the passivity tools on MIF in the groove (the assist axis carries the tool)
+  - name: delay_tools
+    env: TeleopGym/ContourFollowingDelay-v0
+    config: {episode_length: 10.0, controller: mif, world: {type: groove},
+             randomize: {offset: 0.005}}
+    seeds: 5
+    axes:
+      assist:
+        none: {config: {channel: {passivity: none}}}
+        wave: {config: {channel: {passivity: wave, wave_filter: 20.0}}}
+        tdpa: {config: {channel: {passivity: tdpa}}}
+      operator: [expert, novice]
+  - name: delay_assist
+    env: TeleopGym/AssistedIntentDelay-v0
+    config: {episode_length: 10.0}
+    seeds: 5
+    axes:
+      controller: [mif, umif, spsd]
+      assist:
+        "off": {policy: no_assist}
+        field: {policy: full_assist}
+        scripted: {policy: scripted_assist}
+      operator: [expert, novice]

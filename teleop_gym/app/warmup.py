@@ -48,6 +48,7 @@ FIELD_IDS = (
     "TeleopGym/AssistedIntent-v1",
 )
 SCENE_IDS = ("TeleopGym/ContourFollowingGroove-v2",)
+DELAY_IDS = ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/AssistedIntentDelay-v0")
 
 
 def _steps(env, count: int = 2) -> None:
@@ -83,6 +84,9 @@ def warm_part(part: str) -> None:
         for world in ("free", "wall"):
             channel = {"two_sites": True}
             build({**config, "world": {"type": world}, "channel": channel}, warn=False).run(0.01)
+        for env_id in DELAY_IDS:  # and the channel's batched loop
+            _steps(gym.make(env_id, config=config))
+            _steps(gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config))
     elif kind == "":
         from teleop_gym.simulation.build import build
 

@@ -61,7 +61,7 @@ from teleop_gym.channel.indices import (
     PACKET_SIZE,
     block_size,
 )
-from teleop_gym.controllers.layout import STATE_SIZE
+from teleop_gym.controllers.layout import PARAMETER_SIZE, STATE_SIZE
 from teleop_gym.core.config import ConfigError
 
 MAX_DELAY = 2.0  # [s] the longest delay + jitter a channel may hold
@@ -229,6 +229,16 @@ class Channel:
         cp[CP_CAPACITY] = self.capacity(dt)
         cp[CP_EXCHANGE] = EXCHANGES[getattr(controller, "channel_exchange", "position-position")]
         return cp
+
+    def set_delay(self, params: np.ndarray, seconds: float, dt: float) -> None:
+        """The one-way delay in ``params`` (the controller's, then the channel's) from the
+        next tick on; at most this channel's ``delay``, which sized its ring."""
+        if not (math.isfinite(seconds) and 0.0 <= seconds <= self.delay + 1e-12):
+            raise ConfigError(
+                f"channel delay = {seconds!r} s is not allowed: expected a delay in "
+                f"[0, {self.delay:g}] s (the configured channel.delay sizes the ring)"
+            )
+        params[PARAMETER_SIZE + CP_DELAY] = self.ticks(seconds, dt)
 
     def initial_state(self, controller_state: np.ndarray, dt: float, rng) -> np.ndarray:
         """Both sites' controller states (copies of one) and the channel's, its two

@@ -58,6 +58,7 @@ def _operator_copies(envs) -> bool:
         type(e.role) is OperatorRole
         and type(e.episode_task) is EpisodeTask
         and type(e)._end_step is TeleopEnv._end_step
+        and type(e)._observation_from is TeleopEnv._observation_from  # not a site's view
         and not e.humans
         and e.render_mode is None
         and e.config == first.config

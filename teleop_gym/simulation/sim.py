@@ -185,6 +185,30 @@ class Simulation:
 
         return channel_loop(self.controller.loop)
 
+    def set_channel_delay(self, seconds: float) -> None:
+        """The channel's one-way delay from the next tick on (at most the channel's
+        configured ``delay``: its ring holds no longer)."""
+        if self.channel is None:
+            raise ValueError("set_channel_delay needs a channel: configure channel.delay")
+        self.channel.set_delay(self.params, float(seconds), self.dt)
+
+    def master_site_view(self, row: np.ndarray) -> tuple[np.ndarray, int]:
+        """``row`` as the master site knows it, and the tick its news of the slave was
+        sent at (-1: the start's handshake): the slave's position, velocity and F_E from
+        the packet the master site holds (docs/model.md 10). Without a channel: the row
+        itself, of the last tick."""
+        if self.channel is None:
+            return row, self.ticks - 1
+        if self.ticks == 0:  # before the first tick: the start, which both sites know
+            return row, -1
+        held = self.channel.held(self.cstate, self.dt, "back")
+        view = row.copy()
+        c = self.column
+        view[[c["xs_x"], c["xs_y"]]] = held["x"]
+        view[[c["xs_dot_x"], c["xs_dot_y"]]] = held["x_dot"]
+        view[[c["FE_x"], c["FE_y"]]] = held["force"]
+        return view, held["sent"]
+
     def channel_metrics(self) -> dict:
         """What the channel did in this episode (:meth:`teleop_gym.channel.Channel.metrics`);
         empty without two sites."""
@@ -341,10 +365,11 @@ class Simulation:
         return int(done)
 
     def operator_view(self):
-        """What the operator perceives now (from the last logged tick)."""
+        """What the operator perceives now (from the last logged tick); over a channel
+        the operator, at the master site, sees the slave late (:meth:`master_site_view`)."""
         from teleop_gym.operators import OperatorView
 
-        row = self.last_row
+        row = self.last_row if self.channel is None else self.master_site_view(self.last_row)[0]
         return OperatorView(
             t=self.t,
             dt=self.operator_period,

@@ -1,0 +1,123 @@
+"""ContourFollowingDelay and AssistedIntentDelay: the agent at the master site, the slave
+across a delayed channel (docs/model.md section 10, docs/delay.md)."""
+
+from __future__ import annotations
+
+import bisect
+import copy
+
+import numpy as np
+
+from teleop_gym.channel.network import MAX_DELAY
+from teleop_gym.core.config import require
+from teleop_gym.envs.assist import AssistedIntentEnv
+from teleop_gym.envs.contour import ContourFollowingEnv
+from teleop_gym.envs.task import K_NOMINAL
+
+DELAY_RANGE = [0.0, 0.2]  # [s] one way, drawn per episode
+DELAY_DOC = """
+
+    ## Across the channel
+    The master and the slave are two sites over a channel (docs/model.md section 10)
+    whose one-way delay is drawn per episode, uniformly in ``delay_range`` (default
+    0 to 0.2 s; ``info["delay"]``), with the rest of ``channel`` as configured
+    (default: no jitter or loss, no passivity tool). The agent works at the master
+    site, as the operator's hand or a copilot beside it, so it sees the slave late:
+    every slave entry of the observation (its distance, tangent, phase, velocity,
+    the coordination error, F_E, the lead over the pace) is what the master site
+    holds, the packet sent ``delay`` ago; the master's own entries, the time and the
+    role's entries are now. The last entry is the episode's delay over the range's
+    upper end. The scripted human also sees the slave late. Reward and ends are the
+    same as the id without the delay, scored on the slave itself.
+"""
+
+
+class MasterSite:
+    """A mixin: the channel's delay drawn per episode, the observation as the master
+    site knows it (see ``DELAY_DOC``)."""
+
+    @classmethod
+    def default_config(cls) -> dict:
+        config = super().default_config()
+        config["delay_range"] = list(DELAY_RANGE)
+        return config
+
+    def _check(self, config: dict) -> None:
+        super()._check(config)
+        r = config["delay_range"]
+        require(
+            len(r) == 2 and 0.0 <= r[0] <= r[1] <= MAX_DELAY,
+            "delay_range",
+            r,
+            f"[low, high] with 0 <= low <= high <= {MAX_DELAY} [s]",
+        )
+
+    def _configure(self, config: dict) -> None:
+        config = copy.deepcopy(config)
+        config["channel"]["delay"] = config["delay_range"][1]  # sizes the channel's ring
+        config["channel"]["two_sites"] = True
+        super()._configure(config)
+        self.delay = config["delay_range"][1]
+        self._nominal_ticks, self._nominals = [], []
+
+    def observation_names(self) -> list[str]:
+        return [*super().observation_names(), "delay"]
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        self._nominal_ticks, self._nominals = [], []  # the reset's first observation: now
+        _, info = super().reset(seed=seed, options=options)
+        low, high = self.config["delay_range"]
+        # from a generator spawned off the episode's: the episode's own draws (the start,
+        # the human) are the id's without the delay
+        draw = float(self.np_random.spawn(1)[0].uniform()) if high > low else 0.0
+        self.delay = low + (high - low) * draw
+        self.sim.set_channel_delay(self.delay)
+        # the slave's progress by the tick of each step's last row (-1: the start)
+        self._nominal_ticks, self._nominals = [-1], [float(self.episode_task.state[K_NOMINAL])]
+        info["delay"] = self.delay
+        return self._observation(self.last_row, self.last_features), info
+
+    def _end_step_after_task(self, a, done, result):
+        # the slave's progress after each step, for the lead as the master site knows it
+        self._nominal_ticks.append(self.sim.ticks - 1)
+        self._nominals.append(float(self.episode_task.state[K_NOMINAL]))
+        return super()._end_step_after_task(a, done, result)
+
+    def _observation_from(self, task_part: np.ndarray, row) -> np.ndarray:
+        sim, task = self.sim, self.episode_task
+        view, sent = sim.master_site_view(row)
+        state = task.state
+        nominal = state[K_NOMINAL]
+        if self._nominal_ticks:  # the lead as of the packet: the progress and pace then
+            k = max(0, bisect.bisect_right(self._nominal_ticks, sent) - 1)
+            late = sim.ticks - 1 - sent  # ticks since the packet (0 without a delay)
+            state[K_NOMINAL] = self._nominals[k] + self.task.pace * late * sim.dt
+        try:
+            task_part = task.observation(view, task.features(view), sim.t)
+        finally:
+            state[K_NOMINAL] = nominal
+        high = self.config["delay_range"][1]
+        parts = [task_part, *self.role.observation(self, view), [self.delay / max(high, 1e-9)]]
+        observation = np.concatenate(parts, dtype=np.float64)
+        np.clip(observation, -1.0, 1.0, out=observation)
+        return observation.astype(np.float32)
+
+
+class ContourFollowingDelayEnv(MasterSite, ContourFollowingEnv):
+    __doc__ = (ContourFollowingEnv.__doc__ or "").split("\n\n    ## Version history")[0] + (
+        DELAY_DOC
+        + """
+    ## Version history
+    - v0: first release.
+    """
+    )
+
+
+class AssistedIntentDelayEnv(MasterSite, AssistedIntentEnv):
+    __doc__ = (AssistedIntentEnv.__doc__ or "").split("\n\n    ## Version history")[0] + (
+        DELAY_DOC
+        + """
+    ## Version history
+    - v0: first release.
+    """
+    )
