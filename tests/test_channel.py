@@ -385,3 +385,23 @@ def test_the_agent_at_the_master_site_sees_the_slave_as_it_was_a_delay_ago():
     now = xs[-1]
     assert np.linalg.norm(now - then) > 0.01  # the slave has moved since
     assert observation[-1] == 1.0
+
+
+def test_a_bench_row_over_a_channel_carries_its_delay_packets_and_energies():
+    from teleop_gym.benchmark.runner import run_episode
+    from teleop_gym.benchmark.suites import AXES, Episode
+
+    episode = Episode(
+        suite="test",
+        group="delay",
+        kind="episodes",
+        env_id="TeleopGym/ContourFollowingDelay-v0",
+        labels={a: "-" for a in AXES},
+        seed=1,
+        config={"episode_length": 0.5},
+        policy="zero",
+    )
+    row = run_episode(episode)
+    assert 0.0 <= row["channel_delay"] <= 0.2
+    assert row["channel_packets_sent"] == 1000 and row["channel_packets_lost"] == 0
+    assert {"channel_network_energy", "channel_energy", "channel_dissipated"} <= set(row)

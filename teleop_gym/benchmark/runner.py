@@ -90,8 +90,15 @@ def _run_env_episode(episode: Episode) -> dict:
     from teleop_gym.learning.references import normalised
 
     ref = cell_reference(episode.env_id, env.unwrapped)
+    delay = getattr(env.unwrapped, "delay", None)  # an id that draws its channel's delay
     env.close()
     extra = {"return": total, "steps": steps}
+    if "channel" in info:  # over a channel: its episode (docs/scoring.md, "Over a channel")
+        for key, value in info["channel"].items():
+            if key != "ticks":
+                extra[key if key.startswith("channel_") else f"channel_{key}"] = value
+        if delay is not None:
+            extra["channel_delay"] = float(delay)
     if ref is not None:  # docs/scoring.md: 0 no assist, 100 the oracle of the cell
         extra["normalised"] = normalised(total, ref)
     if "human_preset" in info:
