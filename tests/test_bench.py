@@ -40,8 +40,17 @@ def write(tmp_path, text, name="suite.yaml") -> Path:
 def test_the_shipped_suites_load_and_expand():
     assert {"smoke", "paper", "operators", "policies"} <= set(suite_names())
     sizes = {name: len(episodes(*load_suite(name))) for name in suite_names()}
-    # controllers x assist x operators x worlds x seeds
-    assert sizes["operators"] == 3 * 3 * 7 * 2 * 5
+    # controllers x assist x operators x worlds x seeds, then the three delay groups
+    groups = {}
+    for e in episodes(*load_suite("operators")):
+        groups[e.group] = groups.get(e.group, 0) + 1
+    assert groups == {
+        "operators": 3 * 3 * 7 * 2 * 5,
+        "delay_operator": 3 * 2 * 5,  # controllers x operators x seeds
+        "delay_tools": 3 * 2 * 5,  # passivity tools x operators x seeds
+        "delay_assist": 3 * 3 * 2 * 5,  # controllers x assists x operators x seeds
+    }
+    assert sizes["operators"] == sum(groups.values())
     for e in episodes(*load_suite("operators")):
         assert set(e.labels) == {"controller", "assist", "operator", "world"}
     paper = episodes(*load_suite("paper"))

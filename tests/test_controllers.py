@@ -170,3 +170,43 @@ def test_umifs_compiled_tick_equals_its_vector_form_bit_for_bit(target_input, ga
         assert np.array_equal(compiled_out, reference_out)
         assert np.array_equal(compiled_state, reference_state)
         assert sim.advance(5) == 5
+
+
+def test_spsd_teleop_tick_in_floats_equals_its_vector_form_bit_for_bit():
+    """The teleoperator's SP-SD+ tick works in floats in the loop's work space (nothing
+    allocated); its parts give the vector kernels' numbers exactly."""
+    from teleop_gym.controllers.spsd import (
+        desired_joint_motion,
+        desired_joint_motion_into,
+        spsd_torque_into,
+    )
+
+    arm = paper_arm().vector
+    sp = make_controller("spsd").parameter_vector()[20:36]  # layout.P_SPSD, SPSD_SIZE
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(300):
+        q = rng.uniform([-3, 0.2], [3, 2.9])
+        xi = rng.uniform(-1.9, 1.9, 2)
+        xd, xdd = rng.uniform(-2, 2, 2), rng.uniform(-20, 20, 2)
+        elbow = float(rng.choice([-1.0, 1.0]))
+        vmax, amax = rng.uniform(0.5, 5), rng.uniform(5, 50)
+        qd, qdd_, qddd, status, limited = desired_joint_motion(
+            arm, q, xi, xd, xdd, elbow, vmax, amax
+        )
+        out = np.zeros(6)
+        status2, limited2 = desired_joint_motion_into(
+            arm, q[0], xi[0], xi[1], xd[0], xd[1], xdd[0], xdd[1], elbow, vmax, amax, out
+        )
+        assert status2 == status
+        if status != 0.0:
+            continue
+        assert limited2 == limited
+        assert np.array_equal(out, np.concatenate([qd, qdd_, qddd]))
+        qc = rng.uniform(-0.1, 0.1, 2)
+        tau, qt = spsd_torque(arm, sp, q, qc, qd, qdd_, qddd)
+        tau2, qt2 = np.zeros(2), np.zeros(2)
+        spsd_torque_into(arm, sp, q[0], q[1], qc, out, tau2, qt2)
+        assert np.array_equal(tau, tau2) and np.array_equal(qt, qt2)
+        checked += 1
+    assert checked > 150  # most draws are reachable

@@ -52,11 +52,18 @@ from teleop_gym.controllers.layout import (
 from teleop_gym.controllers.saturation import saturation
 from teleop_gym.core.jit import kernel
 from teleop_gym.model.arms import (
+    A1,
+    A2,
+    A3,
+    L1,
+    L2,
     bias_torque,
-    forward_kinematics,
+    bias_xy,
+    fk_xy,
     inertia,
     inverse_kinematics,
     jacobian,
+    jacobian4,
     jacobian_dot,
 )
 from teleop_gym.model.linalg import inverse2, matvec
@@ -71,6 +78,7 @@ from teleop_gym.model.loop import (
     O_XI_D_DOT,
     STATUS_SINGULAR,
     STATUS_UNREACHABLE,
+    control_work,
     make_loop,
     measured,
     task_forces_from_joint_torques,
@@ -79,8 +87,9 @@ from teleop_gym.model.target import (
     PROPAGATOR_SIZE,
     TARGET_WORK_SIZE,
     advance_target_into,
-    target_velocity_acceleration,
+    target_derivative_into,
 )
+from teleop_gym.model.velocity_field import velocity_field_jacobian
 
 UNREACHABLE, SINGULAR = float(STATUS_UNREACHABLE), float(STATUS_SINGULAR)  # as out[O_STATUS]
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
@@ -175,43 +184,122 @@ def desired_joint_motion(arm, q, xi, xi_dot, xi_ddot, elbow, max_velocity, max_a
     return q_des, qd_des, qdd_des, 0.0, limited_v or limited_a
 
 
+@kernel(inline=True)
+def desired_joint_motion_into(arm, q0, xi0, xi1, xd0, xd1, xdd0, xdd1, elbow, vmax, amax, out):
+    """:func:`desired_joint_motion` for one arm in floats: q_d, q_d', q_d'' into
+    ``out[0:6]``, the same arithmetic in the same order (nothing allocated); returns
+    (status, limited)."""
+    l1, l2 = arm[L1], arm[L2]
+    r2 = xi0 * xi0 + xi1 * xi1
+    c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    if c2 < -1.0 or c2 > 1.0:
+        return UNREACHABLE, False
+    s2 = elbow * np.sqrt(max(0.0, 1.0 - c2 * c2))
+    p1 = np.arctan2(s2, c2)
+    p0 = np.arctan2(xi1, xi0) - np.arctan2(l2 * s2, l1 + l2 * c2)
+    p0 += 2.0 * np.pi * np.round((q0 - p0) / (2.0 * np.pi))
+    if abs(np.sin(p1)) < 1e-3:
+        return SINGULAR, False
+    j00, j01, j10, j11 = jacobian4(arm, p0, p1)
+    det = j00 * j11 - j01 * j10
+    i00, i01, i10, i11 = j11 / det, -j01 / det, -j10 / det, j00 / det  # linalg.inverse2
+    v0 = 0.0 + i00 * xd0 + i01 * xd1  # linalg.matvec's sums
+    v1 = 0.0 + i10 * xd0 + i11 * xd1
+    s1, c1 = np.sin(p0), np.cos(p0)  # arms.jacobian_dot at (q_d, q_d')
+    s12, c12 = np.sin(p0 + p1), np.cos(p0 + p1)
+    w1, w12 = v0, v0 + v1
+    d00 = -arm[L1] * c1 * w1 - arm[L2] * c12 * w12
+    d01 = -arm[L2] * c12 * w12
+    d10 = -arm[L1] * s1 * w1 - arm[L2] * s12 * w12
+    d11 = -arm[L2] * s12 * w12
+    r0 = xdd0 - (0.0 + d00 * v0 + d01 * v1)
+    r1 = xdd1 - (0.0 + d10 * v0 + d11 * v1)
+    a0 = 0.0 + i00 * r0 + i01 * r1
+    a1 = 0.0 + i10 * r0 + i11 * r1
+    limited = False
+    norm = np.sqrt(v0 * v0 + v1 * v1)  # limit_norm
+    if norm > vmax:
+        v0, v1 = v0 * (vmax / norm), v1 * (vmax / norm)
+        limited = True
+    norm = np.sqrt(a0 * a0 + a1 * a1)
+    if norm > amax:
+        a0, a1 = a0 * (amax / norm), a1 * (amax / norm)
+        limited = True
+    out[0], out[1], out[2], out[3], out[4], out[5] = p0, p1, v0, v1, a0, a1
+    return 0.0, limited
+
+
+@kernel(inline=True)
+def spsd_torque_into(arm, sp, q0, q1, qc, desired, tau, qt):
+    """:func:`spsd_torque` in floats (``desired``: q_d, q_d', q_d''), into ``tau`` and
+    ``qt``: the same arithmetic in the same order, nothing allocated."""
+    family = int(sp[SP_FAMILY])
+    qt[0], qt[1] = q0 - desired[0], q1 - desired[1]
+    c2 = np.cos(q1)  # arms.inertia
+    m00, m01, m11 = arm[A1] + 2.0 * arm[A3] * c2, arm[A2] + arm[A3] * c2, arm[A2]
+    b0, b1 = bias_xy(arm, q0, q1, desired[2], desired[3])
+    f0 = (0.0 + m00 * desired[4] + m01 * desired[5]) + b0
+    f1 = (0.0 + m01 * desired[4] + m11 * desired[5]) + b1
+    for i in range(2):
+        th = qc[i] + sp[SP_B + i] * qt[i]
+        m1, m2 = sp[SP_M1 + i], sp[SP_M2 + i]
+        u = -saturation(sp[SP_K2 + i] * qt[i], m2, sp[SP_LINEAR] * m2, family)
+        u -= saturation(sp[SP_K1 + i] * th, m1, sp[SP_LINEAR] * m1, family)
+        u += f0 if i == 0 else f1
+        bound = sp[SP_TORQUE + i]
+        tau[i] = min(max(u, -bound), bound)
+
+
 @kernel
 def spsd_teleop_control(
-    params, state, arm_master, arm_slave, qm, qs, hand_force, environment_force, dt, out
+    params, state, arm_master, arm_slave, qm, qs, hand_force, environment_force, dt, out, work
 ):
-    """One tick of SP-SD+ inside the teleoperator (docs/model.md 6a): joint torques of both arms."""
+    """One tick of SP-SD+ inside the teleoperator (docs/model.md 6a): joint torques of
+    both arms. Its vectors live in ``work`` (:func:`teleop_gym.model.loop.control_work`):
+    nothing is allocated but the field's Jacobian while the field is on."""
     field = params[P_FIELD : P_FIELD + 10]
     sp = params[P_SPSD : P_SPSD + SPSD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]
-    accel = (hand_force + environment_force + params[P_TARGET_FORCE : P_TARGET_FORCE + 2]) / mass
-    xi_dot, xi_ddot = target_velocity_acceleration(
-        target, 2, accel, gamma, mass, damping, stiffness, field
-    )
-    xi = target[0:2].copy()
+    accel, derivative, desired = work[0:2], work[2:8], work[8:14]
+    tau, qt, stages = work[14:16], work[16:18], work[18 : 18 + TARGET_WORK_SIZE]
+    for i in range(2):
+        accel[i] = (hand_force[i] + environment_force[i] + params[P_TARGET_FORCE + i]) / mass
+    # (xi_d', xi_d''): target.target_velocity_acceleration, element by element
+    target_derivative_into(target, 2, accel, gamma, mass, damping, stiffness, field, derivative)
+    xd0, xd1, xdd0, xdd1 = derivative[0], derivative[1], derivative[2], derivative[3]
+    if gamma != 0.0:
+        jac = velocity_field_jacobian(field, target[0:2])
+        xdd0 += gamma * (jac[0, 0] * xd0 + jac[0, 1] * xd1)
+        xdd1 += gamma * (jac[1, 0] * xd0 + jac[1, 1] * xd1)
+    xi0, xi1 = target[0], target[1]
     limited_any = False
     for side in range(2):
         arm = arm_master if side == 0 else arm_slave
         q = qm if side == 0 else qs
         elbow = state[S_ELBOW_MASTER] if side == 0 else state[S_ELBOW_SLAVE]
         qc_index = S_QC_MASTER if side == 0 else S_QC_SLAVE
-        q_des, qd_des, qdd_des, status, limited = desired_joint_motion(
+        status, limited = desired_joint_motion_into(
             arm,
-            q,
-            xi,
-            xi_dot,
-            xi_ddot,
+            q[0],
+            xi0,
+            xi1,
+            xd0,
+            xd1,
+            xdd0,
+            xdd1,
             elbow,
             params[P_MAX_JOINT_VELOCITY],
             params[P_MAX_JOINT_ACCELERATION],
+            desired,
         )
         if status != 0.0:
             out[O_STATUS] = status
             return
         limited_any = limited_any or limited
         qc = state[qc_index : qc_index + 2]
-        tau, qt = spsd_torque(arm, sp, q, qc, q_des, qd_des, qdd_des)
+        spsd_torque_into(arm, sp, q[0], q[1], qc, desired, tau, qt)
         advance_filter(sp, qc, qt, dt)
         tau_index = O_TAU_MASTER if side == 0 else O_TAU_SLAVE
         out[tau_index] = tau[0]
@@ -219,13 +307,12 @@ def spsd_teleop_control(
     if limited_any:
         state[S_LIMITED] += 1.0
     out[O_EXTRA] = 1.0 if limited_any else 0.0  # log_signals: limited
-    xm = forward_kinematics(arm_master, qm)
-    xs = forward_kinematics(arm_slave, qs)
-    for i in range(2):
-        out[O_XI_D + i] = xi[i]
-        out[O_XI_D_DOT + i] = xi_dot[i]
-        out[O_E11 + i] = xi[i] - xm[i]
-        out[O_E12 + i] = xs[i] - xm[i]
+    xm0, xm1 = fk_xy(arm_master, qm[0], qm[1])
+    xs0, xs1 = fk_xy(arm_slave, qs[0], qs[1])
+    out[O_XI_D], out[O_XI_D + 1] = xi0, xi1
+    out[O_XI_D_DOT], out[O_XI_D_DOT + 1] = xd0, xd1
+    out[O_E11], out[O_E11 + 1] = xi0 - xm0, xi1 - xm1
+    out[O_E12], out[O_E12 + 1] = xs0 - xm0, xs1 - xm1
     advance_target_into(
         target,
         2,
@@ -237,7 +324,7 @@ def spsd_teleop_control(
         field,
         dt,
         params[P_SUBSTEP],
-        np.empty(TARGET_WORK_SIZE),
+        stages,
         params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
     )
 
@@ -247,7 +334,8 @@ def spsd_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     """The loop's tick (teleop_gym.model.loop): SP-SD+ measures joint positions (its admittance
     target the measured F_H + F_E); T = J^-T tau is computed for the log only."""
     _, _, _, _, jm, js, fh, fe = measured(meas)
-    spsd_teleop_control(params, state, arm_master, arm_slave, y[0:2], y[4:6], fh, fe, dt, out)
+    work = control_work(meas)
+    spsd_teleop_control(params, state, arm_master, arm_slave, y[0:2], y[4:6], fh, fe, dt, out, work)
     if out[O_STATUS] == 0.0:
         task_forces_from_joint_torques(out, jm, js)
 
