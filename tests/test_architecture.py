@@ -177,3 +177,14 @@ def test_an_old_import_path_warns_and_gives_the_new_module(old, new):
         module = importlib.import_module(old)
     assert module is importlib.import_module(new)
     assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught)
+
+
+def test_the_wheel_lists_every_package_of_the_tree():
+    """pyproject.toml names its packages one by one: a new room left out of that list
+    installs from a checkout (editable) but is missing from the wheel."""
+    import tomllib
+
+    pyproject = tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())
+    listed = set(pyproject["tool"]["setuptools"]["packages"]) - {"teleop_gym.configs"}
+    found = {_module_name(p) for p in PACKAGE.rglob("__init__.py") if "__pycache__" not in p.parts}
+    assert found == listed
