@@ -5,6 +5,8 @@ its state follows the two sites' controller states (``2 * controllers.layout.STA
 Nothing outside ``teleop_gym.channel`` uses the numbers.
 """
 
+from teleop_gym.core.jit import kernel
+
 # -- parameters (relative to the controller's PARAMETER_SIZE) ---------------------------
 CP_DELAY, CP_JITTER, CP_LOSS = 0, 1, 2  # [ticks], [ticks], probability
 CP_ENTER, CP_EXIT, CP_BAD_LOSS = 3, 4, 5  # Gilbert-Elliott: good->bad, bad->good, loss when bad
@@ -49,6 +51,8 @@ B_SLOTS = B_HELD + PACKET_SIZE  # 2 per slot: (tick due, tick sent); then PACKET
 LCG_A, LCG_C, LCG_M = 25214903917, 11, 2**52
 
 
-def block_size(capacity: int) -> int:
-    """Entries of one direction's block with ``capacity`` ring slots."""
+@kernel(inline=True)
+def block_size(capacity):
+    """Entries of one direction's block with ``capacity`` ring slots (the kernels' and
+    :class:`teleop_gym.channel.Channel`'s)."""
     return B_SLOTS + capacity * (2 + PACKET_SIZE)

@@ -194,7 +194,7 @@ class Channel:
 
     def check(self, controller, dt: float) -> None:
         """Raise ValueError where this channel cannot run with ``controller`` at ``dt``."""
-        exchange = getattr(controller, "channel_exchange", "position-position")
+        exchange = controller.channel_exchange
         if self.passivity == "wave" and exchange != "motion-force":
             raise ConfigError(
                 f"channel.passivity = 'wave' with controller {controller.name!r}: waves carry "
@@ -227,7 +227,7 @@ class Channel:
             1.0 if self.wave_filter is None else -math.expm1(-2 * math.pi * self.wave_filter * dt)
         )
         cp[CP_CAPACITY] = self.capacity(dt)
-        cp[CP_EXCHANGE] = EXCHANGES[getattr(controller, "channel_exchange", "position-position")]
+        cp[CP_EXCHANGE] = EXCHANGES[controller.channel_exchange]
         return cp
 
     def set_delay(self, params: np.ndarray, seconds: float, dt: float) -> None:

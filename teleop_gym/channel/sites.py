@@ -93,6 +93,7 @@ from teleop_gym.channel.indices import (
     MODE_TDPA,
     MODE_WAVE,
     PACKET_SIZE,
+    block_size,
 )
 from teleop_gym.controllers.layout import PARAMETER_SIZE, STATE_SIZE
 from teleop_gym.core.jit import kernel
@@ -284,7 +285,7 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     master = state[0:STATE_SIZE]
     slave = state[STATE_SIZE : 2 * STATE_SIZE]
     ch = state[2 * STATE_SIZE :]
-    size = B_SLOTS + int(cp[CP_CAPACITY]) * (2 + PACKET_SIZE)  # a direction's block
+    size = block_size(int(cp[CP_CAPACITY]))  # a direction's block
     forward = ch[CS_HEADER : CS_HEADER + size]  # master -> slave
     back = ch[CS_HEADER + size : CS_HEADER + 2 * size]  # slave -> master
     saved = ch[CS_SAVED : CS_SAVED + SAVED_MEAS + 8]

@@ -71,36 +71,22 @@ def _config(spec: dict, task: str, controller: str, passivity: str, delay: float
 
 
 def run_one(config: dict, seconds: float, seed: int = 0):
-    """(run, metrics) of one channel run, with the network's lowest energy over it (read
-    every operator period, when a scripted operator is asked for its force)."""
+    """(run, metrics) of one channel run, with the lowest energies over it (read every
+    operator period, when a scripted operator is asked for its force)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the papers' conditions; the sweep runs past them
         sim = build_resolved(resolve_config(config), warn=False)
     sim.reset(rng=np.random.default_rng(seed))
-    count = int(round(seconds / sim.dt))
-    chunk = max(1, int(round(sim.operator_period / sim.dt)))
-    log = sim.new_log(count)
-    done, lowest, lowest_wave, lowest_channel = 0, 0.0, 0.0, 0.0
-    while done < count and sim.status == 0:
-        if sim.operator is not None and not sim.operator.static:
-            sim.set_hand(sim.operator.hand_vector(sim.operator_view()))
-        n = min(chunk, count - done)
-        got = sim.advance(n, log[done : done + n])
-        done += got
-        m = sim.channel_metrics()
-        if m:
-            lowest = min(lowest, m["network_energy"])
-            lowest_wave = min(lowest_wave, m["wave_energy"])
-            lowest_channel = min(lowest_channel, m["channel_energy"])
-        if got < n:
-            break
-    from teleop_gym.simulation.sim import RunResult
+    lowest = {"network_energy": 0.0, "wave_energy": 0.0, "channel_energy": 0.0}
 
-    run = RunResult(log[:done].copy(), sim.reason, sim.t, sim.columns)
+    def track():
+        m = sim.channel_metrics()
+        for key in lowest if m else ():
+            lowest[key] = min(lowest[key], m[key])
+
+    run = sim.run(seconds, each_period=track)
     metrics = dict(sim.channel_metrics())
-    metrics["lowest_network_energy"] = lowest
-    metrics["lowest_wave_energy"] = lowest_wave
-    metrics["lowest_channel_energy"] = lowest_channel
+    metrics.update({f"lowest_{key}": value for key, value in lowest.items()})
     return run, metrics
 
 

@@ -381,24 +381,30 @@ class Simulation:
             xs_dot=self.signal(row, "xs_dot"),
         )
 
-    def run(self, duration: float) -> RunResult:
+    def run(self, duration: float, each_period=None) -> RunResult:
         """Run for ``duration`` seconds (or to a stop) with the hand source; the log.
 
         A static hand source (the paper's force, a harmonic or constant force) acts
         continuously and the loop runs in one call; any other is asked for its force
-        every ``operator_period``.
+        every ``operator_period``. ``each_period()``, if given, is called after every
+        operator period's ticks (the run then goes period by period whatever the hand
+        source: the same ticks, split).
         """
         count = int(round(duration / self.dt))
         log = self.new_log(count)
-        if self.operator is None or self.operator.static:
+        asks = self.operator is not None and not self.operator.static
+        if not asks and each_period is None:
             done = self.advance(count, log)
         else:
             chunk = max(1, int(round(self.operator_period / self.dt)))
             done = 0
             while done < count and self.status == STATUS_OK:
-                self.set_hand(self.operator.hand_vector(self.operator_view()))
+                if asks:
+                    self.set_hand(self.operator.hand_vector(self.operator_view()))
                 n = min(chunk, count - done)
                 done += self.advance(n, log[done : done + n])
+                if each_period is not None:
+                    each_period()
         return RunResult(log[:done].copy(), self.reason, self.t, self.columns)
 
 
