@@ -16,6 +16,7 @@ _ASSIST = "teleop_gym.envs:AssistedContourEnv"
 _INTENT = "teleop_gym.envs:AssistedIntentEnv"
 _CONTOUR_DELAY = "teleop_gym.envs.remote:ContourFollowingDelayEnv"
 _INTENT_DELAY = "teleop_gym.envs.remote:AssistedIntentDelayEnv"
+_GOAL = "teleop_gym.envs.goal:AssistedGoalEnv"
 _CONTOUR_V1 = "teleop_gym.envs.legacy.v1:LegacyContourFollowingEnv"
 _ASSIST_V1 = "teleop_gym.envs.legacy.v1:LegacyAssistedContourEnv"
 
@@ -54,6 +55,9 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # drawn per episode in [0, 0.2] s: it sees the slave late (docs/delay.md)
     "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
     "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
+    # which station is the human after? goals hidden per trip, inferred over time from
+    # the force and the motion; the heavy device (the assist benchmark's headline)
+    "TeleopGym/AssistedGoal-v0": (_GOAL, {}),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task, and

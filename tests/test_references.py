@@ -22,11 +22,14 @@ def test_the_scale_is_0_for_no_assist_and_100_for_the_oracle_on_the_reference_se
         episodes=3,
         root=tmp_path,
         log=lambda *_: None,
-        cells={"short": SHORT},
+        cells={"short": SHORT, "shorter": {**SHORT, "episode_length": 1.0}},
         selection=(500, 1),
+        jobs=2,  # the process pool's path
     )
     monkeypatch.setenv("TELEOP_GYM_REFERENCES", str(tmp_path))
-    (cell,) = load_references(INTENT).values()
+    cells = load_references(INTENT)
+    assert len(cells) == 2
+    cell = cells[cell_key(gym.make(INTENT, config=SHORT).unwrapped.config, INTENT)]
     assert cell["oracle_variant"] in cell["selection"]
     for policy, expected in (("no_assist", 0.0), ("oracle_assist", 100.0)):
         summary = evaluate_policy(policy, INTENT, SHORT, episodes=3, seed=0)["summary"]

@@ -103,6 +103,45 @@ def test_sac_trains_and_saves_a_card(tmp_path):
     assert type(load_model(path)).__name__ == "SAC"
 
 
+def test_a_residual_on_the_goal_filter_trains_and_evaluates_through_the_filter(tmp_path):
+    """wrapper: goal_belief: the card records it and a loaded model acts on the plain
+    env through its own filter, its levers the filter's plus the model's residual."""
+    import gymnasium as gym
+
+    from teleop_gym.learning.evaluation import evaluate_policy, make_policy
+    from teleop_gym.learning.goal_belief import GoalBelief, GoalResidualPolicy, residual_action
+    from teleop_gym.learning.training import train
+
+    config = tmp_path / "goal.yaml"
+    config.write_text(
+        TINY.replace(
+            "env: {id: TeleopGym/ContourFollowing-v2, config: {episode_length: 1.0}}",
+            "env: {id: TeleopGym/AssistedGoal-v0, config: {episode_length: 1.0}}\n"
+            "wrapper: goal_belief",
+        ).replace("timesteps: 4096", "timesteps: 512")
+    )
+    (path,) = train(load_training_config(config), tmp_path / "run", log=lambda *_: None)
+    assert json.loads((path.parent / "card.json").read_text())["wrapper"] == "goal_belief"
+    env = gym.make("TeleopGym/AssistedGoal-v0", config={"episode_length": 1.0}).unwrapped
+    policy = make_policy(str(path), env)
+    assert isinstance(policy, GoalResidualPolicy)
+    observation, _ = env.reset(seed=4)
+    check = GoalBelief(env)  # a second filter fed the same observations
+    for k in range(5):
+        action, _ = policy.predict(observation)
+        seen, levers = check.observe(observation, start=k == 0)
+        residual, _ = policy.model.predict(np.clip(seen, -1, 1), deterministic=True)
+        assert np.array_equal(action, residual_action(residual, levers))
+        assert not np.array_equal(action, levers)  # the residual is there
+        observation, *_ = env.step(action)
+    summary = evaluate_policy(str(path), "TeleopGym/AssistedGoal-v0", {"episode_length": 1.0}, 2)
+    assert np.isfinite(summary["summary"]["return"])
+    path_bad = tmp_path / "bad.yaml"
+    path_bad.write_text(TINY + "wrapper: goal\n")
+    with pytest.raises(ConfigError, match="wrapper"):
+        load_training_config(path_bad)
+
+
 def test_a_training_file_with_an_unknown_key_or_a_bad_value_is_refused(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(TINY + "learning_rte: 3\n")

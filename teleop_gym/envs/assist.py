@@ -98,19 +98,27 @@ class AssistedContourEnv(TeleopEnv):
             "lead": lead,
             "task_pace": float(self.task.pace),
         }
-        if getattr(holder, "options", {}).get("goals") and holder.start_phase is not None:
-            # the goal station's arc from the slave, along the task's direction [m]
-            goal = holder.station if holder.goal_phase is None else holder.goal
-            center = self.task.vector[0:2]
-            here = math.atan2(xs[1] - center[1], xs[0] - center[0])
-            gap = (holder.station_phase(goal) - here + math.pi) % (2.0 * math.pi) - math.pi
-            if abs(gap) > 0.9 * math.pi and holder.goal_phase is not None:  # the far side
-                gap = abs(gap) * holder.direction
-            out["goal"], out["goal_arc"] = (
-                goal,
-                gap * float(self.task.vector[2]) * float(self.task.direction),
-            )
+        arc = self.goal_arc(xs)
+        if arc is not None:  # goals mode: the goal station's arc from the slave
+            out["goal"] = holder.station if holder.goal_phase is None else holder.goal
+            out["goal_arc"] = arc
         return out
+
+    def goal_arc(self, xs) -> float | None:
+        """Goals mode (a human with ``goals``): the arc [m] from ``xs`` to the human's goal
+        station in force (the one it holds at while it dwells), along the task's
+        direction; None without goals or before the human's first step. Privileged,
+        as :meth:`hidden_intent`."""
+        holder = intent_holder(self.sim.operator)
+        if not getattr(holder, "options", {}).get("goals") or holder.start_phase is None:
+            return None
+        goal = holder.station if holder.goal_phase is None else holder.goal
+        center = self.task.vector[0:2]
+        here = math.atan2(xs[1] - center[1], xs[0] - center[0])
+        gap = (holder.station_phase(goal) - here + math.pi) % (2.0 * math.pi) - math.pi
+        if abs(gap) > 0.9 * math.pi and holder.goal_phase is not None:  # the far side
+            gap = abs(gap) * holder.direction
+        return gap * float(self.task.vector[2]) * float(self.task.direction)
 
     @classmethod
     def default_config(cls) -> dict:

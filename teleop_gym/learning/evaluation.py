@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.goal_belief import GoalInferenceAssist, goal_action
 from teleop_gym.learning.references import cell_key, normalised, reference
 
 # two-sided 95% quantiles of Student's t for 1..30 degrees of freedom
@@ -100,7 +101,15 @@ class OracleAssist:
     among these: :data:`teleop_gym.learning.references.ORACLE_VARIANTS`)."""
 
     def __init__(
-        self, env, feedback=0.0, force=True, pace_gain=1.0, lead=1.0, pull=1.0, via_force=0.0
+        self,
+        env,
+        feedback=0.0,
+        force=True,
+        pace_gain=1.0,
+        lead=1.0,
+        pull=1.0,
+        via_force=0.0,
+        goal_time=None,
     ):
         if not hasattr(env, "hidden_intent"):
             name = env.spec.id if env.spec else type(env).__name__
@@ -110,6 +119,7 @@ class OracleAssist:
         self.env, self.feedback, self.force = env, float(feedback), bool(force)
         self.pace_gain, self.lead = float(pace_gain), float(lead)
         self.pull, self.via_force = float(pull), float(via_force)
+        self.goal_time = self.GOAL_TIME if goal_time is None else float(goal_time)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         intent = self.env.hidden_intent()
@@ -134,21 +144,22 @@ class OracleAssist:
             action[2:4] = np.clip(scale * np.asarray(observation[1:3], np.float64), -1.0, 1.0)
         return action, state
 
-    GOAL_TIME = 0.5  # [s] the goal mode's time constant: the speed is the arc left over it
+    GOAL_TIME = 0.5  # [s] the goal mode's default time constant: the speed is the arc left over it
 
     def _to_goal(self, intent, observation) -> np.ndarray:
         """Goal mode (a human with ``goals``): a speed toward the goal station of its arc over
         GOAL_TIME, the drive up to the task pace and the target force beyond it, to
-        the levers' limits (the field's pull in full)."""
-        speed = intent["goal_arc"] / self.GOAL_TIME / intent["task_pace"]  # in task paces
-        lever = float(np.clip(speed, -1.0, 1.0))
-        action = np.array([1.0, lever, 0.0, 0.0], np.float32)
+        the levers' limits (the field's pull in full): :func:`goal_action`."""
         config = self.env.config
         damping = self.env.sim.controller.target.damping
-        force = damping * (speed - lever) * intent["task_pace"]
-        push = force / config["max_correction_force"] * np.asarray(observation[1:3], np.float64)
-        action[2:4] = push / max(1.0, float(np.abs(push).max()))  # along the tangent
-        return action
+        return goal_action(
+            intent["goal_arc"],
+            self.goal_time,
+            intent["task_pace"],
+            damping,
+            config["max_correction_force"],
+            observation,
+        )
 
 
 def make_policy(spec, env):
@@ -170,6 +181,8 @@ def make_policy(spec, env):
         if size != 4:
             raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
         return ScriptedAssist()
+    if spec == "goal_inference_assist":
+        return GoalInferenceAssist(env)
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
         from teleop_gym.learning.references import oracle_for
 
@@ -195,12 +208,15 @@ def make_policy(spec, env):
             raise ConfigError(f"policy {spec!r} drives an operator id (2 actions), not {size}")
         return OperatorPolicy(env, "human", preset=spec.split(":", 1)[1])
     if Path(spec).suffix == ".zip" or Path(spec).is_file():
-        from teleop_gym.learning.models import load_model
+        from teleop_gym.learning.goal_belief import wrap_policy
+        from teleop_gym.learning.models import load_card, load_model
 
-        return load_model(spec)
+        model = load_model(spec)
+        return wrap_policy(model, env, load_card(spec).get("wrapper", "none"))
     raise ConfigError(
         f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
-        "human:PRESET, no_assist, full_assist or scripted_assist"
+        "human:PRESET, no_assist, full_assist, scripted_assist, goal_inference_assist or "
+        "oracle_assist"
     )
 
 

@@ -16,18 +16,29 @@ import yaml
 from teleop_gym.learning.references import (
     NONE_POLICY,
     ORACLE_POLICY,
-    ORACLE_VARIANTS,
     REFERENCE_SEEDS,
     REFERENCE_VERSION,
     SELECTION_SEEDS,
     cell_key,
+    oracle_variants,
     reference_path,
 )
 
-
 # the cells `teleop-gym references` computes for every assist id: each controller with
 # the id's default presets, and MIF with each preset alone and with each pilot
-def default_cells() -> dict[str, dict]:
+# (AssistedGoal: the noisy pilot at the rate of Reddy et al. 2018, 0.3)
+GOAL_IDS = ("TeleopGym/AssistedGoal-v0",)
+NOISY_GOAL = {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}
+
+
+def default_cells(env_id: str | None = None) -> dict[str, dict]:
+    if env_id in GOAL_IDS:
+        cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
+        for preset in ("expert", "novice", "fatigued"):
+            cells[f"mif {preset}"] = {"human_presets": [preset]}
+        cells["mif laggy"] = {"operator": {"pilot": {"type": "laggy"}}}
+        cells["mif noisy 0.3"] = NOISY_GOAL
+        return cells
     cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
     for preset in ("expert", "novice", "fatigued", "distracted"):
         cells[f"mif {preset}"] = {"human_presets": [preset]}
@@ -49,7 +60,8 @@ def _cell_returns(job) -> tuple[str, dict]:
         try:
             key = cell_key(env.unwrapped.config, env_id)
             tried = {}
-            for name, options in ORACLE_VARIANTS.items():
+            variants = oracle_variants(env.unwrapped.config)
+            for name, options in variants.items():
                 oracle = OracleAssist(env.unwrapped, **options)
                 rows = evaluate_policy(oracle, env_id, config, count, first, env=env)["episodes"]
                 tried[name] = float(np.mean([r["return"] for r in rows]))
@@ -57,7 +69,7 @@ def _cell_returns(job) -> tuple[str, dict]:
             out = {"oracle_variant": best}
             policies = (
                 ("none", NONE_POLICY),
-                ("oracle", OracleAssist(env.unwrapped, **ORACLE_VARIANTS[best])),
+                ("oracle", OracleAssist(env.unwrapped, **variants[best])),
             )
             for name, policy in policies:
                 rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env)["episodes"]
@@ -83,13 +95,17 @@ def generate_references(
     (first seed, episodes) on which each cell's oracle variant is chosen."""
     from concurrent.futures import ProcessPoolExecutor
 
-    cells = default_cells() if cells is None else cells
-    work = [(e, cfg, episodes, selection) for e in env_ids for cfg in cells.values()]
+    work = [
+        (e, cfg, episodes, selection)
+        for e in env_ids
+        for cfg in (default_cells(e) if cells is None else cells).values()
+    ]
     results: dict[str, dict] = {e: {} for e in env_ids}
     if jobs > 1:
         with ProcessPoolExecutor(jobs) as pool:
             done = pool.map(_cell_returns, work)
-            for (env_id, _, _), (key, out) in zip(work, done, strict=True):
+            for job, (key, out) in zip(work, done, strict=True):
+                env_id = job[0]
                 results[env_id][key] = out
                 log(f"{env_id} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
     else:

@@ -136,11 +136,22 @@ ORACLE_VARIANTS = {
     for via in (0.0, 1.0)
 }
 SELECTION_SEEDS = (10_000, 10)  # first seed, episodes
+# goals mode (AssistedGoal): the oracle takes the slave to the goal over its arc left
+# over a time constant; the cell's reference picks the time
+GOAL_ORACLE_VARIANTS = {f"goal time {t:g} s": {"goal_time": t} for t in (0.2, 0.3, 0.5, 1.0)}
+
+
+def oracle_variants(config: dict) -> dict:
+    """The oracle's variants for a cell's config: the goal times where the human has
+    goal stations, else :data:`ORACLE_VARIANTS`."""
+    goals = config["operator"].get("human", {}).get("goals", 0)
+    return GOAL_ORACLE_VARIANTS if goals else ORACLE_VARIANTS
 
 
 def oracle_for(env_id: str, env) -> dict:
     """OracleAssist's arguments for an env's cell: the variant its reference chose,
     or the first variant where the cell has no reference."""
     ref = reference(env_id, env.config)
-    name = ref["oracle_variant"] if ref else next(iter(ORACLE_VARIANTS))
-    return dict(ORACLE_VARIANTS[name])
+    variants = oracle_variants(env.config)
+    name = ref["oracle_variant"] if ref else next(iter(variants))
+    return dict(variants[name])

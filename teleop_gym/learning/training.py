@@ -38,6 +38,7 @@ TRAIN_DEFAULTS = {
     "vec_env": "dummy",  # dummy: in this process; subproc: one process each; native: one batch
     "normalize_reward": False,  # SB3's VecNormalize on the reward only (the policy never sees it)
     "policy": "MlpPolicy",
+    "wrapper": "none",  # goal_belief: AssistedGoal's belief and a residual on its filter
     "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
     "eval": {"every": 20_000, "episodes": 5, "seed": 100_000},
     "checkpoint_every": 20_000,
@@ -82,6 +83,14 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(c["vec_env"] in ("dummy", "subproc", "native"), "vec_env", "dummy, subproc or native")
     need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
+    from teleop_gym.learning.goal_belief import WRAPPERS
+
+    need(c["wrapper"] in WRAPPERS, "wrapper", f"one of {list(WRAPPERS)}")
+    need(
+        c["wrapper"] == "none" or c["vec_env"] != "native",
+        "vec_env",
+        "dummy or subproc with a wrapper (the native vector env steps the plain env)",
+    )
     for key in ("checkpoint_every",):
         need(isinstance(c[key], int) and c[key] > 0, key, "an integer > 0")
     need(isinstance(c["eval"]["every"], int) and c["eval"]["every"] > 0, "eval.every", "> 0")
@@ -215,13 +224,20 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
             self.line.close()
 
         def _evaluate(self, n):
-            result = evaluate_policy(
-                self.model,
-                c["env"]["id"],
-                c["env"]["config"],
-                c["eval"]["episodes"],
-                c["eval"]["seed"],
-            )
+            from teleop_gym.learning.goal_belief import wrap_env
+
+            env = wrap_env(make_env(c["env"]["id"], c["env"]["config"]), c["wrapper"])
+            try:
+                result = evaluate_policy(
+                    self.model,
+                    c["env"]["id"],
+                    c["env"]["config"],
+                    c["eval"]["episodes"],
+                    c["eval"]["seed"],
+                    env=env,
+                )
+            finally:
+                env.close()
             row = {"timesteps": n, "wall_time_s": time.perf_counter() - self.t0}
             row.update(result["summary"])
             append_line(run_dir / "evaluations.jsonl", row)
@@ -318,7 +334,10 @@ def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print
 
     def factory(rank, seed=seed):
         def make():
-            env = Monitor(make_env(config["env"]["id"], config["env"]["config"]))
+            from teleop_gym.learning.goal_belief import wrap_env
+
+            plain = make_env(config["env"]["id"], config["env"]["config"])
+            env = Monitor(wrap_env(plain, config["wrapper"]))
             env.reset(seed=seed * 1000 + rank)
             return env
 
@@ -391,6 +410,7 @@ def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print
             "wall_time_s": round(wall, 1),
             "threads": c_threads,
             "n_envs": config["n_envs"],
+            "wrapper": config["wrapper"],
             "hyperparameters": config["hyperparameters"],
             "teleop_gym": __import__("teleop_gym").__version__,
         },

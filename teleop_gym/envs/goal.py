@@ -1,0 +1,176 @@
+"""AssistedGoal: which station is the human after? An assist task that needs inference
+over time (docs/envs/, docs/scoring.md)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from teleop_gym.core.config import require
+from teleop_gym.envs.assist import AssistedIntentEnv
+from teleop_gym.envs.roles import AssistantRole
+from teleop_gym.envs.task import EpisodeTask
+from teleop_gym.operators.base import intent_holder
+
+PROGRESS_BOUND = 2.0  # goal_progress per step is clipped to +-2 (twice the task pace)
+COST_TERMS = ("contour_error", "coordination", "human_effort", "lever_rate", "field_jolt")
+
+
+class GoalTask(EpisodeTask):
+    """The contour task's arithmetic, without its own progress, speed or ``alive``
+    (the goal role scores the progress toward the human's goal), and a failure that
+    forfeits the worst that every step left could have been."""
+
+    @staticmethod
+    def resolve_weights(weights: dict) -> dict:
+        return dict(weights)
+
+    def failure(self, terms: dict, weights: dict, steps_done: int) -> float:
+        """``-(steps left) * (PROGRESS_BOUND * w_goal + the cost weights) / w_failure``:
+        every step left at its worst (going from the goal as fast as the clip allows,
+        every cost at -1), so that quitting never beats staying."""
+        worst = PROGRESS_BOUND * weights["goal_progress"] + sum(weights[k] for k in COST_TERMS)
+        return -(self.max_steps - steps_done) * worst / max(weights["failure"], 1e-12)
+
+
+class GoalRole(AssistantRole):
+    """The assist's levers of AssistedContour; it also sees where it is relative to the
+    stations (the phase from station 0, where the episode starts); its reward is the
+    progress toward the human's hidden goal station."""
+
+    def start(self, env) -> None:
+        super().start(env)
+        xs = env.sim.slave_position()
+        center = env.task.vector[0:2]
+        self.start_phase = math.atan2(xs[1] - center[1], xs[0] - center[0])  # station 0
+        self.previous_xs = xs.copy()
+
+    def observation_names(self) -> list[str]:
+        return [*super().observation_names(), "station_cos", "station_sin"]
+
+    def observation(self, env, row) -> list:
+        xs = row[env.sim.signal_index("xs")]
+        center = env.task.vector[0:2]
+        phase = math.atan2(xs[1] - center[1], xs[0] - center[0]) - self.start_phase
+        return [*super().observation(env, row), np.array([math.cos(phase), math.sin(phase)])]
+
+    def terms(self, env, action, task_terms) -> dict:
+        terms = super().terms(env, action, task_terms)
+        xs = env.last_row[env.slave_columns]
+        progress = 0.0
+        before, now = env.goal_arc(self.previous_xs), env.goal_arc(xs)
+        if before is not None and now is not None:  # both against the goal in force now
+            step = env.task.pace * env.config["dt_agent"]
+            progress = (abs(before) - abs(now)) / step
+        self.previous_xs = xs.copy()
+        return {
+            "goal_progress": min(max(progress, -PROGRESS_BOUND), PROGRESS_BOUND),
+            "contour_error": terms["contour_error"],
+            "coordination": terms["coordination"],
+            "human_effort": terms["human_effort"],
+            "lever_rate": terms["lever_rate"],
+            "field_jolt": terms["field_jolt"],
+            "failure": terms["failure"],
+        }
+
+
+class AssistedGoalEnv(AssistedIntentEnv):
+    """The human goes from station to station on the contour; the assist must work out
+    which one it is after.
+
+    ``stations`` (``operator.human.goals``, default 6) are evenly spaced on the
+    contour from where the episode starts (station 0). The scripted human
+    (docs/operators.md, goals mode) draws each trip's goal among the other stations,
+    hidden, goes there the shorter way round (either way to the opposite one) at its
+    own pace (``pace_factor`` 0.6 of the task's, within +-40 %), holds there for 1-2 s
+    and draws the next; on the way it changes its mind at 0.05 per second. The
+    device is AssistedIntent-v1's heavy one (target damping 40 N s/m), so the human
+    alone is slow, and an assist that knows the goal carries it there at up to the
+    field's drive plus the target force's share (1.5 task paces).
+
+    The direction of the hand force tells which half of the contour the goal lies in
+    at once; which of the stations on that side it is shows only over time (the human
+    going on past a station, or holding at one). A follower that copies the slave's
+    motion never runs ahead of the human; an assist that guesses a station and runs
+    there pays for every metre past the goal.
+
+    ## Action space
+    As AssistedContour-v2: four rate-limited levers (the field's pull, its drive along
+    the contour, a force on the target system).
+
+    ## Observation space
+    ``Box(-1, 1, (23,), float32)``: AssistedContour-v2's 21 entries, then the slave's
+    polar phase from station 0 as ``cos``, ``sin`` (21-22): the stations are at the
+    multiples of ``2 pi / stations``. The goal is never observed.
+
+    ## Reward
+    No constant term; weights in ``reward``:
+
+    - ``goal_progress`` (1): the step's decrease of the slave's arc distance to the
+      human's goal in force, over the task pace's arc per step (one step toward the
+      goal at the task pace earns 1; away from it costs), clipped to +-2; while the
+      human holds at a station, that station is the goal; when it draws a new goal
+      both ends of the step are measured to the new one (a new goal earns nothing);
+    - ``contour_error`` (1), ``coordination`` (0.2) as ContourFollowing-v2, and
+      ``human_effort`` (0.5), ``lever_rate`` (0.05), ``field_jolt`` (0.1) as
+      AssistedContour-v2, each in [-1, 0];
+    - ``failure`` (1): a failure forfeits every step left at its worst (``-2 - the cost
+      weights`` each), so quitting never pays.
+
+    ``info["goals_reached"]``: the stations the human has reached this episode.
+
+    ## Episode end
+    As AssistedContour-v2 (30 s).
+
+    ## Version history
+    - v0: first release.
+
+    The full page: docs/envs/.
+    """
+
+    role_class = GoalRole
+    task_class = GoalTask
+
+    @classmethod
+    def default_config(cls) -> dict:
+        config = super().default_config()
+        config["target_system"]["damping"] = 40.0  # AssistedIntent-v1's heavy device
+        human = config["operator"]["human"]
+        human["goals"] = 6
+        human["pace_factor"] = 0.6
+        human["goal_change"] = 0.05  # [1/s]
+        config["reward"] = {
+            "goal_progress": 1.0,
+            "contour_error": 1.0,
+            "coordination": 0.2,
+            "human_effort": 0.5,
+            "lever_rate": 0.05,
+            "field_jolt": 0.1,
+            "failure": 1.0,
+            "contour_error_scale": 0.5,  # [m] the termination distance
+            "coordination_scale": 0.005,  # [m]
+        }
+        return config
+
+    def _check(self, config: dict) -> None:
+        super()._check(config)
+        goals = config["operator"]["human"]["goals"]
+        require(
+            config["operator"]["type"] == "human" and isinstance(goals, int) and goals >= 3,
+            "operator.human.goals",
+            goals,
+            "a human with 3-24 stations (AssistedGoal's task is which station)",
+        )
+        missing = sorted({"goal_progress", "failure", *COST_TERMS} - set(config["reward"]))
+        require(not missing, "reward", sorted(config["reward"]), f"the weights {missing} too")
+
+    def _configure(self, config: dict) -> None:
+        super()._configure(config)
+        self.slave_columns = self.sim.signal_index("xs")
+
+    def _info(self, extra: dict) -> dict:
+        info = super()._info(extra)
+        events = intent_holder(self.sim.operator).events
+        info["goals_reached"] = sum(1 for _, kind in events if kind.startswith("at "))
+        return info

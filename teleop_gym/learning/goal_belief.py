@@ -1,0 +1,250 @@
+"""Goal inference on AssistedGoal (docs/scoring.md, "Goal inference"): the Bayesian
+baseline ``goal_inference_assist``, and the belief it keeps as a learned assist's
+memory (:class:`GoalBeliefWrapper`, :class:`GoalResidualPolicy`).
+
+The learned assist of AssistedGoal acts on the filter's belief and adds a residual
+to the filter's own levers (residual policy learning for shared autonomy, Schaff and
+Walter 2020): the belief is its memory of the episode (which stations the human went
+past or held at), a recurrent state computed by a fixed Bayesian filter rather than
+learned.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+
+from teleop_gym.core.config import ConfigError
+from teleop_gym.envs.task import FORCE_SCALE
+
+
+class GoalInferenceAssist:
+    """The field's standard opponent on AssistedGoal (docs/scoring.md): Bayesian goal
+    inference over the stations (Dragan and Srinivasa 2013; Javdani et al. 2015), from
+    the observation alone.
+
+    A belief over which station the human is after is filtered each step as a hidden
+    Markov model: the goal may change (probability ``switch`` a step, to any other
+    station), and the hand force along the contour (observation 15-16 on the tangent
+    1-2) is the evidence: a push beyond ``dead`` [N] one way is likely (``agree``)
+    for a goal lying that way and unlikely for one the other way (a goal within
+    ``near`` [m] explains either); a hand that holds (under ``dead``) is likely for
+    the station the slave is at and unlikely elsewhere. It starts at station 0 and
+    knows the stations (observation 21-22, the phase from station 0), never the goal.
+    It drives to the belief's ``point``: the ``median`` of the goal's arc (the point
+    that minimises the expected distance) or the ``map`` station, with the oracle's
+    goal law (:meth:`OracleAssist._to_goal`: the arc left over ``goal_time``, the
+    field's drive up to the task pace and the target force beyond it)."""
+
+    def __init__(
+        self,
+        env,
+        switch=0.01,
+        dead=1.0,
+        agree=0.85,
+        near=0.02,
+        goal_time=0.3,
+        point="median",
+        quantile=0.5,
+        smooth=0.0,
+    ):
+        config = env.config
+        goals = config["operator"].get("human", {}).get("goals", 0)
+        if not goals or not hasattr(env, "goal_arc"):
+            name = env.spec.id if env.spec else type(env).__name__
+            raise ConfigError(
+                f"policy 'goal_inference_assist' needs an id with goal stations; {name} has none"
+            )
+        if point not in ("median", "map"):
+            raise ConfigError(f"goal_inference_assist point = {point!r}; allowed: median, map")
+        self.stations, self.point = int(goals), point
+        self.radius, self.direction = float(env.task.vector[2]), float(env.task.direction)
+        self.pace, self.max_force = float(env.task.pace), float(config["max_correction_force"])
+        self.damping = float(env.sim.controller.target.damping)
+        self.switch, self.dead, self.agree = float(switch), float(dead), float(agree)
+        self.near, self.goal_time = float(near), float(goal_time)
+        self.quantile, self.smooth = float(quantile), float(smooth)
+        self.belief = None
+        self.angles = 2.0 * math.pi * np.arange(self.stations) / self.stations
+
+    def reset(self) -> None:
+        """At the episode's start: the human at station 0, any other its goal."""
+        self.belief = np.full(self.stations, 1.0 / (self.stations - 1))
+        self.belief[0] = 0.0
+        self.speed = 0.0  # the commanded speed [task paces], smoothed
+
+    def gaps(self, observation) -> np.ndarray:
+        """Each station's arc [m] from the slave along the task's direction."""
+        here = math.atan2(float(observation[22]), float(observation[21]))
+        wrapped = (self.angles - here + math.pi) % (2.0 * math.pi) - math.pi
+        return wrapped * self.radius * self.direction
+
+    def update(self, observation) -> np.ndarray:
+        """One step of the filter; the belief after it."""
+        gaps = self.gaps(observation)
+        tangent = np.asarray(observation[1:3], np.float64)
+        hand = FORCE_SCALE * np.arctanh(
+            np.clip(np.asarray(observation[15:17], np.float64), -0.999, 0.999)
+        )
+        along = float(hand @ tangent)
+        n, b = self.stations, self.belief
+        b = b * (1.0 - self.switch) + self.switch * (1.0 - b) / (n - 1)
+        here = np.abs(gaps) < self.near
+        if abs(along) > self.dead:  # a push one way
+            that_way = np.sign(gaps) == math.copysign(1.0, along)
+            b = b * np.where(here, 0.5, np.where(that_way, self.agree, 1.0 - self.agree))
+        else:  # a hand that holds
+            b = b * np.where(here, self.agree, 1.0 - self.agree)
+        self.belief = b / b.sum()
+        return gaps
+
+    def target_arc(self, gaps) -> float:
+        """The arc [m] it drives to: the belief's median or its most likely station."""
+        if self.point == "map":
+            return float(gaps[int(np.argmax(self.belief))])
+        order = np.argsort(gaps)
+        cumulative = np.cumsum(self.belief[order])
+        at = min(int(np.searchsorted(cumulative, self.quantile)), self.stations - 1)
+        return float(gaps[order][at])
+
+    def act(self, observation, gaps) -> np.ndarray:
+        """The levers toward :meth:`target_arc` (after :meth:`update`)."""
+        arc = self.target_arc(gaps)
+        self.speed += (1.0 - self.smooth) * (arc / self.goal_time / self.pace - self.speed)
+        arc = self.speed * self.goal_time * self.pace
+        return goal_action(
+            arc, self.goal_time, self.pace, self.damping, self.max_force, observation
+        )
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
+        if self.belief is None or start or float(observation[14]) >= 1.0:
+            self.reset()
+        return self.act(observation, self.update(observation)), state
+
+
+def goal_action(arc, goal_time, pace, damping, max_force, observation) -> np.ndarray:
+    """The levers that take the slave ``arc`` [m] along the contour (observation 1-2 the
+    tangent) at the speed ``arc / goal_time``: the field's pull in full, its drive up to
+    the task pace, the target force (``damping`` times the speed beyond it) along the
+    tangent, to the levers' limits."""
+    speed = arc / goal_time / pace  # in task paces
+    lever = float(np.clip(speed, -1.0, 1.0))
+    action = np.array([1.0, lever, 0.0, 0.0], np.float32)
+    force = damping * (speed - lever) * pace
+    push = force / max_force * np.asarray(observation[1:3], np.float64)
+    action[2:4] = push / max(1.0, float(np.abs(push).max()))
+    return action
+
+
+class GoalBelief:
+    """The filter of :class:`GoalInferenceAssist` run on each observation, and what a
+    learned assist sees of it: the observation, then (:attr:`names`) the filter's own
+    levers (4), each station's belief and arc from the slave over half the contour,
+    the stations in the order of their arcs (2 per station), the belief's median arc
+    over half the contour, the chance that the goal is ahead along the task's
+    direction and the chance that it is where the slave is (3)."""
+
+    def __init__(self, env, **options):
+        self.filter = GoalInferenceAssist(env, **options)
+        self.half = math.pi * self.filter.radius  # [m] half the contour's arc
+        n = self.filter.stations
+        self.names = (
+            [f"assist_{k}" for k in ("normal", "tangential", "u_x", "u_y")]
+            + [f"station_{i}_{q}" for i in range(n) for q in ("belief", "arc")]
+            + ["belief_median_arc", "belief_ahead", "belief_here"]
+        )
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    def observe(self, observation, start: bool) -> tuple[np.ndarray, np.ndarray]:
+        """(the observation with the belief's entries, the filter's levers)."""
+        f = self.filter
+        if start or f.belief is None:
+            f.reset()
+        gaps = f.update(observation)
+        levers = f.act(observation, gaps)
+        order = np.argsort(gaps)
+        stations = np.stack([f.belief[order], gaps[order] / self.half], 1).ravel()
+        summary = [
+            f.target_arc(gaps) / self.half,
+            float(f.belief[gaps > f.near].sum()),
+            float(f.belief[np.abs(gaps) <= f.near].sum()),
+        ]
+        extra = np.concatenate([levers, stations, summary])
+        return np.concatenate([np.asarray(observation, np.float64), extra]).astype(
+            np.float32
+        ), levers
+
+
+def residual_action(residual, levers) -> np.ndarray:
+    """The filter's levers plus the learned residual, within the action box."""
+    return np.clip(np.asarray(levers, np.float64) + np.asarray(residual, np.float64), -1, 1).astype(
+        np.float32
+    )
+
+
+class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """An AssistedGoal env as a residual learner sees it (``wrapper: goal_belief`` in a
+    training file): the observation with :class:`GoalBelief`'s entries, the action a
+    residual added to the filter's levers (:func:`residual_action`). Reward, ends and
+    info are the env's."""
+
+    def __init__(self, env):
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.Wrapper.__init__(self, env)
+        self.belief = GoalBelief(env.unwrapped)
+        size = env.observation_space.shape[0] + self.belief.size
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
+        self.levers = np.zeros(4, np.float32)
+
+    def reset(self, **kwargs):
+        observation, info = self.env.reset(**kwargs)
+        observation, self.levers = self.belief.observe(observation, start=True)
+        return np.clip(observation, -1.0, 1.0), info
+
+    def step(self, action):
+        action = np.asarray(action, np.float64)
+        if action.shape != (4,) or not np.all(np.isfinite(action)):
+            raise ValueError(f"action {action.tolist()}: expected 4 finite values in [-1, 1]")
+        observation, reward, terminated, truncated, info = self.env.step(
+            residual_action(np.clip(action, -1.0, 1.0), self.levers)
+        )
+        observation, self.levers = self.belief.observe(observation, start=False)
+        return np.clip(observation, -1.0, 1.0), reward, terminated, truncated, info
+
+
+class GoalResidualPolicy:
+    """A model trained on :class:`GoalBeliefWrapper`, as a policy of the plain env: it
+    keeps its own filter and adds the model's residual to the filter's levers."""
+
+    def __init__(self, model, env):
+        self.model, self.belief = model, GoalBelief(env)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
+        start = start or float(observation[14]) >= 1.0
+        seen, levers = self.belief.observe(observation, start)
+        residual, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
+        return residual_action(residual, levers), state
+
+
+WRAPPERS = ("none", "goal_belief")
+
+
+def wrap_env(env, name: str):
+    """The env as a training file's ``wrapper`` names it."""
+    if name not in WRAPPERS:
+        raise ConfigError(f"wrapper = {name!r}; allowed: {list(WRAPPERS)}")
+    return env if name == "none" else GoalBeliefWrapper(env)
+
+
+def wrap_policy(model, env, name: str):
+    """A model trained with ``wrapper`` as a policy of the plain env."""
+    if name not in WRAPPERS:
+        raise ConfigError(f"a model card's wrapper = {name!r}; allowed: {list(WRAPPERS)}")
+    return model if name == "none" else GoalResidualPolicy(model, env)
