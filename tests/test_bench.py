@@ -49,10 +49,15 @@ def test_the_shipped_suites_load_and_expand():
         "delay_operator": 3 * 2 * 5,  # controllers x operators x seeds
         "delay_tools": 3 * 2 * 5,  # passivity tools x operators x seeds
         "delay_assist": 3 * 3 * 2 * 5,  # controllers x assists x operators x seeds
+        "goal": 3 * 3 * 5 * 5,  # controllers x assists x operators x seeds
     }
     assert sizes["operators"] == sum(groups.values())
     for e in episodes(*load_suite("operators")):
         assert set(e.labels) == {"controller", "assist", "operator", "world"}
+    policies = {}
+    for e in episodes(*load_suite("policies")):
+        policies[e.group] = policies.get(e.group, 0) + 1
+    assert policies["goal"] == 3 * 6 * 5 and policies["goal_pilots"] == 2 * 6 * 5
     paper = episodes(*load_suite("paper"))
     assert len({e.key for e in paper}) == len(paper) == 5
 

@@ -14,11 +14,12 @@ INTENT = "TeleopGym/AssistedIntent-v1"
 SHORT = {"controller": "mif", "episode_length": 2.0}
 
 
+@pytest.mark.parametrize("env_id", [INTENT, "TeleopGym/AssistedGoal-v0"])
 def test_the_scale_is_0_for_no_assist_and_100_for_the_oracle_on_the_reference_seeds(
-    tmp_path, monkeypatch
+    tmp_path, monkeypatch, env_id
 ):
     (path,) = generate_references(
-        [INTENT],
+        [env_id],
         episodes=3,
         root=tmp_path,
         log=lambda *_: None,
@@ -27,17 +28,17 @@ def test_the_scale_is_0_for_no_assist_and_100_for_the_oracle_on_the_reference_se
         jobs=2,  # the process pool's path
     )
     monkeypatch.setenv("TELEOP_GYM_REFERENCES", str(tmp_path))
-    cells = load_references(INTENT)
+    cells = load_references(env_id)
     assert len(cells) == 2
-    cell = cells[cell_key(gym.make(INTENT, config=SHORT).unwrapped.config, INTENT)]
+    cell = cells[cell_key(gym.make(env_id, config=SHORT).unwrapped.config, env_id)]
     assert cell["oracle_variant"] in cell["selection"]
     for policy, expected in (("no_assist", 0.0), ("oracle_assist", 100.0)):
-        summary = evaluate_policy(policy, INTENT, SHORT, episodes=3, seed=0)["summary"]
+        summary = evaluate_policy(policy, env_id, SHORT, episodes=3, seed=0)["summary"]
         assert summary["normalised"] == pytest.approx(expected, abs=1e-9)
         assert summary["reference"]["cell"] == cell_key(
-            gym.make(INTENT, config=SHORT).unwrapped.config, INTENT
+            gym.make(env_id, config=SHORT).unwrapped.config, env_id
         )
-    scripted = evaluate_policy("scripted_assist", INTENT, SHORT, episodes=3, seed=0)["summary"]
+    scripted = evaluate_policy("scripted_assist", env_id, SHORT, episodes=3, seed=0)["summary"]
     assert np.isfinite(scripted["normalised"]) and scripted["normalised"] != 0.0
     assert path.read_text().startswith("# the reference returns")
 

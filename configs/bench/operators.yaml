@@ -1,7 +1,8 @@
 # operators: who is helped by what, on which controller. The heavy device of
 # AssistedIntent-v1 (target damping 40 N s/m; the human's direction and pace drawn
 # and hidden), 10 s episodes; every controller x assist x operator x world x 5 seeds
-# (630 rows), and three groups over a delayed channel (150 rows).
+# (630 rows), three groups over a delayed channel (150 rows), and AssistedGoal-v0's
+# follower and goal inference for each controller, preset and pilot (225 rows).
 #   assist: off (no field), field (the papers' velocity field in full, along the
 #   task's direction: it knows the contour, not the human), policy (the shipped assist
 #   policy, agents/policies/assist_intent_ppo, which infers the human's intent).
@@ -63,3 +64,22 @@ groups:
         field: {policy: full_assist}
         scripted: {policy: scripted_assist}
       operator: [expert, novice]
+  # which station (AssistedGoal-v0, 10 s): the follower and goal inference beside no
+  # assist, for every controller, preset and pilot
+  - name: goal
+    env: TeleopGym/AssistedGoal-v0
+    config: {episode_length: 10.0}
+    seeds: 5
+    axes:
+      controller: [mif, umif, spsd]
+      assist:
+        "off": {policy: no_assist}
+        scripted: {policy: scripted_assist}
+        goal_inference: {policy: goal_inference_assist}
+      operator:
+        expert: expert
+        novice: novice
+        fatigued: fatigued
+        expert_laggy: {config: {human_presets: [expert], operator: {pilot: {type: laggy}}}}
+        expert_noisy:
+          config: {human_presets: [expert], operator: {pilot: {type: noisy, probability: 0.3}}}

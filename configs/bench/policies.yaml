@@ -26,3 +26,29 @@ groups:
         policy: {policy: "policy:assist_intent_ppo"}
         oracle: {policy: oracle_assist}  # reads the hidden intent: the 100 of the scale
       operator: [expert, novice, fatigued, tremor, distracted]
+  # the assist benchmark's headline (docs/scoring.md): which station the human is after;
+  # every baseline on each controller with the default presets, and MIF through the
+  # corrupted pilots (laggy at 0.8, noisy at 0.3 as in Reddy et al. 2018)
+  - name: goal
+    env: TeleopGym/AssistedGoal-v0
+    seeds: 5
+    axes:
+      controller: [mif, umif, spsd]
+      assist: &goal_assists
+        "off": {policy: no_assist}
+        field: {policy: full_assist}
+        pull: {policy: "constant:1,0,0,0"}  # the best constant of an 81-action sweep
+        scripted: {policy: scripted_assist}
+        goal_inference: {policy: goal_inference_assist}
+        oracle: {policy: oracle_assist}  # reads the hidden goal: the 100 of the scale
+      operator:
+        mix: {config: {}}
+  - name: goal_pilots
+    env: TeleopGym/AssistedGoal-v0
+    seeds: 5
+    axes:
+      controller: [mif]
+      assist: *goal_assists
+      operator:
+        laggy: {config: {operator: {pilot: {type: laggy}}}}
+        noisy: {config: {operator: {pilot: {type: noisy, probability: 0.3}}}}

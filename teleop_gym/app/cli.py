@@ -456,7 +456,9 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
     p.add_argument(
         "model",
-        help="a model .zip, or zero, random, constant:a0,..., human:PRESET, no_assist, full_assist",
+        help="a model .zip or a training folder of seeds, or zero, random, constant:a0,..., "
+        "human:PRESET, no_assist, full_assist, scripted_assist, goal_inference_assist, "
+        "oracle_assist",
     )
     p.add_argument("--env", help="environment id (default: the model card's)")
     p.add_argument("--config", help="an environment config YAML (default: the card's)")
