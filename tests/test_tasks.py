@@ -62,6 +62,9 @@ def test_quitting_scores_below_following(env_id):
     if quit_info["termination_reason"] != "time_limit":  # it quit: it lost what was left
         assert quit_info["reward_terms"]["failure"] < 0
     weights = env.unwrapped.reward_weights
+    if "goal_progress" in weights:  # AssistedGoal: no constant term (tests/test_goal.py)
+        assert "alive" not in weights
+        return
     costs = sum(
         v
         for k, v in weights.items()

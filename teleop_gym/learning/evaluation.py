@@ -8,7 +8,10 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
 - ``human:PRESET`` (operator ids): the scripted human of that preset as the operator
   (:class:`teleop_gym.operators.drive.OperatorPolicy`);
 - ``no_assist`` / ``full_assist`` (assist ids): the levers off / the whole field on;
-  ``scripted_assist``: the field's pull, and its drive following the slave's motion.
+  ``scripted_assist``: the field's pull, and its drive following the slave's motion;
+  ``goal_inference_assist`` (AssistedGoal): a Bayesian filter over the goal stations
+  (:mod:`teleop_gym.learning.goal_belief`); ``oracle_assist``: the cell's oracle,
+  which reads the hidden intent (docs/scoring.md).
 
 Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
 same starts, humans and draws.  Torch is imported only to load a model.
