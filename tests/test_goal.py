@@ -44,6 +44,10 @@ def test_the_goal_id_needs_a_human_with_stations():
         gym.make(GOAL, config={"operator": {"human": {"goals": 0}}})
     with pytest.raises(ConfigError, match="goal_inference_assist"):
         make_policy("goal_inference_assist", gym.make("TeleopGym/AssistedIntent-v1").unwrapped)
+    with pytest.raises(ConfigError, match=r"agree = 1.5: expected in \(0.5, 1\)"):
+        GoalInferenceAssist(gym.make(GOAL).unwrapped, agree=1.5)
+    with pytest.raises(ConfigError, match="goal_time = nan"):
+        GoalInferenceAssist(gym.make(GOAL).unwrapped, goal_time=float("nan"))
 
 
 def test_progress_toward_the_goal_pays_and_away_from_it_costs():

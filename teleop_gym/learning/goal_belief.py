@@ -59,6 +59,18 @@ class GoalInferenceAssist:
             )
         if point not in ("median", "map"):
             raise ConfigError(f"goal_inference_assist point = {point!r}; allowed: median, map")
+        ranges = {
+            "switch": (switch, 0.0 <= switch < 1.0, "in [0, 1)"),
+            "dead": (dead, dead >= 0.0, ">= 0 [N]"),
+            "agree": (agree, 0.5 < agree < 1.0, "in (0.5, 1)"),
+            "near": (near, near > 0.0, "> 0 [m]"),
+            "goal_time": (goal_time, goal_time > 0.0, "> 0 [s]"),
+            "quantile": (quantile, 0.0 < quantile < 1.0, "in (0, 1)"),
+            "smooth": (smooth, 0.0 <= smooth < 1.0, "in [0, 1)"),
+        }
+        for key, (value, ok, allowed) in ranges.items():
+            if not (ok and math.isfinite(value)):
+                raise ConfigError(f"goal_inference_assist {key} = {value!r}: expected {allowed}")
         self.stations, self.point = int(goals), point
         self.radius, self.direction = float(env.task.vector[2]), float(env.task.direction)
         self.pace, self.max_force = float(env.task.pace), float(config["max_correction_force"])
