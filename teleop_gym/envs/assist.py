@@ -84,7 +84,7 @@ class AssistedContourEnv(TeleopEnv):
         direction, pace = self.role.intent(self)
         holder = intent_holder(self.sim.operator)
         pausing = self.sim.t < getattr(holder, "pause_until", -1.0)
-        xs = self.last_row[self.sim.signal_index("xs")]  # the slave now
+        xs = self.last_row[self.slave_columns]  # the slave now
         lead = 0.0  # [m] the human's intended point ahead of the slave, along the task
         if getattr(holder, "phase", None) is not None:
             from teleop_gym.operators.human import point_on

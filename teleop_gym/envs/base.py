@@ -273,6 +273,7 @@ class TeleopEnv(gym.Env):
         self.observation_space = gym.spaces.Box(low, high, (size,), np.float32)
         self.hand_columns = sim.signal_index("FH")
         self._fh, self._fe = sim.column["FH_x"], sim.column["FE_x"]  # (x, y) adjacent columns
+        self.slave_columns = sim.signal_index("xs")
         self.slave_velocity_columns = sim.signal_index("xs_dot")
         self.target_columns = sim.signal_index("xid")
 

@@ -50,13 +50,13 @@ class GoalRole(AssistantRole):
         return [*super().observation_names(), "station_cos", "station_sin"]
 
     def observation(self, env, row) -> list:
-        xs = row[env.sim.signal_index("xs")]
+        xs = row[env.slave_columns]
         center = env.task.vector[0:2]
         phase = math.atan2(xs[1] - center[1], xs[0] - center[0]) - self.start_phase
         return [*super().observation(env, row), np.array([math.cos(phase), math.sin(phase)])]
 
     def terms(self, env, action, task_terms) -> dict:
-        terms = super().terms(env, action, task_terms)
+        effort, rate, jolt = self.assist_costs(env)
         xs = env.last_row[env.slave_columns]
         progress = 0.0
         before, now = env.goal_arc(self.previous_xs), env.goal_arc(xs)
@@ -66,12 +66,12 @@ class GoalRole(AssistantRole):
         self.previous_xs = xs.copy()
         return {
             "goal_progress": min(max(progress, -PROGRESS_BOUND), PROGRESS_BOUND),
-            "contour_error": terms["contour_error"],
-            "coordination": terms["coordination"],
-            "human_effort": terms["human_effort"],
-            "lever_rate": terms["lever_rate"],
-            "field_jolt": terms["field_jolt"],
-            "failure": terms["failure"],
+            "contour_error": task_terms["contour_error"],
+            "coordination": task_terms["coordination"],
+            "human_effort": effort,
+            "lever_rate": rate,
+            "field_jolt": jolt,
+            "failure": task_terms["failure"],
         }
 
 
@@ -164,10 +164,6 @@ class AssistedGoalEnv(AssistedIntentEnv):
         )
         missing = sorted({"goal_progress", "failure", *COST_TERMS} - set(config["reward"]))
         require(not missing, "reward", sorted(config["reward"]), f"the weights {missing} too")
-
-    def _configure(self, config: dict) -> None:
-        super()._configure(config)
-        self.slave_columns = self.sim.signal_index("xs")
 
     def _info(self, extra: dict) -> dict:
         info = super()._info(extra)

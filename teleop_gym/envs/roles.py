@@ -180,29 +180,35 @@ class AssistantRole(Role):
         return [np.tanh(hand / FORCE_SCALE), levers]
 
     def terms(self, env, action, task_terms) -> dict:
-        limit = self.config["max_hand_force"]
-        _sim, rows = env.sim, env.step_rows
-        if self.hand_force is not None:
-            effort = float(self.hand_force @ self.hand_force) / limit**2
-        else:  # the mean over the step's ticks of the hand force the plant received
-            hand = rows[:, env.hand_columns] if len(rows) else np.zeros((1, 2))
-            effort = float(np.mean(np.einsum("ij,ij->i", hand, hand))) / limit**2
         # disagreement: the slave's motion against what the human means it to do
         distance, tangent, _ = env.last_features
         _, pace = self.intent(env)
         velocity = env.last_row[env.slave_velocity_columns]
         miss = float(np.linalg.norm(velocity - self.intended_velocity(env, tangent))) / pace
+        effort, rate, jolt = self.assist_costs(env)
+        return {
+            **task_terms,
+            "human_effort": effort,
+            "disagreement": -min(miss, 2.0) / 2.0,
+            "lever_rate": rate,
+            "field_jolt": jolt,
+        }
+
+    def assist_costs(self, env) -> tuple[float, float, float]:
+        """(human_effort, lever_rate, field_jolt) of the step, each in [-1, 0]; once a
+        step (it keeps the field's velocity for the next step's jolt)."""
+        limit = self.config["max_hand_force"]
+        rows = env.step_rows
+        if self.hand_force is not None:
+            effort = float(self.hand_force @ self.hand_force) / limit**2
+        else:  # the mean over the step's ticks of the hand force the plant received
+            hand = rows[:, env.hand_columns] if len(rows) else np.zeros((1, 2))
+            effort = float(np.mean(np.einsum("ij,ij->i", hand, hand))) / limit**2
         # the levers' transient: the change of the field's velocity at the target
         field = env.sim.field_velocity(env.last_row[env.target_columns])
         jolt = float(np.linalg.norm(field - self.field)) / (0.1 * env.task.pace)
         self.field = field
-        return {
-            **task_terms,
-            "human_effort": -min(effort, 1.0),
-            "disagreement": -min(miss, 2.0) / 2.0,
-            "lever_rate": -float(np.mean(self.change**2)),
-            "field_jolt": -min(jolt, 1.0),
-        }
+        return -min(effort, 1.0), -float(np.mean(self.change**2)), -min(jolt, 1.0)
 
     def info(self) -> dict:
         return {

@@ -123,7 +123,7 @@ class GoalInferenceAssist:
 
     def act(self, observation, gaps) -> np.ndarray:
         """The levers toward :meth:`target_arc` (after :meth:`update`)."""
-        arc = self.target_arc(gaps)
+        arc = self.target = self.target_arc(gaps)  # kept for GoalBelief's entries
         self.speed += (1.0 - self.smooth) * (arc / self.goal_time / self.pace - self.speed)
         arc = self.speed * self.goal_time * self.pace
         return goal_action(
@@ -183,7 +183,7 @@ class GoalBelief:
         order = np.argsort(gaps)
         stations = np.stack([f.belief[order], gaps[order] / self.half], 1).ravel()
         summary = [
-            f.target_arc(gaps) / self.half,
+            f.target / self.half,
             float(f.belief[gaps > f.near].sum()),
             float(f.belief[np.abs(gaps) <= f.near].sum()),
         ]

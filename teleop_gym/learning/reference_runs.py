@@ -32,14 +32,13 @@ NOISY_GOAL = {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}
 
 
 def default_cells(env_id: str | None = None) -> dict[str, dict]:
+    cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
     if env_id in GOAL_IDS:
-        cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
         for preset in ("expert", "novice", "fatigued"):
             cells[f"mif {preset}"] = {"human_presets": [preset]}
         cells["mif laggy"] = {"operator": {"pilot": {"type": "laggy"}}}
         cells["mif noisy 0.3"] = NOISY_GOAL
         return cells
-    cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
     for preset in ("expert", "novice", "fatigued", "distracted"):
         cells[f"mif {preset}"] = {"human_presets": [preset]}
     for pilot in ("laggy", "noisy"):
