@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import teleop_gym
 from teleop_gym.core.config import ConfigError
+from teleop_gym.envs.goal import PROGRESS_BOUND
 from teleop_gym.simulation.build import default_config
 
 KEYS = set(default_config()) | {"max_hand_force", "termination", "randomize", "reward"}
@@ -99,7 +100,9 @@ def test_drawn_configs_and_actions_never_give_nan(env_id, config, steps, seed):
             assert np.all(np.isfinite(obs)) and np.isfinite(reward)
             assert env.observation_space.contains(obs), obs  # bounded: [-1, 1]
             for key, value in info["reward_terms"].items():
-                if key not in ("progress", "alive", "failure"):  # every cost term in [-1, 0]
+                if key == "goal_progress":  # AssistedGoal's gain: the arc closed, clipped
+                    assert -PROGRESS_BOUND <= value <= PROGRESS_BOUND, (key, value)
+                elif key not in ("progress", "alive", "failure"):  # every cost in [-1, 0]
                     assert -1.0 <= value <= 0.0, (key, value)
             if terminated or truncated:
                 assert info["termination_reason"]
