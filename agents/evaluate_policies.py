@@ -68,6 +68,7 @@ TASKS = {
             "full_assist",
             "best_constant",
             "scripted_assist",
+            "boosted_follower",
             "goal_inference_assist",
             "oracle_assist",
         ],

@@ -1,7 +1,9 @@
 """Learning curves of a multi-seed training folder: the periodic evaluations'
 normalised score (or return) against environment steps, the mean over seeds with its
 95% confidence band (Student t over the seeds), one thin line per seed, and the
-baselines of an ``agents/evaluate_policies.py`` report as horizontal lines.
+baselines of an ``agents/evaluate_policies.py`` report as horizontal lines (its
+trained set's, or with ``--all-sets`` each baseline's mean over the report's sets, for
+curves evaluated over all the cells).
 
     python agents/plot_learning_curves.py runs/goal_residual \\
         --report runs/goal_report.json --out docs/figures/goal_learning_curves.png
@@ -43,6 +45,9 @@ def main() -> None:
     parser.add_argument("--report", type=Path, help="evaluate_policies.py's JSON: baselines")
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--title", help="the figure's title (default: the folder's name)")
+    parser.add_argument(
+        "--all-sets", action="store_true", help="baselines: the mean over the report's sets"
+    )
     args = parser.parse_args()
     data = curves(args.folder, args.key)
     common = sorted(set.intersection(*(set(c) for c in data.values())))
@@ -57,9 +62,16 @@ def main() -> None:
     ax.fill_between(common, mean - half, mean + half, color="k", alpha=0.15, label="95% CI")
     if args.report:
         report = json.loads(args.report.read_text())
-        trained = report["sets"]["trained"]
+        sets = list(report["sets"].values()) if args.all_sets else [report["sets"]["trained"]]
+        trained = {
+            name: {args.key: float(np.mean([e[name][args.key] for e in sets]))}
+            for name in sets[0]
+            if isinstance(sets[0][name], dict)
+            and all(e.get(name, {}).get(args.key) is not None for e in sets)
+        }
         for name, style in (
             ("scripted_assist", "--"),
+            ("boosted_follower", (0, (5, 1, 1, 1))),
             ("goal_inference_assist", "-."),
             ("oracle_assist", ":"),
             ("no_assist", ":"),

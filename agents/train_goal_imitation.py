@@ -1,19 +1,26 @@
-"""An exploratory learner for AssistedGoal-v0: imitation of the oracle from the goal
-filter's belief (DAgger, Ross, Gordon and Bagnell 2011; a privileged teacher as in
-"learning by cheating", Chen et al. 2020). Not a shipped policy: its numbers are in
-docs/scoring.md ("AssistedGoal").
+"""The learned assist of AssistedGoal-v0: imitation of the oracle from the goal
+filter's belief (DAgger, Ross, Gordon and Bagnell 2011, with a privileged teacher as in
+"learning by cheating", Chen et al. 2020). Shipped as agents/policies/assist_goal_dagger.
 
-    python agents/train_goal_imitation.py --seed 0 --out runs/goal_dagger/seed_0.json
+    python agents/train_goal_imitation.py --seed 0 --out runs/goal_dagger/seed_0
 
-The student sees what ``wrapper: goal_belief`` gives a learner (the observation and the
-filter's belief: :class:`teleop_gym.learning.goal_belief.GoalBelief`, 42 entries) and
-puts out the four levers itself (an MLP 42-256-256-4, tanh, the output clipped to the
-action box). The teacher is ``oracle_assist`` (it reads the hidden goal); its action
-at every visited state is the label. Round 0 visits the states of goal inference
-acting, every later round those of the student acting, and the student is refit on
-all the data so far (mean squared error, Adam). After each round the student is
-evaluated on 10 episodes (seeds 100000..); at the end on the reference seeds 0..49,
-normalised against the cell's references. Written atomically as JSON.
+The student sees what ``wrapper: goal_direct`` gives a learner (the observation and the
+filter's belief, :class:`teleop_gym.learning.goal_belief.GoalBelief`: 42 entries; the
+filter is its memory) and puts out the four levers itself (an MLP 42-256-256-4, tanh,
+the output clipped to the action box). The teacher is ``oracle_assist`` with the
+cell's variant (it reads the hidden goal); its action at every visited state is the
+label. Each round collects ``--episodes`` episodes spread over the five headline cells
+of agents/evaluate_policies.py's goal task (each controller, the laggy and the noisy
+pilot): round 0 visits the states of goal inference acting, every later round those of
+the student acting, and the student is refit on all the data so far (mean squared
+error, Adam). After each round it is evaluated on 2 episodes per cell (seeds 100000..,
+apart from the reference seeds and from the collection's 200000..), normalised by each
+cell's references: the learning curve.
+
+Written into ``--out``, each file atomically: ``model.zip`` (a stable-baselines3 PPO
+zip whose policy mean is the student, so that ``make_policy``, ``teleop-gym evaluate``
+and ``bench`` load it with its card), ``card.json`` (``algorithm: DAgger``,
+``wrapper: goal_direct``) and ``evaluations.jsonl`` (one row per round).
 """
 
 from __future__ import annotations
@@ -29,15 +36,21 @@ import numpy as np
 
 GOAL = "TeleopGym/AssistedGoal-v0"
 SIZES = (42, 256, 256, 4)
+INPUTS = {"belief": 42, "observation": 23}  # what the student sees: --inputs
 
 
-def _network(state=None):
+def _sizes(inputs: str) -> tuple[int, ...]:
+    return (INPUTS[inputs], *SIZES[1:])
+
+
+def _network(state=None, inputs: str = "belief"):
     import torch
 
+    sizes = _sizes(inputs)
     layers = []
-    for i, (a, b) in enumerate(zip(SIZES[:-1], SIZES[1:], strict=True)):
+    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
         layers.append(torch.nn.Linear(a, b))
-        if i < len(SIZES) - 2:
+        if i < len(sizes) - 2:
             layers.append(torch.nn.Tanh())
     net = torch.nn.Sequential(*layers)
     if state is not None:
@@ -57,11 +70,11 @@ def _episodes(job):
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, config = job
+    state, seeds, config, inputs = job
     env = gym.make(GOAL, config=config)
     plain = env.unwrapped
     teacher = OracleAssist(plain, **oracle_for(GOAL, plain))
-    student = _network(state) if state is not None else None
+    student = _network(state, inputs) if state is not None else None
     features, labels, returns = [], [], []
     for seed in seeds:
         belief = GoalBelief(plain)
@@ -69,7 +82,7 @@ def _episodes(job):
         total = 0.0
         for k in range(plain.max_steps):
             seen, levers = belief.observe(observation, start=k == 0)
-            seen = np.clip(seen, -1.0, 1.0)
+            seen = np.clip(seen if inputs == "belief" else observation, -1.0, 1.0)
             label, _ = teacher.predict(observation)
             features.append(seen)
             labels.append(label)
@@ -87,11 +100,11 @@ def _episodes(job):
     return np.array(features), np.array(labels), returns
 
 
-def _fit(features, labels, seed: int, epochs: int = 15):
+def _fit(features, labels, seed: int, epochs: int = 15, inputs: str = "belief"):
     import torch
 
     torch.manual_seed(seed)
-    net = _network()
+    net = _network(None, inputs)
     optimizer = torch.optim.Adam(net.parameters(), 1e-3)
     x = torch.as_tensor(features, dtype=torch.float32)
     y = torch.as_tensor(labels, dtype=torch.float32)
@@ -106,37 +119,89 @@ def _fit(features, labels, seed: int, epochs: int = 15):
     return {k: v.clone() for k, v in net.state_dict().items()}, float(loss.item())
 
 
+def student_model(state, env, inputs: str = "belief"):
+    """A PPO model whose deterministic action is the student's (its mean network
+    carries the student's weights; the value net and the log std are unused)."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from teleop_gym.learning.goal_belief import GoalBeliefWrapper
+
+    hidden = list(SIZES[1:-1])
+    model = PPO(
+        "MlpPolicy",
+        GoalBeliefWrapper(env, residual=False) if inputs == "belief" else env,
+        policy_kwargs={"net_arch": {"pi": hidden, "vf": [64, 64]}, "activation_fn": torch.nn.Tanh},
+        device="cpu",
+        seed=0,
+    )
+    net = _network(state, inputs)
+    policy = model.policy
+    with torch.no_grad():
+        for mine, theirs in (
+            (net[0], policy.mlp_extractor.policy_net[0]),
+            (net[2], policy.mlp_extractor.policy_net[2]),
+            (net[4], policy.action_net),
+        ):
+            theirs.weight.copy_(mine.weight)
+            theirs.bias.copy_(mine.bias)
+        probe = torch.as_tensor(
+            np.random.default_rng(0).uniform(-1, 1, (64, INPUTS[inputs])), dtype=torch.float32
+        )
+        ours = net(probe).numpy()
+    actions, _ = model.predict(probe.numpy(), deterministic=True)
+    if not np.allclose(actions, np.clip(ours, -1, 1), atol=1e-6):
+        raise RuntimeError("the PPO copy of the student acts differently from the student")
+    return model
+
+
 def main() -> None:
+    import gymnasium as gym
+    import torch
+    from evaluate_policies import TASKS
+
     import teleop_gym  # noqa: F401
     from teleop_gym.learning.evaluation import mean_ci
     from teleop_gym.learning.references import normalised, reference
-    from teleop_gym.learning.training import write_json_atomically
+    from teleop_gym.learning.training import (
+        save_model_atomically,
+        write_atomically,
+        write_json_atomically,
+    )
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--episodes", type=int, default=40, help="collected per round")
+    parser.add_argument("--episodes", type=int, default=80, help="collected per round")
+    parser.add_argument("--epochs", type=int, default=15)
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument(
+        "--inputs",
+        choices=sorted(INPUTS),
+        default="belief",
+        help="belief: the observation and the filter's belief (its memory); observation: "
+        "the 23 entries alone (the ablation: no memory)",
+    )
+    parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
-    import gymnasium as gym
-
-    ref = reference(GOAL, gym.make(GOAL).unwrapped.config)
+    torch.set_num_threads(1)
+    cells = list(TASKS["goal"]["sets"].values())
+    refs = [reference(GOAL, gym.make(GOAL, config=c).unwrapped.config) for c in cells]
     started = time.perf_counter()
-    report = {"env_id": GOAL, "seed": args.seed, "rounds": [], "reference": ref}
+    curve = []
     features = labels = None
     state = None
     steps = 0
     with ProcessPoolExecutor(args.jobs) as pool:
 
         def run(state, seeds):
-            parts = [seeds[j :: args.jobs] for j in range(args.jobs)]
-            out = list(pool.map(_episodes, [(state, p, {}) for p in parts if p]))
-            return (
-                np.concatenate([o[0] for o in out]),
-                np.concatenate([o[1] for o in out]),
-                [r for o in out for r in o[2]],
-            )
+            """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
+            jobs = [(state, [s], cells[k % len(cells)], args.inputs) for k, s in enumerate(seeds)]
+            out = list(pool.map(_episodes, jobs))
+            x = np.concatenate([o[0] for o in out])
+            y = np.concatenate([o[1] for o in out])
+            scores = [normalised(o[2][0], refs[k % len(cells)]) for k, o in enumerate(out)]
+            return x, y, scores
 
         for rnd in range(args.rounds):
             first = 200_000 + 10_000 * args.seed + 1_000 * rnd  # apart from every evaluation
@@ -144,30 +209,54 @@ def main() -> None:
             steps += len(x)
             features = x if features is None else np.concatenate([features, x])
             labels = y if labels is None else np.concatenate([labels, y])
-            state, loss = _fit(features, labels, args.seed * 100 + rnd)
-            _, _, evaluation = run(state, list(range(100_000, 100_010)))
-            score = [normalised(r, ref) for r in evaluation]
+            state, loss = _fit(features, labels, args.seed * 100 + rnd, args.epochs, args.inputs)
+            _, _, score = run(state, list(range(100_000, 100_000 + 2 * len(cells))))
+            mean, half = mean_ci(score)
             row = {
                 "round": rnd,
-                "env_steps": steps,
-                "acting_return": float(np.mean(acting)),
+                "timesteps": steps,
+                "acting_normalised": float(np.mean(acting)),
                 "loss": loss,
-                "normalised": mean_ci(score),
+                "normalised": mean,
+                "normalised_ci95": half,
                 "wall_time_s": time.perf_counter() - started,
             }
-            report["rounds"].append(row)
+            curve.append(row)
             print(json.dumps(row), flush=True)
-        _, _, final = run(state, list(range(50)))
-    score = [normalised(r, ref) for r in final]
-    report["final"] = {
-        "seeds": "0..49",
-        "return": mean_ci(final),
-        "normalised": mean_ci(score),
-        "episodes": score,
-    }
-    report["wall_time_s"] = time.perf_counter() - started
-    print(json.dumps({k: v for k, v in report["final"].items() if k != "episodes"}))
-    write_json_atomically(args.out, report)
+    wall = time.perf_counter() - started
+    model = student_model(state, gym.make(GOAL), args.inputs)
+    save_model_atomically(model, args.out / "model.zip")
+    write_json_atomically(
+        args.out / "card.json",
+        {
+            "algorithm": "DAgger",
+            "env_id": GOAL,
+            "env_config": {},
+            "wrapper": "goal_direct" if args.inputs == "belief" else "none",
+            "seed": args.seed,
+            "timesteps": steps,
+            "wall_time_s": round(wall, 1),
+            "threads": 1,
+            "n_envs": 1,
+            "hyperparameters": {
+                "rounds": args.rounds,
+                "episodes_per_round": args.episodes,
+                "epochs": args.epochs,
+                "batch_size": 512,
+                "learning_rate": 1e-3,
+                "net": list(_sizes(args.inputs)),
+                "inputs": args.inputs,
+                "teacher": "oracle_assist (the cell's variant)",
+                "round_0_actor": "goal_inference_assist",
+            },
+            "cells": cells,
+            "format": "a stable-baselines3 PPO zip whose policy mean is the student",
+            "teleop_gym": teleop_gym.__version__,
+        },
+    )
+    text = "".join(json.dumps(r) + "\n" for r in curve)
+    write_atomically(args.out / "evaluations.jsonl", lambda tmp: Path(tmp).write_text(text))
+    print(f"written {args.out} ({wall / 60:.1f} min)")
 
 
 if __name__ == "__main__":

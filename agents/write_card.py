@@ -34,16 +34,18 @@ def evaluation_table(report: dict) -> str:
         lines += [
             f"**{name}** ({report['episodes']} episodes, seeds 0-{report['episodes'] - 1}):",
             "",
-            "| policy | return | contour error RMS [mm] | laps | failures | learned - this (paired) |",
-            "|---|---|---|---|---|---|",
+            "| policy | return | normalised | contour error RMS [mm] | laps | failures "
+            "| learned - this (paired return) |",
+            "|---|---|---|---|---|---|---|",
         ]
         for policy, summary in entry.items():
             if policy in ("learned_minus", "episodes"):
                 continue
             diff = entry.get("learned_minus", {}).get(policy)
             paired = f"{diff['mean']:+.1f} ± {diff['ci95']:.1f}" if diff else ""
+            score = _cell(summary, "normalised") if summary.get("normalised") is not None else ""
             lines.append(
-                f"| {policy} | {_cell(summary, 'return')} | "
+                f"| {policy} | {_cell(summary, 'return')} | {score} | "
                 f"{_cell(summary, 'contour_error_rms_m', 1e3, 2)} | "
                 f"{_cell(summary, 'progress_laps', 1, 3)} | {summary['failure_rate']:.0%} | {paired} |"
             )
@@ -52,6 +54,13 @@ def evaluation_table(report: dict) -> str:
 
 
 def curve_table(rows: list[dict]) -> str:
+    if rows and "return" not in rows[0]:  # a curve of the normalised score (DAgger's)
+        lines = ["| steps | wall [min] | normalised |", "|---|---|---|"]
+        for r in rows:
+            lines.append(
+                f"| {r['timesteps']:,} | {r['wall_time_s'] / 60:.1f} | {_cell(r, 'normalised')} |"
+            )
+        return "\n".join(lines)
     lines = [
         "| steps | wall [min] | return | contour error RMS [mm] | laps |",
         "|---|---|---|---|---|",
@@ -72,6 +81,11 @@ def main() -> None:
     parser.add_argument("--evaluation", type=Path, required=True)
     parser.add_argument("--title", default="")
     parser.add_argument("--limits", default="", help="known limits (markdown)")
+    parser.add_argument(
+        "--curve-episodes",
+        default="5 episodes from seed 100000",
+        help="what each learning-curve point evaluated",
+    )
     parser.add_argument(
         "--load",
         default="another training run on the other core",
@@ -95,12 +109,19 @@ def main() -> None:
         },
     }
     write_json_atomically(out / "evaluation.json", slim)
+    algorithm = (
+        "DAgger (agents/train_goal_imitation.py), stored as a stable-baselines3 PPO zip"
+        if card["algorithm"] == "DAgger"
+        else f"stable-baselines3 {card['algorithm']}"
+    )
+    if card.get("wrapper", "none") != "none":
+        algorithm += f", wrapper `{card['wrapper']}`"
     text = f"""# {args.title or args.name}
 
 | | |
 |---|---|
 | environment | `{card["env_id"]}` with `{json.dumps(card["env_config"])}` |
-| algorithm | stable-baselines3 {card["algorithm"]}, `{json.dumps(card["hyperparameters"])}` |
+| algorithm | {algorithm}, `{json.dumps(card["hyperparameters"])}` |
 | training config | `{args.config}` |
 | seed | {card["seed"]} |
 | steps | {card["timesteps"]:,} at the default rate (dt_control 1 ms, dt_agent 20 ms) |
@@ -114,7 +135,7 @@ the tables below: `python agents/evaluate_policies.py ... --model agents/policie
 ## Evaluation (mean ± 95% confidence half-width; the paired column: the learned policy's return minus the baseline's, seed by seed)
 
 {evaluation_table(report)}
-## Learning curve (deterministic policy, 5 episodes from seed 100000 at each point)
+## Learning curve (deterministic policy, {args.curve_episodes} at each point)
 
 {curve_table(curve)}
 

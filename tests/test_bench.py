@@ -49,7 +49,7 @@ def test_the_shipped_suites_load_and_expand():
         "delay_operator": 3 * 2 * 5,  # controllers x operators x seeds
         "delay_tools": 3 * 2 * 5,  # passivity tools x operators x seeds
         "delay_assist": 3 * 3 * 2 * 5,  # controllers x assists x operators x seeds
-        "goal": 3 * 3 * 5 * 5,  # controllers x assists x operators x seeds
+        "goal": 3 * 5 * 5 * 5,  # controllers x assists x operators x seeds
     }
     assert sizes["operators"] == sum(groups.values())
     for e in episodes(*load_suite("operators")):
@@ -57,7 +57,7 @@ def test_the_shipped_suites_load_and_expand():
     policies = {}
     for e in episodes(*load_suite("policies")):
         policies[e.group] = policies.get(e.group, 0) + 1
-    assert policies["goal"] == 3 * 6 * 5 and policies["goal_pilots"] == 2 * 6 * 5
+    assert policies["goal"] == 3 * 8 * 5 and policies["goal_pilots"] == 2 * 8 * 5
     paper = episodes(*load_suite("paper"))
     assert len({e.key for e in paper}) == len(paper) == 5
 
@@ -115,6 +115,35 @@ def test_every_row_names_its_cell_and_carries_metrics_and_score(tmp_path):
     assert rows[0]["torque_bound_fraction"] is None
     csv = (tmp_path / "out" / "summary.csv").read_text().splitlines()
     assert len(csv) == 3 and csv[0].startswith("suite,group,env_id,controller")
+
+
+def test_a_shipped_model_runs_behind_the_wrapper_its_card_names(tmp_path):
+    """policy:assist_goal_dagger (card: wrapper goal_direct) sees the goal filter's
+    belief in the suite as in `teleop-gym evaluate`: the same return, seed for seed."""
+    from teleop_gym.learning.evaluation import evaluate_policy
+
+    suite = write(
+        tmp_path,
+        """version: 1
+description: "the goal policy"
+groups:
+  - name: goal
+    env: TeleopGym/AssistedGoal-v0
+    config: {episode_length: 1.0}
+    seeds: 2
+    axes:
+      controller: [mif]
+      assist:
+        policy: {policy: "policy:assist_goal_dagger"}
+      operator:
+        mix: {config: {}}
+""",
+    )
+    run_suite(suite, tmp_path / "out", progress=False, plots=False)
+    rows = read_rows(tmp_path / "out" / "results.jsonl")
+    model = policy_path("policy:assist_goal_dagger")
+    direct = evaluate_policy(model, "TeleopGym/AssistedGoal-v0", {"episode_length": 1.0}, 2, 0)
+    assert [r["return"] for r in rows] == [e["return"] for e in direct["episodes"]]
 
 
 def test_the_summary_is_the_mean_and_t_interval_of_each_cell():

@@ -10,6 +10,7 @@ import teleop_gym  # noqa: F401
 from teleop_gym.core.config import ConfigError
 from teleop_gym.envs.goal import COST_TERMS, PROGRESS_BOUND
 from teleop_gym.learning.evaluation import (
+    BoostedFollower,
     GoalInferenceAssist,
     OracleAssist,
     evaluate_policy,
@@ -124,13 +125,51 @@ def test_the_goal_inference_posterior_finds_the_goal_of_a_noise_free_human():
 
 
 @pytest.mark.slow
-def test_on_the_headline_cell_the_oracle_beats_every_heuristic_beyond_the_ci():
-    """Paired seed by seed (the same humans and goals for every policy)."""
+def test_on_the_headline_cell_the_oracle_beats_the_followers_and_goal_inference():
+    """Paired seed by seed (the same humans and goals for every policy): the oracle
+    beats the scripted follower and goal inference beyond the CI; and the boosted
+    follower, a power assist without memory, beats goal inference beyond the CI, the
+    measured reason this id does not yet need inference (docs/scoring.md, AssistedGoal;
+    on these 6 episodes the oracle's lead over it, +116 +- 204, is within the CI)."""
+    policies = ("scripted_assist", "boosted_follower", "goal_inference_assist", "oracle_assist")
     returns = {
         p: [e["return"] for e in evaluate_policy(p, GOAL, {}, episodes=6, seed=3000)["episodes"]]
-        for p in ("scripted_assist", "goal_inference_assist", "oracle_assist")
+        for p in policies
     }
-    for heuristic in ("scripted_assist", "goal_inference_assist"):
-        gain, half = mean_ci(np.subtract(returns["oracle_assist"], returns[heuristic]))
-        assert gain - half > 0, (heuristic, gain, half)
-    assert math.isfinite(np.mean(returns["goal_inference_assist"]))
+    for better, worse in (
+        ("oracle_assist", "scripted_assist"),
+        ("oracle_assist", "goal_inference_assist"),
+        ("boosted_follower", "goal_inference_assist"),
+    ):
+        gain, half = mean_ci(np.subtract(returns[better], returns[worse]))
+        assert gain - half > 0, (better, worse, gain, half)
+
+
+def test_the_boosted_follower_is_the_follower_with_a_gain_and_the_force_beyond_the_pace():
+    """Gain 1 within the task pace: the scripted follower's levers; beyond the pace the
+    target force carries the rest along the tangent (damping x missing speed); specs
+    out of range are refused with the value named."""
+    env = gym.make(GOAL).unwrapped
+    observation, _ = env.reset(seed=0)
+    scripted = make_policy("scripted_assist", env)
+    plain = make_policy("boosted_follower:1:0.2", env)
+    boosted = make_policy("boosted_follower:2:0.2", env)
+    assert isinstance(boosted, BoostedFollower) and boosted.gain == 2.0
+    pace, damping = env.task.pace, env.sim.controller.target.damping
+    max_force = env.config["max_correction_force"]
+    for paces in (-0.7, -0.1, 0.0, 0.3, 0.6):
+        obs = observation.copy()
+        obs[5] = math.tanh(paces / 2.0)  # the observation's squashed tangential speed
+        a, _ = plain.predict(obs)
+        b, _ = scripted.predict(obs)
+        assert np.allclose(a, b, atol=1e-6), (paces, a, b)
+        c, _ = boosted.predict(obs)
+        speed = 2 * paces if abs(paces) > 0.2 else 0.0  # none within the dead band
+        expected = min(max(speed, -1), 1)
+        assert c[1] == pytest.approx(expected, abs=1e-5)
+        push = damping * (speed - expected) * pace / max_force * obs[1:3]
+        assert np.allclose(c[2:4], push / max(1.0, np.abs(push).max()), atol=1e-5)
+    assert np.abs(c[2:4]).max() > 0.1  # 1.2 paces asked: the force gives the 0.2 beyond
+    for spec in ("boosted_follower:-1", "boosted_follower:1:-0.5", "boosted_follower:x"):
+        with pytest.raises(ConfigError, match="boosted_follower"):
+            make_policy(spec, env)

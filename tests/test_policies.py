@@ -17,11 +17,13 @@ SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir
 
 def test_the_operator_and_assist_policies_are_shipped():
     names = [p.name for p in SHIPPED]
-    assert {"operator_ppo", "assist_intent_ppo"} <= set(names), names
+    assert {"operator_ppo", "assist_intent_ppo", "assist_goal_dagger"} <= set(names), names
 
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
 def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import wrap_env
     from teleop_gym.learning.training import load_model
 
     card = json.loads((folder / "card.json").read_text())
@@ -37,9 +39,14 @@ def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
     model = load_model(folder / "model.zip")
     env = gym.make(card["env_id"], config=card["env_config"])
     obs, _ = env.reset(seed=0)
-    assert model.observation_space.shape == env.observation_space.shape
+    if card.get("wrapper", "none") == "none":
+        assert model.observation_space.shape == env.observation_space.shape
+    else:  # the model sees the wrapper's observation; make_policy puts it in front
+        wrapped = wrap_env(gym.make(card["env_id"], config=card["env_config"]), card["wrapper"])
+        assert model.observation_space.shape == wrapped.observation_space.shape
+    policy = make_policy(str(folder / "model.zip"), env.unwrapped)
     for _ in range(20):
-        action, _ = model.predict(obs, deterministic=True)
+        action, _ = policy.predict(obs, deterministic=True)
         assert env.action_space.contains(np.clip(action, -1, 1).astype(np.float32))
         obs, *_ = env.step(action)
 
@@ -71,3 +78,20 @@ def test_the_assist_policy_beats_no_assist_and_the_full_field():
     for baseline in ("no_assist", "full_assist"):
         other = evaluate_policy(baseline, env_id, {}, 3, 0)["summary"]
         assert learned["return"] > other["return"], (baseline, learned["return"], other["return"])
+
+
+@pytest.mark.slow
+def test_the_goal_assist_beats_goal_inference_on_every_headline_controller():
+    """Two seeded episodes of AssistedGoal-v0 per controller (the model card has fifty
+    per headline cell): the learned assist's mean return above goal inference's, its
+    strongest baseline, and below the oracle's only by a margin."""
+    from teleop_gym.learning.evaluation import evaluate_policy
+
+    model = str(POLICIES / "assist_goal_dagger" / "model.zip")
+    env_id = "TeleopGym/AssistedGoal-v0"
+    for controller in ("mif", "umif", "spsd"):
+        config = {"controller": controller}
+        learned = evaluate_policy(model, env_id, config, 2, 0)["summary"]
+        other = evaluate_policy("goal_inference_assist", env_id, config, 2, 0)["summary"]
+        assert learned["return"] > other["return"], (controller, learned, other)
+        assert learned["normalised"] > 70, (controller, learned["normalised"])

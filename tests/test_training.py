@@ -103,9 +103,11 @@ def test_sac_trains_and_saves_a_card(tmp_path):
     assert type(load_model(path)).__name__ == "SAC"
 
 
-def test_a_residual_on_the_goal_filter_trains_and_evaluates_through_the_filter(tmp_path):
-    """wrapper: goal_belief: the card records it and a loaded model acts on the plain
-    env through its own filter, its levers the filter's plus the model's residual."""
+@pytest.mark.parametrize("wrapper", ["goal_belief", "goal_direct"])
+def test_a_learner_on_the_goal_filter_trains_and_evaluates_through_the_filter(tmp_path, wrapper):
+    """wrapper: goal_belief / goal_direct: the card records it and a loaded model acts
+    on the plain env through its own filter, its levers the filter's plus the model's
+    residual (goal_belief) or the model's own (goal_direct)."""
     import gymnasium as gym
 
     from teleop_gym.learning.evaluation import evaluate_policy, make_policy
@@ -117,11 +119,11 @@ def test_a_residual_on_the_goal_filter_trains_and_evaluates_through_the_filter(t
         TINY.replace(
             "env: {id: TeleopGym/ContourFollowing-v2, config: {episode_length: 1.0}}",
             "env: {id: TeleopGym/AssistedGoal-v0, config: {episode_length: 1.0}}\n"
-            "wrapper: goal_belief",
+            f"wrapper: {wrapper}",
         ).replace("timesteps: 4096", "timesteps: 512")
     )
     (path,) = train(load_training_config(config), tmp_path / "run", log=lambda *_: None)
-    assert json.loads((path.parent / "card.json").read_text())["wrapper"] == "goal_belief"
+    assert json.loads((path.parent / "card.json").read_text())["wrapper"] == wrapper
     env = gym.make("TeleopGym/AssistedGoal-v0", config={"episode_length": 1.0}).unwrapped
     policy = make_policy(str(path), env)
     assert isinstance(policy, GoalResidualPolicy)
@@ -130,9 +132,12 @@ def test_a_residual_on_the_goal_filter_trains_and_evaluates_through_the_filter(t
     for k in range(5):
         action, _ = policy.predict(observation)
         seen, levers = check.observe(observation, start=k == 0)
-        residual, _ = policy.model.predict(np.clip(seen, -1, 1), deterministic=True)
-        assert np.array_equal(action, residual_action(residual, levers))
-        assert not np.array_equal(action, levers)  # the residual is there
+        out, _ = policy.model.predict(np.clip(seen, -1, 1), deterministic=True)
+        if wrapper == "goal_belief":
+            assert np.array_equal(action, residual_action(out, levers))
+        else:
+            assert np.array_equal(action, np.clip(out, -1, 1).astype(np.float32))
+        assert not np.array_equal(action, levers)  # the model is there
         observation, *_ = env.step(action)
     summary = evaluate_policy(str(path), "TeleopGym/AssistedGoal-v0", {"episode_length": 1.0}, 2)
     assert np.isfinite(summary["summary"]["return"])
@@ -223,6 +228,24 @@ def test_the_interquartile_mean_trims_a_quarter_each_side():
     assert interquartile_mean([1.0, 2.0, 9.0]) == pytest.approx(4.0)  # 3 seeds: none cut
     low, high = seed_aggregate([1.0, 2.0, 3.0, 4.0])["iqm_ci95"]
     assert 1.0 <= low < high <= 4.0
+
+
+def test_the_stratified_bootstrap_resamples_seeds_within_each_task():
+    """rliable's stratified bootstrap: seeds that agree within every task leave no
+    interval however far apart the tasks are (a pooled bootstrap would mix the tasks
+    and give a wide one); seeds that disagree give one that holds the IQM."""
+    from teleop_gym.learning.evaluation import interquartile_mean, stratified_aggregate
+
+    agree = np.array([[10.0, 50.0, 90.0, 20.0, 70.0]] * 3)  # 3 seeds x 5 tasks
+    out = stratified_aggregate(agree)
+    assert out["iqm"] == pytest.approx(interquartile_mean(agree.ravel()))
+    assert out["iqm_ci95"][0] == pytest.approx(out["iqm_ci95"][1])
+    assert out["task_means"] == pytest.approx([10, 50, 90, 20, 70])
+    spread = agree + np.array([[-5.0], [0.0], [5.0]])
+    low, high = stratified_aggregate(spread)["iqm_ci95"]
+    assert low < interquartile_mean(spread.ravel()) < high and high - low > 1.0
+    with pytest.raises(ValueError, match="seeds, tasks"):
+        stratified_aggregate([1.0, 2.0])
 
 
 @pytest.mark.slow

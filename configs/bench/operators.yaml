@@ -2,7 +2,8 @@
 # AssistedIntent-v1 (target damping 40 N s/m; the human's direction and pace drawn
 # and hidden), 10 s episodes; every controller x assist x operator x world x 5 seeds
 # (630 rows), three groups over a delayed channel (150 rows), and AssistedGoal-v0's
-# follower and goal inference for each controller, preset and pilot (225 rows).
+# follower, boosted follower, goal inference and learned assist for each controller,
+# preset and pilot (375 rows).
 #   assist: off (no field), field (the papers' velocity field in full, along the
 #   task's direction: it knows the contour, not the human), policy (the shipped assist
 #   policy, agents/policies/assist_intent_ppo, which infers the human's intent).
@@ -64,8 +65,8 @@ groups:
         field: {policy: full_assist}
         scripted: {policy: scripted_assist}
       operator: [expert, novice]
-  # which station (AssistedGoal-v0, 10 s): the follower and goal inference beside no
-  # assist, for every controller, preset and pilot
+  # which station (AssistedGoal-v0, 10 s): the followers, goal inference and the learned
+  # assist beside no assist, for every controller, preset and pilot
   - name: goal
     env: TeleopGym/AssistedGoal-v0
     config: {episode_length: 10.0}
@@ -75,7 +76,9 @@ groups:
       assist:
         "off": {policy: no_assist}
         scripted: {policy: scripted_assist}
+        boosted: {policy: boosted_follower}
         goal_inference: {policy: goal_inference_assist}
+        policy: {policy: "policy:assist_goal_dagger"}
       operator:
         expert: expert
         novice: novice

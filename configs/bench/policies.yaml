@@ -39,7 +39,9 @@ groups:
         field: {policy: full_assist}
         pull: {policy: "constant:1,0,0,0"}  # the best constant of an 81-action sweep
         scripted: {policy: scripted_assist}
+        boosted: {policy: boosted_follower}  # a power assist: 1.25 x the slave's speed
         goal_inference: {policy: goal_inference_assist}
+        policy: {policy: "policy:assist_goal_dagger"}  # the learned assist (DAgger student)
         oracle: {policy: oracle_assist}  # reads the hidden goal: the 100 of the scale
       operator:
         mix: {config: {}}

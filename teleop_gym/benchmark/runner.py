@@ -60,10 +60,17 @@ def _model(path: str):
 
 
 def _policy(spec: str, env):
+    """The episode's policy; a model behind the wrapper its card names (a goal filter
+    of its own for each episode), the model itself loaded once per process."""
     from teleop_gym.learning.evaluation import make_policy
 
     path = policy_path(spec)
-    return _model(path) if path.endswith(".zip") else make_policy(path, env)
+    if not path.endswith(".zip"):
+        return make_policy(path, env)
+    from teleop_gym.learning.goal_belief import wrap_policy
+    from teleop_gym.learning.models import load_card
+
+    return wrap_policy(_model(path), env, load_card(path).get("wrapper", "none"))
 
 
 def _run_env_episode(episode: Episode) -> dict:

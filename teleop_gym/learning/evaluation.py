@@ -9,6 +9,8 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
   (:class:`teleop_gym.operators.drive.OperatorPolicy`);
 - ``no_assist`` / ``full_assist`` (assist ids): the levers off / the whole field on;
   ``scripted_assist``: the field's pull, and its drive following the slave's motion;
+  ``boosted_follower[:GAIN[:DEAD]]``: the same at GAIN times the slave's speed, beyond
+  the task pace through the target force;
   ``goal_inference_assist`` (AssistedGoal): a Bayesian filter over the goal stations
   (:mod:`teleop_gym.learning.goal_belief`); ``oracle_assist``: the cell's oracle,
   which reads the hidden intent (docs/scoring.md).
@@ -85,6 +87,39 @@ class ScriptedAssist:
         speed = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # v_t / pace
         drive = float(np.clip(speed, -1.0, 1.0)) if abs(speed) > 0.2 else 0.0
         return np.array([1.0, drive, 0.0, 0.0], np.float32), state
+
+
+class BoostedFollower:
+    """The scripted follower with a gain: it drives along the contour at ``gain`` times
+    the speed the slave already moves (observation 5, read as in :class:`ScriptedAssist`;
+    none below ``dead`` task paces), the field's drive up to the task pace and the
+    target force (the target system's damping times the speed beyond it) along the
+    tangent, to the levers' limits, as the goal law does
+    (:func:`teleop_gym.learning.goal_belief.goal_action`), and the field's pull in full.
+    A gain above 1 amplifies the human's motion: the simplest assist that speeds a slow
+    human up. The default gain and dead band are the best of a sweep on AssistedGoal
+    (docs/scoring.md, "AssistedGoal")."""
+
+    def __init__(self, env, gain: float = 1.25, dead: float = 0.2):
+        if not (math.isfinite(gain) and gain > 0) or not (math.isfinite(dead) and dead >= 0):
+            raise ConfigError(
+                f"boosted_follower gain = {gain!r}, dead = {dead!r}: expected gain > 0, dead >= 0"
+            )
+        target = getattr(env.sim.controller, "target", None)
+        self.damping = float(target.damping) if target is not None else 0.0
+        self.pace = float(env.task.pace)
+        self.max_force = float(env.config["max_correction_force"])
+        self.gain, self.dead = float(gain), float(dead)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
+        speed = self.gain * measured if abs(measured) > self.dead else 0.0
+        lever = float(np.clip(speed, -1.0, 1.0))
+        action = np.array([1.0, lever, 0.0, 0.0], np.float32)
+        force = self.damping * (speed - lever) * self.pace
+        push = force / self.max_force * np.asarray(observation[1:3], np.float64)
+        action[2:4] = push / max(1.0, float(np.abs(push).max()))
+        return action, state
 
 
 class OracleAssist:
@@ -184,6 +219,16 @@ def make_policy(spec, env):
         if size != 4:
             raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
         return ScriptedAssist()
+    if spec == "boosted_follower" or spec.startswith("boosted_follower:"):
+        if size != 4:
+            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
+        try:
+            values = [float(v) for v in spec.split(":")[1:]]
+        except ValueError:
+            raise ConfigError(f"policy {spec!r}: expected boosted_follower[:GAIN[:DEAD]]") from None
+        if len(values) > 2:
+            raise ConfigError(f"policy {spec!r}: expected boosted_follower[:GAIN[:DEAD]]")
+        return BoostedFollower(env, *values)
     if spec == "goal_inference_assist":
         return GoalInferenceAssist(env)
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
@@ -218,8 +263,8 @@ def make_policy(spec, env):
         return wrap_policy(model, env, load_card(spec).get("wrapper", "none"))
     raise ConfigError(
         f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
-        "human:PRESET, no_assist, full_assist, scripted_assist, goal_inference_assist or "
-        "oracle_assist"
+        "human:PRESET, no_assist, full_assist, scripted_assist, boosted_follower[:GAIN[:DEAD]], "
+        "goal_inference_assist or oracle_assist"
     )
 
 
@@ -328,6 +373,31 @@ def seed_aggregate(values, resamples: int = 2000, seed: int = 0) -> dict:
         "iqm_ci95": [float(low), float(high)],
         "mean": mean,
         "mean_ci95": half,
+    }
+
+
+def stratified_aggregate(scores, resamples: int = 2000, seed: int = 0) -> dict:
+    """Over training seeds and tasks (``scores[s][t]``: seed s's mean score on task t):
+    the IQM of all the seed-task scores and its 95% stratified percentile-bootstrap
+    interval, which resamples the seeds within each task (rliable's
+    ``StratifiedBootstrap`` with ``IQM``, Agarwal et al. 2021), and each task's mean
+    over the seeds."""
+    v = np.asarray(scores, dtype=np.float64)
+    if v.ndim != 2 or v.size == 0:
+        raise ValueError(f"scores of shape {v.shape}: expected (seeds, tasks)")
+    runs, tasks = v.shape
+    rng = np.random.default_rng(seed)
+    boot = np.empty(resamples)
+    for b in range(resamples):
+        pick = rng.integers(0, runs, (runs, tasks))  # per task, its own seeds drawn
+        boot[b] = interquartile_mean(np.take_along_axis(v, pick, 0).ravel())
+    low, high = np.percentile(boot, [2.5, 97.5])
+    return {
+        "seeds": runs,
+        "tasks": tasks,
+        "iqm": interquartile_mean(v.ravel()),
+        "iqm_ci95": [float(low), float(high)],
+        "task_means": v.mean(0).tolist(),
     }
 
 

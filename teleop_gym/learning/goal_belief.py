@@ -201,15 +201,17 @@ def residual_action(residual, levers) -> np.ndarray:
 
 
 class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
-    """An AssistedGoal env as a residual learner sees it (``wrapper: goal_belief`` in a
-    training file): the observation with :class:`GoalBelief`'s entries, the action a
-    residual added to the filter's levers (:func:`residual_action`). Reward, ends and
-    info are the env's."""
+    """An AssistedGoal env as a learner on the filter sees it: the observation with
+    :class:`GoalBelief`'s entries; the action a residual added to the filter's levers
+    (:func:`residual_action`, ``wrapper: goal_belief`` in a training file) or, with
+    ``residual=False`` (``wrapper: goal_direct``), the four levers themselves. Reward,
+    ends and info are the env's."""
 
-    def __init__(self, env):
-        gym.utils.RecordConstructorArgs.__init__(self)
+    def __init__(self, env, residual: bool = True):
+        gym.utils.RecordConstructorArgs.__init__(self, residual=residual)
         gym.Wrapper.__init__(self, env)
         self.belief = GoalBelief(env.unwrapped)
+        self.residual = bool(residual)
         size = env.observation_space.shape[0] + self.belief.size
         self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
         self.levers = np.zeros(4, np.float32)
@@ -223,40 +225,47 @@ class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         action = np.asarray(action, np.float64)
         if action.shape != (4,) or not np.all(np.isfinite(action)):
             raise ValueError(f"action {action.tolist()}: expected 4 finite values in [-1, 1]")
-        observation, reward, terminated, truncated, info = self.env.step(
-            residual_action(np.clip(action, -1.0, 1.0), self.levers)
-        )
+        action = np.clip(action, -1.0, 1.0)
+        levers = residual_action(action, self.levers) if self.residual else action
+        observation, reward, terminated, truncated, info = self.env.step(levers.astype(np.float32))
         observation, self.levers = self.belief.observe(observation, start=False)
         return np.clip(observation, -1.0, 1.0), reward, terminated, truncated, info
 
 
 class GoalResidualPolicy:
     """A model trained on :class:`GoalBeliefWrapper`, as a policy of the plain env: it
-    keeps its own filter and adds the model's residual to the filter's levers."""
+    keeps its own filter and adds the model's residual to the filter's levers (or, with
+    ``residual=False``, acts with the model's levers)."""
 
-    def __init__(self, model, env):
-        self.model, self.belief = model, GoalBelief(env)
+    def __init__(self, model, env, residual: bool = True):
+        self.model, self.belief, self.residual = model, GoalBelief(env), bool(residual)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         start = start or float(observation[14]) >= 1.0
         seen, levers = self.belief.observe(observation, start)
-        residual, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
-        return residual_action(residual, levers), state
+        out, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
+        if not self.residual:
+            return np.clip(np.asarray(out, np.float64), -1.0, 1.0).astype(np.float32), state
+        return residual_action(out, levers), state
 
 
-WRAPPERS = ("none", "goal_belief")
+# none: the env as it is; goal_belief: the filter's belief seen, a residual on its
+# levers; goal_direct: the belief seen, the levers put out directly (the DAgger student)
+WRAPPERS = ("none", "goal_belief", "goal_direct")
 
 
 def wrap_env(env, name: str):
     """The env as a training file's ``wrapper`` names it."""
     if name not in WRAPPERS:
         raise ConfigError(f"wrapper = {name!r}; allowed: {list(WRAPPERS)}")
-    return env if name == "none" else GoalBeliefWrapper(env)
+    return env if name == "none" else GoalBeliefWrapper(env, residual=name == "goal_belief")
 
 
 def wrap_policy(model, env, name: str):
     """A model trained with ``wrapper`` as a policy of the plain env."""
     if name not in WRAPPERS:
         raise ConfigError(f"a model card's wrapper = {name!r}; allowed: {list(WRAPPERS)}")
-    return model if name == "none" else GoalResidualPolicy(model, env)
+    if name == "none":
+        return model
+    return GoalResidualPolicy(model, env, residual=name == "goal_belief")

@@ -38,7 +38,7 @@ TRAIN_DEFAULTS = {
     "vec_env": "dummy",  # dummy: in this process; subproc: one process each; native: one batch
     "normalize_reward": False,  # SB3's VecNormalize on the reward only (the policy never sees it)
     "policy": "MlpPolicy",
-    "wrapper": "none",  # goal_belief: AssistedGoal's belief and a residual on its filter
+    "wrapper": "none",  # goal_belief / goal_direct: AssistedGoal's belief; residual / own levers
     "hyperparameters": {},  # passed to the SB3 constructor (policy_kwargs included)
     "eval": {"every": 20_000, "episodes": 5, "seed": 100_000},
     "checkpoint_every": 20_000,
