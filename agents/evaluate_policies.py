@@ -70,6 +70,7 @@ TASKS = {
             "scripted_assist",
             "boosted_follower",
             "goal_inference_assist",
+            "goal_blend_assist",
             "oracle_assist",
         ],
         "held_out_baselines": None,  # the same baselines in every cell

@@ -57,7 +57,7 @@ def test_the_shipped_suites_load_and_expand():
     policies = {}
     for e in episodes(*load_suite("policies")):
         policies[e.group] = policies.get(e.group, 0) + 1
-    assert policies["goal"] == 3 * 8 * 5 and policies["goal_pilots"] == 2 * 8 * 5
+    assert policies["goal"] == 3 * 9 * 5 and policies["goal_pilots"] == 2 * 9 * 5
     paper = episodes(*load_suite("paper"))
     assert len({e.key for e in paper}) == len(paper) == 5
 

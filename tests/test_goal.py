@@ -173,3 +173,31 @@ def test_the_boosted_follower_is_the_follower_with_a_gain_and_the_force_beyond_t
     for spec in ("boosted_follower:-1", "boosted_follower:1:-0.5", "boosted_follower:x"):
         with pytest.raises(ConfigError, match="boosted_follower"):
             make_policy(spec, env)
+
+
+def test_goal_blending_arbitrates_by_the_filters_confidence():
+    """goal_blend_assist: the goal levers of the same filter and the power assist's,
+    mixed by the belief of the most likely station (the follower's alone at the start,
+    when five stations are equally likely); a bad arbitration range is refused."""
+    from teleop_gym.learning.goal_belief import GoalBlendAssist
+
+    env = gym.make(GOAL, config=CLEAN).unwrapped
+    blend = make_policy("goal_blend_assist:0.3:0.6", env)
+    assert isinstance(blend, GoalBlendAssist)
+    goal, follow = GoalInferenceAssist(env), BoostedFollower(env)
+    observation, _ = env.reset(seed=2)
+    shares = []
+    for k in range(400):
+        action, _ = blend.predict(observation, episode_start=np.array([k == 0]))
+        g, _ = goal.predict(observation, episode_start=np.array([k == 0]))
+        f, _ = follow.predict(observation)
+        assert np.array_equal(blend.belief, goal.belief)
+        share = min(max((blend.belief.max() - 0.3) / 0.3, 0.0), 1.0)
+        assert np.allclose(action, share * g + (1 - share) * f, atol=1e-6)
+        shares.append(share)
+        observation, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    assert shares[0] == 0.0 and max(shares) == 1.0  # both ends of the arbitration met
+    with pytest.raises(ConfigError, match="low"):
+        make_policy("goal_blend_assist:0.9:0.5", env)

@@ -41,6 +41,7 @@ groups:
         scripted: {policy: scripted_assist}
         boosted: {policy: boosted_follower}  # a power assist: 1.25 x the slave's speed
         goal_inference: {policy: goal_inference_assist}
+        blend: {policy: goal_blend_assist}  # goal inference blended with the power assist
         policy: {policy: "policy:assist_goal_dagger"}  # the learned assist (DAgger student)
         oracle: {policy: oracle_assist}  # reads the hidden goal: the 100 of the scale
       operator:

@@ -12,7 +12,9 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
   ``boosted_follower[:GAIN[:DEAD]]``: the same at GAIN times the slave's speed, beyond
   the task pace through the target force;
   ``goal_inference_assist`` (AssistedGoal): a Bayesian filter over the goal stations
-  (:mod:`teleop_gym.learning.goal_belief`); ``oracle_assist``: the cell's oracle,
+  (:mod:`teleop_gym.learning.goal_belief`); ``goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]``:
+  that filter's levers blended with the boosted follower's by the filter's confidence
+  (policy blending); ``oracle_assist``: the cell's oracle,
   which reads the hidden intent (docs/scoring.md).
 
 Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
@@ -27,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
-from teleop_gym.learning.goal_belief import GoalInferenceAssist, goal_action
+from teleop_gym.learning.goal_belief import GoalInferenceAssist, follower_action, goal_action
 from teleop_gym.learning.references import cell_key, normalised, reference
 
 # two-sided 95% quantiles of Student's t for 1..30 degrees of freedom
@@ -112,13 +114,9 @@ class BoostedFollower:
         self.gain, self.dead = float(gain), float(dead)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
-        speed = self.gain * measured if abs(measured) > self.dead else 0.0
-        lever = float(np.clip(speed, -1.0, 1.0))
-        action = np.array([1.0, lever, 0.0, 0.0], np.float32)
-        force = self.damping * (speed - lever) * self.pace
-        push = force / self.max_force * np.asarray(observation[1:3], np.float64)
-        action[2:4] = push / max(1.0, float(np.abs(push).max()))
+        action = follower_action(
+            observation, self.gain, self.dead, self.pace, self.damping, self.max_force
+        )
         return action, state
 
 
@@ -231,6 +229,21 @@ def make_policy(spec, env):
         return BoostedFollower(env, *values)
     if spec == "goal_inference_assist":
         return GoalInferenceAssist(env)
+    if spec == "goal_blend_assist" or spec.startswith("goal_blend_assist:"):
+        from teleop_gym.learning.goal_belief import GoalBlendAssist
+
+        try:
+            values = [float(v) for v in spec.split(":")[1:]]
+        except ValueError:
+            raise ConfigError(
+                f"policy {spec!r}: expected goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]"
+            ) from None
+        names = ("low", "high", "follow_gain", "follow_dead")
+        if len(values) > len(names):
+            raise ConfigError(
+                f"policy {spec!r}: expected goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]"
+            )
+        return GoalBlendAssist(env, **dict(zip(names, values, strict=False)))
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
         from teleop_gym.learning.references import oracle_for
 

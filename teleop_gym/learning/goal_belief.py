@@ -137,6 +137,61 @@ class GoalInferenceAssist:
         return self.act(observation, self.update(observation)), state
 
 
+class GoalBlendAssist(GoalInferenceAssist):
+    """Goal inference with policy blending (Dragan and Srinivasa 2013): the filter of
+    :class:`GoalInferenceAssist`, and an arbitration between its goal-directed levers
+    and the power assist's (:class:`teleop_gym.learning.evaluation.BoostedFollower`,
+    which amplifies what the human does) by the filter's confidence, the belief of its
+    most likely station: the goal's levers in full above ``high``, the follower's
+    (:func:`follower_action`) below ``low``, linearly between. ``follow_gain`` and
+    ``follow_dead`` are the follower's.
+    The other arguments are :class:`GoalInferenceAssist`'s."""
+
+    def __init__(self, env, low=0.5, high=0.9, follow_gain=1.25, follow_dead=0.2, **options):
+        super().__init__(env, **options)
+        if not (0.0 <= low < high <= 1.0):
+            raise ConfigError(
+                f"goal_blend_assist low = {low!r}, high = {high!r}: expected 0 <= low < high <= 1"
+            )
+        gain, dead = follow_gain, follow_dead
+        if not (math.isfinite(gain) and gain > 0) or not (math.isfinite(dead) and dead >= 0):
+            raise ConfigError(
+                f"goal_blend_assist follow_gain = {gain!r}, follow_dead = {dead!r}: "
+                "expected a gain > 0 and a dead band >= 0"
+            )
+        self.low, self.high = float(low), float(high)
+        self.follow_gain, self.follow_dead = float(gain), float(dead)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        goal, _ = super().predict(observation, state, episode_start, deterministic)
+        follow = follower_action(
+            observation,
+            self.follow_gain,
+            self.follow_dead,
+            self.pace,
+            self.damping,
+            self.max_force,
+        )
+        share = (float(self.belief.max()) - self.low) / (self.high - self.low)
+        share = min(max(share, 0.0), 1.0)
+        return (share * goal + (1.0 - share) * follow).astype(np.float32), state
+
+
+def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
+    """The power assist's levers (``boosted_follower``): the slave's tangential speed
+    (observation 5, in task paces) times ``gain``, none below ``dead`` paces, through
+    the field's drive up to the task pace and the target force (``damping`` times the
+    speed beyond it) along the tangent, to the levers' limits; the pull in full."""
+    measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
+    speed = gain * measured if abs(measured) > dead else 0.0
+    lever = float(np.clip(speed, -1.0, 1.0))
+    action = np.array([1.0, lever, 0.0, 0.0], np.float32)
+    force = damping * (speed - lever) * pace
+    push = force / max_force * np.asarray(observation[1:3], np.float64)
+    action[2:4] = push / max(1.0, float(np.abs(push).max()))
+    return action
+
+
 def goal_action(arc, goal_time, pace, damping, max_force, observation) -> np.ndarray:
     """The levers that take the slave ``arc`` [m] along the contour (observation 1-2 the
     tangent) at the speed ``arc / goal_time``: the field's pull in full, its drive up to
