@@ -177,33 +177,32 @@ class GoalBlendAssist(GoalInferenceAssist):
         return (share * goal + (1.0 - share) * follow).astype(np.float32), state
 
 
-def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
-    """The power assist's levers (``boosted_follower``): the slave's tangential speed
-    (observation 5, in task paces) times ``gain``, none below ``dead`` paces, through
-    the field's drive up to the task pace and the target force (``damping`` times the
-    speed beyond it) along the tangent, to the levers' limits; the pull in full."""
-    measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
-    speed = gain * measured if abs(measured) > dead else 0.0
+def speed_levers(speed, pace, damping, max_force, observation) -> np.ndarray:
+    """The levers that move the slave along the contour (observation 1-2 the tangent)
+    at ``speed`` task paces: the field's pull in full, its drive up to the task pace,
+    the target force (``damping`` times the speed beyond it) along the tangent, to the
+    levers' limits."""
     lever = float(np.clip(speed, -1.0, 1.0))
     action = np.array([1.0, lever, 0.0, 0.0], np.float32)
     force = damping * (speed - lever) * pace
     push = force / max_force * np.asarray(observation[1:3], np.float64)
     action[2:4] = push / max(1.0, float(np.abs(push).max()))
     return action
+
+
+def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
+    """The power assist's levers (``boosted_follower``): :func:`speed_levers` at the
+    slave's tangential speed (observation 5, in task paces) times ``gain``, none below
+    ``dead`` paces."""
+    measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
+    speed = gain * measured if abs(measured) > dead else 0.0
+    return speed_levers(speed, pace, damping, max_force, observation)
 
 
 def goal_action(arc, goal_time, pace, damping, max_force, observation) -> np.ndarray:
-    """The levers that take the slave ``arc`` [m] along the contour (observation 1-2 the
-    tangent) at the speed ``arc / goal_time``: the field's pull in full, its drive up to
-    the task pace, the target force (``damping`` times the speed beyond it) along the
-    tangent, to the levers' limits."""
-    speed = arc / goal_time / pace  # in task paces
-    lever = float(np.clip(speed, -1.0, 1.0))
-    action = np.array([1.0, lever, 0.0, 0.0], np.float32)
-    force = damping * (speed - lever) * pace
-    push = force / max_force * np.asarray(observation[1:3], np.float64)
-    action[2:4] = push / max(1.0, float(np.abs(push).max()))
-    return action
+    """The levers that take the slave ``arc`` [m] along the contour at the speed
+    ``arc / goal_time`` (:func:`speed_levers`)."""
+    return speed_levers(arc / goal_time / pace, pace, damping, max_force, observation)
 
 
 class GoalBelief:
