@@ -43,6 +43,17 @@ def _sizes(inputs: str) -> tuple[int, ...]:
     return (INPUTS[inputs], *SIZES[1:])
 
 
+def deep_merge(base: dict, extra: dict) -> dict:
+    """``extra`` over ``base``, nested mappings merged (the env validates the result)."""
+    out = dict(base)
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
 def _network(state=None, inputs: str = "belief"):
     import torch
 
@@ -176,6 +187,12 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=15)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument(
+        "--config",
+        default="{}",
+        help="JSON merged into every cell's config (a variant of the id; without its "
+        "references the curve is in returns)",
+    )
+    parser.add_argument(
         "--inputs",
         choices=sorted(INPUTS),
         default="belief",
@@ -185,8 +202,9 @@ def main() -> None:
     parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    cells = list(TASKS["goal"]["sets"].values())
+    cells = [deep_merge(c, json.loads(args.config)) for c in TASKS["goal"]["sets"].values()]
     refs = [reference(GOAL, gym.make(GOAL, config=c).unwrapped.config) for c in cells]
+    key = "normalised" if all(refs) else "return"  # a variant without references: returns
     started = time.perf_counter()
     curve = []
     features = labels = None
@@ -200,7 +218,10 @@ def main() -> None:
             out = list(pool.map(_episodes, jobs))
             x = np.concatenate([o[0] for o in out])
             y = np.concatenate([o[1] for o in out])
-            scores = [normalised(o[2][0], refs[k % len(cells)]) for k, o in enumerate(out)]
+            scores = [
+                normalised(o[2][0], refs[k % len(cells)]) if key == "normalised" else o[2][0]
+                for k, o in enumerate(out)
+            ]
             return x, y, scores
 
         for rnd in range(args.rounds):
@@ -215,10 +236,10 @@ def main() -> None:
             row = {
                 "round": rnd,
                 "timesteps": steps,
-                "acting_normalised": float(np.mean(acting)),
+                f"acting_{key}": float(np.mean(acting)),
                 "loss": loss,
-                "normalised": mean,
-                "normalised_ci95": half,
+                key: mean,
+                f"{key}_ci95": half,
                 "wall_time_s": time.perf_counter() - started,
             }
             curve.append(row)
@@ -231,7 +252,7 @@ def main() -> None:
         {
             "algorithm": "DAgger",
             "env_id": GOAL,
-            "env_config": {},
+            "env_config": json.loads(args.config),
             "wrapper": "goal_direct" if args.inputs == "belief" else "none",
             "seed": args.seed,
             "timesteps": steps,

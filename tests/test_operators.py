@@ -436,3 +436,39 @@ def test_the_goals_human_goes_station_to_station_the_shorter_way_and_holds():
             assert direction == (1.0 if gap < np.pi else -1.0)
     assert arrived and np.median(arrived) < 0.05  # it holds at the station, the slave there
     assert person.pace == pytest.approx(2.0 * env.task.pace)  # pace_factor, no spread
+
+
+def test_signal_and_release_lets_go_after_the_signal_and_takes_over_past_the_goal():
+    """operator.human.goal_release: with the oracle carrying it the human pushes only
+    for the signal and then lets go (no force with release_gain 0) for most of the
+    episode; with no assist the slave stalls after each signal and the human signals
+    again, over and over; driven past its goal (the full field) it takes over."""
+    from teleop_gym.learning.evaluation import OracleAssist, make_policy
+    from teleop_gym.operators.base import intent_holder
+
+    human = {"goal_release": 0.5, "release_gain": 0.0, "release_tolerance": 0.15}
+    config = {"operator": {"human": human}}
+    counts = {}
+    for policy in ("oracle", "no_assist", "full_assist"):
+        env = gym.make("TeleopGym/AssistedGoal-v0", config=config).unwrapped
+        observation, _ = env.reset(seed=5)
+        actor = OracleAssist(env) if policy == "oracle" else make_policy(policy, env)
+        released = forceless = 0
+        for _ in range(600):
+            action, _ = actor.predict(observation)
+            observation, _, terminated, truncated, info = env.step(action)
+            person = intent_holder(env.sim.operator)
+            if person.released:
+                released += 1
+                forceless += float(np.hypot(*info["F_H"])) < 1.0
+            if terminated or truncated:
+                break
+        events = [kind for _, kind in person.events]
+        counts[policy] = (released, forceless, events.count("takes over"))
+    released, forceless, _ = counts["oracle"]
+    assert released > 300 and forceless > 0.9 * released  # carried, the hand at rest
+    # nobody carries it: the slave stalls after each signal and it signals again
+    assert counts["no_assist"][2] >= 10 and counts["no_assist"][0] < 0.5 * released
+    assert counts["full_assist"][2] >= 1  # driven past its goal, it takes over
+    with pytest.raises(ValueError, match="goal_release = 0.5: expected 0 unless goals"):
+        make_operator("human", goal_release=0.5)  # only with goals

@@ -72,6 +72,15 @@ HUMAN_DEFAULTS = {
     "pace_factor": 1.0,  # its preferred pace over the task's (before pace_spread)
     "goal_dwell": [1.0, 2.0],  # [s]
     "goal_change": 0.0,  # [1/s]
+    # signal and release (0: off): after pushing toward its goal for ``goal_release``
+    # [s] the human lets go (its arm's gains times ``release_gain``, its intended point
+    # only carried with the slave) and leaves the rest of the trip and the hold to the
+    # assist; it takes over again, for another ``goal_release``, where the slave is more
+    # than ``release_tolerance`` [m] from where it means it to be, or stalls short of
+    # the goal (below a fifth of its pace)
+    "goal_release": 0.0,  # [s]
+    "release_gain": 0.1,
+    "release_tolerance": 0.05,  # [m]
 }
 INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time", "goal_dwell")
 
@@ -142,6 +151,10 @@ class HumanOperator(Operator):
         )
         need(o["goal_change"] >= 0, "goal_change", ">= 0 [1/s]")
         need(0 < o["pace_factor"] <= 4, "pace_factor", "in (0, 4]")
+        need(o["goal_release"] >= 0, "goal_release", ">= 0 [s] (0: off)")
+        need(0 <= o["release_gain"] <= 1, "release_gain", "in [0, 1]")
+        need(o["release_tolerance"] > 0, "release_tolerance", "> 0 [m]")
+        need(o["goal_release"] == 0 or o["goals"], "goal_release", "0 unless goals is on")
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")
@@ -170,6 +183,7 @@ class HumanOperator(Operator):
         self.events: list[tuple[float, str]] = []  # (t, kind) of every intent change
         self.goal = self.goal_phase = None  # the station it is after (goals mode)
         self.station, self.start_phase = 0, None  # it starts on station 0: where the slave is
+        self.released, self.signal_until = False, -1.0  # signal and release
 
     # -- goals ----------------------------------------------------------------------------
     def station_phase(self, k: int) -> float:
@@ -190,6 +204,8 @@ class HumanOperator(Operator):
         self.direction = sense
         self.goal_phase = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
         self.events.append((t, f"goal {self.goal}"))
+        if o["goal_release"] > 0:  # a new trip: it signals first
+            self.released, self.signal_until = False, t + o["goal_release"]
 
     def _perceive(self, view: OperatorView):
         """The view ``delay`` late (and frozen during a lapse)."""
@@ -267,6 +283,8 @@ class HumanOperator(Operator):
                 self.phase += min(ahead_by * self.direction, short) * self.direction
                 ahead, gap = point_on(contour, self.phase), 0.0
                 self.carried = speed
+        if self.options["goal_release"] > 0 and self._release(seen, t, gap):
+            return  # let go: the intended point moves only with the slave
         if t < self.pause_until or gap > self.options["max_lead"]:
             return
         step = 1e-3
@@ -277,6 +295,21 @@ class HumanOperator(Operator):
             self.goal_phase = None
             self.pause_until = t + self.rng.uniform(*self.options["goal_dwell"])
             self.events.append((t, f"at {self.goal}"))
+
+    def _release(self, seen: OperatorView, t: float, gap: float) -> bool:
+        """Signal and release: whether the human has let go this step. It takes over
+        again (another signal) where the slave is ``release_tolerance`` from its
+        intended point, or stalls on a trip short of the goal."""
+        o = self.options
+        v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
+        stalled = self.goal_phase is not None and float(np.hypot(*v)) < 0.2 * self.pace
+        if self.released and (gap > o["release_tolerance"] or stalled):
+            self.released, self.signal_until = False, t + o["goal_release"]
+            self.events.append((t, "takes over"))
+        elif not self.released and t >= self.signal_until and gap <= o["release_tolerance"]:
+            self.released = True
+            self.events.append((t, "lets go"))
+        return self.released
 
     def _intended_aim(self, seen: OperatorView, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(aim on the master side [m], its velocity [m/s]): the intended point, the
@@ -314,6 +347,8 @@ class HumanOperator(Operator):
         if o["fatigue_time"] > 0:
             floor = o["fatigue_floor"]
             strength = floor + (1.0 - floor) * math.exp(-view.t / o["fatigue_time"])
+        if self.released:  # it lets the assist carry it
+            strength = strength * o["release_gain"]
         stiffness, damping = o["stiffness"] * strength, o["damping"] * strength
         command = stiffness * (self.aim - view.xm) + damping * (self.aim_velocity - view.xm_dot)
         noise = o["motor_noise"] * float(np.linalg.norm(command)) * self.rng.normal(size=2)
