@@ -299,7 +299,8 @@ class HumanOperator(Operator):
     def _release(self, seen: OperatorView, t: float, gap: float) -> bool:
         """Signal and release: whether the human has let go this step. It takes over
         again (another signal) where the slave is ``release_tolerance`` from its
-        intended point, or stalls on a trip short of the goal."""
+        intended point, or stalls on a trip before it has arrived (at the goal this is
+        how it arrives: the arrival is checked only when it holds the handle)."""
         o = self.options
         v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
         stalled = self.goal_phase is not None and float(np.hypot(*v)) < 0.2 * self.pace
