@@ -4,6 +4,9 @@ filter's belief (DAgger, Ross, Gordon and Bagnell 2011, with a privileged teache
 
     python agents/train_goal_imitation.py --seed 0 --out runs/goal_dagger/seed_0
 
+(the defaults, 4 rounds of 100 episodes, 600k steps, made the shipped policy, seed 2:
+about 10 min a seed on 2 cores).
+
 The student sees what ``wrapper: goal_direct`` gives a learner (the observation and the
 filter's belief, :class:`teleop_gym.learning.goal_belief.GoalBelief`: 42 entries; the
 filter is its memory) and puts out the four levers itself (an MLP 42-256-256-4, tanh,
@@ -182,8 +185,8 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--episodes", type=int, default=80, help="collected per round")
+    parser.add_argument("--rounds", type=int, default=4)
+    parser.add_argument("--episodes", type=int, default=100, help="collected per round")
     parser.add_argument("--epochs", type=int, default=15)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument(
