@@ -29,7 +29,12 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
-from teleop_gym.learning.goal_belief import GoalInferenceAssist, follower_action, goal_action
+from teleop_gym.learning.goal_belief import (
+    GoalInferenceAssist,
+    check_follower,
+    follower_action,
+    goal_action,
+)
 from teleop_gym.learning.references import cell_key, normalised, reference
 
 # two-sided 95% quantiles of Student's t for 1..30 degrees of freedom
@@ -103,10 +108,7 @@ class BoostedFollower:
     (docs/scoring.md, "AssistedGoal")."""
 
     def __init__(self, env, gain: float = 1.25, dead: float = 0.2):
-        if not (math.isfinite(gain) and gain > 0) or not (math.isfinite(dead) and dead >= 0):
-            raise ConfigError(
-                f"boosted_follower gain = {gain!r}, dead = {dead!r}: expected gain > 0, dead >= 0"
-            )
+        check_follower(gain, dead, "boosted_follower gain", "dead")
         target = getattr(env.sim.controller, "target", None)
         self.damping = float(target.damping) if target is not None else 0.0
         self.pace = float(env.task.pace)
@@ -198,6 +200,20 @@ class OracleAssist:
         )
 
 
+def _spec_arguments(spec: str, names: tuple[str, ...]) -> dict:
+    """``NAME:a:b...`` as keyword arguments ``names[0] = a``, ...; at most ``names``."""
+    usage = ":".join([spec.split(":")[0], *(n.upper() for n in names)])
+    try:
+        values = [float(v) for v in spec.split(":")[1:]]
+    except ValueError:
+        raise ConfigError(
+            f"policy {spec!r}: expected {usage} (each optional, from the end)"
+        ) from None
+    if len(values) > len(names):
+        raise ConfigError(f"policy {spec!r}: expected {usage} (each optional, from the end)")
+    return dict(zip(names, values, strict=False))
+
+
 def make_policy(spec, env):
     """A policy for ``env`` from a spec string (module docstring), a path or a model."""
     if hasattr(spec, "predict"):
@@ -220,30 +236,14 @@ def make_policy(spec, env):
     if spec == "boosted_follower" or spec.startswith("boosted_follower:"):
         if size != 4:
             raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
-        try:
-            values = [float(v) for v in spec.split(":")[1:]]
-        except ValueError:
-            raise ConfigError(f"policy {spec!r}: expected boosted_follower[:GAIN[:DEAD]]") from None
-        if len(values) > 2:
-            raise ConfigError(f"policy {spec!r}: expected boosted_follower[:GAIN[:DEAD]]")
-        return BoostedFollower(env, *values)
+        return BoostedFollower(env, **_spec_arguments(spec, ("gain", "dead")))
     if spec == "goal_inference_assist":
         return GoalInferenceAssist(env)
     if spec == "goal_blend_assist" or spec.startswith("goal_blend_assist:"):
         from teleop_gym.learning.goal_belief import GoalBlendAssist
 
-        try:
-            values = [float(v) for v in spec.split(":")[1:]]
-        except ValueError:
-            raise ConfigError(
-                f"policy {spec!r}: expected goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]"
-            ) from None
         names = ("low", "high", "follow_gain", "follow_dead")
-        if len(values) > len(names):
-            raise ConfigError(
-                f"policy {spec!r}: expected goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]"
-            )
-        return GoalBlendAssist(env, **dict(zip(names, values, strict=False)))
+        return GoalBlendAssist(env, **_spec_arguments(spec, names))
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
         from teleop_gym.learning.references import oracle_for
 

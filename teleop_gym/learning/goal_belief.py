@@ -153,14 +153,9 @@ class GoalBlendAssist(GoalInferenceAssist):
             raise ConfigError(
                 f"goal_blend_assist low = {low!r}, high = {high!r}: expected 0 <= low < high <= 1"
             )
-        gain, dead = follow_gain, follow_dead
-        if not (math.isfinite(gain) and gain > 0) or not (math.isfinite(dead) and dead >= 0):
-            raise ConfigError(
-                f"goal_blend_assist follow_gain = {gain!r}, follow_dead = {dead!r}: "
-                "expected a gain > 0 and a dead band >= 0"
-            )
+        check_follower(follow_gain, follow_dead, "goal_blend_assist follow_gain", "follow_dead")
         self.low, self.high = float(low), float(high)
-        self.follow_gain, self.follow_dead = float(gain), float(dead)
+        self.follow_gain, self.follow_dead = float(follow_gain), float(follow_dead)
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         goal, _ = super().predict(observation, state, episode_start, deterministic)
@@ -188,6 +183,15 @@ def speed_levers(speed, pace, damping, max_force, observation) -> np.ndarray:
     push = force / max_force * np.asarray(observation[1:3], np.float64)
     action[2:4] = push / max(1.0, float(np.abs(push).max()))
     return action
+
+
+def check_follower(gain, dead, gain_name: str, dead_name: str) -> None:
+    """Refuse a power assist's gain (> 0) or dead band (>= 0) out of range, by name."""
+    if not (math.isfinite(gain) and gain > 0) or not (math.isfinite(dead) and dead >= 0):
+        raise ConfigError(
+            f"{gain_name} = {gain!r}, {dead_name} = {dead!r}: "
+            "expected a gain > 0 and a dead band >= 0"
+        )
 
 
 def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
