@@ -55,7 +55,7 @@ TASKS = {
     },
     # the assist benchmark's headline cells (docs/scoring.md): every baseline in each
     "goal": {
-        "env_id": "TeleopGym/AssistedGoal-v0",
+        "env_id": "TeleopGym/AssistedGoal-v1",
         "sets": {
             "trained": {},
             "umif": {"controller": "umif"},

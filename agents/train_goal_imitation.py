@@ -1,4 +1,4 @@
-"""The learned assist of AssistedGoal-v0: imitation of the oracle from the goal
+"""The learned assist of AssistedGoal: imitation of the oracle from the goal
 filter's belief (DAgger, Ross, Gordon and Bagnell 2011, with a privileged teacher as in
 "learning by cheating", Chen et al. 2020). Shipped as agents/policies/assist_goal_dagger.
 
@@ -37,7 +37,6 @@ from pathlib import Path
 
 import numpy as np
 
-GOAL = "TeleopGym/AssistedGoal-v0"
 SIZES = (42, 256, 256, 4)
 INPUTS = {"belief": 42, "observation": 23}  # what the student sees: --inputs
 
@@ -84,10 +83,10 @@ def _episodes(job):
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, config, inputs = job
-    env = gym.make(GOAL, config=config)
+    state, seeds, env_id, config, inputs = job
+    env = gym.make(env_id, config=config)
     plain = env.unwrapped
-    teacher = OracleAssist(plain, **oracle_for(GOAL, plain))
+    teacher = OracleAssist(plain, **oracle_for(env_id, plain))
     student = _network(state, inputs) if state is not None else None
     features, labels, returns = [], [], []
     for seed in seeds:
@@ -185,6 +184,7 @@ def main() -> None:
 
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--env", default=TASKS["goal"]["env_id"], help="the AssistedGoal version")
     parser.add_argument("--rounds", type=int, default=4)
     parser.add_argument("--episodes", type=int, default=100, help="collected per round")
     parser.add_argument("--epochs", type=int, default=15)
@@ -206,7 +206,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     cells = [deep_merge(c, json.loads(args.config)) for c in TASKS["goal"]["sets"].values()]
-    refs = [reference(GOAL, gym.make(GOAL, config=c).unwrapped.config) for c in cells]
+    refs = [reference(args.env, gym.make(args.env, config=c).unwrapped.config) for c in cells]
     key = "normalised" if all(refs) else "return"  # a variant without references: returns
     started = time.perf_counter()
     curve = []
@@ -217,7 +217,10 @@ def main() -> None:
 
         def run(state, seeds):
             """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
-            jobs = [(state, [s], cells[k % len(cells)], args.inputs) for k, s in enumerate(seeds)]
+            jobs = [
+                (state, [s], args.env, cells[k % len(cells)], args.inputs)
+                for k, s in enumerate(seeds)
+            ]
             out = list(pool.map(_episodes, jobs))
             x = np.concatenate([o[0] for o in out])
             y = np.concatenate([o[1] for o in out])
@@ -248,13 +251,13 @@ def main() -> None:
             curve.append(row)
             print(json.dumps(row), flush=True)
     wall = time.perf_counter() - started
-    model = student_model(state, gym.make(GOAL), args.inputs)
+    model = student_model(state, gym.make(args.env), args.inputs)
     save_model_atomically(model, args.out / "model.zip")
     write_json_atomically(
         args.out / "card.json",
         {
             "algorithm": "DAgger",
-            "env_id": GOAL,
+            "env_id": args.env,
             "env_config": json.loads(args.config),
             "wrapper": "goal_direct" if args.inputs == "belief" else "none",
             "seed": args.seed,

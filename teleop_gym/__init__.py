@@ -32,6 +32,11 @@ _GROOVE = {"world": {"type": "groove"}, "randomize": {"offset": 0.005}}  # insid
 _FIXTURE = {"velocity_field": {"gamma": 1.0, "tangential": 0.0}}  # pulls onto the path only
 # a heavy, viscous remote (B_T = 40 N s/m): the pace alone costs the human 10 N
 _HEAVY = {"target_system": {"damping": 40.0}}
+# signal and release (docs/operators.md): the goals human pushes toward its goal for
+# 0.5 s, then lets go altogether, taking over 0.15 m off its intended point
+_SIGNAL_AND_RELEASE = {
+    "operator": {"human": {"goal_release": 0.5, "release_gain": 0.0, "release_tolerance": 0.15}}
+}
 
 # id -> (entry point, preset merged under the user's config): the current versions
 ENVIRONMENTS: dict[str, tuple[str, dict]] = {
@@ -56,8 +61,9 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
     "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
     # which station is the human after? goals hidden per trip, inferred over time from
-    # the force and the motion; the heavy device (the assist benchmark's headline)
-    "TeleopGym/AssistedGoal-v0": (_GOAL, {}),
+    # the force and the motion, on the heavy device; the human signals for 0.5 s and
+    # then lets go (the assist benchmark's headline, docs/envs/AssistedGoal.md)
+    "TeleopGym/AssistedGoal-v1": (_GOAL, _SIGNAL_AND_RELEASE),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task, and
@@ -80,6 +86,8 @@ LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/AssistedContour-v1": (_ASSIST_V1, {}),
     # the current task on the light device (the MIF default target damping)
     "TeleopGym/AssistedIntent-v0": (_INTENT, {}),
+    # the goal task with a human that steers all the way (its motion shows the goal)
+    "TeleopGym/AssistedGoal-v0": (_GOAL, {}),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)  # the current versions
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)

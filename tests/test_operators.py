@@ -472,3 +472,36 @@ def test_signal_and_release_lets_go_after_the_signal_and_takes_over_past_the_goa
     assert counts["full_assist"][2] >= 1  # driven past its goal, it takes over
     with pytest.raises(ValueError, match="goal_release = 0.5: expected 0 unless goals"):
         make_operator("human", goal_release=0.5)  # only with goals
+
+
+def test_signal_and_release_arrives_where_the_assist_stops_at_the_goal():
+    """AssistedGoal-v1: carried by the oracle, the human arrives at its goals without
+    taking over (it let go after the signal, the oracle stopped the slave at the goal);
+    stopped one station short (the oracle driving to the station before the goal), it
+    takes over instead of arriving there."""
+    from teleop_gym.learning.evaluation import OracleAssist
+    from teleop_gym.operators.base import intent_holder
+
+    env = gym.make("TeleopGym/AssistedGoal-v1").unwrapped
+    observation, _ = env.reset(seed=3)
+    oracle = OracleAssist(env)
+    person = intent_holder(env.sim.operator)
+    assert person.options["goal_release"] == 0.5 and person.options["release_gain"] == 0.0
+    for _ in range(1000):
+        action, _ = oracle.predict(observation)
+        observation, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    kinds = [kind for _, kind in person.events]
+    trips = " ".join(kinds).split("goal ")[1:]  # each trip's events, from its draw
+    carried = [t for t in trips if "at " in t and "lets go" in t and "takes over" not in t]
+    assert kinds.count("lets go") >= 3 and len(carried) >= 3, kinds
+    # the arrival needs the slave stopped near the goal: where it stops elsewhere the
+    # human takes over (the slave held still, no assist: it signals, lets go, stalls)
+    env.reset(seed=3)
+    person = intent_holder(env.sim.operator)
+    hold = np.array([1.0, 0.0, 0.0, 0.0], np.float32)  # the pull only: no drive
+    for _ in range(300):
+        env.step(hold)
+    kinds = [kind for _, kind in person.events]
+    assert "takes over" in kinds and not any(k.startswith("at ") for k in kinds), kinds

@@ -95,6 +95,16 @@ class AssistedGoalEnv(AssistedIntentEnv):
     motion never runs ahead of the human; an assist that guesses a station and runs
     there pays for every metre past the goal.
 
+    In v1 the human signals and then lets go (``operator.human.goal_release`` 0.5 s,
+    ``release_gain`` 0, ``release_tolerance`` 0.15 m; docs/operators.md): it pushes
+    toward its goal for 0.5 s, then rests its hand without force and leaves the trip
+    and the hold to the assist. It takes over (and signals again) where the slave is
+    0.15 m off where it means it to be, or stops anywhere but at its goal; where the
+    slave stops within 0.15 m of the goal it has arrived. After the signal the motion
+    no longer shows the goal: an assist must remember the signal and infer it. In v0
+    the human steers all the way and brakes at its goal, so that amplifying its
+    motion takes about 90 % of the oracle's gain.
+
     ## Action space
     As AssistedContour-v2: four rate-limited levers (the field's pull, its drive along
     the contour, a force on the target system).
@@ -124,7 +134,9 @@ class AssistedGoalEnv(AssistedIntentEnv):
     As AssistedContour-v2 (30 s).
 
     ## Version history
-    - v0: first release.
+    - v1: the human signals and lets go (its goal hidden from its motion); references
+      of its own (configs/references/AssistedGoal-v1.yaml).
+    - v0: first release: the human steers all the way (in LEGACY_ENV_IDS).
 
     The full page: docs/envs/.
     """

@@ -27,7 +27,7 @@ from teleop_gym.learning.references import (
 # the cells `teleop-gym references` computes for every assist id: each controller with
 # the id's default presets, and MIF with each preset alone and with each pilot
 # (AssistedGoal: the noisy pilot at the rate of Reddy et al. 2018, 0.3)
-GOAL_IDS = ("TeleopGym/AssistedGoal-v0",)
+GOAL_IDS = ("TeleopGym/AssistedGoal-v0", "TeleopGym/AssistedGoal-v1")
 NOISY_GOAL = {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}
 
 

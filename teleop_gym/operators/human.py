@@ -76,8 +76,9 @@ HUMAN_DEFAULTS = {
     # [s] the human lets go (its arm's gains times ``release_gain``, its intended point
     # only carried with the slave) and leaves the rest of the trip and the hold to the
     # assist; it takes over again, for another ``goal_release``, where the slave is more
-    # than ``release_tolerance`` [m] from where it means it to be, or stalls short of
-    # the goal (below a fifth of its pace)
+    # than ``release_tolerance`` [m] from where it means it to be, or stalls (below a
+    # fifth of its pace) anywhere but within ``release_tolerance`` of the goal, where
+    # it has arrived
     "goal_release": 0.0,  # [s]
     "release_gain": 0.1,
     "release_tolerance": 0.05,  # [m]
@@ -290,20 +291,31 @@ class HumanOperator(Operator):
         step = 1e-3
         speed = float(np.hypot(*(point_on(contour, self.phase + step) - ahead))) / step
         self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
-        if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:  # arrived
-            self.phase, self.station = self.goal_phase, self.goal
-            self.goal_phase = None
-            self.pause_until = t + self.rng.uniform(*self.options["goal_dwell"])
-            self.events.append((t, f"at {self.goal}"))
+        if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:
+            self._arrive(t)
+
+    def _arrive(self, t: float) -> None:
+        """At the goal: it dwells there for a ``goal_dwell`` draw, then draws the next."""
+        self.phase, self.station = self.goal_phase, self.goal
+        self.goal_phase = None
+        self.pause_until = t + self.rng.uniform(*self.options["goal_dwell"])
+        self.events.append((t, f"at {self.goal}"))
 
     def _release(self, seen: OperatorView, t: float, gap: float) -> bool:
-        """Signal and release: whether the human has let go this step. It takes over
-        again (another signal) where the slave is ``release_tolerance`` from its
-        intended point, or stalls on a trip before it has arrived (at the goal this is
-        how it arrives: the arrival is checked only when it holds the handle)."""
+        """Signal and release: whether the human has let go this step. Let go, it has
+        arrived where the slave stops (below 0.2 of its pace) within
+        ``release_tolerance`` of the goal, and dwells there still letting go; it takes
+        over again (another signal) where the slave is ``release_tolerance`` from its
+        intended point, or stops anywhere else on a trip."""
         o = self.options
         v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
         stalled = self.goal_phase is not None and float(np.hypot(*v)) < 0.2 * self.pace
+        if self.released and stalled:
+            xs = seen.xs if seen.xs is not None else seen.xm
+            goal = point_on(self.task.vector, self.goal_phase)
+            if float(np.hypot(*(xs - goal))) <= o["release_tolerance"]:
+                self._arrive(t)  # carried there
+                return True
         if self.released and (gap > o["release_tolerance"] or stalled):
             self.released, self.signal_until = False, t + o["goal_release"]
             self.events.append((t, "takes over"))
