@@ -69,22 +69,23 @@ def main() -> None:
             if isinstance(sets[0][name], dict)
             and all(e.get(name, {}).get(args.key) is not None for e in sets)
         }
-        for name, style in (
-            ("scripted_assist", "--"),
-            ("boosted_follower", (0, (5, 1, 1, 1))),
-            ("goal_inference_assist", "-."),
-            ("oracle_assist", ":"),
-            ("no_assist", ":"),
+        for name, style, color in (
+            ("scripted_assist", "--", "gray"),
+            ("boosted_follower", (0, (5, 1, 1, 1)), "gray"),
+            ("goal_inference_assist", "-.", "gray"),
+            ("goal_blend_assist", "--", "tab:red"),  # the strongest baseline on v1
+            ("oracle_assist", ":", "gray"),
+            ("no_assist", ":", "gray"),
         ):
             if name in trained and trained[name].get(args.key) is not None:
-                ax.axhline(trained[name][args.key], ls=style, color="gray", lw=1)
+                ax.axhline(trained[name][args.key], ls=style, color=color, lw=1)
                 ax.annotate(
                     name,
                     (common[-1] if common else 0, trained[name][args.key]),
                     fontsize=7,
                     ha="right",
                     va="bottom",
-                    color="gray",
+                    color=color,
                 )
     ax.set_xlabel("environment steps")
     ax.set_ylabel(f"{args.key} (evaluation episodes)")

@@ -4,8 +4,9 @@ filter's belief (DAgger, Ross, Gordon and Bagnell 2011, with a privileged teache
 
     python agents/train_goal_imitation.py --seed 0 --out runs/goal_dagger/seed_0
 
-(the defaults, 4 rounds of 100 episodes, 600k steps, made the shipped policy, seed 2:
-about 10 min a seed on 2 cores).
+(the defaults, 4 rounds of 100 episodes, 600k steps, made the shipped policy of v0,
+seed 2: about 10 min a seed on 2 cores; ``--env`` picks the version, by default the
+goal task's of agents/evaluate_policies.py).
 
 The student sees what ``wrapper: goal_direct`` gives a learner (the observation and the
 filter's belief, :class:`teleop_gym.learning.goal_belief.GoalBelief`: 42 entries; the
@@ -19,6 +20,11 @@ the student acting, and the student is refit on all the data so far (mean square
 error, Adam). After each round it is evaluated on 2 episodes per cell (seeds 100000..,
 apart from the reference seeds and from the collection's 200000..), normalised by each
 cell's references: the learning curve.
+
+``--base blend`` makes the student a residual on ``goal_blend_assist`` instead
+(``wrapper: goal_blend_residual``): its label is the teacher's levers minus the
+blend's (within the action box), its action the blend's plus its output, and round 0
+visits the states of the blend acting; a student that puts out zeros is the blend.
 
 Written into ``--out``, each file atomically: ``model.zip`` (a stable-baselines3 PPO
 zip whose policy mean is the student, so that ``make_policy``, ``teleop-gym evaluate``
@@ -39,6 +45,9 @@ import numpy as np
 
 SIZES = (42, 256, 256, 4)
 INPUTS = {"belief": 42, "observation": 23}  # what the student sees: --inputs
+# the card's wrapper for (--inputs, --base): the levers themselves or a residual on the blend
+WRAPPER = {("belief", "none"): "goal_direct", ("belief", "blend"): "goal_blend_residual"}
+WRAPPER["observation", "none"] = "none"
 
 
 def _sizes(inputs: str) -> tuple[int, ...]:
@@ -79,11 +88,11 @@ def _episodes(job):
 
     import teleop_gym  # noqa: F401
     from teleop_gym.learning.evaluation import OracleAssist
-    from teleop_gym.learning.goal_belief import GoalBelief
+    from teleop_gym.learning.goal_belief import GoalBelief, base_levers, residual_action
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, env_id, config, inputs = job
+    state, seeds, env_id, config, inputs, base = job
     env = gym.make(env_id, config=config)
     plain = env.unwrapped
     teacher = OracleAssist(plain, **oracle_for(env_id, plain))
@@ -96,15 +105,17 @@ def _episodes(job):
         for k in range(plain.max_steps):
             seen, levers = belief.observe(observation, start=k == 0)
             seen = np.clip(seen if inputs == "belief" else observation, -1.0, 1.0)
+            under = base_levers(belief, base, observation, levers)
             label, _ = teacher.predict(observation)
             features.append(seen)
-            labels.append(label)
-            if student is None:
-                action = levers
+            # the residual to learn, within the action box as the wrapper takes it
+            labels.append(np.clip(np.asarray(label, np.float64) - under, -1.0, 1.0))
+            if student is None:  # round 0: goal inference, or the blend under its residual
+                action = under if base == "blend" else levers
             else:
                 with torch.no_grad():
                     out = student(torch.as_tensor(seen[None])).numpy()[0]
-                action = np.clip(out, -1.0, 1.0).astype(np.float32)
+                action = residual_action(np.clip(out, -1.0, 1.0), under)
             observation, reward, terminated, truncated, _ = env.step(action)
             total += float(reward)
             if terminated or truncated:
@@ -132,7 +143,7 @@ def _fit(features, labels, seed: int, epochs: int = 15, inputs: str = "belief"):
     return {k: v.clone() for k, v in net.state_dict().items()}, float(loss.item())
 
 
-def student_model(state, env, inputs: str = "belief"):
+def student_model(state, env, inputs: str = "belief", base: str = "none"):
     """A PPO model whose deterministic action is the student's (its mean network
     carries the student's weights; the value net and the log std are unused)."""
     import torch
@@ -143,7 +154,7 @@ def student_model(state, env, inputs: str = "belief"):
     hidden = list(SIZES[1:-1])
     model = PPO(
         "MlpPolicy",
-        GoalBeliefWrapper(env, residual=False) if inputs == "belief" else env,
+        GoalBeliefWrapper(env, base=base) if inputs == "belief" else env,
         policy_kwargs={"net_arch": {"pi": hidden, "vf": [64, 64]}, "activation_fn": torch.nn.Tanh},
         device="cpu",
         seed=0,
@@ -202,8 +213,18 @@ def main() -> None:
         help="belief: the observation and the filter's belief (its memory); observation: "
         "the 23 entries alone (the ablation: no memory)",
     )
+    parser.add_argument(
+        "--base",
+        choices=("none", "blend"),
+        default="none",
+        help="none: the student puts out the levers (wrapper goal_direct); blend: a "
+        "residual on goal_blend_assist's levers (wrapper goal_blend_residual), the "
+        "teacher's label minus the blend's, round 0 on the blend's states",
+    )
     parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
+    if (args.inputs, args.base) not in WRAPPER:
+        parser.error(f"--base {args.base} needs --inputs belief (the blend runs on the filter)")
     torch.set_num_threads(1)
     cells = [deep_merge(c, json.loads(args.config)) for c in TASKS["goal"]["sets"].values()]
     refs = [reference(args.env, gym.make(args.env, config=c).unwrapped.config) for c in cells]
@@ -218,7 +239,7 @@ def main() -> None:
         def run(state, seeds):
             """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
             jobs = [
-                (state, [s], args.env, cells[k % len(cells)], args.inputs)
+                (state, [s], args.env, cells[k % len(cells)], args.inputs, args.base)
                 for k, s in enumerate(seeds)
             ]
             out = list(pool.map(_episodes, jobs))
@@ -251,7 +272,7 @@ def main() -> None:
             curve.append(row)
             print(json.dumps(row), flush=True)
     wall = time.perf_counter() - started
-    model = student_model(state, gym.make(args.env), args.inputs)
+    model = student_model(state, gym.make(args.env), args.inputs, args.base)
     save_model_atomically(model, args.out / "model.zip")
     write_json_atomically(
         args.out / "card.json",
@@ -259,7 +280,7 @@ def main() -> None:
             "algorithm": "DAgger",
             "env_id": args.env,
             "env_config": json.loads(args.config),
-            "wrapper": "goal_direct" if args.inputs == "belief" else "none",
+            "wrapper": WRAPPER[args.inputs, args.base],
             "seed": args.seed,
             "timesteps": steps,
             "wall_time_s": round(wall, 1),
@@ -274,7 +295,10 @@ def main() -> None:
                 "net": list(_sizes(args.inputs)),
                 "inputs": args.inputs,
                 "teacher": "oracle_assist (the cell's variant)",
-                "round_0_actor": "goal_inference_assist",
+                "round_0_actor": "goal_blend_assist"
+                if args.base == "blend"
+                else "goal_inference_assist",
+                "base": args.base,
             },
             "cells": cells,
             "format": "a stable-baselines3 PPO zip whose policy mean is the student",

@@ -95,8 +95,11 @@ LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)
 # (with a termination_reason); a registered TimeLimit could only disagree with it,
 # since Gymnasium hides the limit from the environment. The first release had one.
 LEGACY_MAX_EPISODE_STEPS = 1000  # 20 s at the default 20 ms agent period
-_TIME_LIMITED = tuple(
-    i for i in LEGACY_ENVIRONMENTS if i.endswith("-v0") and not ("Paper" in i or "Intent" in i)
+_TIME_LIMITED = (  # the first release's own ids (not the later ids' first versions)
+    "TeleopGym/ContourFollowing-v0",
+    "TeleopGym/ContourFollowingAssisted-v0",
+    "TeleopGym/ContourFollowingGroove-v0",
+    "TeleopGym/AssistedContour-v0",
 )
 
 

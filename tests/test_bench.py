@@ -49,7 +49,7 @@ def test_the_shipped_suites_load_and_expand():
         "delay_operator": 3 * 2 * 5,  # controllers x operators x seeds
         "delay_tools": 3 * 2 * 5,  # passivity tools x operators x seeds
         "delay_assist": 3 * 3 * 2 * 5,  # controllers x assists x operators x seeds
-        "goal": 3 * 5 * 5 * 5,  # controllers x assists x operators x seeds
+        "goal": 3 * 6 * 5 * 5,  # controllers x assists x operators x seeds
     }
     assert sizes["operators"] == sum(groups.values())
     for e in episodes(*load_suite("operators")):
@@ -117,32 +117,40 @@ def test_every_row_names_its_cell_and_carries_metrics_and_score(tmp_path):
     assert len(csv) == 3 and csv[0].startswith("suite,group,env_id,controller")
 
 
-def test_a_shipped_model_runs_behind_the_wrapper_its_card_names(tmp_path):
-    """policy:assist_goal_dagger (card: wrapper goal_direct) sees the goal filter's
-    belief in the suite as in `teleop-gym evaluate`: the same return, seed for seed."""
+@pytest.mark.parametrize(
+    "name, env_id",
+    [
+        ("assist_goal_dagger", "TeleopGym/AssistedGoal-v0"),
+        ("assist_goal_v1_dagger", "TeleopGym/AssistedGoal-v1"),
+    ],
+)
+def test_a_shipped_model_runs_behind_the_wrapper_its_card_names(tmp_path, name, env_id):
+    """policy:assist_goal_dagger (card: wrapper goal_direct) and
+    policy:assist_goal_v1_dagger (goal_blend_residual) see the goal filter's belief in
+    the suite as in `teleop-gym evaluate`: the same return, seed for seed."""
     from teleop_gym.learning.evaluation import evaluate_policy
 
     suite = write(
         tmp_path,
-        """version: 1
+        f"""version: 1
 description: "the goal policy"
 groups:
   - name: goal
-    env: TeleopGym/AssistedGoal-v0
-    config: {episode_length: 1.0}
+    env: {env_id}
+    config: {{episode_length: 1.0}}
     seeds: 2
     axes:
       controller: [mif]
       assist:
-        policy: {policy: "policy:assist_goal_dagger"}
+        policy: {{policy: "policy:{name}"}}
       operator:
-        mix: {config: {}}
+        mix: {{config: {{}}}}
 """,
     )
     run_suite(suite, tmp_path / "out", progress=False, plots=False)
     rows = read_rows(tmp_path / "out" / "results.jsonl")
-    model = policy_path("policy:assist_goal_dagger")
-    direct = evaluate_policy(model, "TeleopGym/AssistedGoal-v0", {"episode_length": 1.0}, 2, 0)
+    model = policy_path(f"policy:{name}")
+    direct = evaluate_policy(model, env_id, {"episode_length": 1.0}, 2, 0)
     assert [r["return"] for r in rows] == [e["return"] for e in direct["episodes"]]
 
 

@@ -53,8 +53,15 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
         assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
         assert env_id not in teleop_gym.LEGACY_ENV_IDS
     for env_id in teleop_gym.LEGACY_ENV_IDS:
-        first_release = env_id.endswith("-v0") and not ("Paper" in env_id or "Intent" in env_id)
-        assert gym.spec(env_id).max_episode_steps == (1000 if first_release else None)
+        # the first release's ids had a TimeLimit; the later ids' v0 (AssistedIntent,
+        # AssistedGoal: 30 s episodes) never did, legacy or not
+        first_release = env_id.split("/")[1] in (
+            "ContourFollowing-v0",
+            "ContourFollowingAssisted-v0",
+            "ContourFollowingGroove-v0",
+            "AssistedContour-v0",
+        )
+        assert gym.spec(env_id).max_episode_steps == (1000 if first_release else None), env_id
 
 
 def warnings_of(check, env, **kwargs) -> list:

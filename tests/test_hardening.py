@@ -290,7 +290,8 @@ def test_the_seed_draws_the_start_in_every_learning_id():
         assert np.array_equal(first, other) == ("Paper" in env_id)  # the paper's start
     for env_id in teleop_gym.LEGACY_ENV_IDS:  # the first release kept a fixed start
         env = gym.make(env_id)
-        fixed = env_id.endswith("-v0") and "Intent" not in env_id  # Intent-v0: v2's task
+        # the first release's ids; AssistedIntent-v0 and AssistedGoal-v0 came later
+        fixed = env_id.endswith("-v0") and "Intent" not in env_id and "Goal" not in env_id
         assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0]) == fixed
 
 

@@ -17,7 +17,8 @@ SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir
 
 def test_the_operator_and_assist_policies_are_shipped():
     names = [p.name for p in SHIPPED]
-    assert {"operator_ppo", "assist_intent_ppo", "assist_goal_dagger"} <= set(names), names
+    shipped = {"operator_ppo", "assist_intent_ppo", "assist_goal_dagger", "assist_goal_v1_dagger"}
+    assert shipped <= set(names), names
 
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
@@ -29,7 +30,8 @@ def test_a_shipped_policy_loads_acts_and_has_its_card(folder):
     card = json.loads((folder / "card.json").read_text())
     for key in ("algorithm", "env_id", "env_config", "seed", "timesteps", "wall_time_s"):
         assert key in card, key
-    assert card["env_id"] in teleop_gym.ENV_IDS
+    # a current id, or an earlier one (replaying as before) for the policy made on it
+    assert card["env_id"] in teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
     assert card["wall_time_s"] < 3600  # each run within an hour on 2 cores
     readme = (folder / "README.md").read_text()
     for section in ("## Evaluation", "## Learning curve", "## Known limits"):

@@ -147,6 +147,52 @@ def test_a_learner_on_the_goal_filter_trains_and_evaluates_through_the_filter(tm
         load_training_config(path_bad)
 
 
+def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero():
+    """wrapper goal_blend_residual: with a model that puts out zeros the policy acts as
+    goal_blend_assist does, step by step; the training wrapper adds its action to the
+    same levers (a plain env fed blend + residual stays bit-identical); an unknown base
+    is refused by name."""
+    import gymnasium as gym
+
+    from teleop_gym.core.config import ConfigError
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import GoalBeliefWrapper, residual_action, wrap_policy
+
+    class Zero:
+        def predict(self, observation, deterministic=True):
+            return np.zeros(4, np.float32), None
+
+    def goal_env():
+        return gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 3.0}).unwrapped
+
+    env, other = goal_env(), goal_env()
+    policy, blend = (
+        wrap_policy(Zero(), env, "goal_blend_residual"),
+        make_policy("goal_blend_assist", other),
+    )
+    observation, _ = env.reset(seed=8)
+    mirror, _ = other.reset(seed=8)
+    for k in range(150):
+        action, _ = policy.predict(observation, episode_start=np.array([k == 0]))
+        expected, _ = blend.predict(mirror, episode_start=np.array([k == 0]))
+        assert np.array_equal(action, expected), k
+        observation, *_ = env.step(action)
+        mirror, *_ = other.step(expected)
+    wrapped, plain = GoalBeliefWrapper(goal_env(), base="blend"), goal_env()
+    seen, _ = wrapped.reset(seed=8)
+    observation, _ = plain.reset(seed=8)
+    blend = make_policy("goal_blend_assist", plain)
+    residual = np.array([0.0, 0.3, -0.2, 0.1], np.float32)
+    for k in range(50):
+        levers, _ = blend.predict(observation, episode_start=np.array([k == 0]))
+        assert np.array_equal(wrapped.levers, levers), k
+        seen, *_ = wrapped.step(residual)
+        observation, *_ = plain.step(residual_action(residual, levers))
+        assert np.array_equal(seen[:23], np.clip(observation, -1, 1)), k
+    with pytest.raises(ConfigError, match="base = 'mean'; allowed"):
+        GoalBeliefWrapper(goal_env(), base="mean")
+
+
 def test_a_training_file_with_an_unknown_key_or_a_bad_value_is_refused(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(TINY + "learning_rte: 3\n")

@@ -1,9 +1,9 @@
 # operators: who is helped by what, on which controller. The heavy device of
 # AssistedIntent-v1 (target damping 40 N s/m; the human's direction and pace drawn
 # and hidden), 10 s episodes; every controller x assist x operator x world x 5 seeds
-# (630 rows), three groups over a delayed channel (150 rows), and AssistedGoal-v0's
-# follower, boosted follower, goal inference and learned assist for each controller,
-# preset and pilot (375 rows).
+# (630 rows), three groups over a delayed channel (150 rows), and AssistedGoal-v1's
+# follower, boosted follower, goal inference, its blend and the learned assist for each
+# controller, preset and pilot (450 rows).
 #   assist: off (no field), field (the papers' velocity field in full, along the
 #   task's direction: it knows the contour, not the human), policy (the shipped assist
 #   policy, agents/policies/assist_intent_ppo, which infers the human's intent).
@@ -65,10 +65,10 @@ groups:
         field: {policy: full_assist}
         scripted: {policy: scripted_assist}
       operator: [expert, novice]
-  # which station (AssistedGoal-v0, 10 s): the followers, goal inference and the learned
-  # assist beside no assist, for every controller, preset and pilot
+  # which station (AssistedGoal-v1, 10 s): the followers, goal inference, its blend and
+  # the learned assist beside no assist, for every controller, preset and pilot
   - name: goal
-    env: TeleopGym/AssistedGoal-v0
+    env: TeleopGym/AssistedGoal-v1
     config: {episode_length: 10.0}
     seeds: 5
     axes:
@@ -78,7 +78,8 @@ groups:
         scripted: {policy: scripted_assist}
         boosted: {policy: boosted_follower}
         goal_inference: {policy: goal_inference_assist}
-        policy: {policy: "policy:assist_goal_dagger"}
+        blend: {policy: goal_blend_assist}
+        policy: {policy: "policy:assist_goal_v1_dagger"}
       operator:
         expert: expert
         novice: novice

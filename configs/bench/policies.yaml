@@ -30,7 +30,7 @@ groups:
   # every baseline on each controller with the default presets, and MIF through the
   # corrupted pilots (laggy at 0.8, noisy at 0.3 as in Reddy et al. 2018)
   - name: goal
-    env: TeleopGym/AssistedGoal-v0
+    env: TeleopGym/AssistedGoal-v1
     seeds: 5
     axes:
       controller: [mif, umif, spsd]
@@ -42,12 +42,12 @@ groups:
         boosted: {policy: boosted_follower}  # a power assist: 1.25 x the slave's speed
         goal_inference: {policy: goal_inference_assist}
         blend: {policy: goal_blend_assist}  # goal inference blended with the power assist
-        policy: {policy: "policy:assist_goal_dagger"}  # the learned assist (DAgger student)
+        policy: {policy: "policy:assist_goal_v1_dagger"}  # the learned assist (DAgger, a residual on the blend)
         oracle: {policy: oracle_assist}  # reads the hidden goal: the 100 of the scale
       operator:
         mix: {config: {}}
   - name: goal_pilots
-    env: TeleopGym/AssistedGoal-v0
+    env: TeleopGym/AssistedGoal-v1
     seeds: 5
     axes:
       controller: [mif]

@@ -231,6 +231,14 @@ class GoalBelief:
     def size(self) -> int:
         return len(self.names)
 
+    def blend_levers(self, observation, levers, low=0.5, high=0.9, gain=1.25, dead=0.2):
+        """``goal_blend_assist``'s levers (its defaults) from the filter's ``levers``
+        after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
+        f = self.filter
+        follow = follower_action(observation, gain, dead, f.pace, f.damping, f.max_force)
+        share = min(max((float(f.belief.max()) - low) / (high - low), 0.0), 1.0)
+        return (share * np.asarray(levers) + (1.0 - share) * follow).astype(np.float32)
+
     def observe(self, observation, start: bool) -> tuple[np.ndarray, np.ndarray]:
         """(the observation with the belief's entries, the filter's levers)."""
         f = self.filter
@@ -258,66 +266,88 @@ def residual_action(residual, levers) -> np.ndarray:
     )
 
 
+# what a learner's levers are added to: the filter's (a residual), nothing (the levers
+# themselves) or goal_blend_assist's (a residual on the blend)
+BASES = ("filter", "none", "blend")
+
+
+def base_levers(belief: GoalBelief, base: str, observation, levers) -> np.ndarray:
+    """The levers a learner's output is added to (:data:`BASES`), after ``observe``."""
+    if base == "blend":
+        return belief.blend_levers(observation, levers)
+    return np.zeros(4, np.float32) if base == "none" else levers
+
+
 class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """An AssistedGoal env as a learner on the filter sees it: the observation with
     :class:`GoalBelief`'s entries; the action a residual added to the filter's levers
-    (:func:`residual_action`, ``wrapper: goal_belief`` in a training file) or, with
-    ``residual=False`` (``wrapper: goal_direct``), the four levers themselves. Reward,
-    ends and info are the env's."""
+    (:func:`residual_action`, ``wrapper: goal_belief`` in a training file), with
+    ``residual=False`` (``wrapper: goal_direct``) the four levers themselves, or with
+    ``base="blend"`` (``wrapper: goal_blend_residual``) a residual added to
+    ``goal_blend_assist``'s levers. Reward, ends and info are the env's."""
 
-    def __init__(self, env, residual: bool = True):
-        gym.utils.RecordConstructorArgs.__init__(self, residual=residual)
+    def __init__(self, env, residual: bool = True, base: str | None = None):
+        gym.utils.RecordConstructorArgs.__init__(self, residual=residual, base=base)
         gym.Wrapper.__init__(self, env)
         self.belief = GoalBelief(env.unwrapped)
-        self.residual = bool(residual)
+        self.base = base if base is not None else ("filter" if residual else "none")
+        if self.base not in BASES:
+            raise ConfigError(f"GoalBeliefWrapper base = {base!r}; allowed: {list(BASES)}")
         size = env.observation_space.shape[0] + self.belief.size
         self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
         self.levers = np.zeros(4, np.float32)
 
+    def _seen(self, observation, start: bool):
+        seen, levers = self.belief.observe(observation, start=start)
+        self.levers = base_levers(self.belief, self.base, observation, levers)
+        return np.clip(seen, -1.0, 1.0)
+
     def reset(self, **kwargs):
         observation, info = self.env.reset(**kwargs)
-        observation, self.levers = self.belief.observe(observation, start=True)
-        return np.clip(observation, -1.0, 1.0), info
+        return self._seen(observation, True), info
 
     def step(self, action):
         action = np.asarray(action, np.float64)
         if action.shape != (4,) or not np.all(np.isfinite(action)):
             raise ValueError(f"action {action.tolist()}: expected 4 finite values in [-1, 1]")
-        action = np.clip(action, -1.0, 1.0)
-        levers = residual_action(action, self.levers) if self.residual else action
-        observation, reward, terminated, truncated, info = self.env.step(levers.astype(np.float32))
-        observation, self.levers = self.belief.observe(observation, start=False)
-        return np.clip(observation, -1.0, 1.0), reward, terminated, truncated, info
+        levers = residual_action(np.clip(action, -1.0, 1.0), self.levers)
+        observation, reward, terminated, truncated, info = self.env.step(levers)
+        return self._seen(observation, False), reward, terminated, truncated, info
 
 
 class GoalResidualPolicy:
     """A model trained on :class:`GoalBeliefWrapper`, as a policy of the plain env: it
-    keeps its own filter and adds the model's residual to the filter's levers (or, with
-    ``residual=False``, acts with the model's levers)."""
+    keeps its own filter and adds the model's residual to the ``base`` levers
+    (:data:`BASES`; ``residual=False``: none, the model's levers themselves)."""
 
-    def __init__(self, model, env, residual: bool = True):
-        self.model, self.belief, self.residual = model, GoalBelief(env), bool(residual)
+    def __init__(self, model, env, residual: bool = True, base: str | None = None):
+        self.model, self.belief = model, GoalBelief(env)
+        self.base = base if base is not None else ("filter" if residual else "none")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         start = start or float(observation[14]) >= 1.0
         seen, levers = self.belief.observe(observation, start)
         out, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
-        if not self.residual:
-            return np.clip(np.asarray(out, np.float64), -1.0, 1.0).astype(np.float32), state
-        return residual_action(out, levers), state
+        return residual_action(out, base_levers(self.belief, self.base, observation, levers)), state
 
 
 # none: the env as it is; goal_belief: the filter's belief seen, a residual on its
-# levers; goal_direct: the belief seen, the levers put out directly (the DAgger student)
-WRAPPERS = ("none", "goal_belief", "goal_direct")
+# levers; goal_direct: the belief seen, the levers put out directly (the DAgger student
+# of v0); goal_blend_residual: the belief seen, a residual on goal_blend_assist's levers
+WRAPPERS = {
+    "none": None,
+    "goal_belief": "filter",
+    "goal_direct": "none",
+    "goal_blend_residual": "blend",
+}
 
 
 def wrap_env(env, name: str):
     """The env as a training file's ``wrapper`` names it."""
     if name not in WRAPPERS:
         raise ConfigError(f"wrapper = {name!r}; allowed: {list(WRAPPERS)}")
-    return env if name == "none" else GoalBeliefWrapper(env, residual=name == "goal_belief")
+    return env if name == "none" else GoalBeliefWrapper(env, base=WRAPPERS[name])
 
 
 def wrap_policy(model, env, name: str):
@@ -326,4 +356,4 @@ def wrap_policy(model, env, name: str):
         raise ConfigError(f"a model card's wrapper = {name!r}; allowed: {list(WRAPPERS)}")
     if name == "none":
         return model
-    return GoalResidualPolicy(model, env, residual=name == "goal_belief")
+    return GoalResidualPolicy(model, env, base=WRAPPERS[name])
