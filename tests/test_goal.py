@@ -201,3 +201,23 @@ def test_goal_blending_arbitrates_by_the_filters_confidence():
     assert shares[0] == 0.0 and max(shares) == 1.0  # both ends of the arbitration met
     with pytest.raises(ConfigError, match="low"):
         make_policy("goal_blend_assist:0.9:0.5", env)
+
+
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        ("oracle_assist:fast", "expected oracle_assist:FEEDBACK:PACE_GAIN"),
+        ("oracle_assist:0:1:1:2", r"pull = 2.0: expected in \[0, 1\]"),
+        ("oracle_assist:nan", "feedback = nan"),
+        ("oracle_assist:0:1:1:1:0:7", "each optional, from the end"),
+    ],
+)
+def test_an_oracle_spec_out_of_range_is_refused_by_name(spec, message):
+    """oracle_assist:FEEDBACK:PACE_GAIN:LEAD:PULL:VIA_FORCE: a value that is not a
+    number, out of its range or one too many is refused, naming it and what is allowed."""
+    from teleop_gym.learning.evaluation import make_policy
+
+    env = gym.make("TeleopGym/AssistedGoal-v1").unwrapped
+    with pytest.raises(ConfigError, match=message):
+        make_policy(spec, env)
+    assert make_policy("oracle_assist:0:1:1:0.5", env).pull == 0.5

@@ -154,6 +154,17 @@ class OracleAssist:
             raise ConfigError(
                 f"policy 'oracle_assist' needs an assist id's hidden intent; {name} has none"
             )
+        ranges = {
+            "feedback": (feedback, feedback >= 0.0, ">= 0"),
+            "pace_gain": (pace_gain, pace_gain > 0.0, "> 0"),
+            "lead": (lead, lead >= 0.0, ">= 0"),
+            "pull": (pull, 0.0 <= pull <= 1.0, "in [0, 1]"),
+            "via_force": (via_force, 0.0 <= via_force <= 1.0, "in [0, 1]"),
+            "goal_time": (goal_time, goal_time is None or goal_time > 0.0, "> 0 [s]"),
+        }
+        for key, (value, ok, allowed) in ranges.items():
+            if not ok or (value is not None and not math.isfinite(value)):
+                raise ConfigError(f"oracle_assist {key} = {value!r}: expected {allowed}")
         self.env, self.feedback, self.force = env, float(feedback), bool(force)
         self.pace_gain, self.lead = float(pace_gain), float(lead)
         self.pull, self.via_force = float(pull), float(via_force)
@@ -251,9 +262,8 @@ def make_policy(spec, env):
             return OracleAssist(env)  # refused there, with the reason
         return OracleAssist(env, **oracle_for(env.spec.id if env.spec else "", env))
     if spec.startswith("oracle_assist:"):  # oracle_assist:feedback:pace_gain:lead:pull:via_force
-        values = [float(v) for v in spec.split(":")[1:]]
         names = ("feedback", "pace_gain", "lead", "pull", "via_force")
-        return OracleAssist(env, **dict(zip(names, values, strict=False)))
+        return OracleAssist(env, **_spec_arguments(spec, names))
     if spec.startswith("constant:"):
         try:
             values = [float(v) for v in spec.split(":", 1)[1].split(",")]

@@ -167,9 +167,14 @@ class GoalBlendAssist(GoalInferenceAssist):
             self.damping,
             self.max_force,
         )
-        share = (float(self.belief.max()) - self.low) / (self.high - self.low)
-        share = min(max(share, 0.0), 1.0)
-        return (share * goal + (1.0 - share) * follow).astype(np.float32), state
+        return blend(goal, follow, self.belief, self.low, self.high), state
+
+
+def blend(goal, follow, belief, low, high) -> np.ndarray:
+    """Policy blending: the goal's levers in full where the most likely station's
+    belief is above ``high``, the follower's below ``low``, linearly between."""
+    share = min(max((float(belief.max()) - low) / (high - low), 0.0), 1.0)
+    return (share * np.asarray(goal) + (1.0 - share) * np.asarray(follow)).astype(np.float32)
 
 
 def speed_levers(speed, pace, damping, max_force, observation) -> np.ndarray:
@@ -236,8 +241,7 @@ class GoalBelief:
         after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
         f = self.filter
         follow = follower_action(observation, gain, dead, f.pace, f.damping, f.max_force)
-        share = min(max((float(f.belief.max()) - low) / (high - low), 0.0), 1.0)
-        return (share * np.asarray(levers) + (1.0 - share) * follow).astype(np.float32)
+        return blend(levers, follow, f.belief, low, high)
 
     def observe(self, observation, start: bool) -> tuple[np.ndarray, np.ndarray]:
         """(the observation with the belief's entries, the filter's levers)."""
@@ -323,6 +327,8 @@ class GoalResidualPolicy:
     def __init__(self, model, env, residual: bool = True, base: str | None = None):
         self.model, self.belief = model, GoalBelief(env)
         self.base = base if base is not None else ("filter" if residual else "none")
+        if self.base not in BASES:
+            raise ConfigError(f"GoalResidualPolicy base = {base!r}; allowed: {list(BASES)}")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
