@@ -46,8 +46,11 @@ import numpy as np
 SIZES = (42, 256, 256, 4)
 INPUTS = {"belief": 42, "observation": 23}  # what the student sees: --inputs
 # the card's wrapper for (--inputs, --base): the levers themselves or a residual on the blend
-WRAPPER = {("belief", "none"): "goal_direct", ("belief", "blend"): "goal_blend_residual"}
-WRAPPER["observation", "none"] = "none"
+WRAPPER = {
+    ("belief", "none"): "goal_direct",
+    ("belief", "blend"): "goal_blend_residual",
+    ("observation", "none"): "none",
+}
 
 
 def _sizes(inputs: str) -> tuple[int, ...]:

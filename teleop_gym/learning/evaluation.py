@@ -32,6 +32,7 @@ from teleop_gym.core.config import ConfigError
 from teleop_gym.learning.goal_belief import (
     GoalInferenceAssist,
     check_follower,
+    check_ranges,
     follower_action,
     goal_action,
 )
@@ -162,9 +163,7 @@ class OracleAssist:
             "via_force": (via_force, 0.0 <= via_force <= 1.0, "in [0, 1]"),
             "goal_time": (goal_time, goal_time is None or goal_time > 0.0, "> 0 [s]"),
         }
-        for key, (value, ok, allowed) in ranges.items():
-            if not ok or (value is not None and not math.isfinite(value)):
-                raise ConfigError(f"oracle_assist {key} = {value!r}: expected {allowed}")
+        check_ranges("oracle_assist", ranges)
         self.env, self.feedback, self.force = env, float(feedback), bool(force)
         self.pace_gain, self.lead = float(pace_gain), float(lead)
         self.pull, self.via_force = float(pull), float(via_force)

@@ -68,9 +68,7 @@ class GoalInferenceAssist:
             "quantile": (quantile, 0.0 < quantile < 1.0, "in (0, 1)"),
             "smooth": (smooth, 0.0 <= smooth < 1.0, "in [0, 1)"),
         }
-        for key, (value, ok, allowed) in ranges.items():
-            if not (ok and math.isfinite(value)):
-                raise ConfigError(f"goal_inference_assist {key} = {value!r}: expected {allowed}")
+        check_ranges("goal_inference_assist", ranges)
         self.stations, self.point = int(goals), point
         self.radius, self.direction = float(env.task.vector[2]), float(env.task.direction)
         self.pace, self.max_force = float(env.task.pace), float(config["max_correction_force"])
@@ -137,6 +135,11 @@ class GoalInferenceAssist:
         return self.act(observation, self.update(observation)), state
 
 
+# goal_blend_assist's arbitration (the belief range) and power assist (gain, dead band),
+# chosen on the selection seeds (docs/scoring.md); the blend residual's base uses them
+BLEND_DEFAULTS = {"low": 0.5, "high": 0.9, "gain": 1.25, "dead": 0.2}
+
+
 class GoalBlendAssist(GoalInferenceAssist):
     """Goal inference with policy blending (Dragan and Srinivasa 2013): the filter of
     :class:`GoalInferenceAssist`, and an arbitration between its goal-directed levers
@@ -147,7 +150,15 @@ class GoalBlendAssist(GoalInferenceAssist):
     ``follow_dead`` are the follower's.
     The other arguments are :class:`GoalInferenceAssist`'s."""
 
-    def __init__(self, env, low=0.5, high=0.9, follow_gain=1.25, follow_dead=0.2, **options):
+    def __init__(
+        self,
+        env,
+        low=BLEND_DEFAULTS["low"],
+        high=BLEND_DEFAULTS["high"],
+        follow_gain=BLEND_DEFAULTS["gain"],
+        follow_dead=BLEND_DEFAULTS["dead"],
+        **options,
+    ):
         super().__init__(env, **options)
         if not (0.0 <= low < high <= 1.0):
             raise ConfigError(
@@ -188,6 +199,15 @@ def speed_levers(speed, pace, damping, max_force, observation) -> np.ndarray:
     push = force / max_force * np.asarray(observation[1:3], np.float64)
     action[2:4] = push / max(1.0, float(np.abs(push).max()))
     return action
+
+
+def check_ranges(policy: str, ranges: dict) -> None:
+    """Refuse a policy's argument out of its range or not finite, by name:
+    ``ranges`` maps each name to ``(value, in range, what is allowed)``; a value of
+    None (a default left to the policy) is not checked for finiteness."""
+    for key, (value, ok, allowed) in ranges.items():
+        if not ok or (value is not None and not math.isfinite(value)):
+            raise ConfigError(f"{policy} {key} = {value!r}: expected {allowed}")
 
 
 def check_follower(gain, dead, gain_name: str, dead_name: str) -> None:
@@ -236,12 +256,12 @@ class GoalBelief:
     def size(self) -> int:
         return len(self.names)
 
-    def blend_levers(self, observation, levers, low=0.5, high=0.9, gain=1.25, dead=0.2):
-        """``goal_blend_assist``'s levers (its defaults) from the filter's ``levers``
-        after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
-        f = self.filter
-        follow = follower_action(observation, gain, dead, f.pace, f.damping, f.max_force)
-        return blend(levers, follow, f.belief, low, high)
+    def blend_levers(self, observation, levers):
+        """``goal_blend_assist``'s levers (:data:`BLEND_DEFAULTS`) from the filter's
+        ``levers`` after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
+        f, d = self.filter, BLEND_DEFAULTS
+        follow = follower_action(observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force)
+        return blend(levers, follow, f.belief, d["low"], d["high"])
 
     def observe(self, observation, start: bool) -> tuple[np.ndarray, np.ndarray]:
         """(the observation with the belief's entries, the filter's levers)."""
@@ -275,6 +295,15 @@ def residual_action(residual, levers) -> np.ndarray:
 BASES = ("filter", "none", "blend")
 
 
+def resolve_base(residual: bool, base: str | None, who: str) -> str:
+    """The base of :data:`BASES` a wrapper or policy adds to: ``base``, or by the older
+    flag ``residual`` the filter's levers (True) or none (False); refused by name."""
+    base = base if base is not None else ("filter" if residual else "none")
+    if base not in BASES:
+        raise ConfigError(f"{who} base = {base!r}; allowed: {list(BASES)}")
+    return base
+
+
 def base_levers(belief: GoalBelief, base: str, observation, levers) -> np.ndarray:
     """The levers a learner's output is added to (:data:`BASES`), after ``observe``."""
     if base == "blend":
@@ -294,9 +323,7 @@ class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         gym.utils.RecordConstructorArgs.__init__(self, residual=residual, base=base)
         gym.Wrapper.__init__(self, env)
         self.belief = GoalBelief(env.unwrapped)
-        self.base = base if base is not None else ("filter" if residual else "none")
-        if self.base not in BASES:
-            raise ConfigError(f"GoalBeliefWrapper base = {base!r}; allowed: {list(BASES)}")
+        self.base = resolve_base(residual, base, "GoalBeliefWrapper")
         size = env.observation_space.shape[0] + self.belief.size
         self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
         self.levers = np.zeros(4, np.float32)
@@ -326,9 +353,7 @@ class GoalResidualPolicy:
 
     def __init__(self, model, env, residual: bool = True, base: str | None = None):
         self.model, self.belief = model, GoalBelief(env)
-        self.base = base if base is not None else ("filter" if residual else "none")
-        if self.base not in BASES:
-            raise ConfigError(f"GoalResidualPolicy base = {base!r}; allowed: {list(BASES)}")
+        self.base = resolve_base(residual, base, "GoalResidualPolicy")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
