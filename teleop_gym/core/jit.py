@@ -35,12 +35,14 @@ _PACKAGE = Path(__file__).resolve().parents[1]  # teleop_gym/
 
 
 def _source_hash() -> str:
-    """A hash of every module that defines kernels (the others cannot stale a cache)."""
+    """A hash of every module that defines kernels or numba intrinsics (the others
+    cannot stale a cache)."""
     digest = hashlib.sha1()
     for path in sorted(_PACKAGE.rglob("*.py")):
         text = path.read_bytes()
-        if b"@kernel" in text or path.relative_to(_PACKAGE).as_posix() == "core/jit.py":
-            digest.update(path.relative_to(_PACKAGE).as_posix().encode())
+        name = path.relative_to(_PACKAGE).as_posix()
+        if b"@kernel" in text or b"@intrinsic" in text or name == "core/jit.py":
+            digest.update(name.encode())
             digest.update(text)
     return digest.hexdigest()[:16]
 

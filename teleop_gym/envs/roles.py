@@ -11,11 +11,66 @@ Every role term lies in [-1, 0] (docs/envs/rewards.md).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from teleop_gym.core.jit import kernel
 from teleop_gym.envs.task import FORCE_SCALE
 from teleop_gym.model.plant import H_LIMIT, hand_force
 from teleop_gym.operators.base import intent_holder
+
+
+def _numpy_sum(values: list) -> float:
+    """The sum of a few floats as numpy sums an array of them (fewer than 8: in order,
+    from 0.0), so that a Python sum keeps the bits of ``np.sum`` / ``np.mean``."""
+    assert len(values) < 8
+    total = 0.0
+    for x in values:
+        total += x
+    return total
+
+
+PAIRWISE_BLOCK = 128  # numpy sums up to this many entries in one block of 8 accumulators
+
+
+def mean_square(rows: np.ndarray, first: int) -> float:
+    """The mean over ``rows`` of ``x^2 + y^2``, (x, y) the columns ``first``, ``first + 1``:
+    ``np.mean(np.einsum("ij,ij->i", h, h))`` of those columns, bit for bit; over no
+    rows, 0."""
+    if len(rows) > PAIRWISE_BLOCK:  # numpy's recursive halves: numpy itself
+        hand = rows[:, first : first + 2]
+        return float(np.mean(np.einsum("ij,ij->i", hand, hand)))
+    return float(_mean_square(rows, first))
+
+
+@kernel
+def _mean_square(rows, first):
+    """:func:`mean_square` for at most PAIRWISE_BLOCK rows, in numpy's order: fewer than
+    8 in order from 0.0, else 8 accumulators, combined pairwise, then the rest."""
+    n = rows.shape[0]
+    if n == 0:
+        return 0.0
+    squares = np.empty(n)
+    for i in range(n):
+        x, y = rows[i, first], rows[i, first + 1]
+        squares[i] = x * x + y * y
+    if n < 8:
+        total = 0.0
+        for i in range(n):
+            total += squares[i]
+        return total / n
+    r = squares[0:8].copy()
+    i = 8
+    while i < n - (n % 8):
+        for j in range(8):
+            r[j] += squares[i + j]
+        i += 8
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while i < n:
+        total += squares[i]
+        i += 1
+    return total / n
 
 
 def squared_norm(a) -> float:
@@ -127,27 +182,43 @@ class AssistantRole(Role):
     def reset(self, env) -> None:
         self.levers = np.zeros(4)  # normal, tangential, u_x, u_y [N]: no assist at the start
         self.change = np.zeros(4)
+        self._change_square = 0.0
         self.hand_force = np.zeros(2)
         self._apply_levers(env)
 
     def start(self, env) -> None:
         self.field = env.sim.field_velocity(env.sim.target_position())
+        self._holder_of = None  # intent_holder(operator), kept while the operator stays
+
+    def _holder(self, env):
+        operator = env.sim.operator
+        if self._holder_of is not operator or self._holder_of is None:
+            self._holder_of, self._intent_holder = operator, intent_holder(operator)
+        return self._intent_holder
 
     def intent(self, env) -> tuple[float, float]:
         """The human's own (direction, pace), inside any pilot
         (:func:`teleop_gym.operators.base.intent_holder`); without one: the task's."""
-        holder = intent_holder(env.sim.operator)
+        holder = self._holder(env)
         if holder is None:
             return super().intent(env)
         return float(holder.direction), float(holder.pace)
 
+    def _intended(self, env, tangent) -> tuple[float, float, float]:
+        """(pace, and the intended velocity's x and y): along the contour at its pace in
+        its direction, or stand still while it pauses (floats: the bits of numpy's
+        elementwise products)."""
+        direction, pace = self.intent(env)
+        if env.sim.t < getattr(self._holder(env), "pause_until", -1.0):
+            return pace, 0.0, 0.0
+        scale = pace * direction * float(env.task.direction)
+        return pace, scale * float(tangent[0]), scale * float(tangent[1])
+
     def intended_velocity(self, env, tangent) -> np.ndarray:
         """What the human means the slave to do now: along the contour at its pace in
         its direction, or stand still while it pauses."""
-        if env.sim.t < getattr(intent_holder(env.sim.operator), "pause_until", -1.0):
-            return np.zeros(2)
-        direction, pace = self.intent(env)
-        return pace * direction * env.task.direction * np.asarray(tangent)
+        _, x, y = self._intended(env, tangent)
+        return np.array([x, y])
 
     def _apply_levers(self, env) -> None:
         sim = env.sim
@@ -162,12 +233,14 @@ class AssistantRole(Role):
             self.config["max_correction_force"] * float(action[3]),
         )
         steps = (self.gain_step, self.gain_step, self.force_step, self.force_step)
-        before = self.levers.copy()
-        self.levers = np.array(
-            [_limited(c, m, s) for c, m, s in zip(before, command, steps, strict=True)]
-        )
+        before = self.levers.tolist()
+        levers = [_limited(c, m, s) for c, m, s in zip(before, command, steps, strict=True)]
         # each in [-1, 1]: a full move, (before + s - before) / s, may round past 1
-        self.change = np.clip((self.levers - before) / np.array(steps), -1.0, 1.0)
+        change = [
+            min(max((n - b) / s, -1.0), 1.0) for n, b, s in zip(levers, before, steps, strict=True)
+        ]
+        self.levers, self.change = np.array(levers), np.array(change)
+        self._change_square = _numpy_sum([c * c for c in change]) / 4.0  # np.mean(change**2)
         self._apply_levers(env)
         self.hand_force = operator_hand(env, self.config["max_hand_force"])
 
@@ -182,9 +255,10 @@ class AssistantRole(Role):
     def terms(self, env, action, task_terms) -> dict:
         # disagreement: the slave's motion against what the human means it to do
         distance, tangent, _ = env.last_features
-        _, pace = self.intent(env)
-        velocity = env.last_row[env.slave_velocity_columns]
-        miss = float(np.linalg.norm(velocity - self.intended_velocity(env, tangent))) / pace
+        pace, x, y = self._intended(env, tangent)
+        column = env.slave_velocity_columns[0]  # x, then y
+        dx, dy = env.last_row[column] - x, env.last_row[column + 1] - y
+        miss = math.sqrt(dx * dx + dy * dy) / pace  # = np.linalg.norm, bit for bit
         effort, rate, jolt = self.assist_costs(env)
         return {
             **task_terms,
@@ -200,15 +274,17 @@ class AssistantRole(Role):
         limit = self.config["max_hand_force"]
         rows = env.step_rows
         if self.hand_force is not None:
-            effort = float(self.hand_force @ self.hand_force) / limit**2
+            hx, hy = self.hand_force.tolist()
+            effort = (hx * hx + hy * hy) / limit**2
         else:  # the mean over the step's ticks of the hand force the plant received
-            hand = rows[:, env.hand_columns] if len(rows) else np.zeros((1, 2))
-            effort = float(np.mean(np.einsum("ij,ij->i", hand, hand))) / limit**2
+            effort = mean_square(rows, env.hand_columns[0]) / limit**2
         # the levers' transient: the change of the field's velocity at the target
-        field = env.sim.field_velocity(env.last_row[env.target_columns])
-        jolt = float(np.linalg.norm(field - self.field)) / (0.1 * env.task.pace)
+        first = env.target_columns[0]
+        field = env.sim.field_velocity(env.last_row[first : first + 2])
+        dx, dy = (field - self.field).tolist()
+        jolt = math.sqrt(dx * dx + dy * dy) / (0.1 * env.task.pace)
         self.field = field
-        return -min(effort, 1.0), -float(np.mean(self.change**2)), -min(jolt, 1.0)
+        return -min(effort, 1.0), -self._change_square, -min(jolt, 1.0)
 
     def info(self) -> dict:
         return {

@@ -32,13 +32,41 @@ files in configs/operators/, each citing where its numbers come from.
 from __future__ import annotations
 
 import math
-from collections import deque
 
 import numpy as np
 
-from teleop_gym.model.contours import contour_features, polar_point
-from teleop_gym.model.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
+from teleop_gym.core.rng import POINTERS, generator_pointers
+from teleop_gym.model.contours import polar_point
+from teleop_gym.model.plant import HAND_SIZE
 from teleop_gym.operators.base import Operator, OperatorView, register_operator
+from teleop_gym.operators.human_kernel import (
+    EVENTS_PER_STEP,
+    S_AIM,
+    S_DETOUR_UNTIL,
+    S_DIRECTION,
+    S_DRIFT,
+    S_FREQUENCY,
+    S_GOAL,
+    S_GOAL_PHASE,
+    S_HAS_AIM,
+    S_LAPSE_UNTIL,
+    S_MEMORY_COUNT,
+    S_MEMORY_HEAD,
+    S_PACE,
+    S_PAUSE_UNTIL,
+    S_PHASE,
+    S_RELEASED,
+    S_SIGNAL_UNTIL,
+    S_START_PHASE,
+    S_STATION,
+    S_TREMOR_AXES,
+    S_TREMOR_PHASE,
+    STATE_SIZE,
+    event_text,
+    human_step,
+    human_step_pointers,
+    pack_options,
+)
 
 HUMAN_DEFAULTS = {
     "delay": 0.15,  # [s] perception and reaction delay (0.1-0.25 s)
@@ -165,217 +193,94 @@ class HumanOperator(Operator):
         super().reset(rng, task)
         o = self.options
         self.task = task
+        self._contour = np.ascontiguousarray(task.vector, dtype=np.float64)
+        self._options = pack_options(o)
+        state = np.zeros(STATE_SIZE)
         reverse = rng.random() < o["reverse_start"]
-        self.direction = float(task.direction) * (-1.0 if reverse else 1.0)
+        state[S_DIRECTION] = float(task.direction) * (-1.0 if reverse else 1.0)
         pace = float(task.pace) * o["pace_factor"]  # x 1.0 is exact: the default's bits
-        self.pace = pace * (1.0 + rng.uniform(-1, 1) * o["pace_spread"])
-        self.frequency = rng.uniform(*o["tremor_band"])  # [Hz]
-        self.tremor_phase = rng.uniform(0, 2 * np.pi, 2)
+        state[S_PACE] = pace * (1.0 + rng.uniform(-1, 1) * o["pace_spread"])
+        state[S_FREQUENCY] = rng.uniform(*o["tremor_band"])  # [Hz]
+        state[S_TREMOR_PHASE : S_TREMOR_PHASE + 2] = rng.uniform(0, 2 * np.pi, 2)
         axes = rng.normal(size=(2, 2))
-        self.tremor_axes = axes / np.linalg.norm(axes, axis=1, keepdims=True)
-        self.drift_state = rng.normal(size=2) * o["drift"]
-        self.memory = deque()
-        self.phase = None  # the intended point's polar angle on the contour
-        self.aim = None
-        self.aim_velocity = np.zeros(2)
-        self.pause_until = self.detour_until = self.lapse_until = -1.0
-        self.detour_offset = 0.0
-        self.frozen = None
+        state[S_TREMOR_AXES : S_TREMOR_AXES + 4] = (
+            axes / np.linalg.norm(axes, axis=1, keepdims=True)
+        ).ravel()
+        state[S_DRIFT : S_DRIFT + 2] = rng.normal(size=2) * o["drift"]
+        state[[S_PHASE, S_GOAL_PHASE, S_START_PHASE]] = np.nan  # not yet
+        state[[S_PAUSE_UNTIL, S_DETOUR_UNTIL, S_LAPSE_UNTIL, S_SIGNAL_UNTIL]] = -1.0
+        state[S_GOAL] = -1.0  # none yet; it starts on station 0, where the slave is
+        self.state = state
+        self._memory = None  # the ring of perceived views, sized at the first step
+        self._dt = None
+        self._view = np.empty(8)
+        self._events = np.zeros((EVENTS_PER_STEP, 3))
+        self._pointers = generator_pointers(rng) if POINTERS else rng  # rng is kept: self.rng
         self.events: list[tuple[float, str]] = []  # (t, kind) of every intent change
-        self.goal = self.goal_phase = None  # the station it is after (goals mode)
-        self.station, self.start_phase = 0, None  # it starts on station 0: where the slave is
-        self.released, self.signal_until = False, -1.0  # signal and release
 
-    # -- goals ----------------------------------------------------------------------------
+    # -- what others read (the role, the oracle, the goal task, tests) -----------------
+    direction = property(lambda self: float(self.state[S_DIRECTION]))
+    pace = property(lambda self: float(self.state[S_PACE]))
+    pause_until = property(lambda self: float(self.state[S_PAUSE_UNTIL]))
+    released = property(lambda self: bool(self.state[S_RELEASED]))
+    phase = property(lambda self: _maybe(self.state[S_PHASE]))  # None before the first step
+    goal_phase = property(lambda self: _maybe(self.state[S_GOAL_PHASE]))  # None: dwelling
+    start_phase = property(lambda self: _maybe(self.state[S_START_PHASE]))
+    station = property(lambda self: int(self.state[S_STATION]))
+
+    @property
+    def goal(self) -> int | None:
+        """The station it is after (goals mode); None before the first."""
+        goal = int(self.state[S_GOAL])
+        return None if goal < 0 else goal
+
+    @property
+    def aim(self) -> np.ndarray | None:
+        return self.state[S_AIM : S_AIM + 2].copy() if self.state[S_HAS_AIM] else None
+
     def station_phase(self, k: int) -> float:
         """Station k's polar angle: ``goals`` evenly spaced from the start phase."""
         return self.start_phase + 2.0 * math.pi * k / self.options["goals"]
 
-    def _draw_goal(self, t: float, phase: float) -> None:
-        """A new goal among the stations but the one it is at (or last left), reached
-        the shorter way round from ``phase`` (the unwrapped intended phase)."""
-        o = self.options
-        others = [k for k in range(o["goals"]) if k != self.station]
-        self.goal = others[int(self.rng.integers(len(others)))]
-        gap = (self.station_phase(self.goal) - phase) % (2.0 * math.pi)  # [0, 2 pi)
-        if abs(gap - math.pi) < 1e-9:  # the opposite station: either way
-            sense = 1.0 if self.rng.random() < 0.5 else -1.0
-        else:
-            sense = 1.0 if gap < math.pi else -1.0
-        self.direction = sense
-        self.goal_phase = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
-        self.events.append((t, f"goal {self.goal}"))
-        if o["goal_release"] > 0:  # a new trip: it signals first
-            self.released, self.signal_until = False, t + o["goal_release"]
-
-    def _perceive(self, view: OperatorView):
-        """The view ``delay`` late (and frozen during a lapse)."""
-        o = self.options
-        self.memory.append(view)
-        stale = int(round(o["delay"] / view.dt))
-        while len(self.memory) > stale + 1:
-            self.memory.popleft()
-        seen = self.memory[0]
-        if o["lapse_rate"] > 0:
-            if view.t < self.lapse_until:
-                return self.frozen
-            if self.rng.random() < 1.0 - math.exp(-o["lapse_rate"] * view.dt):
-                self.lapse_until = view.t + self.rng.uniform(*o["lapse_time"])
-                self.frozen = seen
-                self.events.append((view.t, "lapse"))
-        return seen
-
-    def _change_intent(self, t: float, dt: float) -> None:
-        o = self.options
-        if (
-            o["goals"]
-            and o["goal_change"] > 0
-            and self.goal_phase is not None
-            and self.phase is not None
-        ):
-            if self.rng.random() < 1.0 - math.exp(-o["goal_change"] * dt):  # a change of mind
-                self.station = self.goal  # never back to the one it was after
-                self._draw_goal(t, self.phase)
-        if o["change_rate"] <= 0 or self.rng.random() >= 1.0 - math.exp(-o["change_rate"] * dt):
-            return
-        kind = ("reversal", "pause", "detour")[int(self.rng.integers(3))]
-        self.events.append((t, kind))
-        if kind == "reversal":
-            self.direction = -self.direction
-        elif kind == "pause":
-            self.pause_until = t + self.rng.uniform(*o["pause_time"])
-        else:
-            self.detour_offset = o["detour"] * (1.0 if self.rng.random() < 0.5 else -1.0)
-            self.detour_until = t + self.rng.uniform(*o["detour_time"])
-
-    def _advance_intent(self, seen: OperatorView, t: float, dt: float) -> None:
-        """Move the intended point along the contour at the preferred pace, unless
-        paused or too far ahead of the (perceived) slave."""
-        contour = self.task.vector
-        xs = seen.xs if seen.xs is not None else seen.xm
-        center = contour[0:2]
-        slave_phase = math.atan2(xs[1] - center[1], xs[0] - center[0])
-        if self.phase is None:
-            self.phase = slave_phase
-            if self.options["goals"]:  # the stations from where it starts, station 0
-                self.start_phase = slave_phase
-                self._draw_goal(t, self.phase)
-        ahead = point_on(contour, self.phase)
-        behind = point_on(contour, slave_phase)
-        gap = float(np.hypot(*(ahead - behind)))
-        goals = self.options["goals"]
-        if goals and t >= self.pause_until and self.goal_phase is None:  # it dwelt: on
-            self._draw_goal(t, self.phase)
-        self.carried = 0.0
-        if goals and self.goal_phase is not None and t >= self.pause_until:
-            # going to a goal, it accepts being carried: where the slave (as it predicts
-            # it over its delay from the seen velocity) is ahead of the intended point
-            # on the way and short of the goal, the point is there and the hand goes
-            # along at the slave's speed
-            v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
-            p = xs + v * self.options["delay"]
-            predicted = math.atan2(p[1] - center[1], p[0] - center[0])
-            ahead_by = (predicted - self.phase + math.pi) % (2.0 * math.pi) - math.pi
-            short = (self.goal_phase - (self.phase + ahead_by)) * self.direction
-            speed = float(np.hypot(*v))
-            radius = max(float(np.hypot(*(p - center))), 1e-9)
-            ahead_by += self.direction * speed * self.options["lag"] / radius  # past its lag
-            if ahead_by * self.direction > 0 and short > 0:
-                self.phase += min(ahead_by * self.direction, short) * self.direction
-                ahead, gap = point_on(contour, self.phase), 0.0
-                self.carried = speed
-        if self.options["goal_release"] > 0 and self._release(seen, t, gap):
-            return  # let go: the intended point moves only with the slave
-        if t < self.pause_until or gap > self.options["max_lead"]:
-            return
-        step = 1e-3
-        speed = float(np.hypot(*(point_on(contour, self.phase + step) - ahead))) / step
-        self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
-        if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:
-            self._arrive(t)
-
-    def _arrive(self, t: float) -> None:
-        """At the goal: it dwells there for a ``goal_dwell`` draw, then draws the next."""
-        self.phase, self.station = self.goal_phase, self.goal
-        self.goal_phase = None
-        self.pause_until = t + self.rng.uniform(*self.options["goal_dwell"])
-        self.events.append((t, f"at {self.goal}"))
-
-    def _release(self, seen: OperatorView, t: float, gap: float) -> bool:
-        """Signal and release: whether the human has let go this step. Let go, it has
-        arrived where the slave stops (below 0.2 of its pace) within
-        ``release_tolerance`` of the goal, and dwells there still letting go; it takes
-        over again (another signal) where the slave is ``release_tolerance`` from its
-        intended point, or stops anywhere else on a trip."""
-        o = self.options
-        v = seen.xs_dot if seen.xs_dot is not None else seen.xm_dot
-        stalled = self.goal_phase is not None and float(np.hypot(*v)) < 0.2 * self.pace
-        if self.released and stalled:
-            xs = seen.xs if seen.xs is not None else seen.xm
-            goal = point_on(self.task.vector, self.goal_phase)
-            if float(np.hypot(*(xs - goal))) <= o["release_tolerance"]:
-                self._arrive(t)  # carried there
-                return True
-        if self.released and (gap > o["release_tolerance"] or stalled):
-            self.released, self.signal_until = False, t + o["goal_release"]
-            self.events.append((t, "takes over"))
-        elif not self.released and t >= self.signal_until and gap <= o["release_tolerance"]:
-            self.released = True
-            self.events.append((t, "lets go"))
-        return self.released
-
-    def _intended_aim(self, seen: OperatorView, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """(aim on the master side [m], its velocity [m/s]): the intended point, the
-        visual correction of the perceived slave's path error, drift and detour."""
-        o, task = self.options, self.task
-        xs = seen.xs if seen.xs is not None else seen.xm
-        point = point_on(task.vector, self.phase)
-        _, tangent, _ = contour_features(task.vector, point, self.direction)
-        outward = np.array([tangent[1], -tangent[0]]) * self.direction
-        distance = contour_features(task.vector, xs, self.direction)[0]
-        aim = point - o["correction"] * distance * outward + self.drift_state
-        if t < self.detour_until:
-            aim = aim + self.detour_offset * outward
-        speed = max(self.pace, getattr(self, "carried", 0.0))  # carried: the slave's speed
-        velocity = np.zeros(2) if t < self.pause_until else speed * tangent
-        return aim + (seen.xm - xs), velocity  # the hand aims the master where the slave should go
+    # -- a step -------------------------------------------------------------------------
+    def _ring(self, dt: float) -> np.ndarray:
+        """The ring of perceived views for this period: ``delay / dt`` steps back."""
+        if dt != self._dt:
+            capacity = int(round(self.options["delay"] / dt)) + 1
+            ring = np.zeros((capacity, 8))
+            count = 0
+            if self._memory is not None:  # a new period: keep the newest views
+                old, n = self._memory, int(self.state[S_MEMORY_COUNT])
+                head = int(self.state[S_MEMORY_HEAD])
+                newest = [old[(head + i) % old.shape[0]] for i in range(n)][-capacity:]
+                ring[: len(newest)] = newest
+                count = len(newest)
+            self.state[S_MEMORY_COUNT], self.state[S_MEMORY_HEAD] = count, 0
+            self._memory, self._dt = ring, dt
+        return self._memory
 
     def hand_vector(self, view: OperatorView) -> np.ndarray:
-        o, dt = self.options, view.dt
-        self._change_intent(view.t, dt)
-        # the aim's slow drift (Ornstein-Uhlenbeck, stationary deviation o["drift"])
-        decay = math.exp(-dt / o["drift_time"])
-        self.drift_state = self.drift_state * decay + o["drift"] * math.sqrt(
-            1 - decay * decay
-        ) * self.rng.normal(size=2)
-        seen = self._perceive(view)
-        self._advance_intent(seen, view.t, dt)
-        aim, velocity = self._intended_aim(seen, view.t)
-        if self.aim is None:
-            self.aim, self.aim_velocity = aim, velocity
-        alpha = 1.0 - math.exp(-dt / o["lag"])
-        self.aim = self.aim + alpha * (aim - self.aim)
-        self.aim_velocity = self.aim_velocity + alpha * (velocity - self.aim_velocity)
-        strength = 1.0
-        if o["fatigue_time"] > 0:
-            floor = o["fatigue_floor"]
-            strength = floor + (1.0 - floor) * math.exp(-view.t / o["fatigue_time"])
-        if self.released:  # it lets the assist carry it
-            strength = strength * o["release_gain"]
-        stiffness, damping = o["stiffness"] * strength, o["damping"] * strength
-        command = stiffness * (self.aim - view.xm) + damping * (self.aim_velocity - view.xm_dot)
-        noise = o["motor_noise"] * float(np.linalg.norm(command)) * self.rng.normal(size=2)
-        self.tremor_phase = self.tremor_phase + self.rng.normal(size=2) * 0.3 * math.sqrt(dt)
+        row = self._view
+        row[0:2], row[2:4] = view.xm, view.xm_dot
+        row[4:6] = view.xs if view.xs is not None else view.xm
+        row[6:8] = view.xs_dot if view.xs_dot is not None else view.xm_dot
         vector = np.zeros(HAND_SIZE)
-        vector[0:2] = noise
-        amplitude = o["tremor"]
-        u1, u2 = self.tremor_axes
-        p1, p2 = self.tremor_phase
-        vector[2:4] = amplitude * (u1 * math.cos(p1) + u2 * math.cos(p2)) / math.sqrt(2)
-        vector[4:6] = amplitude * (u1 * math.sin(p1) + u2 * math.sin(p2)) / math.sqrt(2)
-        vector[6] = 2.0 * math.pi * self.frequency
-        vector[H_STIFFNESS], vector[H_DAMPING] = stiffness, damping
-        vector[H_AIM : H_AIM + 2] = self.aim
-        vector[H_AIM_VELOCITY : H_AIM_VELOCITY + 2] = self.aim_velocity
-        vector[H_LIMIT] = o["max_force"] * strength
+        count = (human_step_pointers if POINTERS else human_step)(
+            self.state,
+            self._options,
+            self._pointers,
+            self._contour,
+            float(view.t),
+            float(view.dt),
+            row,
+            self._ring(view.dt),
+            self._events,
+            vector,
+        )
+        for t, kind, station in self._events[:count]:
+            self.events.append((float(t), event_text(int(kind), int(station))))
         return vector
+
+
+def _maybe(value) -> float | None:
+    return None if math.isnan(value) else float(value)

@@ -104,6 +104,7 @@ class Simulation:
         self.force_scaling = controller.force_scaling
         self.columns = log_columns(controller.log_signals)
         self.column = {name: i for i, name in enumerate(self.columns)}
+        self._signal_first: dict[str, int] = {}  # a signal's first column (signal())
         self.log_width = len(self.columns)
         self._meas, self._out = np.zeros(MEAS_SIZE), np.zeros(OUTPUT_SIZE)  # the loop's work
         self.reset()
@@ -241,8 +242,14 @@ class Simulation:
         return [self.column[c] for c in _pair_columns(prefix)]
 
     def signal(self, row: np.ndarray, prefix: str) -> np.ndarray:
-        """A vector signal (``xm``, ``FE``, ``tau_m``, ...) of a log row."""
-        return row[self.signal_index(prefix)]
+        """A vector signal (``xm``, ``FE``, ``tau_m``, ...) of a log row (a copy)."""
+        first = self._signal_first.get(prefix)
+        if first is None:  # once per signal: its columns are adjacent, x then y
+            i, j = self.signal_index(prefix)
+            if j != i + 1:
+                return row[[i, j]]
+            first = self._signal_first[prefix] = i
+        return row[first : first + 2].copy()
 
     def observed_forces(self, row: np.ndarray | None = None):
         """(F_H, F_E) [N] as the controller knows them at a log row (the last by default)."""
