@@ -154,3 +154,27 @@ def test_the_roles_mean_square_is_numpys_bit_for_bit():
         hand = rows[:, [2, 3]]
         expected = float(np.mean(np.einsum("ij,ij->i", hand, hand))) if n else 0.0
         assert mean_square(rows, 2) == expected, n
+
+
+def test_a_copied_human_draws_from_its_own_generator():
+    """A pickled or deep-copied human mid-episode steps as the original would, and
+    never from the original's generator (the compiled step takes pointers into one)."""
+    import pickle
+
+    from teleop_gym.operators.base import OperatorView
+
+    task = gym.make("TeleopGym/AssistedIntent-v1").unwrapped.task
+    human = HumanOperator(change_rate=1.0)
+    human.reset(np.random.default_rng(4), task)
+    views = []
+    for k in range(30):
+        xm = np.array([0.5, 0.05 + 0.001 * k])
+        views.append(OperatorView(0.02 * k, 0.02, xm, np.zeros(2), np.zeros(2), task, xm, None))
+    for view in views[:10]:
+        human.hand_vector(view)
+    for copy_of in (pickle.loads(pickle.dumps(human)), copy.deepcopy(human)):
+        state = human.rng.bit_generator.state
+        steps = [copy_of.hand_vector(view).tobytes() for view in views[10:]]
+        assert human.rng.bit_generator.state == state  # the original's draws untouched
+        original = copy.deepcopy(human)
+        assert steps == [original.hand_vector(view).tobytes() for view in views[10:]]

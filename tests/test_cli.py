@@ -218,3 +218,19 @@ def test_compile_names_what_it_allows():
     with pytest.raises(ValueError, match=r"compile part\(s\) \['nope'\]; allowed"):
         compile_all(1, parts=("nope",))
     assert {"mif", "umif", "spsd", "papers"} <= set(PARTS)
+
+
+def _dies(part):  # a compile process that crashes, as a kernel's segfault would
+    import os
+
+    if part == "papers":
+        os._exit(139)
+    return part, 0.0
+
+
+def test_compile_reports_a_process_that_dies_instead_of_waiting_for_ever():
+    from teleop_gym.app.warmup import compile_all
+
+    with pytest.raises(RuntimeError, match=r"a compile process died.*\['papers'"):
+        compile_all(1, parts=("papers",), work=_dies)
+    assert compile_all(1, parts=("mif",), work=_dies) >= 0.0  # the others run as before

@@ -22,6 +22,8 @@ from __future__ import annotations
 import os
 import sys
 import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 
 HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
 # every part, the longest first (seconds to compile, measured cold on 2 cores)
@@ -112,10 +114,13 @@ def _timed(part: str) -> tuple[str, float]:
     return part, time.perf_counter() - started
 
 
-def compile_all(jobs: int | None = None, parts=PARTS, log=None) -> float:
+def compile_all(jobs: int | None = None, parts=PARTS, log=None, work=None) -> float:
     """Compile the kernels of ``parts`` in a pool of ``jobs`` processes (default: one
     per core); returns the wall time [s]. A part that fails raises its error: a
-    kernel that does not compile (without SciPy) is a bug."""
+    kernel that does not compile (without SciPy) is a bug. A process that dies (a
+    kernel that crashes) raises a RuntimeError naming the parts left, not a wait
+    without end (a ``multiprocessing.Pool`` would replace the process and lose its
+    part). ``work``: what a process runs on a part (default: compile it; tests)."""
     import multiprocessing
 
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
@@ -131,24 +136,35 @@ def compile_all(jobs: int | None = None, parts=PARTS, log=None) -> float:
             "process(es) (a few minutes on 2 cores, once per machine and release)"
         )
     context = multiprocessing.get_context("spawn")  # no numba state inherited
-    with context.Pool(min(jobs, len(parts)), initializer=_hide_scipy) as pool:
-        results = pool.imap_unordered(_timed, parts, chunksize=1)
+    workers = min(jobs, len(parts))
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=_hide_scipy) as pool:
+        pending = {pool.submit(work or _timed, part): part for part in parts}
         done, last = 0, time.perf_counter()
-        while done < len(parts):
-            try:
-                part, seconds = results.next(timeout=1.0)
-            except multiprocessing.TimeoutError:
+        while pending:
+            finished, _ = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
+            if not finished:
                 if log is not None and time.perf_counter() - last >= HEARTBEAT:
                     last = time.perf_counter()
                     log(f"still compiling ({done}/{len(parts)} parts, {last - started:.0f} s)")
                 continue
-            done += 1
-            last = time.perf_counter()
-            if log is not None:
-                log(
-                    f"compiled {part} in {seconds:.0f} s ({done}/{len(parts)}, "
-                    f"{last - started:.0f} s so far)"
-                )
+            for future in finished:
+                name = pending.pop(future)
+                try:
+                    part, seconds = future.result()
+                except BrokenProcessPool as error:  # a process died (a crash in a kernel)
+                    left = sorted([name, *pending.values()])
+                    raise RuntimeError(
+                        f"a compile process died while compiling; parts not compiled: {left}; "
+                        "`python -m teleop_gym.app.warmup PART` runs one in this process "
+                        "and shows the crash"
+                    ) from error
+                done += 1
+                last = time.perf_counter()
+                if log is not None:
+                    log(
+                        f"compiled {part} in {seconds:.0f} s ({done}/{len(parts)}, "
+                        f"{last - started:.0f} s so far)"
+                    )
     if tuple(sorted(parts)) == tuple(sorted(PARTS)):
         from teleop_gym.core.jit import mark_compiled_all
 

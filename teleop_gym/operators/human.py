@@ -215,8 +215,15 @@ class HumanOperator(Operator):
         self._dt = None
         self._view = np.empty(8)
         self._events = np.zeros((EVENTS_PER_STEP, 3))
-        self._pointers = generator_pointers(rng) if POINTERS else rng  # rng is kept: self.rng
+        self._pointers = None  # the generator's pointers (core/rng.py), at the first step
         self.events: list[tuple[float, str]] = []  # (t, kind) of every intent change
+
+    def __getstate__(self):
+        # a copy (pickle, deepcopy) has a generator of its own: never the pointers into
+        # this one's (they are taken again at its next step)
+        state = self.__dict__.copy()
+        state["_pointers"] = None
+        return state
 
     # -- what others read (the role, the oracle, the goal task, tests) -----------------
     direction = property(lambda self: float(self.state[S_DIRECTION]))
@@ -264,6 +271,8 @@ class HumanOperator(Operator):
         row[0:2], row[2:4] = view.xm, view.xm_dot
         row[4:6] = view.xs if view.xs is not None else view.xm
         row[6:8] = view.xs_dot if view.xs_dot is not None else view.xm_dot
+        if self._pointers is None:  # self.rng keeps the generator they point into alive
+            self._pointers = generator_pointers(self.rng) if POINTERS else self.rng
         vector = np.zeros(HAND_SIZE)
         count = (human_step_pointers if POINTERS else human_step)(
             self.state,
