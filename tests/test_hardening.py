@@ -324,6 +324,7 @@ def test_perf_reports_every_figure_it_promises():
     assert result["assist_steps_per_second"] > 0
     assert set(result["vector_assist_steps_per_second"]) == {"1", "16", "64"}
     assert 0.0 < result["step_overhead_fraction"] < 1.0
+    assert 0.0 < result["assist_ticks_us_per_step"] < result["assist_step_us"]
     assert all(v > 0 for v in result["env_steps_per_second"].values())
     assert result["loop_ticks_per_second"]["mif"] > 0
     assert set(result["vector_steps_per_second"]) == {"1", "16", "64"}

@@ -18,7 +18,8 @@ warm-up step first (compilation excluded):
   AssistedIntent-v1 environment, scripted humans);
 - the assist id's native vector env at the same N (``vector_assist_steps_per_second``)
   and ``vector_assist_speedup_16`` (at 16 over one of its environments);
-- ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field).
+- ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field);
+  ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id.
 
 Every ratio is **paired**: its two figures are measured back to back, ``rounds``
 times, and the ratio is the median of the rounds' ratios (``*_rounds`` lists them).
@@ -130,13 +131,14 @@ def vector_assist_speeds(sizes=(1, 16, 64), steps: int = 100, repeats: int = 3) 
     return vector_speeds(sizes, steps, repeats, env_id=ASSIST_ID)
 
 
-def step_overhead(steps: int = 1000, repeats: int = 3) -> dict:
-    """Where one step's time goes (ContourFollowing-v2, MIF, the spring field): the
-    ticks (the simulator's compiled call) against the whole ``env.step``;
-    ``step_overhead_fraction`` = 1 - ticks / step, the median over ``repeats``."""
+def step_overhead(steps: int = 1000, repeats: int = 3, env_id: str = ENV_ID) -> dict:
+    """Where one step's time goes (``env_id``, default ContourFollowing-v2; MIF, the
+    spring field): the ticks (the simulator's compiled call) against the whole
+    ``env.step``; ``step_overhead_fraction`` = 1 - ticks / step, the median over
+    ``repeats``."""
     import gymnasium as gym
 
-    env = gym.make(ENV_ID, config={"controller": "mif", "world": {"type": "paper_spring"}})
+    env = gym.make(env_id, config={"controller": "mif", "world": {"type": "paper_spring"}})
     sim = env.unwrapped.sim
     advance, spent = sim.advance_into, [0.0]
 
@@ -147,7 +149,7 @@ def step_overhead(steps: int = 1000, repeats: int = 3) -> dict:
         return done
 
     sim.advance_into = timed  # this instance only
-    actions = _actions(steps, 2)
+    actions = _actions(steps, env.action_space.shape[0])
     env.reset(seed=0)
     env.step(actions[0])
     fractions, step_us, tick_us = [], [], []
@@ -234,6 +236,9 @@ def measure(
     result["vector_assist_steps_per_second"] = {str(k): v for k, v in assist_vector.items()}
     stage("where a step's time goes")
     result.update(step_overhead(steps, repeats))
+    assist = step_overhead(steps, repeats, ASSIST_ID)  # the assist step: human, role, ticks
+    result["assist_step_us"] = assist["step_us"]
+    result["assist_ticks_us_per_step"] = assist["ticks_us_per_step"]
     stage("import and gym.make in fresh processes")
     result["import_s"] = _subprocess_time(IMPORT, repeats)
     result["warm_make_s"] = _subprocess_time(MAKE, repeats)
@@ -320,6 +325,10 @@ def print_result(result: dict) -> None:
         f"a step (MIF, spring field): {result['step_us']:.0f} us, of which the ticks "
         f"{result['ticks_us_per_step']:.0f} us; step_overhead_fraction "
         f"{result['step_overhead_fraction']:.3f}"
+    )
+    print(
+        f"a step of {ASSIST_ID} (MIF, spring field): {result['assist_step_us']:.0f} us, of "
+        f"which the ticks {result['assist_ticks_us_per_step']:.0f} us"
     )
     for key in (
         "ratio_vs_reacher_mif_spring",
