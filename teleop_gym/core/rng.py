@@ -78,12 +78,9 @@ def generator_from(typingctx, pointers):
             setattr(bits, name, entry(i))
         out = cgutils.create_struct_proxy(generator)(context, builder)
         out.bit_generator = bits._getvalue()
-        out.meminfo = ir.Constant(context.get_value_type(generator_meminfo()), None)
+        meminfo = context.get_value_type(types.MemInfoPointer(types.voidptr))
+        out.meminfo = ir.Constant(meminfo, None)  # no reference to count
         out.parent = cgutils.get_null_value(context.get_value_type(types.pyobject))
         return out._getvalue()
 
     return generator(pointers), codegen
-
-
-def generator_meminfo():
-    return types.MemInfoPointer(types.voidptr)

@@ -188,11 +188,12 @@ class AssistantRole(Role):
 
     def start(self, env) -> None:
         self.field = env.sim.field_velocity(env.sim.target_position())
-        self._holder_of = None  # intent_holder(operator), kept while the operator stays
+        operator = env.sim.operator  # intent_holder(operator), kept while the operator stays
+        self._holder_of, self._intent_holder = operator, intent_holder(operator)
 
     def _holder(self, env):
         operator = env.sim.operator
-        if self._holder_of is not operator or self._holder_of is None:
+        if operator is not self._holder_of:
             self._holder_of, self._intent_holder = operator, intent_holder(operator)
         return self._intent_holder
 

@@ -66,6 +66,7 @@ from teleop_gym.operators.human_kernel import (
     human_step,
     human_step_pointers,
     pack_options,
+    station_phase,
 )
 
 HUMAN_DEFAULTS = {
@@ -246,8 +247,9 @@ class HumanOperator(Operator):
         return self.state[S_AIM : S_AIM + 2].copy() if self.state[S_HAS_AIM] else None
 
     def station_phase(self, k: int) -> float:
-        """Station k's polar angle: ``goals`` evenly spaced from the start phase."""
-        return self.start_phase + 2.0 * math.pi * k / self.options["goals"]
+        """Station k's polar angle: ``goals`` evenly spaced from the start phase (the
+        kernel's own formula)."""
+        return float(station_phase(self.state, self._options, k))
 
     # -- a step -------------------------------------------------------------------------
     def _ring(self, dt: float) -> np.ndarray:

@@ -42,18 +42,17 @@ S_PAUSE_UNTIL = 17  # [s]
 S_DETOUR_UNTIL = 18
 S_LAPSE_UNTIL = 19
 S_DETOUR_OFFSET = 20  # [m]
-S_HAS_FROZEN = 21
-S_FROZEN = 22  # 8 entries: the view frozen by a lapse
-S_GOAL = 30  # the station it is after (-1: none yet)
-S_GOAL_PHASE = 31  # its unwrapped phase (NaN: dwelling)
-S_STATION = 32  # the station it is at or last left
-S_START_PHASE = 33  # station 0's phase (NaN: not yet)
-S_RELEASED = 34
-S_SIGNAL_UNTIL = 35  # [s]
-S_CARRIED = 36  # [m/s]
-S_MEMORY_COUNT = 37  # views in the ring
-S_MEMORY_HEAD = 38  # the ring's oldest row
-STATE_SIZE = 39
+S_FROZEN = 21  # 8 entries: the view frozen by a lapse
+S_GOAL = 29  # the station it is after (-1: none yet)
+S_GOAL_PHASE = 30  # its unwrapped phase (NaN: dwelling)
+S_STATION = 31  # the station it is at or last left
+S_START_PHASE = 32  # station 0's phase (NaN: not yet)
+S_RELEASED = 33
+S_SIGNAL_UNTIL = 34  # [s]
+S_CARRIED = 35  # [m/s]
+S_MEMORY_COUNT = 36  # views in the ring
+S_MEMORY_HEAD = 37  # the ring's oldest row
+STATE_SIZE = 38
 
 # -- the options vector ---------------------------------------------------------------
 OPTION_KEYS = (
@@ -147,7 +146,8 @@ def _event(events, count, t, kind, station):
 
 
 @kernel(inline=True)
-def _station_phase(state, o, k):
+def station_phase(state, o, k):
+    """Station k's polar angle: ``goals`` evenly spaced from the start phase."""
     return state[S_START_PHASE] + 2.0 * math.pi * k / int(o[O_GOALS])
 
 
@@ -160,7 +160,7 @@ def _draw_goal(state, o, rng, t, phase, events, count):
     pick = rng.integers(0, goals - 1)  # among the others, in station order
     goal = pick if pick < station else pick + 1
     state[S_GOAL] = goal
-    gap = (_station_phase(state, o, goal) - phase) % (2.0 * math.pi)  # [0, 2 pi)
+    gap = (station_phase(state, o, goal) - phase) % (2.0 * math.pi)  # [0, 2 pi)
     if abs(gap - math.pi) < 1e-9:  # the opposite station: either way
         sense = 1.0 if rng.random() < 0.5 else -1.0
     else:
@@ -230,7 +230,6 @@ def _perceive(state, o, rng, t, dt, view, memory, seen, events, count):
         if rng.random() < 1.0 - math.exp(-o[O_LAPSE_RATE] * dt):
             state[S_LAPSE_UNTIL] = t + rng.uniform(o[O_LAPSE_LOW], o[O_LAPSE_HIGH])
             state[S_FROZEN : S_FROZEN + 8] = seen
-            state[S_HAS_FROZEN] = 1.0
             count = _event(events, count, t, E_LAPSE, -1)
     return count
 
@@ -238,7 +237,7 @@ def _perceive(state, o, rng, t, dt, view, memory, seen, events, count):
 @kernel(inline=True)
 def _release(state, o, rng, contour, seen, t, gap, events, count):
     """Signal and release: (whether the human has let go this step, events); see
-    ``HumanOperator._release`` in the reference."""
+    ``ReferenceHuman._release`` in tests/human_reference.py."""
     speed = np.hypot(seen[6], seen[7])
     stalled = not np.isnan(state[S_GOAL_PHASE]) and speed < 0.2 * state[S_PACE]
     if state[S_RELEASED] > 0 and stalled:
