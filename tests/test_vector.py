@@ -8,6 +8,7 @@ from gymnasium.vector import AutoresetMode
 
 import teleop_gym
 from teleop_gym.envs.vector import TeleopVectorEnv, stack_infos, unstack_infos
+from teleop_gym.operators.base import intent_holder
 
 CASES = [
     ("TeleopGym/ContourFollowing-v2", {"episode_length": 0.3}, True),
@@ -206,6 +207,84 @@ def test_the_batched_operator_step_equals_the_copy_by_copy_step(mode, controller
         clipped = max(clipped, int(a[4]["clipped_actions"].max()))
     assert terminations >= 1 and truncations >= 1 and clipped >= 1
     assert sum(batched_steps) > 45  # most steps took the batched path
+
+
+ASSIST_CASES = [
+    ("TeleopGym/AssistedIntent-v1", {}),  # the preset mix (expert, novice, fatigued)
+    ("TeleopGym/AssistedIntent-v1", {"controller": "umif"}),
+    ("TeleopGym/AssistedIntent-v1", {"controller": "spsd"}),
+    (
+        "TeleopGym/AssistedIntent-v1",  # changes of mind, pauses, lapses, fatigue
+        {"operator": {"human": {"change_rate": 0.5, "lapse_rate": 0.3, "fatigue_time": 2.0}}},
+    ),
+    ("TeleopGym/AssistedIntent-v1", {"operator": {"pilot": {"type": "laggy"}}}),
+    ("TeleopGym/AssistedIntent-v1", {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}),
+    ("TeleopGym/AssistedIntent-v1", {"human_presets": ["distracted", "tremor"]}),
+    ("TeleopGym/AssistedContour-v2", {}),
+    ("TeleopGym/AssistedGoal-v1", {}),
+    ("TeleopGym/AssistedGoal-v1", {"controller": "umif"}),
+]
+
+
+@pytest.mark.kernels
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+@pytest.mark.parametrize("env_id, extra", ASSIST_CASES)
+def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
+    """The assist ids' batched step (levers, humans, ticks, task, terms, reward,
+    observation, info over all copies at once) returns exactly what stepping each copy
+    does, through clipped actions, failures (leaving a tight contour band), time
+    limits and both autoresets, with every preset and pilot."""
+    config = {
+        "episode_length": 1.0,  # 50 steps: time limits
+        "termination": {"max_contour_error": 0.015},  # pushed away, it leaves the band
+        "randomize": {"offset": 0.005},
+        **extra,
+    }
+    fast = TeleopVectorEnv(env_id, 3, mode, config=config)
+    slow = TeleopVectorEnv(env_id, 3, mode, config=config)
+    slow._assists_batched = lambda: False  # every step copy by copy
+    observations, info = fast.reset(seed=3)
+    _same(info, slow.reset(seed=3)[1])
+    assert fast._assists_batched()
+    import teleop_gym.envs.vector as vector_module
+
+    batched, step_assistants = [], vector_module.step_assistants
+
+    def counted(venv, actions):
+        result = step_assistants(venv, actions)
+        batched.append(result is not None and venv is fast)
+        return result
+
+    vector_module.step_assistants = counted
+    try:
+        rng = np.random.default_rng(2)
+        ends = clipped = failures = 0
+        for step in range(150):
+            scale = 1.6 if step % 20 > 14 else 1.0  # out of the box now and then: clipped
+            actions = rng.uniform(-scale, scale, (3, 4)).astype(np.float32)
+            if step % 75 > 40:  # no pull, the target force outward: failures
+                actions[:, 0], actions[:, 2:4] = -1.0, observations[:, 3:5]  # phase cos, sin
+            a, b = fast.step(actions), slow.step(actions)
+            observations = a[0]
+            for x, y in zip(a[:4], b[:4], strict=True):
+                assert x.dtype == y.dtype and np.array_equal(x, y), step
+            _same(a[4], b[4], f"step {step}")
+            ends += int(a[2].sum() + a[3].sum())
+            failures += int(a[2].sum())
+            clipped = max(clipped, int(a[4]["clipped_actions"].max()))
+    finally:
+        vector_module.step_assistants = step_assistants
+    assert ends >= 3 and failures >= 1 and clipped >= 1
+    assert sum(batched) > 100  # most steps took the batched path
+    for fast_env, slow_env in zip(fast.envs, slow.envs, strict=True):  # the humans too
+        human, twin = intent_holder(fast_env.sim.operator), intent_holder(slow_env.sim.operator)
+        assert human.events == twin.events
+        assert np.array_equal(
+            fast_env.sim.operator.rng.random(3), slow_env.sim.operator.rng.random(3)
+        )
+    pilot = extra.get("operator", {}).get("pilot")
+    if pilot:  # the wrapper was stepped through its own hand_vector
+        assert all(pilot["type"] in e.sim.operator.name for e in fast.envs)
 
 
 # -- actions: exactly the space's shape and real numbers; a failed step changes nothing --

@@ -35,7 +35,14 @@ from teleop_gym.controllers.layout import (
     S_TARGET,
     STATE_SIZE,
 )
-from teleop_gym.model.velocity_field import C_O, DIRECTION, K_O, VelocityField, velocity_field
+from teleop_gym.model.velocity_field import (
+    C_O,
+    DIRECTION,
+    K_O,
+    VelocityField,
+    field_velocity_rows,
+    velocity_field,
+)
 
 
 class ConditionWarning(UserWarning):
@@ -176,6 +183,10 @@ class Controller:
         """(F_H, F_E) as the controller knows them at a log row: measured by default."""
         return row[[column["FH_x"], column["FH_y"]]], row[[column["FE_x"], column["FE_y"]]]
 
+    def observed_hand_rows(self, rows: np.ndarray, column: dict) -> np.ndarray:
+        """F_H of :meth:`observed_forces` at N log rows (N, 2), element by element."""
+        return rows[:, [column["FH_x"], column["FH_y"]]]
+
     def observed_force_columns(self, column: dict) -> tuple[list[int], float]:
         """(columns, sign): F_E as :meth:`observed_forces` gives it is ``sign`` times
         the log row's ``columns`` (for the compiled task step)."""
@@ -218,6 +229,27 @@ class Controller:
         params[P_FIELD + C_O] = field.c_o * abs(tangential)
         params[P_FIELD + DIRECTION] = field.direction * (-1.0 if tangential < 0 else 1.0)
         params[P_GAMMA] = 1.0 if (normal != 0.0 or tangential != 0.0) else 0.0
+
+    def set_field_gains_rows(self, params: np.ndarray, normal, tangential) -> None:
+        """:meth:`set_field_gains` for N parameter vectors (rows of ``params``) with N
+        gains each, element by element (the vector environment's assist step)."""
+        field = self.field_assist.field
+        params[:, P_FIELD + K_O] = field.k_o * normal
+        params[:, P_FIELD + C_O] = field.c_o * np.abs(tangential)
+        params[:, P_FIELD + DIRECTION] = field.direction * np.where(tangential < 0, -1.0, 1.0)
+        params[:, P_GAMMA] = np.where((normal != 0.0) | (tangential != 0.0), 1.0, 0.0)
+
+    @staticmethod
+    def set_target_force_rows(params: np.ndarray, forces: np.ndarray) -> None:
+        """:meth:`set_target_force` for N parameter vectors, ``forces`` (N, 2)."""
+        params[:, P_TARGET_FORCE : P_TARGET_FORCE + 2] = forces
+
+    @staticmethod
+    def field_velocity_rows(params: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """:meth:`field_velocity` for N parameter vectors at N points (N, 2)."""
+        out = np.empty((len(params), 2))
+        field_velocity_rows(params[:, P_FIELD : P_FIELD + 10], params[:, P_GAMMA], points, out)
+        return out
 
     @staticmethod
     def field_velocity(params: np.ndarray, p) -> np.ndarray:

@@ -254,6 +254,10 @@ class UMIFController(Controller):
         fhat = row[[column[f"Fhat_{i}"] for i in range(1, 5)]]
         return fhat[0:2] + fhat[2:4], -fhat[2:4]
 
+    def observed_hand_rows(self, rows, column):
+        fhat = rows[:, [column[f"Fhat_{i}"] for i in range(1, 5)]]
+        return fhat[:, 0:2] + fhat[:, 2:4]
+
     def observed_force_columns(self, column):
         return [column["Fhat_3"], column["Fhat_4"]], -1.0
 

@@ -276,6 +276,10 @@ class TeleopEnv(gym.Env):
         self.slave_columns = sim.signal_index("xs")
         self.slave_velocity_columns = sim.signal_index("xs_dot")
         self.target_columns = sim.signal_index("xid")
+        # what Simulation.operator_view reads of a row with no channel: xm, xm', xs, xs'
+        self._human_view_columns = np.array(
+            [c for k in ("xm", "xm_dot", "xs", "xs_dot") for c in sim.signal_index(k)]
+        )
 
     @property
     def world(self):

@@ -44,6 +44,22 @@ def mean_square(rows: np.ndarray, first: int) -> float:
     return float(_mean_square(rows, first))
 
 
+def mean_square_rows(rows: np.ndarray, done: np.ndarray, first: int) -> np.ndarray:
+    """:func:`mean_square` of ``rows[i, :done[i]]`` for every i (the vector
+    environment's copies), each as the single environment computes it."""
+    if rows.shape[1] > PAIRWISE_BLOCK:
+        return np.array([mean_square(r[:d], first) for r, d in zip(rows, done, strict=True)])
+    out = np.empty(len(rows))
+    _mean_square_rows(rows, done, first, out)
+    return out
+
+
+@kernel
+def _mean_square_rows(rows, done, first, out):
+    for i in range(rows.shape[0]):
+        out[i] = _mean_square(rows[i, : done[i]], first)
+
+
 @kernel
 def _mean_square(rows, first):
     """:func:`mean_square` for at most PAIRWISE_BLOCK rows, in numpy's order: fewer than
@@ -148,7 +164,12 @@ def operator_hand(env, limit: float):
     view = sim.operator_view()
     if operator.needs_observation:  # a policy trained on the task's observation
         view.observation = env.task_observation(env.last_row)
-    vector = operator.hand_vector(view)
+    return hold_hand(sim, operator.hand_vector(view), limit)
+
+
+def hold_hand(sim, vector: np.ndarray, limit: float):
+    """An operator's hand vector set on the plant, its force within ``limit``
+    (:func:`operator_hand`'s return)."""
     if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
         vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
         sim.set_hand(vector)

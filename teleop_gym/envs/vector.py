@@ -33,17 +33,21 @@ from gymnasium.vector.utils import batch_space
 from teleop_gym.envs.base import checked_actions
 from teleop_gym.envs.task import (
     M_RETURN,
-    R_CONTACT,
     R_CONTOUR_ERROR,
     R_COORDINATION,
-    R_DISTANCE,
     R_GAIN,
     R_OBSERVATION,
     R_SPEED,
     EpisodeTask,
-    metrics_view,
-    result_features,
-    step_batch,
+)
+from teleop_gym.envs.vector_assist import (
+    AssistBatch,
+    advance_copies,
+    assist_copies,
+    info_head,
+    keep_step,
+    masked,
+    step_assistants,
 )
 
 
@@ -157,6 +161,8 @@ class TeleopVectorEnv(VectorEnv):
         self._batch_state = BatchState()  # the copies' loop state, stacked across steps
         self._task_state = Stacked(("state", "metric_vector", "result", "constants"))
         self._fast_key, self._fast = None, False
+        self._assist_key, self._assist_fast = None, False
+        self._assist_batch = AssistBatch()  # the assist copies' role arrays, stacked
 
     @property
     def batched(self) -> bool:
@@ -190,6 +196,10 @@ class TeleopVectorEnv(VectorEnv):
             fast = self._step_operators(actions)
             if fast is not None:
                 return fast
+        elif self._assists_batched():
+            fast = step_assistants(self, actions)
+            if fast is not None:
+                return fast
         observations, rewards, terminated, truncated, infos = self._step_each(actions)
         return observations, rewards, terminated, truncated, stack_infos(infos, self.num_envs)
 
@@ -203,6 +213,15 @@ class TeleopVectorEnv(VectorEnv):
             self._fast_key, self._fast = key, self._batched and _operator_copies(self.envs)
         return self._fast
 
+    def _assists_batched(self) -> bool:
+        """Whether a step can run batched end to end for assist copies
+        (:func:`teleop_gym.envs.vector_assist.step_assistants`)."""
+        key = tuple(id(e.sim) for e in self.envs)
+        if self._assist_key != key:
+            self._assist_key = key
+            self._assist_fast = self._batched and assist_copies(self.envs)
+        return self._assist_fast
+
     def _step_operators(self, actions):
         """:meth:`step` for operator copies with every copy's task, reward, observation
         and info computed over all copies at once (the same arithmetic as each copy's
@@ -211,7 +230,6 @@ class TeleopVectorEnv(VectorEnv):
         (shape, type, finite). Returns None, before touching anything, where a copy
         resets in this step (:meth:`step_each` then does the step); where a copy's
         episode ends in it, each copy finishes its own step (:meth:`_finish_each`)."""
-        from teleop_gym.simulation.sim import advance_batch
 
         envs, n = self.envs, self.num_envs
         first = envs[0]
@@ -225,37 +243,8 @@ class TeleopVectorEnv(VectorEnv):
         hand = stack["hand"]  # OperatorRole.apply: F_H = max_hand_force * a, held
         hand[:] = 0.0
         hand[:, 0:2] = first.config["max_hand_force"] * clipped
-        done = np.array(
-            advance_batch(sims, first.ticks_per_step, [e._log for e in envs], self._batch_state),
-            dtype=np.int64,
-        )
-        tasks = [e.episode_task for e in envs]
-        task = self._task_state.bind(tasks)
-        lasts = np.stack([s.last_row for s in sims])
-        times = np.array([s.t for s in sims])
-        step_batch(
-            self._batch_state.rows,
-            done,
-            lasts,
-            first.episode_task.vector,
-            first.episode_task.columns,
-            task["constants"],
-            task["state"],
-            task["metric_vector"],
-            times,
-            task["result"],
-        )
-        result = task["result"]
-        steps = np.array([e.steps for e in envs]) + 1
-        distance = result[:, R_DISTANCE]
-        limits = first.config["termination"]
-        contact = result[:, R_CONTACT]
-        failing = (
-            np.array([s.status != 0 for s in sims])
-            | ~(np.isfinite(contact) & np.isfinite(distance))
-            | (contact > limits["max_contact_force"])
-            | (np.abs(distance) > limits["max_contour_error"])
-        )
+        done, lasts, times, result, steps, failing = advance_copies(self)
+        task = self._task_state.stack
         truncated = ~failing & (steps >= first.max_steps)
         weights = first.reward_weights
         effort = np.zeros(n)
@@ -282,14 +271,9 @@ class TeleopVectorEnv(VectorEnv):
         ):  # a copy ends (or needs the safety net): each copy finishes its own step
             return self._finish_each(clipped, was_clipped, done)
         task["metric_vector"][:, M_RETURN] += reward
-        for i, env in enumerate(envs):
-            env.clipped_actions += int(was_clipped[i])
-            env.step_rows = env._log[: done[i]]
-            env.steps = int(steps[i])
-            env.last_features = result_features(result[i])
-            env.previous_action = clipped[i]
-            if truncated[i]:
-                env._ended = "time_limit"
+        keep_step(envs, clipped, was_clipped, done, steps, result)
+        for i in np.flatnonzero(truncated):
+            envs[i]._ended = "time_limit"
         info = self._stacked_info(lasts, times, terms, weights, done, truncated)
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._autoreset = truncated.copy()
@@ -317,44 +301,20 @@ class TeleopVectorEnv(VectorEnv):
     def _stacked_info(self, lasts, times, terms, weights, done, truncated) -> dict:
         """The vector info :func:`stack_infos` builds from the copies' ``_info`` dicts,
         from the stacked arrays (every key in every copy: masks all true)."""
-        first, n = self.envs[0], self.num_envs
-        every = np.ones(n, dtype=np.bool_)
-
-        def masked(values: dict) -> dict:
-            out = {}
-            for key, value in values.items():
-                out[key], out[f"_{key}"] = value, every.copy()
-            return out
-
-        steps = np.array([e.steps for e in self.envs])
-        metrics = metrics_view(self._task_state.stack["metric_vector"], steps)
-        fh, fe = first._fh, first._fe
-        info = {
-            "t": times,
-            "metrics": masked(metrics),
-            "clipped_actions": np.array([e.clipped_actions for e in self.envs]),
-            "F_H": lasts[:, fh : fh + 2].copy(),
-            "F_E": lasts[:, fe : fe + 2].copy(),
-        }
-        signals = first.sim.controller.log_signals
-        if signals:
-            column = first.sim.column
-            info["controller_signals"] = masked(
-                {name: lasts[:, column[name]].copy() for name in signals}
-            )
-        info["reward_terms"] = masked(terms)
-        info["reward_weights"] = masked(
-            {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
-        )
+        n = self.num_envs
+        info = info_head(self, lasts, times)
+        info["reward_terms"] = masked(terms, n)
+        weight = {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
+        info["reward_weights"] = masked(weight, n)
         info["ticks"] = done.copy()
         if truncated.any():
             reasons = np.full(n, fill_value=None, dtype=object)
             reasons[truncated] = "time_limit"
             info["termination_reason"] = reasons
-            out = masked({k: v for k, v in info.items()})
+            out = masked(info, n)
             out["_termination_reason"] = truncated.copy()
             return out
-        return masked(info)
+        return masked(info, n)
 
     def reset_each(self, seeds, options=None) -> tuple[np.ndarray, list[dict]]:
         """:meth:`reset` with one seed (or None) per environment; the infos as a list."""
@@ -369,6 +329,7 @@ class TeleopVectorEnv(VectorEnv):
 
             self._batched = batchable([e.sim for e in self.envs])
             self._fast_key = None  # and whether the operator step can be batched
+            self._assist_key = None
         return np.stack(observations), infos
 
     def step_each(self, actions):

@@ -50,6 +50,18 @@ def velocity_field(field, p):
 
 
 @kernel
+def field_velocity_rows(fields, gammas, points, out):
+    """gamma phi(p) for N field vectors, blends and points into ``out`` (N, 2), each as
+    one field's ``gamma * velocity_field(field, p)`` (zero where gamma is 0)."""
+    for i in range(fields.shape[0]):
+        if gammas[i] == 0.0:
+            out[i, 0] = out[i, 1] = 0.0
+            continue
+        fx, fy = velocity_field_xy(fields[i], points[i, 0], points[i, 1])
+        out[i, 0], out[i, 1] = gammas[i] * fx, gammas[i] * fy
+
+
+@kernel
 def velocity_field_jacobian(field, p):
     """D phi(p) = d phi / d p [1/s], analytic (docs/model.md 3a: never a time difference)."""
     f = contour_value(field, p)

@@ -273,6 +273,18 @@ class HumanOperator(Operator):
         row[0:2], row[2:4] = view.xm, view.xm_dot
         row[4:6] = view.xs if view.xs is not None else view.xm
         row[6:8] = view.xs_dot if view.xs_dot is not None else view.xm_dot
+        return self._step(float(view.t), float(view.dt))
+
+    def hand_vector_from(self, row: np.ndarray, columns: np.ndarray, t: float, dt: float):
+        """:meth:`hand_vector` of what it sees in a log ``row``: ``columns`` the row's
+        ``xm, xm', xs, xs'`` (x, y each), as :meth:`Simulation.operator_view` reads them
+        with no channel (the vector environment's batched assist step)."""
+        self._view[:] = row[columns]
+        return self._step(t, dt)
+
+    def _step(self, t: float, dt: float) -> np.ndarray:
+        """The kernel's step on the view in ``self._view``; the hand vector."""
+        row = self._view
         if self._pointers is None:  # self.rng keeps the generator they point into alive
             self._pointers = generator_pointers(self.rng) if POINTERS else self.rng
         vector = np.zeros(HAND_SIZE)
@@ -281,15 +293,15 @@ class HumanOperator(Operator):
             self._options,
             self._pointers,
             self._contour,
-            float(view.t),
-            float(view.dt),
+            t,
+            dt,
             row,
-            self._ring(view.dt),
+            self._ring(dt),
             self._events,
             vector,
         )
-        for t, kind, station in self._events[:count]:
-            self.events.append((float(t), event_text(int(kind), int(station))))
+        for when, kind, station in self._events[:count]:
+            self.events.append((float(when), event_text(int(kind), int(station))))
         return vector
 
 
