@@ -230,7 +230,6 @@ class TeleopVectorEnv(VectorEnv):
         (shape, type, finite). Returns None, before touching anything, where a copy
         resets in this step (:meth:`step_each` then does the step); where a copy's
         episode ends in it, each copy finishes its own step (:meth:`_finish_each`)."""
-
         envs, n = self.envs, self.num_envs
         first = envs[0]
         a = actions

@@ -13,8 +13,8 @@ summation order (:func:`teleop_gym.envs.roles.mean_square`), the field's jolt, t
 human's intended velocity, the reward summed in the terms' order. So the copies
 equal N single environments, bit for bit (tests/test_vector.py, with every preset
 and pilot, through episode ends and both autoresets). A step in which a copy ends
-(a failure or the time limit) or resets is finished copy by copy, as a pilot's
-hand is (a wrapper of the human is asked through its own ``hand_vector``).
+(a failure or the time limit) or resets goes copy by copy; a pilot (any wrapper of
+the human) is asked for its hand through its own ``hand_vector``.
 """
 
 from __future__ import annotations
@@ -69,6 +69,8 @@ def assist_copies(envs) -> bool:
     }
     return all(
         (type(e.role), type(e.episode_task), type(e)._info) in pairs
+        and type(e)._check_action is TeleopEnv._check_action
+        and type(e)._begin_step is TeleopEnv._begin_step
         and type(e)._end_step is TeleopEnv._end_step
         and type(e)._end_step_after_task is TeleopEnv._end_step_after_task
         and type(e)._finish_step is TeleopEnv._finish_step
