@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from teleop_gym.channel import Channel
+from teleop_gym.channel.indices import CHANNEL_PARAMETERS, CP_DELAY
 from teleop_gym.core.config import ConfigError
 from teleop_gym.simulation.build import build
 
@@ -158,6 +159,8 @@ def test_tdpa_keeps_the_networks_energy_non_negative_at_every_tick(
     delay, jitter, loss, force, controller, seed
 ):
     channel = {"delay": delay * 1e-3, "jitter": jitter * 1e-3, "loss": loss, "passivity": "tdpa"}
+    if controller == "mif" and seed % 2:  # half of MIF's with the master's position spring
+        channel["position_coupling"] = 500.0
     world = {**WALL, "operator": {"type": "constant", "constant": {"force": list(force)}}}
     sim = _sim(channel, controller=controller, world=world)
     sim.reset(rng=np.random.default_rng(seed))
@@ -217,6 +220,8 @@ def test_without_the_tools_the_delayed_contact_oscillates_and_the_tools_hold_it(
         ({"burst": {"exit": 0}}, "channel.burst.exit"),
         ({"burst": {"often": 1}}, "channel.burst.often"),
         ({"latency": 0.1}, "channel.latency"),
+        ({"passivity": "tdpa", "position_coupling": -1.0}, "channel.position_coupling"),
+        ({"delay": 0.1, "position_coupling": 500.0}, "channel.position_coupling"),  # no tdpa
     ],
 )
 def test_a_bad_channel_is_refused_with_its_key(channel, words):
@@ -228,6 +233,37 @@ def test_a_bad_channel_is_refused_with_its_key(channel, words):
 def test_waves_need_the_motion_forward_and_the_force_back(controller):
     with pytest.raises(ConfigError, match="tdpa"):
         _sim({"delay": 0.01, "passivity": "wave"}, controller=controller)
+
+
+@pytest.mark.parametrize("controller", ["umif", "spsd"])
+def test_the_masters_position_spring_needs_the_motion_forward(controller):
+    channel = {"delay": 0.01, "passivity": "tdpa", "position_coupling": 500.0}
+    with pytest.raises(ConfigError, match="position_coupling"):
+        _sim(channel, controller=controller)
+
+
+def test_tdpas_limit_cycle_is_fed_by_the_drift_and_the_masters_spring_settles_it():
+    """docs/delay.md: with TDPA alone MIF's master climbs into the wall (the slave's
+    damper yields and stays moved) and the constant push's work along the climb is
+    what the dampers dissipate; a spring to the slave as received, inside the master
+    port's observer, bounds the climb, and the press settles with the channel's
+    two-port still passive."""
+
+    def press(coupling):
+        channel = {"delay": 0.1, "passivity": "tdpa", "position_coupling": coupling}
+        sim = _sim(channel, world=WALL)
+        run = sim.run(6.0)
+        fe = run.pair("FE")[3000:, 1]
+        climb = run.pair("xm")[-1, 1] - run.pair("xm")[0, 1]
+        return run.reason, fe.std(), climb, sim.channel_metrics()
+
+    reason, spread, climb, metrics = press(0.0)
+    assert spread > 2.0 and climb > 0.3  # [N], [m] it rings and the master climbs
+    work = 5.0 * climb  # the push's work along the climb [J]
+    assert 0.5 * work < metrics["dissipated"] < 1.5 * work
+    reason, spread, climb, metrics = press(500.0)
+    assert reason == "ok" and spread < 0.5 and abs(climb) < 0.05
+    assert metrics["channel_energy"] >= 0.0
 
 
 def test_the_channels_own_energy_is_zero_without_delay_and_negative_with_it():
@@ -344,7 +380,8 @@ def test_the_delay_ids_draw_their_delay_per_episode_and_replay_it_under_the_seed
     delays = [env.reset(seed=s)[1]["delay"] for s in range(12)]
     assert all(0.02 <= d <= 0.15 for d in delays) and len(set(delays)) == 12
     assert env.reset(seed=3)[1]["delay"] == delays[3]
-    assert env.sim.params[-12:][0] == round(delays[3] / 1e-3)  # the channel's delay in ticks
+    channel = env.sim.params[-CHANNEL_PARAMETERS:]  # the channel's parameters, then
+    assert channel[CP_DELAY] == round(delays[3] / 1e-3)  # its delay in ticks
     with pytest.raises(ConfigError, match="delay_range"):
         _delay_env(delay_range=[0.2, 0.1])
 

@@ -18,14 +18,15 @@ simulation:
 sweep:
   delays: [0.0, 0.01, 0.05, 0.1, 0.25, 0.5]
   controllers: [mif, umif, spsd]
-  passivity: [none, wave, tdpa]
+  passivity: [none, wave, tdpa, tdpa_coupled]
+  position_coupling: 500.0  # [N/m] tdpa_coupled's spring (the wall coupling's stiffness)
   press:
     world: {type: wall}
     operator: {type: constant, constant: {force: [0.0, 5.0]}}
   groove:
     world: {type: groove}
     operator: {type: human}
-  press_seconds: 4.0
+  press_seconds: 8.0  # the spread over the last 4 s: a 500 ms delay settles in seconds
   groove_seconds: 10.0
   push: 5.0
   surface: 1.0

@@ -15,7 +15,8 @@ CP_PERIOD, CP_MODE, CP_WAVE_B = 6, 7, 8  # [ticks] between packets, passivity, b
 # back (the channel's own two-port, docs/model.md 10), 0 any other (the network's)
 CP_CAPACITY, CP_EXCHANGE = 9, 10
 CP_WAVE_FILTER = 11  # the received waves' first-order low-pass per tick, 1 - exp(-2 pi f dt)
-CHANNEL_PARAMETERS = 12
+CP_COUPLING = 12  # [N/m] TDPA, motion forward: the master's spring to the slave as received
+CHANNEL_PARAMETERS = 13
 
 MODE_NONE, MODE_WAVE, MODE_TDPA = 0.0, 1.0, 2.0
 EXCHANGES = {"motion-force": 1.0, "position-position": 0.0, "force-force": 0.0}

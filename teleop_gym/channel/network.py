@@ -23,6 +23,7 @@ from teleop_gym.channel.indices import (
     CHANNEL_PARAMETERS,
     CP_BAD_LOSS,
     CP_CAPACITY,
+    CP_COUPLING,
     CP_DELAY,
     CP_ENTER,
     CP_EXCHANGE,
@@ -77,6 +78,9 @@ CHANNEL_DEFAULTS = {
     "wave_impedance": 10.0,  # b [N s/m] of the wave variables
     "wave_filter": None,  # [Hz] a first-order low-pass on the received waves; null: none
     "two_sites": False,  # two sites where the channel is not perfect; true: always
+    # [N/m] with tdpa and the motion forward (MIF): the master site's spring to the
+    # slave's position as received, inside the master port's observer (docs/delay.md)
+    "position_coupling": 0.0,
 }
 BURST_DEFAULTS = CHANNEL_DEFAULTS["burst"]
 
@@ -104,6 +108,7 @@ class Channel:
     wave_impedance: float = 10.0
     two_sites: bool = False
     wave_filter: float | None = None
+    position_coupling: float = 0.0
 
     @classmethod
     def from_config(cls, config: dict | None) -> Channel:
@@ -169,7 +174,19 @@ class Channel:
             wave_filter = _number("wave_filter", wave_filter, 0.0, math.inf, "a cutoff > 0 [Hz]")
             if wave_filter == 0.0:
                 raise ConfigError("channel.wave_filter = 0 is not allowed: a cutoff > 0 [Hz]")
-        return cls(delay, jitter, loss, burst, rate, c["passivity"], b, c["two_sites"], wave_filter)
+        coupling = _number(
+            "position_coupling", c["position_coupling"], 0.0, math.inf, "a stiffness >= 0 [N/m]"
+        )
+        if coupling > 0.0 and c["passivity"] != "tdpa":
+            raise ConfigError(
+                f"channel.position_coupling = {coupling:g} N/m is not allowed with passivity "
+                f"{c['passivity']!r}: the spring sits inside TDPA's master port (passivity: "
+                "tdpa), or 0"
+            )
+        return cls(
+            delay, jitter, loss, burst, rate, c["passivity"], b, c["two_sites"], wave_filter,
+            coupling,
+        )  # fmt: skip
 
     @property
     def perfect(self) -> bool:
@@ -202,6 +219,12 @@ class Channel:
                 f"exchange {exchange} ({controller.name} does not measure F_E or its slave "
                 "does not follow the master's motion); use 'tdpa' (docs/model.md section 10)"
             )
+        if self.position_coupling > 0.0 and exchange != "motion-force":
+            raise ConfigError(
+                f"channel.position_coupling = {self.position_coupling:g} N/m with controller "
+                f"{controller.name!r}: the spring is the master site's, where the motion goes "
+                f"forward and the force back (MIF), and its sites exchange {exchange}; use 0"
+            )
         if self.rate is not None and self.rate > 1.0 / dt * (1 + 1e-9):
             raise ConfigError(
                 f"channel.rate = {self.rate:g} Hz is not allowed: at most one packet a tick "
@@ -228,6 +251,7 @@ class Channel:
         )
         cp[CP_CAPACITY] = self.capacity(dt)
         cp[CP_EXCHANGE] = EXCHANGES[controller.channel_exchange]
+        cp[CP_COUPLING] = self.position_coupling
         return cp
 
     def set_delay(self, params: np.ndarray, seconds: float, dt: float) -> None:

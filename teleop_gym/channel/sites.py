@@ -45,6 +45,7 @@ from teleop_gym.channel.indices import (
     B_SLOTS,
     CP_BAD_LOSS,
     CP_CAPACITY,
+    CP_COUPLING,
     CP_DELAY,
     CP_ENTER,
     CP_EXCHANGE,
@@ -334,6 +335,10 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     elif own and mode == MODE_TDPA:  # the channel's port at the master: F_E arrives
         view_motion(meas, 1, xm0, xm1, vx0, vx1)  # no slave motion crosses but F_E
         f0, f1 = from_slave[K_F], from_slave[K_F + 1]
+        k = cp[CP_COUPLING]
+        if k != 0.0:  # a spring to the slave as received bounds the drift (docs/delay.md)
+            f0 += k * (from_slave[K_X] - xm0)
+            f1 += k * (from_slave[K_X + 1] - xm1)
         power = -(f0 * vx0 + f1 * vx1)  # into the channel
         alpha = channel_port(ch, CS_C_IN_M, CS_C_OUT_M, power, vx0 * vx0 + vx1 * vx1,
                              from_slave[K_ENERGY], dt)  # fmt: skip

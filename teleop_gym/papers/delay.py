@@ -35,10 +35,13 @@ from teleop_gym.simulation.build import build_resolved, resolve_config
 SWEEP_KEYS = {
     "delays": [0.0, 0.01, 0.05, 0.1, 0.25, 0.5],  # [s] one way
     "controllers": ["mif", "umif", "spsd"],
+    # tools: none, wave, tdpa, and tdpa_coupled (TDPA with the master's spring to the
+    # slave as received, ``position_coupling`` [N/m]; MIF's motion-force exchange only)
     "passivity": ["none", "wave", "tdpa"],
+    "position_coupling": 500.0,
     "press": {},  # a simulation config over the common one
     "groove": {},
-    "press_seconds": 4.0,
+    "press_seconds": 8.0,
     "groove_seconds": 10.0,
     "push": 5.0,  # [N] the press's hand force (+y)
     "surface": 1.0,  # [m] y where the proxy touches the wall
@@ -53,6 +56,10 @@ SWEEP_KEYS = {
 }
 
 
+COUPLED = "tdpa_coupled"  # the sweep's name for TDPA with the master's position spring
+MOTION_FORCE_ONLY = ("wave", COUPLED)  # tools for MIF's motion-force exchange alone
+
+
 def _config(spec: dict, task: str, controller: str, passivity: str, delay: float) -> dict:
     config = merge(spec["simulation_defaults"], spec["sweep"][task], task)
     config = copy.deepcopy(config)
@@ -64,9 +71,11 @@ def _config(spec: dict, task: str, controller: str, passivity: str, delay: float
     config["channel"] = {  # two sites at every delay: the observer runs at 0 too (same bits)
         **config.get("channel", {}),
         "delay": delay,
-        "passivity": passivity,
+        "passivity": "tdpa" if passivity == COUPLED else passivity,
         "two_sites": True,
     }
+    if passivity == COUPLED:
+        config["channel"]["position_coupling"] = spec["sweep"]["position_coupling"]
     return config
 
 
@@ -146,6 +155,10 @@ def check_spec(spec: dict) -> dict:
     sweep["zwidth"] = _known(SWEEP_KEYS["zwidth"], sweep["zwidth"], "sweep.zwidth")
     if not sweep["delays"] or any(d < 0 for d in sweep["delays"]):
         raise ConfigError(f"sweep.delays = {sweep['delays']!r}: expected delays >= 0 [s]")
+    tools = ("none", "wave", "tdpa", COUPLED)
+    bad = [t for t in sweep["passivity"] if t not in tools]
+    if bad:
+        raise ConfigError(f"sweep.passivity has {bad}; allowed: {list(tools)}")
     return {**spec, "sweep": sweep, "simulation_defaults": resolve_config(spec["simulation"])}
 
 
@@ -160,8 +173,9 @@ def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
     rows, table, traces = [], {}, {}
     for controller in sweep["controllers"]:
         for passivity in sweep["passivity"]:
-            if passivity == "wave" and CONTROLLERS[controller].channel_exchange != "motion-force":
-                continue  # no motion forward and force back to send as waves
+            exchange = CONTROLLERS[controller].channel_exchange
+            if passivity in MOTION_FORCE_ONLY and exchange != "motion-force":
+                continue  # no motion forward and force back (waves, the master's spring)
             for delay in sweep["delays"]:
                 key = f"{controller}/{passivity}/{delay:g}"
                 entry = {
@@ -201,6 +215,7 @@ def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
     }
     lines = [",".join(RUN_COLUMNS)] + [",".join(_row(r)) for r in rows]
     write_atomic(out / "runs.csv", "\n".join(lines) + "\n")
+    write_atomic(out / "tables.md", delay_tables(rows, sweep))
     write_csv(
         out / "zwidth.csv",
         ("delay", "stiffness", "damping", "stable", "lowest_network_energy"),
@@ -259,6 +274,53 @@ def _row(entry: dict) -> list[str]:
         g["peak_wall_force"],
     ]
     return [entry["controller"], entry["passivity"], *(f"{v:.10g}" for v in values)]
+
+
+def delay_tables(rows: list, sweep: dict) -> str:
+    """docs/delay.md's four tables (press, lowest energy, transparency, groove) as
+    Markdown, one row per controller and tool, one column per delay."""
+    from teleop_gym.papers.figures import passive_energy
+
+    delays = sweep["delays"]
+    keys = list(dict.fromkeys(f"{r['controller']} / {r['passivity']}" for r in rows))
+    cell = {(f"{r['controller']} / {r['passivity']}", r["delay"]): r for r in rows}
+    head = "| controller / tool | " + " | ".join(f"{d * 1e3:g} ms" for d in delays) + " |"
+    rule = "|---|" + "---|" * len(delays)
+
+    def reason(run: dict) -> str:
+        why = run["reason"].replace("workspace_boundary", "boundary")
+        return "" if run["reason"] == "ok" else f" ({why})"
+
+    def press(r):
+        p = r["press"]
+        word = "**stable**" if p["stable"] else "unstable"
+        return f"{word} {p['contact_force_spread']:.2f}{reason(p)}"
+
+    def energy(r):
+        return f"{r['press']['channel'][passive_energy(r)]:.3g}"
+
+    def felt(r):
+        p = r["press"]
+        k = f"{p['stiffness_felt']:.0f}" if p["stable"] else "-"
+        return f"{k} / {p['drift'] * 1e3:.0f}"
+
+    def groove(r):
+        g = r["groove"]
+        return f"{g['rms_distance'] * 1e3:.1f}{reason(g)}"
+
+    out = []
+    for title, form in (
+        ("Press: stable or not, and the contact force's spread [N]", press),
+        ("The lowest energy of the two-port the tool keeps passive [J]", energy),
+        ("The stiffness felt at the master [N/m] / the master-slave drift [mm]", felt),
+        ("The groove: the slave's RMS distance from the contour [mm]", groove),
+    ):
+        out += [f"{title}:", "", head, rule]
+        for key in keys:
+            values = [form(cell[key, d]) if (key, d) in cell else "" for d in delays]
+            out.append(f"| {key} | " + " | ".join(values) + " |")
+        out.append("")
+    return "\n".join(out)
 
 
 def stability_boundary(rows: list, sweep: dict) -> dict:

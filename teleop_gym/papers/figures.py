@@ -130,7 +130,12 @@ def tracking_figure(runs: list[tuple[str, np.ndarray]], kind: str, title: str, p
 
 
 # -- the delayed channel (teleop_gym.papers.delay) ---------------------------------------
-TOOL_STYLE = {"none": ("tab:red", "o"), "wave": ("tab:blue", "s"), "tdpa": ("tab:green", "^")}
+TOOL_STYLE = {
+    "none": ("tab:red", "o"),
+    "wave": ("tab:blue", "s"),
+    "tdpa": ("tab:green", "^"),
+    "tdpa_coupled": ("tab:purple", "v"),
+}
 
 
 def passive_energy(row: dict) -> str:
