@@ -305,6 +305,7 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
         "sweep:\n"
         "  delays: [0.0, 0.05]\n"
         "  controllers: [mif, spsd]\n"
+        "  passivity: [none, wave, tdpa, tdpa_coupled]\n"
         "  press: {world: {type: wall}, operator: {type: constant, constant: {force: [0, 5]}}}\n"
         "  groove: {world: {type: groove}, operator: {type: human}}\n"
         "  press_seconds: 0.5\n"
@@ -315,17 +316,21 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
     path.write_text(spec)
     metrics = reproduce(str(path), tmp_path / "out")
     folder = tmp_path / "out" / "small"
-    # waves are skipped for SP-SD+ (force-force): 3 tools for MIF, 2 for SP-SD+, 2 delays
-    assert len(metrics["runs"]) == 10
+    # waves and the master's spring are MIF's alone: 4 tools for MIF, 2 for SP-SD+
+    assert len(metrics["runs"]) == 12
     assert set(metrics["stability_boundary"]) == {
         "mif/none",
         "mif/wave",
         "mif/tdpa",
+        "mif/tdpa_coupled",
         "spsd/none",
         "spsd/tdpa",
     }
     rows = (folder / "runs.csv").read_text().splitlines()
-    assert len(rows) == 11 and rows[1].startswith("mif,none,0,")
+    assert len(rows) == 13 and rows[1].startswith("mif,none,0,")
+    tables = (folder / "tables.md").read_text()
+    assert tables.count("| mif / tdpa_coupled |") == 4 and "| spsd / wave |" not in tables
+    assert "| controller / tool | 0 ms | 50 ms |" in tables
     assert len((folder / "zwidth.csv").read_text().splitlines()) == 2
     saved = json.loads((folder / "metrics.json").read_text())
     run = saved["runs"]["mif/tdpa/0.05"]["press"]["channel"]

@@ -1,8 +1,9 @@
 """The classic results of teleoperation over a delayed channel: ``teleop-gym reproduce delay``.
 
 A ``kind: delay`` reproduction (``configs/paper/delay.yaml``) runs every controller
-with every passivity tool (``none``, ``wave``, ``tdpa``) at every one-way delay of
-its sweep in two tasks:
+with every passivity tool (``none``, ``wave``, ``tdpa``, and for MIF ``tdpa_coupled``:
+TDPA with the master site's spring to the slave, ``channel.position_coupling``) at
+every one-way delay of its sweep in two tasks:
 
 - **press**: the slave pressed onto the wall scene by a constant hand force; the
   contact is *stable* when the run ends without a stop and the contact force's
@@ -17,7 +18,8 @@ slave meets) and the drift between the arms. It then finds, per controller and
 tool, the shortest delay at which the contact is not stable (the stability
 boundary), and sweeps the virtual coupling's stiffness and damping per delay for
 the Z-width (Colgate and Brown 1994): the couplings the delayed loop renders
-stably. Files: ``metrics.json``, ``runs.csv``, ``zwidth.csv`` and the figures.
+stably. Files: ``metrics.json``, ``runs.csv``, ``zwidth.csv``, ``tables.md`` (the
+Markdown tables of docs/delay.md) and the figures.
 """
 
 from __future__ import annotations
