@@ -117,6 +117,27 @@ def test_a_changed_period_keeps_the_newest_views_as_the_python_human_did():
         t += dt
 
 
+def test_the_human_stepped_from_a_log_row_is_the_human_stepped_from_its_view():
+    """HumanOperator.hand_vector_from (what the environments call with no channel, in
+    one environment and in the vector env's batched step) against hand_vector of
+    Simulation.operator_view: bit for bit, every hand vector, event and draw."""
+    human = {"change_rate": 1.0, "lapse_rate": 0.5, "tremor": 0.5}  # events, tremor
+    config = {"human_presets": [], "operator": {"human": human}}
+    env = gym.make("TeleopGym/AssistedIntent-v1", config=config).unwrapped
+    env.reset(seed=4)
+    sim = env.sim
+    row_human = copy.deepcopy(sim.operator)  # two twins outside the environment:
+    view_human = copy.deepcopy(row_human)  # the same state and generator, apart
+    rng = np.random.default_rng(5)
+    for k in range(200):
+        env.step(rng.uniform(-1, 1, 4).astype(np.float32))  # rows and times to see
+        view = sim.operator_view()
+        got = row_human.hand_vector_from(sim.last_row, env._human_view_columns, sim.t, view.dt)
+        assert got.tobytes() == view_human.hand_vector(view).tobytes(), k
+    assert row_human.events == view_human.events and len(row_human.events) > 0
+    assert row_human.rng.random() == view_human.rng.random()
+
+
 @kernel
 def _draws(pointers, out):
     rng = generator_from(pointers)

@@ -19,6 +19,7 @@ from teleop_gym.core.jit import kernel
 from teleop_gym.envs.task import FORCE_SCALE
 from teleop_gym.model.plant import H_LIMIT, hand_force
 from teleop_gym.operators.base import intent_holder
+from teleop_gym.operators.human import HumanOperator
 
 
 def _numpy_sum(values: list) -> float:
@@ -161,6 +162,11 @@ def operator_hand(env, limit: float):
         vector = operator.hand_vector(None)
         sim.set_hand(vector)
         return hand_force(vector, sim.t)
+    if type(operator) is HumanOperator and sim.channel is None:  # no view object needed
+        vector = operator.hand_vector_from(
+            sim.last_row, env._human_view_columns, sim.t, sim.operator_period
+        )
+        return hold_hand(sim, vector, limit)
     view = sim.operator_view()
     if operator.needs_observation:  # a policy trained on the task's observation
         view.observation = env.task_observation(env.last_row)
@@ -170,7 +176,7 @@ def operator_hand(env, limit: float):
 def hold_hand(sim, vector: np.ndarray, limit: float):
     """An operator's hand vector set on the plant, its force within ``limit``
     (:func:`operator_hand`'s return)."""
-    if np.any(vector[2:]):  # a tremor or an arm's impedance: it acts within the step
+    if vector[2:].any():  # a tremor or an arm's impedance: it acts within the step
         vector[H_LIMIT] = min(vector[H_LIMIT], limit) if vector[H_LIMIT] > 0 else limit
         sim.set_hand(vector)
         return None
