@@ -84,8 +84,8 @@ def assist_copies(envs) -> bool:
 
 
 class AssistBatch:
-    """The stacked role arrays and the constants of one vector environment's assist
-    copies (kept across steps, rebuilt when the copies change)."""
+    """The stacked role arrays of one vector environment's assist copies (kept across
+    steps, rebuilt when the copies change)."""
 
     def __init__(self):
         self.roles = Stacked(ROLE_ARRAYS)
