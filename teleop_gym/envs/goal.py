@@ -49,23 +49,35 @@ class GoalRole(AssistantRole):
     def observation_names(self) -> list[str]:
         return [*super().observation_names(), "station_cos", "station_sin"]
 
-    def observation(self, env, row) -> list:
+    def station_entries(self, env, row) -> tuple[float, float]:
+        """The observation's last two entries at a log row: cos, sin of the slave's
+        phase from station 0."""
         xs = row[env.slave_columns]
         center = env.task.vector[0:2]
         phase = math.atan2(xs[1] - center[1], xs[0] - center[0]) - self.start_phase
-        return [*super().observation(env, row), np.array([math.cos(phase), math.sin(phase)])]
+        return math.cos(phase), math.sin(phase)
+
+    def observation(self, env, row) -> list:
+        return [*super().observation(env, row), np.array(self.station_entries(env, row))]
+
+    @staticmethod
+    def goal_progress(env, before_xs, xs) -> float:
+        """goal_progress from the slave at ``before_xs`` to ``xs``: the decrease of its
+        arc to the goal in force, over the task pace's arc per step, clipped."""
+        progress = 0.0
+        before, now = env.goal_arc(before_xs), env.goal_arc(xs)
+        if before is not None and now is not None:  # both against the goal in force now
+            step = env.task.pace * env.config["dt_agent"]
+            progress = (abs(before) - abs(now)) / step
+        return min(max(progress, -PROGRESS_BOUND), PROGRESS_BOUND)
 
     def terms(self, env, action, task_terms) -> dict:
         effort, rate, jolt = self.assist_costs(env)
         xs = env.last_row[env.slave_columns]
-        progress = 0.0
-        before, now = env.goal_arc(self.previous_xs), env.goal_arc(xs)
-        if before is not None and now is not None:  # both against the goal in force now
-            step = env.task.pace * env.config["dt_agent"]
-            progress = (abs(before) - abs(now)) / step
+        progress = self.goal_progress(env, self.previous_xs, xs)
         self.previous_xs = xs.copy()
         return {
-            "goal_progress": min(max(progress, -PROGRESS_BOUND), PROGRESS_BOUND),
+            "goal_progress": progress,
             "contour_error": task_terms["contour_error"],
             "coordination": task_terms["coordination"],
             "human_effort": effort,
@@ -179,6 +191,10 @@ class AssistedGoalEnv(AssistedIntentEnv):
 
     def _info(self, extra: dict) -> dict:
         info = super()._info(extra)
-        events = intent_holder(self.sim.operator).events
-        info["goals_reached"] = sum(1 for _, kind in events if kind.startswith("at "))
+        info["goals_reached"] = self.goals_reached()
         return info
+
+    def goals_reached(self) -> int:
+        """The stations the human has reached this episode."""
+        events = intent_holder(self.sim.operator).events
+        return sum(1 for _, kind in events if kind.startswith("at "))

@@ -42,6 +42,7 @@ from teleop_gym.envs.task import (
 )
 from teleop_gym.envs.vector_assist import (
     AssistBatch,
+    add_step_info,
     advance_copies,
     assist_copies,
     info_head,
@@ -302,10 +303,7 @@ class TeleopVectorEnv(VectorEnv):
         from the stacked arrays (every key in every copy: masks all true)."""
         n = self.num_envs
         info = info_head(self, lasts, times)
-        info["reward_terms"] = masked(terms, n)
-        weight = {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
-        info["reward_weights"] = masked(weight, n)
-        info["ticks"] = done.copy()
+        add_step_info(info, terms, weights, done)
         if truncated.any():
             reasons = np.full(n, fill_value=None, dtype=object)
             reasons[truncated] = "time_limit"

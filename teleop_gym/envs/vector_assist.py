@@ -19,13 +19,10 @@ the human) is asked for its hand through its own ``hand_vector``.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from teleop_gym.envs.roles import (
     AssistantRole,
-    hold_hand,
     mean_square_rows,
     operator_hand,
 )
@@ -48,8 +45,6 @@ from teleop_gym.envs.task import (
     result_features,
     step_batch,
 )
-from teleop_gym.operators.base import intent_holder
-from teleop_gym.operators.human import HumanOperator
 from teleop_gym.simulation.sim import Stacked, advance_batch
 
 ROLE_ARRAYS = ("levers", "change", "field")  # each role's, stacked across steps
@@ -183,18 +178,9 @@ def step_assistants(venv, actions: np.ndarray):
     controller = first.sim.controller
     controller.set_field_gains_rows(stack["params"], levers[:, 0], levers[:, 1])
     controller.set_target_force_rows(stack["params"], levers[:, 2:4])
-    view_columns = first._human_view_columns
-    for i, env in enumerate(envs):
-        role, sim = env.role, env.sim
-        role._change_square = float(change_square[i])
-        operator = sim.operator
-        if type(operator) is HumanOperator:  # the human's step with no view object
-            vector = operator.hand_vector_from(
-                sim.last_row, view_columns, sim.t, sim.operator_period
-            )
-            role.hand_force = hold_hand(sim, vector, limit)
-        else:  # a pilot (or any wrapper): its own hand_vector
-            role.hand_force = operator_hand(env, limit)
+    for i, env in enumerate(envs):  # each human's compiled step (a pilot: its own)
+        env.role._change_square = float(change_square[i])
+        env.role.hand_force = operator_hand(env, limit)
 
     # -- the ticks and the task's step ------------------------------------------------
     done, lasts, times, result, count, failing = advance_copies(venv)
@@ -227,7 +213,9 @@ def step_assistants(venv, actions: np.ndarray):
         "field_jolt": -np.minimum(jolt, 1.0),
     }
     if goal:
-        progress = np.array([_goal_progress(e) for e in envs])
+        progress = np.array(
+            [e.role.goal_progress(e, e.role.previous_xs, e.last_row[e.slave_columns]) for e in envs]
+        )
         terms = {
             "goal_progress": progress,
             "contour_error": result[:, R_CONTOUR_ERROR].copy(),
@@ -259,7 +247,8 @@ def step_assistants(venv, actions: np.ndarray):
     scale = np.array([1.0, 1.0, force, force])
     parts = [result[:, R_OBSERVATION:], np.stack([np.tanh(h) for h in hand]), levers / scale]
     if goal:
-        parts.append(np.array([_station_phase(e, row) for e, row in zip(envs, lasts, strict=True)]))
+        entries = [e.role.station_entries(e, row) for e, row in zip(envs, lasts, strict=True)]
+        parts.append(np.array(entries))
     observations = np.concatenate(parts, axis=1)
     np.minimum(observations, 1.0, out=observations)
     np.maximum(observations, -1.0, out=observations)
@@ -311,27 +300,6 @@ def _disagreement(envs, intents, result, lasts, times) -> np.ndarray:
     return -np.minimum(miss, 2.0) / 2.0
 
 
-def _goal_progress(env) -> float:
-    """GoalRole.terms's goal_progress of one copy (the goal's arc, Python floats)."""
-    from teleop_gym.envs.goal import PROGRESS_BOUND
-
-    xs = env.last_row[env.slave_columns]
-    progress = 0.0
-    before, now = env.goal_arc(env.role.previous_xs), env.goal_arc(xs)
-    if before is not None and now is not None:
-        step = env.task.pace * env.config["dt_agent"]
-        progress = (abs(before) - abs(now)) / step
-    return min(max(progress, -PROGRESS_BOUND), PROGRESS_BOUND)
-
-
-def _station_phase(env, row) -> tuple[float, float]:
-    """GoalRole.observation's last two entries of one copy."""
-    xs = row[env.slave_columns]
-    center = env.task.vector[0:2]
-    phase = math.atan2(xs[1] - center[1], xs[0] - center[0]) - env.role.start_phase
-    return math.cos(phase), math.sin(phase)
-
-
 def masked(values: dict, n: int) -> dict:
     """``values`` with Gymnasium's ``_key`` masks, every copy having every key."""
     out = {}
@@ -362,6 +330,16 @@ def info_head(venv, lasts: np.ndarray, times: np.ndarray) -> dict:
     return info
 
 
+def add_step_info(info: dict, terms: dict, weights: dict, done: np.ndarray) -> None:
+    """The step's keys of :meth:`TeleopEnv._finish_step`'s info, stacked: the reward
+    terms, their weights and the ticks done."""
+    n = len(done)
+    info["reward_terms"] = masked(terms, n)
+    weight = {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
+    info["reward_weights"] = masked(weight, n)
+    info["ticks"] = done.copy()
+
+
 def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
     """The vector info that :func:`teleop_gym.envs.vector.stack_infos` builds from the
     copies' ``_info`` dicts (no copy ends in this step: every key in every copy)."""
@@ -381,15 +359,7 @@ def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
         n,
     )
     info["gamma"] = ((levers[:, 0] != 0.0) | (levers[:, 1] != 0.0)).astype(np.float64)
-    info["reward_terms"] = masked(terms, n)
-    weight = {k: np.full(n, weights[k], dtype=type(weights[k])) for k in terms}
-    info["reward_weights"] = masked(weight, n)
-    info["ticks"] = done.copy()
+    add_step_info(info, terms, weights, done)
     if type(first.role) is not AssistantRole:  # AssistedGoalEnv._info
-        info["goals_reached"] = np.array([_goals_reached(e) for e in envs])
+        info["goals_reached"] = np.array([e.goals_reached() for e in envs])
     return masked(info, n)
-
-
-def _goals_reached(env) -> int:
-    events = intent_holder(env.sim.operator).events
-    return sum(1 for _, kind in events if kind.startswith("at "))
