@@ -33,10 +33,15 @@ def _sim(channel=None, controller="mif", world=None, **extra):
         return build(config, warn=False)
 
 
-@pytest.mark.parametrize("controller", ["mif", "umif", "spsd"])
+PER_ARM = {"umif": {"observer": "per_arm", "target_input": "estimated_forces"}}
+
+
+@pytest.mark.parametrize("controller", ["mif", "umif", "umif_per_arm", "spsd"])
 def test_a_perfect_channel_between_two_sites_is_the_one_computer_loop(controller):
-    one = _sim(controller=controller).run(0.3)
-    two_sim = _sim({"two_sites": True}, controller=controller)
+    extra = {"controller": "umif", "gains": PER_ARM} if controller == "umif_per_arm" else {}
+    controller = extra.pop("controller", controller)
+    one = _sim(controller=controller, **extra).run(0.3)
+    two_sim = _sim({"two_sites": True}, controller=controller, **extra)
     assert two_sim.channel is not None
     two = two_sim.run(0.3)
     assert np.array_equal(one.log, two.log)
@@ -152,17 +157,19 @@ def test_jitter_never_lets_an_older_packet_replace_a_newer_one():
     jitter=st.integers(0, 20),
     loss=st.sampled_from([0.0, 0.1, 0.5]),
     force=st.tuples(st.floats(-8, 8), st.floats(-8, 8)),
-    controller=st.sampled_from(["mif", "umif", "spsd"]),
+    controller=st.sampled_from(["mif", "umif", "umif_per_arm", "spsd"]),
     seed=st.integers(0, 2**16),
 )
 def test_tdpa_keeps_the_networks_energy_non_negative_at_every_tick(
     delay, jitter, loss, force, controller, seed
 ):
     channel = {"delay": delay * 1e-3, "jitter": jitter * 1e-3, "loss": loss, "passivity": "tdpa"}
-    if controller == "mif" and seed % 2:  # half of MIF's with the master's position spring
+    extra = {"gains": PER_ARM} if controller == "umif_per_arm" else {}
+    if controller in ("mif", "umif_per_arm") and seed % 2:  # half with the master's spring
         channel["position_coupling"] = 500.0
     world = {**WALL, "operator": {"type": "constant", "constant": {"force": list(force)}}}
-    sim = _sim(channel, controller=controller, world=world)
+    controller = "umif" if extra else controller
+    sim = _sim(channel, controller=controller, world=world, **extra)
     sim.reset(rng=np.random.default_rng(seed))
     # the two-port TDPA keeps passive: the channel's own where the motion goes forward
     # and the force back (MIF), else the network of both controllers and the channel
@@ -235,6 +242,66 @@ def test_waves_need_the_motion_forward_and_the_force_back(controller):
         _sim({"delay": 0.01, "passivity": "wave"}, controller=controller)
 
 
+def test_waves_are_refused_where_the_slaves_force_is_an_estimate():
+    with pytest.raises(ConfigError, match="per arm.*tdpa"):
+        _sim({"delay": 0.01, "passivity": "wave"}, controller="umif", gains=PER_ARM)
+
+
+@pytest.mark.parametrize(
+    ("gains", "words"),
+    [
+        ({"observer": "magic"}, "gains.umif.observer = 'magic'"),
+        ({"observer": "per_arm", "target_input": "coupled"}, "target_input must be"),
+    ],
+)
+def test_a_bad_umif_observer_is_refused_with_its_key(gains, words):
+    with pytest.raises(ValueError, match=words):
+        _sim(controller="umif", gains={"umif": gains})
+
+
+UMIF_WALL = {**WALL, "target_system": {"damping": 2.0, "start": "aligned"}}
+
+
+def test_umif_per_arm_estimates_both_forces_and_renders_the_push():
+    """docs/model.md 5b: on one computer each arm's observer converges to its own
+    force (F_H = 5 N at the master, the wall's F_E at the slave), and the master's
+    target, driven by their sum, settles with the slave pressing the push."""
+    sim = _sim(controller="umif", world=UMIF_WALL, gains=PER_ARM)
+    run = sim.run(4.0)
+    assert run.reason == "ok"
+    last = slice(2000, None)  # the last 2 s; the RISE estimates wander by some 0.3 N
+    pairs = [sim.controller.observed_forces(row, run.column) for row in run.log[last]]
+    hand, env = (np.mean([p[i] for p in pairs], axis=0) for i in range(2))
+    fe = run.pair("FE")[last].mean(axis=0)
+    assert np.allclose(hand, [0.0, 5.0], atol=0.2)
+    assert np.allclose(env, fe, atol=0.2)
+    assert abs(fe[1] + 5.0) < 0.02
+
+
+def test_umifs_coupled_observers_over_a_channel_disagree_and_per_arm_ones_hold_the_press():
+    """docs/delay.md: over a channel each site's coupled observer (61) estimates the
+    slave's force for itself; the master site's settles at the push, the slave site's
+    wherever its own integral went, and the slave presses that: a neutral direction.
+    Per arm, the slave site's estimate is the one the master receives, and with TDPA
+    and the master's spring the press holds at 100 ms."""
+    from teleop_gym.controllers.layout import S_FHAT, STATE_SIZE
+
+    channel = {"delay": 0.01, "passivity": "tdpa"}
+    coupled = {"umif": {"target_input": "estimated_forces"}}  # force reflection (5a)
+    sim = _sim(channel, controller="umif", world=UMIF_WALL, gains=coupled)
+    run = sim.run(6.0)
+    master_site = sim.cstate[S_FHAT + 3]  # each site's estimate of -F_E (y)
+    slave_site = sim.cstate[STATE_SIZE + S_FHAT + 3]
+    assert abs(master_site - 5.0) < 1.5 and slave_site > 15.0
+    assert -run.pair("FE")[-1000:, 1].mean() > 10.0  # twice the push, and more
+    channel = {"delay": 0.1, "passivity": "tdpa", "position_coupling": 500.0}
+    sim = _sim(channel, controller="umif", world=UMIF_WALL, gains=PER_ARM)
+    run = sim.run(6.0)
+    fe = -run.pair("FE")[3000:, 1]
+    assert run.reason == "ok" and fe.std() < 0.5 and 3.5 < fe.mean() < 5.2
+    assert sim.channel_metrics()["channel_energy"] >= 0.0
+
+
 @pytest.mark.parametrize("controller", ["umif", "spsd"])
 def test_the_masters_position_spring_needs_the_motion_forward(controller):
     channel = {"delay": 0.01, "passivity": "tdpa", "position_coupling": 500.0}
@@ -301,10 +368,12 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
         "description: a small delay sweep\n"
         "kind: delay\n"
         "simulation: {initial: {placement: contour}, velocity_field: {gamma: 0.0},\n"
-        "  target_system: {start: aligned}, channel: {wave_filter: 20.0}}\n"
+        "  target_system: {start: aligned}, channel: {wave_filter: 20.0},\n"
+        "  gains: {umif: {target_input: estimated_forces}}}\n"
         "sweep:\n"
         "  delays: [0.0, 0.05]\n"
-        "  controllers: [mif, spsd]\n"
+        "  controllers: [mif, umif_per_arm, spsd]\n"
+        "  variants: {umif_per_arm: {controller: umif, gains: {umif: {observer: per_arm}}}}\n"
         "  passivity: [none, wave, tdpa, tdpa_coupled]\n"
         "  press: {world: {type: wall}, operator: {type: constant, constant: {force: [0, 5]}}}\n"
         "  groove: {world: {type: groove}, operator: {type: human}}\n"
@@ -316,20 +385,26 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
     path.write_text(spec)
     metrics = reproduce(str(path), tmp_path / "out")
     folder = tmp_path / "out" / "small"
-    # waves and the master's spring are MIF's alone: 4 tools for MIF, 2 for SP-SD+
-    assert len(metrics["runs"]) == 12
+    # waves and the master's spring need the motion forward and the force back: 4 tools
+    # for MIF, 3 for UMIF per arm (no waves: its slave's force is an estimate), 2 for SP-SD+
+    assert len(metrics["runs"]) == 18
     assert set(metrics["stability_boundary"]) == {
         "mif/none",
         "mif/wave",
         "mif/tdpa",
         "mif/tdpa_coupled",
+        "umif_per_arm/none",
+        "umif_per_arm/tdpa",
+        "umif_per_arm/tdpa_coupled",
         "spsd/none",
         "spsd/tdpa",
     }
     rows = (folder / "runs.csv").read_text().splitlines()
-    assert len(rows) == 13 and rows[1].startswith("mif,none,0,")
+    assert len(rows) == 19 and rows[1].startswith("mif,none,0,")
     tables = (folder / "tables.md").read_text()
     assert tables.count("| mif / tdpa_coupled |") == 4 and "| spsd / wave |" not in tables
+    assert tables.count("| umif_per_arm / tdpa_coupled |") == 4
+    assert "| umif_per_arm / wave |" not in tables
     assert "| controller / tool | 0 ms | 50 ms |" in tables
     assert len((folder / "zwidth.csv").read_text().splitlines()) == 2
     saved = json.loads((folder / "metrics.json").read_text())
@@ -447,3 +522,19 @@ def test_a_bench_row_over_a_channel_carries_its_delay_packets_and_energies():
     assert 0.0 <= row["channel_delay"] <= 0.2
     assert row["channel_packets_sent"] == 1000 and row["channel_packets_lost"] == 0
     assert {"channel_network_energy", "channel_energy", "channel_dissipated"} <= set(row)
+
+
+@pytest.mark.parametrize(
+    ("sweep", "words"),
+    [
+        ({"controllers": ["mif", "umif_split"]}, "sweep.controllers has \\['umif_split'\\]"),
+        ({"variants": {"v": {"controller": "pid"}}}, "sweep.variants.v"),
+        ({"variants": {"v": {"controller": "umif", "gain": {}}}}, "unknown key\\(s\\) \\['gain'\\]"),
+        ({"passivity": ["none", "magic"]}, "sweep.passivity has \\['magic'\\]"),
+    ],
+)
+def test_a_bad_delay_sweep_is_refused_with_its_key(sweep, words):
+    from teleop_gym.papers.delay import check_spec
+
+    with pytest.raises(ConfigError, match=words):
+        check_spec({"simulation": {}, "sweep": sweep})

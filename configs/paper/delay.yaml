@@ -17,7 +17,9 @@ simulation:
   channel: {wave_impedance: 10.0, wave_filter: 20.0}
 sweep:
   delays: [0.0, 0.01, 0.05, 0.1, 0.25, 0.5]
-  controllers: [mif, umif, spsd]
+  controllers: [mif, umif, umif_per_arm, spsd]
+  variants:  # UMIF with one observer per arm, each on its own site (docs/model.md 5b)
+    umif_per_arm: {controller: umif, gains: {umif: {observer: per_arm}}}
   passivity: [none, wave, tdpa, tdpa_coupled]
   position_coupling: 500.0  # [N/m] tdpa_coupled's spring (the wall coupling's stiffness)
   press:

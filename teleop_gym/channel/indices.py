@@ -16,7 +16,10 @@ CP_PERIOD, CP_MODE, CP_WAVE_B = 6, 7, 8  # [ticks] between packets, passivity, b
 CP_CAPACITY, CP_EXCHANGE = 9, 10
 CP_WAVE_FILTER = 11  # the received waves' first-order low-pass per tick, 1 - exp(-2 pi f dt)
 CP_COUPLING = 12  # [N/m] TDPA, motion forward: the master's spring to the slave as received
-CHANNEL_PARAMETERS = 13
+# 1: the slave measures no F_E; its site sends, and its ports use, its controller's last
+# estimate (the state's S_FE_REMOTE), which the master site's controller state receives
+CP_FE_ESTIMATED = 13
+CHANNEL_PARAMETERS = 14
 
 MODE_NONE, MODE_WAVE, MODE_TDPA = 0.0, 1.0, 2.0
 EXCHANGES = {"motion-force": 1.0, "position-position": 0.0, "force-force": 0.0}

@@ -28,6 +28,7 @@ from teleop_gym.channel.indices import (
     CP_ENTER,
     CP_EXCHANGE,
     CP_EXIT,
+    CP_FE_ESTIMATED,
     CP_JITTER,
     CP_LOSS,
     CP_MODE,
@@ -219,6 +220,13 @@ class Channel:
                 f"exchange {exchange} ({controller.name} does not measure F_E or its slave "
                 "does not follow the master's motion); use 'tdpa' (docs/model.md section 10)"
             )
+        if self.passivity == "wave" and controller.estimates_environment_force:
+            raise ConfigError(
+                f"channel.passivity = 'wave' with controller {controller.name!r} per arm: "
+                "the wave port at the slave needs its force, and this slave's F_E is an "
+                "estimate built from how it tracks the wave's own command (a loop that ran "
+                "away within 5 ms at zero delay); use 'tdpa' (docs/model.md section 10)"
+            )
         if self.position_coupling > 0.0 and exchange != "motion-force":
             raise ConfigError(
                 f"channel.position_coupling = {self.position_coupling:g} N/m with controller "
@@ -252,6 +260,7 @@ class Channel:
         cp[CP_CAPACITY] = self.capacity(dt)
         cp[CP_EXCHANGE] = EXCHANGES[controller.channel_exchange]
         cp[CP_COUPLING] = self.position_coupling
+        cp[CP_FE_ESTIMATED] = 1.0 if controller.estimates_environment_force else 0.0
         return cp
 
     def set_delay(self, params: np.ndarray, seconds: float, dt: float) -> None:

@@ -50,6 +50,7 @@ from teleop_gym.channel.indices import (
     CP_ENTER,
     CP_EXCHANGE,
     CP_EXIT,
+    CP_FE_ESTIMATED,
     CP_JITTER,
     CP_LOSS,
     CP_MODE,
@@ -96,7 +97,7 @@ from teleop_gym.channel.indices import (
     PACKET_SIZE,
     block_size,
 )
-from teleop_gym.controllers.layout import PARAMETER_SIZE, STATE_SIZE
+from teleop_gym.controllers.layout import PARAMETER_SIZE, S_FE_REMOTE, STATE_SIZE
 from teleop_gym.core.jit import kernel
 from teleop_gym.model.loop import (
     M_F_MASTER,
@@ -145,16 +146,16 @@ def site_offsets(side):
 
 
 @kernel(inline=True)
-def write_packet(packet, saved, side, wave0, wave1, energy):
-    """What a site measures now (``side`` 0: the master, 1: the slave), its last wave
-    and the energy its port has taken in."""
+def write_packet(packet, saved, side, force0, force1, wave0, wave1, energy):
+    """What a site measures now (``side`` 0: the master, 1: the slave), the force it sends
+    (F_H, or F_E measured or estimated), its last wave and the energy its port has taken in."""
     q, xo, vo, jo, fo, ao = site_offsets(side)
+    packet[K_F], packet[K_F + 1] = force0, force1
     for i in range(2):
         packet[K_Q + i] = saved[SAVED_MEAS + q + i]
         packet[K_QD + i] = saved[SAVED_MEAS + q + 2 + i]
         packet[K_X + i] = saved[xo + i]
         packet[K_XD + i] = saved[vo + i]
-        packet[K_F + i] = saved[fo + i]
         packet[K_F_ARM + i] = saved[ao + i]
     for i in range(4):
         packet[K_J + i] = saved[jo + i]
@@ -164,7 +165,7 @@ def write_packet(packet, saved, side, wave0, wave1, energy):
 
 
 @kernel(inline=True)
-def send(block, cp, n, saved, side, wave0, wave1, energy):
+def send(block, cp, n, saved, side, force0, force1, wave0, wave1, energy):
     """The packet sent at tick ``n``: lost, or due at ``n + delay + jitter``."""
     capacity = int(cp[CP_CAPACITY])
     if cp[CP_ENTER] > 0.0:  # Gilbert-Elliott: the state moves before the packet
@@ -186,7 +187,9 @@ def send(block, cp, n, saved, side, wave0, wave1, energy):
     slot = B_SLOTS + 2 * (due % capacity)
     block[slot], block[slot + 1] = float(due), float(n)  # the newest due then wins
     start = B_SLOTS + 2 * capacity + PACKET_SIZE * (n % capacity)
-    write_packet(block[start : start + PACKET_SIZE], saved, side, wave0, wave1, energy)
+    write_packet(
+        block[start : start + PACKET_SIZE], saved, side, force0, force1, wave0, wave1, energy
+    )
 
 
 @kernel(inline=True)
@@ -300,15 +303,20 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     # the two-port whose energy the packets carry: the channel's own where the motion
     # goes forward and the force back, else the network's (docs/model.md 10)
     own = cp[CP_EXCHANGE] != 0.0
+    fh0, fh1 = saved[M_FH], saved[M_FH + 1]
+    fe0, fe1 = saved[M_FE], saved[M_FE + 1]  # the slave's own F_E
+    estimated = cp[CP_FE_ESTIMATED] != 0.0
+    if estimated:  # no force sensor: the slave controller's last estimate (docs/model.md 5b)
+        fe0, fe1 = slave[S_FE_REMOTE], slave[S_FE_REMOTE + 1]
     if n == 0:  # the sites know each other's start (a handshake before the run)
-        write_packet(forward[B_HELD : B_HELD + PACKET_SIZE], saved, 0, 0.0, 0.0, 0.0)
-        write_packet(back[B_HELD : B_HELD + PACKET_SIZE], saved, 1, 0.0, 0.0, 0.0)
+        write_packet(forward[B_HELD : B_HELD + PACKET_SIZE], saved, 0, fh0, fh1, 0.0, 0.0, 0.0)
+        write_packet(back[B_HELD : B_HELD + PACKET_SIZE], saved, 1, fe0, fe1, 0.0, 0.0, 0.0)
         ch[CS_XSD], ch[CS_XSD + 1] = saved[M_XM], saved[M_XM + 1]
     if n % int(cp[CP_PERIOD]) == 0:
         em = ch[CS_C_IN_M] if own else ch[CS_E_IN_M]
         es = ch[CS_C_IN_S] if own else ch[CS_E_IN_S]
-        send(forward, cp, n, saved, 0, ch[CS_WAVE_M], ch[CS_WAVE_M + 1], em)
-        send(back, cp, n, saved, 1, ch[CS_WAVE_S], ch[CS_WAVE_S + 1], es)
+        send(forward, cp, n, saved, 0, fh0, fh1, ch[CS_WAVE_M], ch[CS_WAVE_M + 1], em)
+        send(back, cp, n, saved, 1, fe0, fe1, ch[CS_WAVE_S], ch[CS_WAVE_S + 1], es)
     receive(forward, cp, n)
     receive(back, cp, n)
     from_master = forward[B_HELD : B_HELD + PACKET_SIZE]
@@ -323,7 +331,6 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     us0, us1 = ch[CS_FILTERED_S], ch[CS_FILTERED_S + 1]  # u_s at the slave
     xm0, xm1 = saved[M_XM], saved[M_XM + 1]
     vx0, vx1 = saved[M_XM_DOT], saved[M_XM_DOT + 1]  # the master's own velocity
-    fe0, fe1 = saved[M_FE], saved[M_FE + 1]  # the slave's own F_E
     # -- the master site -------------------------------------------------------------
     view_remote(meas, y, from_slave, 1)
     fm0 = fm1 = 0.0
@@ -343,6 +350,8 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
         alpha = channel_port(ch, CS_C_IN_M, CS_C_OUT_M, power, vx0 * vx0 + vx1 * vx1,
                              from_slave[K_ENERGY], dt)  # fmt: skip
         meas[M_FE], meas[M_FE + 1] = f0 - alpha * vx0, f1 - alpha * vx1  # a damper
+    if estimated:  # the master's controller takes F_E as received into its state
+        master[S_FE_REMOTE], master[S_FE_REMOTE + 1] = meas[M_FE], meas[M_FE + 1]
     tick(params, master, arm_master, arm_slave, y, meas, dt, out)  # noqa: F821 (bound)
     saved_out = ch[CS_OUT_M : CS_OUT_M + OUTPUT_SIZE]
     for i in range(OUTPUT_SIZE):

@@ -126,6 +126,8 @@ class Controller:
     # slave follows the master's motion, the master feels the measured F_E: waves and
     # the channel's own two-port apply), position-position or force-force
     channel_exchange: ClassVar[str] = "position-position"
+    # the slave site has no F_E sensor: it sends its controller's estimate (UMIF per arm)
+    estimates_environment_force: ClassVar[bool] = False
 
     def __init__(
         self,

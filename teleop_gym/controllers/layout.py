@@ -36,7 +36,10 @@ S_TARGET = 0  # [xi_d (n), eta_d (n), lam_d (n)], n <= 4
 S_INT_E2, S_INT_SGN, S_E2_PREV, S_SGN_PREV, S_E2_0 = 12, 16, 20, 24, 28
 S_STARTED, S_FHAT, S_QC_MASTER, S_QC_SLAVE = 32, 33, 37, 39
 S_LIMITED, S_ELBOW_MASTER, S_ELBOW_SLAVE = 41, 42, 43
-STATE_SIZE = 44
+S_FE_REMOTE = 44  # 2 entries: UMIF per arm, the slave's F_E estimate its master target uses
+S_REF_PREV = 46  # 2 entries: UMIF per arm, the slave's reference velocity at the last tick
+STATE_SIZE = 48
 
-# target_input values (UMIF)
-TARGET_COUPLED, TARGET_ESTIMATED_FORCES = 0.0, 1.0
+# target_input values (UMIF); TARGET_PER_ARM: estimated forces from each arm's own
+# observer (gains.umif.observer: per_arm, docs/model.md 5b)
+TARGET_COUPLED, TARGET_ESTIMATED_FORCES, TARGET_PER_ARM = 0.0, 1.0, 2.0

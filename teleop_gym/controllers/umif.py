@@ -34,9 +34,13 @@ from teleop_gym.controllers.layout import (
     P_SUBSTEP,
     P_TARGET_FORCE,
     P_TARGET_INPUT,
+    S_FE_REMOTE,
     S_FHAT,
+    S_REF_PREV,
+    S_STARTED,
     S_TARGET,
     TARGET_COUPLED,
+    TARGET_PER_ARM,
 )
 from teleop_gym.controllers.rise import (
     coordination_errors_into,
@@ -44,10 +48,12 @@ from teleop_gym.controllers.rise import (
     write_coordination_output,
 )
 from teleop_gym.core.jit import kernel
-from teleop_gym.model.arms import fk_xy, jacobian4
+from teleop_gym.model.arms import fk_xy, jacobian4, task_space_model_xy
 from teleop_gym.model.linalg import matvec_into
 from teleop_gym.model.loop import (
     CONTROL_WORK_SIZE,
+    M_XM,
+    M_XM_DOT,
     O_EXTRA,
     control_work,
     joint_torques_from_task_forces,
@@ -65,6 +71,25 @@ from teleop_gym.model.velocity_field import velocity_field_jacobian
 
 UMIF_WORK_SIZE = 108 + TARGET_WORK_SIZE  # the vectors below and the target's stages
 assert UMIF_WORK_SIZE <= CONTROL_WORK_SIZE
+
+
+@kernel(inline=True)
+def advance_umif_target(params, target, n, accel, dt, stages):
+    """The target system one tick on, its input ``accel`` held (teleop_gym.model.target)."""
+    advance_target_into(
+        target,
+        n,
+        accel,
+        params[P_GAMMA],
+        params[P_MASS],
+        params[P_DAMPING],
+        params[P_STIFFNESS],
+        params[P_FIELD : P_FIELD + 10],
+        dt,
+        params[P_SUBSTEP],
+        stages,
+        params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
+    )
 
 
 @kernel
@@ -136,20 +161,94 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     for i in range(4):
         out[O_EXTRA + i] = fhat[i]  # log_signals: Fhat_1..Fhat_4
         state[S_FHAT + i] = fhat[i]
-    advance_target_into(
-        target,
-        n,
-        accel,
-        gamma,
-        mass,
-        damping,
-        stiffness,
-        field,
-        dt,
-        params[P_SUBSTEP],
-        stages,
-        params[P_PROPAGATOR : P_PROPAGATOR + PROPAGATOR_SIZE],
-    )
+    advance_umif_target(params, target, n, accel, dt, stages)
+
+
+@kernel
+def umif_per_arm_control(
+    params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, meas, dt, out, work
+):
+    """One tick of UMIF per arm (docs/model.md 5b): each arm's own RISE observer (61) on
+    its own task-space model, the master tracking the target and the slave the master's
+    motion as the measurement has it (at the slave site: as received). The master's
+    target is driven by its own estimate of F_H plus the slave's estimate of F_E held in
+    ``state[S_FE_REMOTE]`` (its own last tick's on one computer; the received one at the
+    master site over a channel); the slave's new estimate goes there at the end."""
+    field = params[P_FIELD : P_FIELD + 10]
+    gamma, mass = params[P_GAMMA], params[P_MASS]
+    damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
+    target = state[S_TARGET : S_TARGET + 6]
+    derivative, accel, xi_dot = work[0:12], work[12:16], work[16:18]
+    e1, e1_dot, e2, fhat = work[20:24], work[24:28], work[28:32], work[32:36]
+    tbar, logged = work[36:40], work[40:44]
+    stages = work[44 : 44 + TARGET_WORK_SIZE]
+
+    xm0, xm1 = fk_xy(arm_master, qm[0], qm[1])
+    xs0, xs1 = fk_xy(arm_slave, qs[0], qs[1])
+    j00, j01, j10, j11 = jacobian4(arm_master, qm[0], qm[1])
+    vm0 = 0.0 + j00 * qm_dot[0] + j01 * qm_dot[1]
+    vm1 = 0.0 + j10 * qm_dot[0] + j11 * qm_dot[1]
+    j00, j01, j10, j11 = jacobian4(arm_slave, qs[0], qs[1])
+    vs0 = 0.0 + j00 * qs_dot[0] + j01 * qs_dot[1]
+    vs1 = 0.0 + j10 * qs_dot[0] + j11 * qs_dot[1]
+    m1, n1, m1_dot = task_space_model_xy(arm_master, qm[0], qm[1], qm_dot[0], qm_dot[1])
+    m2, n2, m2_dot = task_space_model_xy(arm_slave, qs[0], qs[1], qs_dot[0], qs_dot[1])
+
+    accel[0], accel[1] = 0.0, 0.0
+    target_derivative_into(target, 2, accel, gamma, mass, damping, stiffness, field, derivative)
+    xi_dot[0], xi_dot[1] = derivative[0], derivative[1]
+    # the master follows its target, the slave the master's motion as its site has it
+    e1[0], e1[1] = target[0] - xm0, target[1] - xm1
+    e1[2], e1[3] = meas[M_XM] - xs0, meas[M_XM + 1] - xs1
+    e1_dot[0], e1_dot[1] = xi_dot[0] - vm0, xi_dot[1] - vm1
+    e1_dot[2], e1_dot[3] = meas[M_XM_DOT] - vs0, meas[M_XM_DOT + 1] - vs1
+    # the slave's reference acceleration, differenced over the tick (0 at the first)
+    ar0 = ar1 = 0.0
+    if state[S_STARTED] != 0.0:
+        ar0 = (meas[M_XM_DOT] - state[S_REF_PREV]) / dt
+        ar1 = (meas[M_XM_DOT + 1] - state[S_REF_PREV + 1]) / dt
+    state[S_REF_PREV], state[S_REF_PREV + 1] = meas[M_XM_DOT], meas[M_XM_DOT + 1]
+    alpha = params[P_ALPHA1]
+    b0, b1 = e1_dot[0] + alpha * e1[0], e1_dot[1] + alpha * e1[1]
+    b2, b3 = e1_dot[2] + alpha * e1[2], e1_dot[3] + alpha * e1[3]
+    e2[0], e2[1] = m1[0] * b0 + m1[1] * b1, m1[2] * b0 + m1[3] * b1  # e2 = M_i (e1' + alpha e1)
+    e2[2], e2[3] = m2[0] * b2 + m2[1] * b3, m2[2] * b2 + m2[3] * b3
+    rise_term_into(state, e2, params[P_KS] + 1.0, 1.0, params[P_BETA], dt, fhat)
+    for i in range(4):  # Fhat = -(the RISE term): F_H at the master, F_E at the slave
+        fhat[i] = -fhat[i]
+
+    fe0, fe1 = state[S_FE_REMOTE], state[S_FE_REMOTE + 1]  # the slave's F_E, as held
+    accel[0], accel[1] = (fhat[0] + fe0) / mass, (fhat[1] + fe1) / mass
+    for i in range(2):  # an assist's additive force on the target (zero in the papers)
+        accel[i] += params[P_TARGET_FORCE + i] / mass
+    target_derivative_into(target, 2, accel, gamma, mass, damping, stiffness, field, derivative)
+    a0, a1 = derivative[2], derivative[3]  # xi1'' = eta' + gamma Dphi xi1'
+    if gamma != 0.0:
+        jac = velocity_field_jacobian(field, target[0:2])
+        a0 += gamma * (jac[0, 0] * derivative[0] + jac[0, 1] * derivative[1])
+        a1 += gamma * (jac[1, 0] * derivative[0] + jac[1, 1] * derivative[1])
+    # T_i = M_i' e1' + alpha M_i' e1 + alpha M_i e1' + M_i reference'' + N_i - Fhat_i
+    for i in range(2):
+        r = 2 * i
+        t1 = m1_dot[r] * e1_dot[0] + m1_dot[r + 1] * e1_dot[1]
+        t1 += alpha * (m1_dot[r] * e1[0] + m1_dot[r + 1] * e1[1])
+        t1 += alpha * (m1[r] * e1_dot[0] + m1[r + 1] * e1_dot[1])
+        t1 += m1[r] * a0 + m1[r + 1] * a1 + n1[i] - fhat[i]
+        t2 = m2_dot[r] * e1_dot[2] + m2_dot[r + 1] * e1_dot[3]
+        t2 += alpha * (m2_dot[r] * e1[2] + m2_dot[r + 1] * e1[3])
+        t2 += alpha * (m2[r] * e1_dot[2] + m2[r + 1] * e1_dot[3])
+        t2 += m2[r] * ar0 + m2[r + 1] * ar1 + n2[i] - fhat[2 + i]
+        tbar[i], tbar[2 + i] = t1 + t2, -t2  # Tbar = (T1 + T2, -T2), (13)
+    logged[0], logged[1] = e1[0], e1[1]
+    logged[2], logged[3] = xs0 - xm0, xs1 - xm1  # e12 of the arms as this site has them
+    write_coordination_output(out, tbar, target, xi_dot, logged)
+    # the log's Fhat in (61)'s coordinates, (F_H + F_E, -F_E), with the F_E used
+    fh = (fhat[0] + fe0, fhat[1] + fe1, -fe0, -fe1)
+    for i in range(4):
+        out[O_EXTRA + i] = fh[i]
+        state[S_FHAT + i] = fh[i]
+    state[S_FE_REMOTE], state[S_FE_REMOTE + 1] = fhat[2], fhat[3]
+    advance_umif_target(params, target, 2, accel, dt, stages)
 
 
 @kernel
@@ -157,9 +256,15 @@ def umif_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
     """The loop's tick (teleop_gym.model.loop): UMIF measures joint positions and velocities."""
     _, _, _, _, jm, js, _, _ = measured(meas)
     work = control_work(meas)
-    umif_control(
-        params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], dt, out, work
-    )
+    if params[P_TARGET_INPUT] == TARGET_PER_ARM:
+        umif_per_arm_control(
+            params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], meas, dt,
+            out, work,
+        )  # fmt: skip
+    else:
+        umif_control(
+            params, state, arm_master, arm_slave, y[0:2], y[2:4], y[4:6], y[6:8], dt, out, work
+        )
     joint_torques_from_task_forces(out, jm, js)
 
 
@@ -171,6 +276,7 @@ from teleop_gym.controllers.base import Controller, positive_gains, register  # 
 from teleop_gym.controllers.layout import TARGET_ESTIMATED_FORCES  # noqa: E402
 
 TARGET_INPUTS = {"coupled": TARGET_COUPLED, "estimated_forces": TARGET_ESTIMATED_FORCES}
+OBSERVERS = ("coupled", "per_arm")  # (61) on the coupled model, or one per arm (5b)
 
 
 @register
@@ -178,7 +284,9 @@ class UMIFController(Controller):
     """UMIF (54), (57), (61). Gains: ks, beta, alpha; ``target_input`` is ``coupled``
     (the paper's 2n-dimensional target (48)-(50); the old value ``paper`` is a
     deprecated alias) or ``estimated_forces`` (docs/model.md section 5a); ``paper_force_scaling``
-    makes the plant receive (190)'s scaled forces."""
+    makes the plant receive (190)'s scaled forces; ``observer`` is ``coupled`` ((61) on the
+    coupled model) or ``per_arm`` (one observer per arm, each on its own site over a
+    channel: docs/model.md 5b; needs ``estimated_forces``)."""
 
     name = "umif"
     loop = staticmethod(umif_loop)
@@ -192,7 +300,23 @@ class UMIFController(Controller):
         "alpha": 1.0,
         "target_input": "coupled",
         "paper_force_scaling": False,
+        "observer": "coupled",
     }
+
+    @property
+    def per_arm(self) -> bool:
+        return self.gains["observer"] == "per_arm"
+
+    @property
+    def channel_exchange(self) -> str:
+        """Per arm, the master site sends its motion and the slave site its estimate of
+        F_E (motion-force: waves, TDPA's channel port and its spring apply); the coupled
+        observer needs both arms' joint states at both sites."""
+        return "motion-force" if self.per_arm else "position-position"
+
+    @property
+    def estimates_environment_force(self) -> bool:
+        return self.per_arm
 
     @property
     def target_dimension(self) -> int:
@@ -211,6 +335,16 @@ class UMIFController(Controller):
             raise ValueError(
                 f"gains.umif.target_input = {self.gains['target_input']!r}; "
                 f"allowed: {sorted(TARGET_INPUTS)}"
+            )
+        if self.gains["observer"] not in OBSERVERS:
+            raise ValueError(
+                f"gains.umif.observer = {self.gains['observer']!r}; allowed: {list(OBSERVERS)}"
+            )
+        if self.per_arm and self.gains["target_input"] != "estimated_forces":
+            raise ValueError(
+                f"gains.umif.observer = 'per_arm' with target_input = "
+                f"{self.gains['target_input']!r}: the per-arm observers estimate F_H and F_E "
+                "for the master's target, so target_input must be 'estimated_forces'"
             )
         if not isinstance(self.gains["paper_force_scaling"], bool):
             raise ValueError(
@@ -246,7 +380,9 @@ class UMIFController(Controller):
         params[P_KS] = self.gains["ks"]
         params[P_BETA] = self.gains["beta"]
         params[P_ALPHA1] = self.gains["alpha"]
-        params[P_TARGET_INPUT] = TARGET_INPUTS[self.gains["target_input"]]
+        params[P_TARGET_INPUT] = (
+            TARGET_PER_ARM if self.per_arm else TARGET_INPUTS[self.gains["target_input"]]
+        )
 
     def observed_forces(self, row, column):
         """No force sensor: F_E = -Fhat_3:4 and F_H = Fhat_1:2 + Fhat_3:4 estimated by

@@ -36,7 +36,9 @@ from teleop_gym.simulation.build import build_resolved, resolve_config
 
 SWEEP_KEYS = {
     "delays": [0.0, 0.01, 0.05, 0.1, 0.25, 0.5],  # [s] one way
-    "controllers": ["mif", "umif", "spsd"],
+    "controllers": ["mif", "umif", "spsd"],  # each a controller's name or a variant's
+    # named variants of a controller: {name: {controller: NAME, gains: {NAME: {...}}}}
+    "variants": {},
     # tools: none, wave, tdpa, and tdpa_coupled (TDPA with the master's spring to the
     # slave as received, ``position_coupling`` [N/m]; MIF's motion-force exchange only)
     "passivity": ["none", "wave", "tdpa"],
@@ -62,13 +64,18 @@ COUPLED = "tdpa_coupled"  # the sweep's name for TDPA with the master's position
 MOTION_FORCE_ONLY = ("wave", COUPLED)  # tools for MIF's motion-force exchange alone
 
 
-def _config(spec: dict, task: str, controller: str, passivity: str, delay: float) -> dict:
-    config = merge(spec["simulation_defaults"], spec["sweep"][task], task)
-    config = copy.deepcopy(config)
-    config["controller"] = controller
-    if "damping" not in spec["sweep"][task].get("target_system", {}):
-        from teleop_gym.controllers import CONTROLLERS  # against a pymunk coupling
+def _config(spec: dict, task: str, name: str, passivity: str, delay: float) -> dict:
+    """The simulation config of one run: ``name`` is a controller or a sweep variant."""
+    from teleop_gym.controllers import CONTROLLERS
 
+    config = merge(spec["simulation_defaults"], spec["sweep"][task], task)
+    variant = spec["sweep"]["variants"].get(name)
+    if variant is not None:
+        config = merge(config, {"gains": variant.get("gains", {})}, f"sweep.variants.{name}")
+    config = copy.deepcopy(config)
+    controller = variant["controller"] if variant is not None else name
+    config["controller"] = controller
+    if "damping" not in spec["sweep"][task].get("target_system", {}):  # a pymunk coupling
         config["target_system"]["damping"] = CONTROLLERS[controller].default_target_damping
     config["channel"] = {  # two sites at every delay: the observer runs at 0 too (same bits)
         **config.get("channel", {}),
@@ -79,6 +86,31 @@ def _config(spec: dict, task: str, controller: str, passivity: str, delay: float
     if passivity == COUPLED:
         config["channel"]["position_coupling"] = spec["sweep"]["position_coupling"]
     return config
+
+
+def controller_of(spec: dict, name: str):
+    """The controller (with its gains) that ``name``, a controller or a variant, runs."""
+    from teleop_gym.controllers import CONTROLLERS
+
+    config = _config(spec, "press", name, "none", 0.0)
+    c = config["controller"]
+    return CONTROLLERS[c](**config["gains"].get(c, {}))
+
+
+def tools_for(spec: dict, name: str) -> list:
+    """The sweep's passivity tools that ``name`` (a controller or a variant) runs with:
+    waves and the master's spring need the motion forward and the force back, and waves
+    a force at the slave's port that its controller does not build from the command."""
+    controller = controller_of(spec, name)
+    motion_force = controller.channel_exchange == "motion-force"
+    out = []
+    for tool in spec["sweep"]["passivity"]:
+        if tool in MOTION_FORCE_ONLY and not motion_force:
+            continue
+        if tool == "wave" and controller.estimates_environment_force:
+            continue
+        out.append(tool)
+    return out
 
 
 def run_one(config: dict, seconds: float, seed: int = 0):
@@ -161,12 +193,28 @@ def check_spec(spec: dict) -> dict:
     bad = [t for t in sweep["passivity"] if t not in tools]
     if bad:
         raise ConfigError(f"sweep.passivity has {bad}; allowed: {list(tools)}")
+    from teleop_gym.controllers import CONTROLLERS
+
+    for name, variant in sweep["variants"].items():
+        if not isinstance(variant, dict) or variant.get("controller") not in CONTROLLERS:
+            raise ConfigError(
+                f"sweep.variants.{name} = {variant!r}: expected a mapping with controller "
+                f"one of {sorted(CONTROLLERS)} (and gains)"
+            )
+        extra = sorted(set(variant) - {"controller", "gains"})
+        if extra:
+            raise ConfigError(
+                f"unknown key(s) {extra} in sweep.variants.{name}; allowed: controller, gains"
+            )
+    names = sorted(set(CONTROLLERS) | set(sweep["variants"]))
+    unknown = [c for c in sweep["controllers"] if c not in names]
+    if unknown:
+        raise ConfigError(f"sweep.controllers has {unknown}; allowed: {names}")
     return {**spec, "sweep": sweep, "simulation_defaults": resolve_config(spec["simulation"])}
 
 
 def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
     """The sweep of the module docstring into ``out``; returns its metrics."""
-    from teleop_gym.controllers import CONTROLLERS
     from teleop_gym.papers.files import figures_possible, write_atomic, write_csv, write_json
 
     started = time.perf_counter()
@@ -174,15 +222,12 @@ def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
     sweep = spec["sweep"]
     rows, table, traces = [], {}, {}
     for controller in sweep["controllers"]:
-        for passivity in sweep["passivity"]:
-            exchange = CONTROLLERS[controller].channel_exchange
-            if passivity in MOTION_FORCE_ONLY and exchange != "motion-force":
-                continue  # no motion forward and force back (waves, the master's spring)
+        for passivity in tools_for(spec, controller):
             for delay in sweep["delays"]:
                 key = f"{controller}/{passivity}/{delay:g}"
                 entry = {
                     "controller": controller,
-                    "exchange": CONTROLLERS[controller].channel_exchange,
+                    "exchange": controller_of(spec, controller).channel_exchange,
                     "passivity": passivity,
                     "delay": delay,
                 }
