@@ -529,7 +529,7 @@ def test_a_bench_row_over_a_channel_carries_its_delay_packets_and_energies():
     [
         ({"controllers": ["mif", "umif_split"]}, "sweep.controllers has \\['umif_split'\\]"),
         ({"variants": {"v": {"controller": "pid"}}}, "sweep.variants.v"),
-        ({"variants": {"v": {"controller": "umif", "gain": {}}}}, "unknown key\\(s\\) \\['gain'\\]"),
+        ({"variants": {"v": {"controller": "umif", "gain": {}}}}, r"unknown key\(s\) \[.gain.\]"),
         ({"passivity": ["none", "magic"]}, "sweep.passivity has \\['magic'\\]"),
     ],
 )

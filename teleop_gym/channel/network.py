@@ -79,8 +79,8 @@ CHANNEL_DEFAULTS = {
     "wave_impedance": 10.0,  # b [N s/m] of the wave variables
     "wave_filter": None,  # [Hz] a first-order low-pass on the received waves; null: none
     "two_sites": False,  # two sites where the channel is not perfect; true: always
-    # [N/m] with tdpa and the motion forward (MIF): the master site's spring to the
-    # slave's position as received, inside the master port's observer (docs/delay.md)
+    # [N/m] with tdpa and the motion forward (MIF, UMIF per arm): the master site's spring
+    # to the slave's position as received, inside the master port's observer (docs/delay.md)
     "position_coupling": 0.0,
 }
 BURST_DEFAULTS = CHANNEL_DEFAULTS["burst"]
@@ -231,7 +231,8 @@ class Channel:
             raise ConfigError(
                 f"channel.position_coupling = {self.position_coupling:g} N/m with controller "
                 f"{controller.name!r}: the spring is the master site's, where the motion goes "
-                f"forward and the force back (MIF), and its sites exchange {exchange}; use 0"
+                f"forward and the force back (MIF, UMIF per arm), and its sites exchange "
+                f"{exchange}; use 0"
             )
         if self.rate is not None and self.rate > 1.0 / dt * (1 + 1e-9):
             raise ConfigError(

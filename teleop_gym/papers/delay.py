@@ -1,9 +1,10 @@
 """The classic results of teleoperation over a delayed channel: ``teleop-gym reproduce delay``.
 
 A ``kind: delay`` reproduction (``configs/paper/delay.yaml``) runs every controller
-with every passivity tool (``none``, ``wave``, ``tdpa``, and for MIF ``tdpa_coupled``:
-TDPA with the master site's spring to the slave, ``channel.position_coupling``) at
-every one-way delay of its sweep in two tasks:
+(and named variants of one, ``sweep.variants``: UMIF per arm) with every passivity
+tool (``none``, ``wave``, ``tdpa``, and where the motion goes forward and the force
+back ``tdpa_coupled``: TDPA with the master site's spring to the slave,
+``channel.position_coupling``) at every one-way delay of its sweep in two tasks:
 
 - **press**: the slave pressed onto the wall scene by a constant hand force; the
   contact is *stable* when the run ends without a stop and the contact force's
@@ -40,7 +41,7 @@ SWEEP_KEYS = {
     # named variants of a controller: {name: {controller: NAME, gains: {NAME: {...}}}}
     "variants": {},
     # tools: none, wave, tdpa, and tdpa_coupled (TDPA with the master's spring to the
-    # slave as received, ``position_coupling`` [N/m]; MIF's motion-force exchange only)
+    # slave as received, ``position_coupling`` [N/m]; motion-force only: MIF, UMIF per arm)
     "passivity": ["none", "wave", "tdpa"],
     "position_coupling": 500.0,
     "press": {},  # a simulation config over the common one
@@ -61,7 +62,7 @@ SWEEP_KEYS = {
 
 
 COUPLED = "tdpa_coupled"  # the sweep's name for TDPA with the master's position spring
-MOTION_FORCE_ONLY = ("wave", COUPLED)  # tools for MIF's motion-force exchange alone
+MOTION_FORCE_ONLY = ("wave", COUPLED)  # tools for the motion-force exchange alone
 
 
 def _config(spec: dict, task: str, name: str, passivity: str, delay: float) -> dict:

@@ -216,7 +216,7 @@ def delay_figures(rows: list, traces: dict, zwidth: list, sweep: dict, out: Path
             # only where the contact held: an oscillating contact renders nothing
             felt = [r["press"]["stiffness_felt"] if r["press"]["stable"] else np.nan for r in mine]
             drift = [r["press"]["drift"] if r["press"]["stable"] else np.nan for r in mine]
-            style = {"mif": "-", "umif": "--", "spsd": ":"}.get(r_c, "-")
+            style = {"mif": "-", "umif": "--", "umif_per_arm": "-.", "spsd": ":"}.get(r_c, "-")
             label = f"{r_c} {tool}"
             axes[0].plot(d, felt, style, marker=marker, color=color, label=label)
             axes[1].plot(d, drift, style, marker=marker, color=color, label=label)
