@@ -302,6 +302,20 @@ def test_umifs_coupled_observers_over_a_channel_disagree_and_per_arm_ones_hold_t
     assert sim.channel_metrics()["channel_energy"] >= 0.0
 
 
+@pytest.mark.parametrize("rate", [500.0, 100.0])
+def test_umif_per_arm_holds_the_press_at_low_packet_rates(rate):
+    """docs/model.md 10: with an estimated F_E the slave damper's yield velocity goes
+    through a low-pass (an unfiltered yield, which the estimate answers within a tick,
+    ran away in 0.1-1.2 s at 500, 250 and 100 packets a second); the press then holds,
+    in contact, with the channel's two-port passive."""
+    channel = {"delay": 0.1, "passivity": "tdpa", "position_coupling": 500.0, "rate": rate}
+    sim = _sim(channel, controller="umif", world=UMIF_WALL, gains=PER_ARM)
+    run = sim.run(6.0)
+    fe = -run.pair("FE")[3000:, 1]
+    assert run.reason == "ok" and fe.std() < 0.5 and 3.0 < fe.mean() < 6.0
+    assert sim.channel_metrics()["channel_energy"] >= 0.0
+
+
 @pytest.mark.parametrize("controller", ["umif", "spsd"])
 def test_the_masters_position_spring_needs_the_motion_forward(controller):
     channel = {"delay": 0.01, "passivity": "tdpa", "position_coupling": 500.0}
@@ -380,6 +394,7 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
         "  press_seconds: 0.5\n"
         "  groove_seconds: 0.3\n"
         "  zwidth: {delays: [0.0], stiffness: [300.0], damping: [10.0]}\n"
+        "  rates: {controllers: [mif, umif_per_arm, spsd], rates: [100.0], delays: [0.05]}\n"
     )
     path = tmp_path / "small.yaml"
     path.write_text(spec)
@@ -407,6 +422,12 @@ def test_reproduce_delay_writes_its_tables_and_figures(tmp_path):
     assert "| umif_per_arm / wave |" not in tables
     assert "| controller / tool | 0 ms | 50 ms |" in tables
     assert len((folder / "zwidth.csv").read_text().splitlines()) == 2
+    # the rate table: tdpa_coupled at 100 Hz for the two with the motion forward
+    assert [(e["controller"], e["rate"]) for e in metrics["rates"]] == [
+        ("mif", 100.0),
+        ("umif_per_arm", 100.0),
+    ]
+    assert "| umif_per_arm / tdpa_coupled / 100 Hz |" in tables
     saved = json.loads((folder / "metrics.json").read_text())
     run = saved["runs"]["mif/tdpa/0.05"]["press"]["channel"]
     assert run["lowest_channel_energy"] >= -1e-9 and run["packets_sent"] == 1000
@@ -531,6 +552,9 @@ def test_a_bench_row_over_a_channel_carries_its_delay_packets_and_energies():
         ({"variants": {"v": {"controller": "pid"}}}, "sweep.variants.v"),
         ({"variants": {"v": {"controller": "umif", "gain": {}}}}, r"unknown key\(s\) \[.gain.\]"),
         ({"passivity": ["none", "magic"]}, "sweep.passivity has \\['magic'\\]"),
+        ({"rates": {"rates": [100.0, 0.0]}}, r"sweep.rates.rates has \[0.0\]"),
+        ({"rates": {"controllers": ["pid"]}}, r"sweep.rates.controllers has \['pid'\]"),
+        ({"rates": {"every": 2}}, r"unknown key\(s\) \[.every.\]"),
     ],
 )
 def test_a_bad_delay_sweep_is_refused_with_its_key(sweep, words):

@@ -33,6 +33,11 @@ sweep:
   push: 5.0
   surface: 1.0
   stable_spread: 0.2
+  rates:  # a packet every 2, 4 and 10 ticks, with the tool that holds at every delay
+    controllers: [mif, umif_per_arm]
+    passivity: [tdpa_coupled]
+    rates: [500.0, 250.0, 100.0]
+    delays: [0.0, 0.1, 0.5]
   zwidth:
     controller: mif
     passivity: none

@@ -44,6 +44,11 @@ CS_FILTERED_M, CS_FILTERED_S = 72, 74  # 2 each: the received waves filtered (v_
 # its dampers took out [J], and the slave's command offset the slave's damper made [m]
 CS_C_IN_M, CS_C_OUT_M, CS_C_IN_S, CS_C_OUT_S, CS_C_DISSIPATED = 76, 77, 78, 79, 80
 CS_OFFSET = 81  # 2
+# 2: with an estimated F_E (UMIF per arm), the damper's yield velocity through a low-pass
+# of YIELD_TAU [s]: the estimate answers the commanded velocity within a tick, and an
+# unfiltered yield rings with it at the packet period (docs/model.md 10)
+CS_YIELD = 83
+YIELD_TAU = 0.01
 CS_HEADER = 90  # then the block of each direction: master -> slave, slave -> master
 
 # a direction's block: generator, Gilbert-Elliott state, counts, the held packet, slots, data

@@ -79,6 +79,7 @@ from teleop_gym.channel.indices import (
     CS_WAVE_M,
     CS_WAVE_S,
     CS_XSD,
+    CS_YIELD,
     K_ENERGY,
     K_F,
     K_F_ARM,
@@ -95,6 +96,7 @@ from teleop_gym.channel.indices import (
     MODE_TDPA,
     MODE_WAVE,
     PACKET_SIZE,
+    YIELD_TAU,
     block_size,
 )
 from teleop_gym.controllers.layout import PARAMETER_SIZE, S_FE_REMOTE, STATE_SIZE
@@ -373,9 +375,15 @@ def _channel_tick(params, state, arm_master, arm_slave, y, meas, dt, out):
                             from_master[K_ENERGY], dt)  # fmt: skip
         ch[CS_OFFSET] += beta * fe0 * dt  # the command yields along F_E, and stays moved
         ch[CS_OFFSET + 1] += beta * fe1 * dt
+        y0, y1 = beta * fe0, beta * fe1  # the yield's velocity (its offset is exact)
+        if estimated:  # low-passed: an estimated F_E answers it within a tick (CS_YIELD)
+            g = dt / (YIELD_TAU + dt)
+            ch[CS_YIELD] += g * (y0 - ch[CS_YIELD])
+            ch[CS_YIELD + 1] += g * (y1 - ch[CS_YIELD + 1])
+            y0, y1 = ch[CS_YIELD], ch[CS_YIELD + 1]
         view_motion(meas, 0, from_master[K_X] + ch[CS_OFFSET],
                     from_master[K_X + 1] + ch[CS_OFFSET + 1],
-                    c0 + beta * fe0, c1 + beta * fe1)  # fmt: skip
+                    c0 + y0, c1 + y1)  # fmt: skip
     elif own:  # the channel's own energy observed (no controller)
         c0, c1 = from_master[K_XD], from_master[K_XD + 1]
         channel_port(ch, CS_C_IN_S, CS_C_OUT_S, fe0 * c0 + fe1 * c1, 0.0, 0.0, dt)

@@ -17,10 +17,11 @@ observer, and the wave channel's), what the dampers dissipated, the packets, the
 transparency (the stiffness the operator feels at the master against the one the
 slave meets) and the drift between the arms. It then finds, per controller and
 tool, the shortest delay at which the contact is not stable (the stability
-boundary), and sweeps the virtual coupling's stiffness and damping per delay for
-the Z-width (Colgate and Brown 1994): the couplings the delayed loop renders
-stably. Files: ``metrics.json``, ``runs.csv``, ``zwidth.csv``, ``tables.md`` (the
-Markdown tables of docs/delay.md) and the figures.
+boundary), runs both tasks again at the lower packet rates of ``sweep.rates`` (a
+packet every tick above), and sweeps the virtual coupling's stiffness and damping per
+delay for the Z-width (Colgate and Brown 1994): the couplings the delayed loop
+renders stably. Files: ``metrics.json``, ``runs.csv``, ``zwidth.csv``, ``tables.md``
+(the Markdown tables of docs/delay.md) and the figures.
 """
 
 from __future__ import annotations
@@ -51,6 +52,13 @@ SWEEP_KEYS = {
     "push": 5.0,  # [N] the press's hand force (+y)
     "surface": 1.0,  # [m] y where the proxy touches the wall
     "stable_spread": 0.2,  # the contact force's spread over the push, at most
+    # the press and the groove at lower packet rates [Hz] (none listed: not run)
+    "rates": {
+        "controllers": ["mif", "umif_per_arm"],
+        "passivity": ["tdpa_coupled"],
+        "rates": [],
+        "delays": [0.0, 0.1, 0.5],
+    },
     "zwidth": {
         "controller": "mif",
         "passivity": "none",
@@ -188,6 +196,14 @@ def _known(defaults: dict, given: dict, where: str) -> dict:
 def check_spec(spec: dict) -> dict:
     sweep = _known(SWEEP_KEYS, spec.get("sweep") or {}, "sweep")
     sweep["zwidth"] = _known(SWEEP_KEYS["zwidth"], sweep["zwidth"], "sweep.zwidth")
+    sweep["rates"] = _known(SWEEP_KEYS["rates"], sweep["rates"], "sweep.rates")
+    bad = [r for r in sweep["rates"]["rates"] if not isinstance(r, (int, float)) or r <= 0]
+    if bad:
+        raise ConfigError(f"sweep.rates.rates has {bad}: expected packets a second > 0")
+    if any(d < 0 for d in sweep["rates"]["delays"]):
+        raise ConfigError(
+            f"sweep.rates.delays = {sweep['rates']['delays']!r}: expected delays >= 0 [s]"
+        )
     if not sweep["delays"] or any(d < 0 for d in sweep["delays"]):
         raise ConfigError(f"sweep.delays = {sweep['delays']!r}: expected delays >= 0 [s]")
     tools = ("none", "wave", "tdpa", COUPLED)
@@ -208,10 +224,33 @@ def check_spec(spec: dict) -> dict:
                 f"unknown key(s) {extra} in sweep.variants.{name}; allowed: controller, gains"
             )
     names = sorted(set(CONTROLLERS) | set(sweep["variants"]))
-    unknown = [c for c in sweep["controllers"] if c not in names]
-    if unknown:
-        raise ConfigError(f"sweep.controllers has {unknown}; allowed: {names}")
+    for where, given in (("controllers", sweep["controllers"]),
+                         ("rates.controllers", sweep["rates"]["controllers"])):  # fmt: skip
+        unknown = [c for c in given if c not in names]
+        if unknown:
+            raise ConfigError(f"sweep.{where} has {unknown}; allowed: {names}")
+    bad = [t for t in sweep["rates"]["passivity"] if t not in tools]
+    if bad:
+        raise ConfigError(f"sweep.rates.passivity has {bad}; allowed: {list(tools)}")
     return {**spec, "sweep": sweep, "simulation_defaults": resolve_config(spec["simulation"])}
+
+
+def run_tasks(spec: dict, name: str, passivity: str, delay: float, entry: dict, rate=None):
+    """Both tasks of one sweep point into ``entry`` (``press``, ``groove``: the metrics
+    with the channel's); ``rate`` [Hz] a packet rate (None: a packet every tick).
+    Returns the press's run, for its trace."""
+    for task in ("press", "groove"):
+        config = _config(spec, task, name, passivity, delay)
+        if rate is not None:
+            config["channel"]["rate"] = rate
+        seconds = spec["sweep"][f"{task}_seconds"]
+        run, channel = run_one(config, seconds)
+        if task == "press":
+            found, press_run = press_metrics(run, spec, seconds), run
+        else:
+            found = groove_metrics(run, spec["simulation_defaults"], seconds)
+        entry[task] = {**found, "channel": channel}
+    return press_run
 
 
 def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
@@ -232,16 +271,8 @@ def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
                     "passivity": passivity,
                     "delay": delay,
                 }
-                for task in ("press", "groove"):
-                    config = _config(spec, task, controller, passivity, delay)
-                    seconds = sweep[f"{task}_seconds"]
-                    run, channel = run_one(config, seconds)
-                    if task == "press":
-                        found = press_metrics(run, spec, seconds)
-                        traces[key] = (run.t, run.pair("FE")[:, 1].copy())
-                    else:
-                        found = groove_metrics(run, spec["simulation_defaults"], seconds)
-                    entry[task] = {**found, "channel": channel}
+                press_run = run_tasks(spec, controller, passivity, delay, entry)
+                traces[key] = (press_run.t, press_run.pair("FE")[:, 1].copy())
                 table[key] = entry
                 rows.append(entry)
                 if log is not None:
@@ -252,18 +283,20 @@ def run_delay(name: str, spec: dict, out: Path, log=None) -> dict:
                         f"groove rms {entry['groove']['rms_distance'] * 1e3:.1f} mm"
                     )
     boundary = stability_boundary(rows, sweep)
+    rates = packet_rates(spec, log)
     zwidth = z_width(spec)
     metrics = {
         "name": name,
         "description": spec["description"],
         "runs": table,
         "stability_boundary": boundary,
+        "rates": rates,
         "zwidth": zwidth,
         "wall_time_s": time.perf_counter() - started,
     }
     lines = [",".join(RUN_COLUMNS)] + [",".join(_row(r)) for r in rows]
     write_atomic(out / "runs.csv", "\n".join(lines) + "\n")
-    write_atomic(out / "tables.md", delay_tables(rows, sweep))
+    write_atomic(out / "tables.md", delay_tables(rows, sweep) + rate_table(rates, sweep))
     write_csv(
         out / "zwidth.csv",
         ("delay", "stiffness", "damping", "stable", "lowest_network_energy"),
@@ -389,6 +422,63 @@ def stability_boundary(rows: list, sweep: dict) -> dict:
             "last_stable_delay": stable_below[-1] if stable_below else None,
         }
     return out
+
+
+def packet_rates(spec: dict, log=None) -> list:
+    """The press and the groove at each packet rate of ``sweep.rates`` (a packet every
+    tick in the main sweep), per controller, tool and delay: what a lower rate costs."""
+    r = spec["sweep"]["rates"]
+    found = []
+    for controller in r["controllers"]:
+        tools = [t for t in r["passivity"] if t in tools_for(spec, controller)]
+        for passivity in tools:
+            for rate in r["rates"]:
+                for delay in r["delays"]:
+                    entry = {"controller": controller, "passivity": passivity,
+                             "rate": float(rate), "delay": delay}  # fmt: skip
+                    run_tasks(spec, controller, passivity, delay, entry, rate=float(rate))
+                    found.append(entry)
+                    if log is not None:
+                        p = entry["press"]
+                        log(
+                            f"delay: {controller}/{passivity} at {rate:g} Hz, "
+                            f"{delay * 1e3:g} ms: press {p['contact_force_mean']:.2f} N "
+                            f"(spread {p['contact_force_spread']:.2f}, {p['reason']})"
+                        )
+    return found
+
+
+def rate_table(rates: list, sweep: dict) -> str:
+    """The packet-rate table of docs/delay.md: per controller, tool and rate, at each
+    delay the press's mean force / spread [N] (stable or not) and the groove [mm]."""
+    if not rates:
+        return ""
+    delays = sweep["rates"]["delays"]
+    head = "| controller / tool / rate | " + " | ".join(f"{d * 1e3:g} ms" for d in delays)
+    out = [
+        "Packet rate: the press's force / spread [N] and the groove's RMS distance [mm]:",
+        "",
+        head + " |",
+        "|---|" + "---|" * len(delays),
+    ]
+    keys = list(dict.fromkeys((e["controller"], e["passivity"], e["rate"]) for e in rates))
+    cell = {(e["controller"], e["passivity"], e["rate"], e["delay"]): e for e in rates}
+    for key in keys:
+        values = []
+        for d in delays:
+            e = cell.get((*key, d))
+            if e is None:
+                values.append("")
+                continue
+            p, g = e["press"], e["groove"]
+            word = "**stable**" if p["stable"] else "unstable"
+            why = "" if p["reason"] == "ok" else f" ({p['reason']})"
+            values.append(
+                f"{word} {p['contact_force_mean']:.2f} / {p['contact_force_spread']:.2f}{why}, "
+                f"{g['rms_distance'] * 1e3:.1f}"
+            )
+        out.append(f"| {key[0]} / {key[1]} / {key[2]:g} Hz | " + " | ".join(values) + " |")
+    return "\n".join(out + [""])
 
 
 def z_width(spec: dict) -> list:
