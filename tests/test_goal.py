@@ -221,3 +221,42 @@ def test_an_oracle_spec_out_of_range_is_refused_by_name(spec, message):
     with pytest.raises(ConfigError, match=message):
         make_policy(spec, env)
     assert make_policy("oracle_assist:0:1:1:0.5", env).pull == 0.5
+
+
+def test_the_station_oracle_rules_out_only_stations_that_are_not_the_goal():
+    """docs/scoring.md, "What the oracle knows": on each trip it drives to a station it
+    has not ruled out, and what it rules out is never the goal, once the slave has been
+    within reach of it for ``wait`` seconds of the trip."""
+    env = gym.make("TeleopGym/AssistedGoal-v1", config=CLEAN).unwrapped
+    dt = env.config["dt_agent"]
+    for wait in (0.0, 0.4):
+        policy = make_policy(f"station_oracle:{wait:g}", env)
+        observation, _ = env.reset(seed=1)
+        ruled, trips, near, trip = 0, set(), {}, None
+        for _ in range(env.max_steps):
+            before = set(policy.ruled_out) if policy.trip is not None else set()
+            gaps = np.abs(policy.filter.gaps(observation))
+            action, _ = policy.predict(observation)
+            if policy.trip is not None:
+                trips.add(policy.trip)
+                assert policy.trip == env.hidden_intent()["goal"]
+                assert policy.trip not in policy.ruled_out
+                if policy.trip != trip:  # a new trip: the station it starts at is out
+                    trip, near = policy.trip, {}
+                    assert policy.ruled_out == set(np.flatnonzero(gaps < policy.filter.near))
+                else:
+                    new = policy.ruled_out - before
+                    for station in new:  # within reach of it for the wait, then ruled out
+                        assert gaps[station] < policy.filter.near
+                        assert near.get(station, 0.0) >= wait - 1e-9, (station, near)
+                    ruled += len(new)
+            for station in np.flatnonzero(gaps < policy.filter.near):
+                near[int(station)] = near.get(int(station), 0.0) + dt
+            observation, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        assert len(trips) >= 2 and ruled >= 2, (wait, trips, ruled)
+    with pytest.raises(ConfigError, match=r"wait = -1.0: expected >= 0"):
+        make_policy("station_oracle:-1", env)
+    with pytest.raises(ConfigError, match="needs an id with goal stations"):
+        make_policy("station_oracle", gym.make("TeleopGym/AssistedIntent-v1").unwrapped)

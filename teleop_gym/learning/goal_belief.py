@@ -135,6 +135,78 @@ class GoalInferenceAssist:
         return self.act(observation, self.update(observation)), state
 
 
+class StationOracle:
+    """What the oracle's lead is made of (docs/scoring.md, "What the oracle knows"): an
+    oracle that knows only what an assist could learn from the v1 human, given at once.
+    It knows the trip's direction (what the signal shows) and, privileged, whether the
+    station it has reached is the goal: on each trip it drives with the oracle's goal
+    law to the nearest station ahead that it has not yet ruled out (the one a trip
+    starts at is ruled out), and holds there; ``wait`` [s] after the slave came within
+    ``near`` [m] of a station that is not the goal (or stopped within three times
+    that), it rules it out (0: at once; the human takes over where the slave stops
+    short after its perception delay, 0.15 s, and a stop of its own). At the goal it
+    holds the goal. It never uses the goal's arc before it arrives."""
+
+    def __init__(self, env, wait=0.0, near=0.02, goal_time=0.3):
+        goals = env.config["operator"].get("human", {}).get("goals", 0)
+        if not goals or not hasattr(env, "hidden_intent"):
+            name = env.spec.id if env.spec else type(env).__name__
+            raise ConfigError(
+                f"policy 'station_oracle' needs an id with goal stations; {name} has none"
+            )
+        check_ranges("station_oracle", {"wait": (wait, wait >= 0.0, ">= 0 [s]")})
+        self.env, self.filter = env, GoalInferenceAssist(env, near=near, goal_time=goal_time)
+        self.wait, self.dt = float(wait), float(env.config["dt_agent"])
+        self.trip = None
+        self.ruled_out: set[int] = set()
+        self.at, self.since = None, 0.0  # the station reached, and [s] near it since
+
+    def target(self, observation, goal: int, goal_arc: float) -> float:
+        """The arc [m] to drive: the nearest station ahead not ruled out (the goal's arc
+        once it is the one)."""
+        f = self.filter
+        gaps = f.gaps(observation)
+        while True:
+            ahead = [
+                i
+                for i in range(f.stations)
+                if i not in self.ruled_out and gaps[i] * self.direction > -f.near
+            ]
+            if not ahead:
+                return goal_arc
+            station = min(ahead, key=lambda i: abs(gaps[i]))
+            if station == goal or self.reached or abs(goal_arc) < f.near:
+                self.reached = True  # at the goal: held, however the slave moves
+                return goal_arc
+            speed = abs(2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999))))
+            stopped = abs(gaps[station]) < 3.0 * f.near and speed < 0.2  # short of it
+            if abs(gaps[station]) >= f.near and not stopped:
+                return float(gaps[station])
+            if station != self.at:  # reached a station: the wait starts
+                self.at, self.since = station, 0.0
+            if self.since < self.wait - 1e-9:
+                self.since += self.dt
+                return float(gaps[station])
+            self.ruled_out.add(station)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        f = self.filter
+        intent = self.env.hidden_intent()
+        start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
+        if start or float(observation[14]) >= 1.0:
+            self.trip = None
+        if "goal_arc" not in intent:  # before the human's first step: hold
+            arc = 0.0
+        else:
+            if intent["goal"] != self.trip:  # a new trip: its direction, nothing ruled out
+                self.trip, self.at, self.reached = intent["goal"], None, False
+                here = np.abs(f.gaps(observation)) < f.near  # where the trip starts: not it
+                self.ruled_out = {int(i) for i in np.flatnonzero(here)}
+                self.direction = 1.0 if intent["goal_arc"] >= 0.0 else -1.0
+            arc = self.target(observation, intent["goal"], intent["goal_arc"])
+        return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation), state
+
+
 # goal_blend_assist's arbitration (the belief range) and power assist (gain, dead band),
 # chosen on the selection seeds (docs/scoring.md); the blend residual's base uses them
 BLEND_DEFAULTS = {"low": 0.5, "high": 0.9, "gain": 1.25, "dead": 0.2}
