@@ -12,9 +12,12 @@ The student sees what ``wrapper: goal_direct`` gives a learner (the observation 
 filter's belief, :class:`teleop_gym.learning.goal_belief.GoalBelief`: 42 entries; the
 filter is its memory) and puts out the four levers itself (an MLP 42-256-256-4, tanh,
 the output clipped to the action box). The teacher is ``oracle_assist`` with the
-cell's variant (it reads the hidden goal); its action at every visited state is the
-label. Each round collects ``--episodes`` episodes spread over the five headline cells
-of agents/evaluate_policies.py's goal task (each controller, the laggy and the noisy
+cell's variant (it reads the hidden goal), or with ``--teacher station:WAIT`` the
+station oracle (docs/scoring.md, "What the oracle knows": the goal only at the
+stations, WAIT s after reaching each, about what the student can learn from the
+hand); its action at every visited state is the label. Each round collects
+``--episodes`` episodes spread over the five headline cells of
+agents/evaluate_policies.py's goal task (each controller, the laggy and the noisy
 pilot): round 0 visits the states of goal inference acting, every later round those of
 the student acting, and the student is refit on all the data so far (mean squared
 error, Adam). After each round it is evaluated on 2 episodes per cell (seeds 100000..,
@@ -91,17 +94,25 @@ def _episodes(job):
 
     import teleop_gym  # noqa: F401
     from teleop_gym.learning.evaluation import OracleAssist
-    from teleop_gym.learning.goal_belief import GoalBelief, base_levers, residual_action
+    from teleop_gym.learning.goal_belief import (
+        GoalBelief,
+        StationOracle,
+        base_levers,
+        residual_action,
+    )
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, env_id, config, inputs, base = job
+    state, seeds, env_id, config, inputs, base, teacher_wait = job
     env = gym.make(env_id, config=config)
     plain = env.unwrapped
-    teacher = OracleAssist(plain, **oracle_for(env_id, plain))
     student = _network(state, inputs) if state is not None else None
     features, labels, returns = [], [], []
     for seed in seeds:
+        if teacher_wait is None:  # the oracle, or the station oracle (fresh per episode)
+            teacher = OracleAssist(plain, **oracle_for(env_id, plain))
+        else:
+            teacher = StationOracle(plain, wait=teacher_wait)
         belief = GoalBelief(plain)
         observation, _ = env.reset(seed=seed)
         total = 0.0
@@ -224,8 +235,24 @@ def main() -> None:
         "residual on goal_blend_assist's levers (wrapper goal_blend_residual), the "
         "teacher's label minus the blend's, round 0 on the blend's states",
     )
+    parser.add_argument(
+        "--teacher",
+        default="oracle",
+        help="oracle: oracle_assist with the cell's variant (it reads the goal); "
+        "station:WAIT: station_oracle:WAIT (the goal only at the stations, WAIT s after "
+        "reaching each: a teacher with about the student's information)",
+    )
     parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
+    teacher_wait = None
+    if args.teacher != "oracle":
+        name, _, wait = args.teacher.partition(":")
+        try:
+            teacher_wait = float(wait or 0.0)
+        except ValueError:
+            teacher_wait = -1.0
+        if name != "station" or not teacher_wait >= 0.0:
+            parser.error(f"--teacher {args.teacher!r}: expected oracle or station:WAIT, WAIT >= 0")
     if (args.inputs, args.base) not in WRAPPER:
         parser.error(f"--base {args.base} needs --inputs belief (the blend runs on the filter)")
     torch.set_num_threads(1)
@@ -242,7 +269,7 @@ def main() -> None:
         def run(state, seeds):
             """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
             jobs = [
-                (state, [s], args.env, cells[k % len(cells)], args.inputs, args.base)
+                (state, [s], args.env, cells[k % len(cells)], args.inputs, args.base, teacher_wait)
                 for k, s in enumerate(seeds)
             ]
             out = list(pool.map(_episodes, jobs))
@@ -297,7 +324,9 @@ def main() -> None:
                 "learning_rate": 1e-3,
                 "net": list(_sizes(args.inputs)),
                 "inputs": args.inputs,
-                "teacher": "oracle_assist (the cell's variant)",
+                "teacher": "oracle_assist (the cell's variant)"
+                if teacher_wait is None
+                else f"station_oracle:{teacher_wait:g}",
                 "round_0_actor": "goal_blend_assist"
                 if args.base == "blend"
                 else "goal_inference_assist",

@@ -307,3 +307,18 @@ def test_seeds_train_as_ray_tasks(tmp_path):
     card = json.loads((out / "seed_4" / "card.json").read_text())
     assert card["seed"] == 4 and card["timesteps"] >= 256
     assert "seed 4:" in done.stdout
+
+
+@pytest.mark.parametrize("teacher", ["magic", "station:soon", "station:-1"])
+def test_the_goal_imitation_trainer_refuses_a_bad_teacher_by_name(tmp_path, teacher):
+    """agents/train_goal_imitation.py --teacher: oracle or station:WAIT (WAIT >= 0)."""
+    script = ROOT / "agents" / "train_goal_imitation.py"
+    done = subprocess.run(
+        [sys.executable, str(script), "--teacher", teacher, "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert done.returncode == 2
+    assert f"--teacher {teacher!r}: expected oracle or station:WAIT" in done.stderr
+    assert not (tmp_path / "o").exists()
