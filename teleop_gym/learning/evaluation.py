@@ -17,8 +17,7 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
   (policy blending); ``oracle_assist``: the cell's oracle,
   which reads the hidden intent (docs/scoring.md); ``station_oracle[:WAIT]``
   (AssistedGoal): an oracle told at each station it reaches whether it is the goal,
-  at once or after the slave has stood there WAIT seconds (what the oracle's lead is
-  made of).
+  at once or WAIT seconds after reaching it (what the oracle's lead is made of).
 
 Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
 same starts, humans and draws.  Torch is imported only to load a model.

@@ -137,15 +137,15 @@ class GoalInferenceAssist:
 
 class StationOracle:
     """What the oracle's lead is made of (docs/scoring.md, "What the oracle knows"): an
-    oracle that knows only what an assist could learn from the v1 human, given at once.
-    It knows the trip's direction (what the signal shows) and, privileged, whether the
-    station it has reached is the goal: on each trip it drives with the oracle's goal
-    law to the nearest station ahead that it has not yet ruled out (the one a trip
-    starts at is ruled out), and holds there; ``wait`` [s] after the slave came within
-    ``near`` [m] of a station that is not the goal (or stopped within three times
-    that), it rules it out (0: at once; the human takes over where the slave stops
-    short after its perception delay, 0.15 s, and a stop of its own). At the goal it
-    holds the goal. It never uses the goal's arc before it arrives."""
+    oracle that knows about what an assist could learn from the v1 human's hand, told
+    without error. It knows the trip's direction (what the signal shows) and,
+    privileged, whether the station it has reached is the goal. On each trip it drives
+    with the oracle's goal law to the nearest station ahead that it has not yet ruled
+    out (the one a trip starts at is ruled out) and holds there; ``wait`` [s] after the
+    slave came within ``near`` [m] of a station that is not the goal (or stopped within
+    three times that), it rules it out (0: at once; the human takes over where the
+    slave stops short after its perception delay, 0.15 s, and a stop of its own). At
+    the goal it holds the goal. It never uses the goal's arc before it arrives."""
 
     def __init__(self, env, wait=0.0, near=0.02, goal_time=0.3):
         goals = env.config["operator"].get("human", {}).get("goals", 0)
@@ -160,6 +160,7 @@ class StationOracle:
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since
+        self.direction, self.reached = 1.0, False  # the trip's way; at its goal yet
 
     def target(self, observation, goal: int, goal_arc: float) -> float:
         """The arc [m] to drive: the nearest station ahead not ruled out (the goal's arc
