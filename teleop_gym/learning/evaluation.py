@@ -37,6 +37,7 @@ from teleop_gym.learning.goal_belief import (
     check_ranges,
     follower_action,
     goal_action,
+    tangential_speed,
 )
 from teleop_gym.learning.references import cell_key, normalised, reference
 
@@ -94,7 +95,7 @@ class ScriptedAssist:
     rather than leading it."""
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        speed = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # v_t / pace
+        speed = tangential_speed(observation)  # v_t / pace
         drive = float(np.clip(speed, -1.0, 1.0)) if abs(speed) > 0.2 else 0.0
         return np.array([1.0, drive, 0.0, 0.0], np.float32), state
 
@@ -180,7 +181,7 @@ class OracleAssist:
         want *= self.pace_gain
         drive = want + self.lead * intent["lead"] / task_pace
         if self.feedback:
-            measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))
+            measured = tangential_speed(observation)
             drive += self.feedback * (want - measured)
         lever = float(np.clip(drive, -1.0, 1.0)) * (1.0 - self.via_force)
         action = np.array([2.0 * self.pull - 1.0, lever, 0.0, 0.0], np.float32)

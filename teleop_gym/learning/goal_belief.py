@@ -179,7 +179,7 @@ class StationOracle:
             if station == goal or self.reached or abs(goal_arc) < f.near:
                 self.reached = True  # at the goal: held, however the slave moves
                 return goal_arc
-            speed = abs(2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999))))
+            speed = abs(tangential_speed(observation))
             stopped = abs(gaps[station]) < 3.0 * f.near and speed < 0.2  # short of it
             if abs(gaps[station]) >= f.near and not stopped:
                 return float(gaps[station])
@@ -292,11 +292,16 @@ def check_follower(gain, dead, gain_name: str, dead_name: str) -> None:
         )
 
 
+def tangential_speed(observation) -> float:
+    """The slave's speed along the contour in task paces (observation 5, ``tanh(v / 2)``)."""
+    return 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))
+
+
 def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
     """The power assist's levers (``boosted_follower``): :func:`speed_levers` at the
     slave's tangential speed (observation 5, in task paces) times ``gain``, none below
     ``dead`` paces."""
-    measured = 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))  # paces
+    measured = tangential_speed(observation)  # paces
     speed = gain * measured if abs(measured) > dead else 0.0
     return speed_levers(speed, pace, damping, max_force, observation)
 
