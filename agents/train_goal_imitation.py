@@ -47,17 +47,21 @@ from pathlib import Path
 import numpy as np
 
 SIZES = (42, 256, 256, 4)
-INPUTS = {"belief": 42, "observation": 23}  # what the student sees: --inputs
+INPUTS = {"belief": 42, "station": 53, "observation": 23}  # what the student sees: --inputs
 # the card's wrapper for (--inputs, --base): the levers themselves or a residual on the blend
 WRAPPER = {
     ("belief", "none"): "goal_direct",
     ("belief", "blend"): "goal_blend_residual",
+    ("station", "blend"): "goal_station_residual",
     ("observation", "none"): "none",
 }
 
 
-def _sizes(inputs: str) -> tuple[int, ...]:
-    return (INPUTS[inputs], *SIZES[1:])
+STATIONS = 6  # AssistedGoal's stations: the outputs of a station choice (--action station)
+
+
+def _sizes(inputs: str, action: str = "levers") -> tuple[int, ...]:
+    return (INPUTS[inputs], *SIZES[1:-1], STATIONS if action == "station" else SIZES[-1])
 
 
 def deep_merge(base: dict, extra: dict) -> dict:
@@ -71,10 +75,10 @@ def deep_merge(base: dict, extra: dict) -> dict:
     return out
 
 
-def _network(state=None, inputs: str = "belief"):
+def _network(state=None, inputs: str = "belief", action: str = "levers"):
     import torch
 
-    sizes = _sizes(inputs)
+    sizes = _sizes(inputs, action)
     layers = []
     for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
         layers.append(torch.nn.Linear(a, b))
@@ -99,37 +103,47 @@ def _episodes(job):
         StationOracle,
         base_levers,
         residual_action,
+        station_choice,
+        station_levers,
     )
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, env_id, config, inputs, base, teacher_wait = job
+    state, seeds, env_id, config, inputs, base, station, kind = job
     env = gym.make(env_id, config=config)
     plain = env.unwrapped
-    student = _network(state, inputs) if state is not None else None
+    student = _network(state, inputs, kind) if state is not None else None
     features, labels, returns = [], [], []
     for seed in seeds:
-        if teacher_wait is None:  # the oracle, or the station oracle (fresh per episode)
+        if station is None:  # the oracle, or the station oracle (fresh per episode)
             teacher = OracleAssist(plain, **oracle_for(env_id, plain))
         else:
-            teacher = StationOracle(plain, wait=teacher_wait)
-        belief = GoalBelief(plain)
+            teacher = StationOracle(plain, wait=station[0], hand=station[1])
+        belief = GoalBelief(plain, memory=inputs == "station")
         observation, _ = env.reset(seed=seed)
         total = 0.0
         for k in range(plain.max_steps):
             seen, levers = belief.observe(observation, start=k == 0)
-            seen = np.clip(seen if inputs == "belief" else observation, -1.0, 1.0)
+            seen = np.clip(observation if inputs == "observation" else seen, -1.0, 1.0)
             under = base_levers(belief, base, observation, levers)
             label, _ = teacher.predict(observation)
             features.append(seen)
-            # the residual to learn, within the action box as the wrapper takes it
-            labels.append(np.clip(np.asarray(label, np.float64) - under, -1.0, 1.0))
-            if student is None:  # round 0: goal inference, or the blend under its residual
-                action = under if base == "blend" else levers
+            if kind == "station":  # the station the teacher drives to
+                labels.append(station_choice(belief, observation, teacher.arc))
+            else:  # the residual to learn, within the action box as the wrapper takes it
+                labels.append(np.clip(np.asarray(label, np.float64) - under, -1.0, 1.0))
+            if student is None:  # round 0: goal inference, or the blend (under its residual)
+                if kind == "station":
+                    action = belief.blend_levers(observation, levers)
+                else:
+                    action = under if base == "blend" else levers
             else:
                 with torch.no_grad():
                     out = student(torch.as_tensor(seen[None])).numpy()[0]
-                action = residual_action(np.clip(out, -1.0, 1.0), under)
+                if kind == "station":
+                    action = station_levers(belief, observation, int(np.argmax(out)))
+                else:
+                    action = residual_action(np.clip(out, -1.0, 1.0), under)
             observation, reward, terminated, truncated, _ = env.step(action)
             total += float(reward)
             if terminated or truncated:
@@ -138,42 +152,59 @@ def _episodes(job):
     return np.array(features), np.array(labels), returns
 
 
-def _fit(features, labels, seed: int, epochs: int = 15, inputs: str = "belief"):
+def _fit(features, labels, seed: int, epochs=15, inputs="belief", action="levers"):
+    """The student refit on all the data: mean squared error on the levers, or cross
+    entropy on the station chosen."""
     import torch
 
     torch.manual_seed(seed)
-    net = _network(None, inputs)
+    net = _network(None, inputs, action)
     optimizer = torch.optim.Adam(net.parameters(), 1e-3)
     x = torch.as_tensor(features, dtype=torch.float32)
-    y = torch.as_tensor(labels, dtype=torch.float32)
+    if action == "station":
+        y = torch.as_tensor(labels, dtype=torch.long)
+        criterion = torch.nn.CrossEntropyLoss()
+    else:
+        y = torch.as_tensor(labels, dtype=torch.float32)
+
+        def criterion(out, target):
+            return ((out - target) ** 2).mean()
+
     for _ in range(epochs):
         order = torch.randperm(len(x))
         for i in range(0, len(x), 512):
             batch = order[i : i + 512]
-            loss = ((net(x[batch]) - y[batch]) ** 2).mean()
+            loss = criterion(net(x[batch]), y[batch])
             optimizer.zero_grad()
             loss.backward()
             optimizer.step()
     return {k: v.clone() for k, v in net.state_dict().items()}, float(loss.item())
 
 
-def student_model(state, env, inputs: str = "belief", base: str = "none"):
-    """A PPO model whose deterministic action is the student's (its mean network
-    carries the student's weights; the value net and the log std are unused)."""
+def student_model(state, env, inputs: str = "belief", base: str = "none", action="levers"):
+    """A PPO model whose deterministic action is the student's (its mean network, or its
+    logits with ``action`` station, carry the student's weights; the value net and the
+    log std are unused)."""
     import torch
     from stable_baselines3 import PPO
 
-    from teleop_gym.learning.goal_belief import GoalBeliefWrapper
+    from teleop_gym.learning.goal_belief import GoalBeliefWrapper, GoalStationWrapper
 
     hidden = list(SIZES[1:-1])
+    if action == "station":
+        wrapped = GoalStationWrapper(env)
+    elif inputs == "observation":
+        wrapped = env
+    else:
+        wrapped = GoalBeliefWrapper(env, base=base, memory=inputs == "station")
     model = PPO(
         "MlpPolicy",
-        GoalBeliefWrapper(env, base=base) if inputs == "belief" else env,
+        wrapped,
         policy_kwargs={"net_arch": {"pi": hidden, "vf": [64, 64]}, "activation_fn": torch.nn.Tanh},
         device="cpu",
         seed=0,
     )
-    net = _network(state, inputs)
+    net = _network(state, inputs, action)
     policy = model.policy
     with torch.no_grad():
         for mine, theirs in (
@@ -188,7 +219,8 @@ def student_model(state, env, inputs: str = "belief", base: str = "none"):
         )
         ours = net(probe).numpy()
     actions, _ = model.predict(probe.numpy(), deterministic=True)
-    if not np.allclose(actions, np.clip(ours, -1, 1), atol=1e-6):
+    expected = np.argmax(ours, 1) if action == "station" else np.clip(ours, -1, 1)
+    if not np.allclose(actions, expected, atol=1e-6):
         raise RuntimeError("the PPO copy of the student acts differently from the student")
     return model
 
@@ -224,8 +256,10 @@ def main() -> None:
         "--inputs",
         choices=sorted(INPUTS),
         default="belief",
-        help="belief: the observation and the filter's belief (its memory); observation: "
-        "the 23 entries alone (the ablation: no memory)",
+        help="belief: the observation and the filter's belief (its memory); station: "
+        "those and the station memory (StationMemory: what the hand said at the "
+        "stations, 53 entries; with --base blend); observation: the 23 entries alone "
+        "(the ablation: no memory)",
     )
     parser.add_argument(
         "--base",
@@ -239,22 +273,42 @@ def main() -> None:
         "--teacher",
         default="oracle",
         help="oracle: oracle_assist with the cell's variant (it reads the goal); "
-        "station:WAIT: station_oracle:WAIT (the goal only at the stations, WAIT s after "
-        "reaching each: a teacher with about the student's information)",
+        "station:WAIT[:hand]: station_oracle:WAIT (the goal only at the stations, WAIT s "
+        "after reaching each: a teacher with about the student's information; with hand, "
+        "or as soon as the hand pushes on from the station: station_oracle:WAIT:1)",
+    )
+    parser.add_argument(
+        "--action",
+        choices=("levers", "station"),
+        default="levers",
+        help="levers: the four levers (or a residual, --base); station: which station to "
+        "drive to (wrapper goal_station_choice: the goal law drives; the label the station "
+        "the teacher drives to, cross entropy; round 0 on the blend's states)",
     )
     parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
-    teacher_wait = None
+    station = None  # the station oracle's (wait, hand)
     if args.teacher != "oracle":
-        name, _, wait = args.teacher.partition(":")
+        name, _, rest = args.teacher.partition(":")
+        wait, _, hand = rest.partition(":")
         try:
-            teacher_wait = float(wait or 0.0)
+            station = (float(wait or 0.0), hand == "hand")
         except ValueError:
-            teacher_wait = -1.0
-        if name != "station" or not teacher_wait >= 0.0:
-            parser.error(f"--teacher {args.teacher!r}: expected oracle or station:WAIT, WAIT >= 0")
-    if (args.inputs, args.base) not in WRAPPER:
-        parser.error(f"--base {args.base} needs --inputs belief (the blend runs on the filter)")
+            station = (-1.0, False)
+        if name != "station" or not station[0] >= 0.0 or hand not in ("", "hand"):
+            parser.error(
+                f"--teacher {args.teacher!r}: expected oracle or station:WAIT[:hand], WAIT >= 0"
+            )
+    if args.action == "station" and (station is None or args.inputs != "station"):
+        parser.error(
+            "--action station needs --teacher station:WAIT (its label is the station the "
+            "teacher drives to) and --inputs station (the memory)"
+        )
+    if args.action == "levers" and (args.inputs, args.base) not in WRAPPER:
+        parser.error(
+            f"--inputs {args.inputs} --base {args.base}: allowed: "
+            + ", ".join(f"--inputs {i} --base {b}" for i, b in WRAPPER)
+        )
     torch.set_num_threads(1)
     cells = [deep_merge(c, json.loads(args.config)) for c in TASKS["goal"]["sets"].values()]
     refs = [reference(args.env, gym.make(args.env, config=c).unwrapped.config) for c in cells]
@@ -269,7 +323,16 @@ def main() -> None:
         def run(state, seeds):
             """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
             jobs = [
-                (state, [s], args.env, cells[k % len(cells)], args.inputs, args.base, teacher_wait)
+                (
+                    state,
+                    [s],
+                    args.env,
+                    cells[k % len(cells)],
+                    args.inputs,
+                    args.base,
+                    station,
+                    args.action,
+                )
                 for k, s in enumerate(seeds)
             ]
             out = list(pool.map(_episodes, jobs))
@@ -287,7 +350,9 @@ def main() -> None:
             steps += len(x)
             features = x if features is None else np.concatenate([features, x])
             labels = y if labels is None else np.concatenate([labels, y])
-            state, loss = _fit(features, labels, args.seed * 100 + rnd, args.epochs, args.inputs)
+            state, loss = _fit(
+                features, labels, args.seed * 100 + rnd, args.epochs, args.inputs, args.action
+            )
             _, _, score = run(state, list(range(100_000, 100_000 + 2 * len(cells))))
             mean, half = mean_ci(score)
             row = {
@@ -302,7 +367,7 @@ def main() -> None:
             curve.append(row)
             print(json.dumps(row), flush=True)
     wall = time.perf_counter() - started
-    model = student_model(state, gym.make(args.env), args.inputs, args.base)
+    model = student_model(state, gym.make(args.env), args.inputs, args.base, args.action)
     save_model_atomically(model, args.out / "model.zip")
     write_json_atomically(
         args.out / "card.json",
@@ -310,7 +375,9 @@ def main() -> None:
             "algorithm": "DAgger",
             "env_id": args.env,
             "env_config": json.loads(args.config),
-            "wrapper": WRAPPER[args.inputs, args.base],
+            "wrapper": "goal_station_choice"
+            if args.action == "station"
+            else WRAPPER[args.inputs, args.base],
             "seed": args.seed,
             "timesteps": steps,
             "wall_time_s": round(wall, 1),
@@ -322,11 +389,12 @@ def main() -> None:
                 "epochs": args.epochs,
                 "batch_size": 512,
                 "learning_rate": 1e-3,
-                "net": list(_sizes(args.inputs)),
+                "net": list(_sizes(args.inputs, args.action)),
+                "action": args.action,
                 "inputs": args.inputs,
                 "teacher": "oracle_assist (the cell's variant)"
-                if teacher_wait is None
-                else f"station_oracle:{teacher_wait:g}",
+                if station is None
+                else f"station_oracle:{station[0]:g}" + (":1 (hand)" if station[1] else ""),
                 "round_0_actor": "goal_blend_assist"
                 if args.base == "blend"
                 else "goal_inference_assist",

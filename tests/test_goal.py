@@ -260,3 +260,104 @@ def test_the_station_oracle_rules_out_only_stations_that_are_not_the_goal():
         make_policy("station_oracle:-1", env)
     with pytest.raises(ConfigError, match="needs an id with goal stations"):
         make_policy("station_oracle", gym.make("TeleopGym/AssistedIntent-v1").unwrapped)
+
+
+def test_the_station_memory_keeps_the_way_and_the_stations_pushed_on_from():
+    """StationMemory (docs/scoring.md, "A learner with the station memory"): a push (the
+    hand's leaky impulse past 0.4 N s) sets the trip's way and marks the station the
+    slave is at, or has just left, as passed; a lone spike is no push; a push the other
+    way, or one after a long dwell (a new trip from a goal), clears the passed."""
+    from teleop_gym.learning.goal_belief import StationMemory
+
+    memory = StationMemory(6, 0.02)
+    arcs = np.arange(6) * 1.0  # the stations' arcs along the task's direction [m]
+
+    def run(seconds, along, slave, speed=0.0):
+        for _ in range(round(seconds / 0.02)):
+            memory.update(along, speed, arcs - slave)
+
+    run(0.2, 0.0, 0.0)  # at station 0, the hand at rest
+    assert memory.way == 0.0 and memory.at == 0 and not memory.passed.any()
+    assert memory.dwell == pytest.approx(0.2)
+    run(0.3, 4.0, 0.0)  # the signal
+    assert memory.way == 1.0 and memory.passed.tolist() == [1, 0, 0, 0, 0, 0]
+    run(1.0, 0.0, 0.5, speed=1.0)  # carried between stations
+    assert memory.at == -1 and memory.dwell == 0.0
+    run(0.4, 0.0, 0.9)  # stopped 0.1 m short of station 1: at it (within reach)
+    assert memory.at == 1 and memory.push_on == 0.0
+    memory.update(-12.0, 0.0, arcs - 0.9)  # one spike against the way: no push
+    assert memory.way == 1.0 and memory.push_back == pytest.approx(0.02)
+    run(0.02, 0.0, 0.9)
+    memory.update(6.0, 0.0, arcs - 0.9)  # the takeover starts while at the station...
+    run(0.3, 6.0, 1.1, speed=0.8)  # ...and moves the slave off before it is a push
+    assert memory.passed.tolist() == [1, 1, 0, 0, 0, 0]
+    run(0.5, 0.0, 2.0)  # at station 2, then a push back: a new trip the other way
+    run(0.3, -5.0, 2.0)
+    assert memory.way == -1.0 and memory.passed.tolist() == [0, 0, 1, 0, 0, 0]
+    run(2.0, 0.0, 3.0)  # dwelt at station 3 (a goal), then the next trip's signal
+    run(0.3, -5.0, 3.0)
+    assert memory.passed.tolist() == [0, 0, 0, 1, 0, 0]
+    features = memory.features(np.array([3, 2, 4, 1, 5, 0]))
+    assert features[0] == -1.0 and features[5:].tolist() == [1, 0, 0, 0, 0, 0]
+    assert np.all(np.abs(features) <= 1.0)
+    memory.reset()
+    assert memory.way == 0.0 and not memory.passed.any() and memory.at == -1
+
+
+def test_the_station_memory_on_the_v1_human_marks_the_stations_it_leaves():
+    """On AssistedGoal-v1 with the blend acting, the memory marks a station passed
+    only where the human pushed on from it: at most a few steps of an episode (the new
+    trip's goal drawn before its signal clears the old marks) see the human's goal
+    marked."""
+    import gymnasium as gym
+
+    from teleop_gym.learning.goal_belief import GoalBelief, GoalBlendAssist
+
+    env = gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 12.0}).unwrapped
+    for seed in (50000, 50001):
+        policy, belief = GoalBlendAssist(env), GoalBelief(env, memory=True)
+        observation, _ = env.reset(seed=seed)
+        marked = wrong = steps = 0
+        while True:
+            seen, _ = belief.observe(observation, start=steps == 0)
+            assert seen.shape == (53,) and np.all(np.isfinite(seen))
+            action, _ = policy.predict(observation, episode_start=np.array([steps == 0]))
+            goal = env.hidden_intent().get("goal")
+            wrong += goal is not None and bool(belief.memory.passed[goal])
+            marked = max(marked, int(belief.memory.passed.sum()))
+            observation, _, terminated, truncated, _ = env.step(action)
+            steps += 1
+            if terminated or truncated:
+                break
+        assert marked >= 2, seed  # it passed the start and a station on the way
+        assert wrong <= 0.02 * steps, (seed, wrong, steps)
+
+
+def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on():
+    """station_oracle:WAIT:1: a station that is not the goal is ruled out as soon as the
+    hand pushes on from it (beyond 1 N along the trip's way), before the wait is up; a
+    hand that has not pushed leaves it to the wait."""
+    from teleop_gym.learning.goal_belief import hand_along
+
+    env = gym.make("TeleopGym/AssistedGoal-v1", config=CLEAN).unwrapped
+    policy = make_policy("station_oracle:5:1", env)  # a wait no stop lasts
+    observation, _ = env.reset(seed=1)
+    ruled, at, pushed = 0, None, False  # the station reached, pushed on from since
+    for _ in range(env.max_steps):
+        before = set(policy.ruled_out) if policy.trip is not None else set()
+        trip = policy.trip
+        push = hand_along(observation) * policy.direction > 1.0
+        action, _ = policy.predict(observation)
+        if policy.at != at:
+            at, pushed = policy.at, False
+        pushed = pushed or (at is not None and push)
+        if policy.trip is not None and policy.trip == trip:
+            for station in policy.ruled_out - before:
+                assert station == at and pushed, (station, at)
+                ruled += 1
+        observation, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    assert ruled >= 2
+    with pytest.raises(ConfigError, match=r"hand = 2.0: expected 0 or 1"):
+        make_policy("station_oracle:0.4:2", env)

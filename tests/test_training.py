@@ -147,11 +147,13 @@ def test_a_learner_on_the_goal_filter_trains_and_evaluates_through_the_filter(tm
         load_training_config(path_bad)
 
 
-def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero():
-    """wrapper goal_blend_residual: with a model that puts out zeros the policy acts as
-    goal_blend_assist does, step by step; the training wrapper adds its action to the
-    same levers (a plain env fed blend + residual stays bit-identical); an unknown base
-    is refused by name."""
+@pytest.mark.parametrize("wrapper", ["goal_blend_residual", "goal_station_residual"])
+def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero(wrapper):
+    """wrappers goal_blend_residual and goal_station_residual (the station memory seen
+    too): with a model that puts out zeros the policy acts as goal_blend_assist does,
+    step by step; the training wrapper adds its action to the same levers (a plain env
+    fed blend + residual stays bit-identical) and shows the memory's 11 entries after
+    the belief's; an unknown base is refused by name."""
     import gymnasium as gym
 
     from teleop_gym.core.config import ConfigError
@@ -167,7 +169,7 @@ def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero():
 
     env, other = goal_env(), goal_env()
     policy, blend = (
-        wrap_policy(Zero(), env, "goal_blend_residual"),
+        wrap_policy(Zero(), env, wrapper),
         make_policy("goal_blend_assist", other),
     )
     observation, _ = env.reset(seed=8)
@@ -178,8 +180,10 @@ def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero():
         assert np.array_equal(action, expected), k
         observation, *_ = env.step(action)
         mirror, *_ = other.step(expected)
-    wrapped, plain = GoalBeliefWrapper(goal_env(), base="blend"), goal_env()
+    memory = wrapper == "goal_station_residual"
+    wrapped, plain = GoalBeliefWrapper(goal_env(), base="blend", memory=memory), goal_env()
     seen, _ = wrapped.reset(seed=8)
+    assert wrapped.observation_space.shape == seen.shape == ((53,) if memory else (42,))
     observation, _ = plain.reset(seed=8)
     blend = make_policy("goal_blend_assist", plain)
     residual = np.array([0.0, 0.3, -0.2, 0.1], np.float32)
@@ -191,6 +195,65 @@ def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero():
         assert np.array_equal(seen[:23], np.clip(observation, -1, 1)), k
     with pytest.raises(ConfigError, match="base = 'mean'; allowed"):
         GoalBeliefWrapper(goal_env(), base="mean")
+
+
+def test_a_learner_over_goals_chooses_a_station_and_the_goal_law_drives(tmp_path):
+    """wrapper goal_station_choice: the learner sees the belief and the station memory
+    (53) and chooses one of the 6 stations in the order of their arcs; the goal law
+    drives there (a plain env fed station_levers stays bit-identical). PPO trains on it,
+    and a loaded model acts on the plain env through its own filter and memory. A
+    choice out of range is refused by name."""
+    import gymnasium as gym
+
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import (
+        GoalBelief,
+        GoalStationPolicy,
+        GoalStationWrapper,
+        station_levers,
+    )
+    from teleop_gym.learning.training import train
+
+    def goal_env():
+        return gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped
+
+    wrapped, plain = GoalStationWrapper(goal_env()), goal_env()
+    assert wrapped.action_space == gym.spaces.Discrete(6)
+    seen, _ = wrapped.reset(seed=5)
+    observation, _ = plain.reset(seed=5)
+    check = GoalBelief(plain, memory=True)
+    assert seen.shape == wrapped.observation_space.shape == (53,)
+    for k in range(60):
+        check.observe(observation, start=k == 0)
+        choice = (k // 20) % 6  # the farthest back, then the next
+        levers = station_levers(check, observation, choice)
+        gaps = np.sort(check.filter.gaps(observation))
+        assert np.sign(levers[1]) == np.sign(gaps[choice]) or abs(gaps[choice]) < 1e-3
+        seen, *_ = wrapped.step(np.int64(choice))
+        observation, *_ = plain.step(levers)
+        assert np.array_equal(seen[:23], np.clip(observation, -1, 1)), k
+    with pytest.raises(ValueError, match="station choice 6: expected an integer in"):
+        wrapped.step(6)
+    config = tmp_path / "goal.yaml"
+    config.write_text(
+        TINY.replace(
+            "env: {id: TeleopGym/ContourFollowing-v2, config: {episode_length: 1.0}}",
+            "env: {id: TeleopGym/AssistedGoal-v1, config: {episode_length: 1.0}}\n"
+            "wrapper: goal_station_choice",
+        ).replace("timesteps: 4096", "timesteps: 512")
+    )
+    (path,) = train(load_training_config(config), tmp_path / "run", log=lambda *_: None)
+    env = goal_env()
+    policy = make_policy(str(path), env)
+    assert isinstance(policy, GoalStationPolicy)
+    observation, _ = env.reset(seed=4)
+    check = GoalBelief(env, memory=True)
+    for k in range(5):
+        action, _ = policy.predict(observation)
+        seen, _ = check.observe(observation, start=k == 0)
+        choice, _ = policy.model.predict(np.clip(seen, -1, 1), deterministic=True)
+        assert np.array_equal(action, station_levers(check, observation, int(choice)))
+        observation, *_ = env.step(action)
 
 
 def test_a_training_file_with_an_unknown_key_or_a_bad_value_is_refused(tmp_path):
@@ -322,3 +385,54 @@ def test_the_goal_imitation_trainer_refuses_a_bad_teacher_by_name(tmp_path, teac
     assert done.returncode == 2
     assert f"--teacher {teacher!r}: expected oracle or station:WAIT" in done.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_the_goal_imitation_trainer_refuses_a_station_choice_without_a_station_teacher(
+    tmp_path,
+):
+    """--action station learns the station the teacher drives to: the station oracle's,
+    from the memory's inputs; anything else is refused before a run starts."""
+    script = ROOT / "agents" / "train_goal_imitation.py"
+    for extra in (["--inputs", "station"], ["--teacher", "station:0.4"]):
+        done = subprocess.run(
+            [sys.executable, str(script), "--action", "station", *extra, "--out", str(tmp_path)],
+            capture_output=True,
+            text=True,
+            cwd=tmp_path,
+        )
+        assert done.returncode == 2, extra
+        assert "--action station needs --teacher station:WAIT" in done.stderr
+
+
+def test_the_goal_imitation_trainer_learns_a_station_choice_that_loads_as_a_policy(tmp_path):
+    """One tiny DAgger round of a station choice (2 s episodes): the model card names
+    the wrapper and the run; the model acts on the plain env as a GoalStationPolicy."""
+    import gymnasium as gym
+
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import GoalStationPolicy
+
+    script = ROOT / "agents" / "train_goal_imitation.py"
+    out = tmp_path / "run"
+    args = ["--action", "station", "--inputs", "station", "--teacher", "station:0.4"]
+    args += ["--rounds", "1", "--episodes", "5", "--epochs", "1", "--jobs", "1"]
+    args += ["--config", '{"episode_length": 2.0}', "--out", str(out)]
+    done = subprocess.run(
+        [sys.executable, str(script), *args],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    card = json.loads((out / "card.json").read_text())
+    assert card["wrapper"] == "goal_station_choice" and card["timesteps"] == 5 * 100
+    assert card["hyperparameters"]["net"] == [53, 256, 256, 6]
+    (row,) = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
+    assert np.isfinite(row["return"])
+    env = gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped
+    policy = make_policy(str(out / "model.zip"), env)
+    assert isinstance(policy, GoalStationPolicy)
+    observation, _ = env.reset(seed=1)
+    action, _ = policy.predict(observation)
+    assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)

@@ -94,11 +94,7 @@ class GoalInferenceAssist:
     def update(self, observation) -> np.ndarray:
         """One step of the filter; the belief after it."""
         gaps = self.gaps(observation)
-        tangent = np.asarray(observation[1:3], np.float64)
-        hand = FORCE_SCALE * np.arctanh(
-            np.clip(np.asarray(observation[15:17], np.float64), -0.999, 0.999)
-        )
-        along = float(hand @ tangent)
+        along = hand_along(observation)
         n, b = self.stations, self.belief
         b = b * (1.0 - self.switch) + self.switch * (1.0 - b) / (n - 1)
         here = np.abs(gaps) < self.near
@@ -144,23 +140,35 @@ class StationOracle:
     out (the one a trip starts at is ruled out) and holds there; ``wait`` [s] after the
     slave came within ``near`` [m] of a station that is not the goal (or stopped within
     three times that), it rules it out (0: at once; the human takes over where the
-    slave stops short after its perception delay, 0.15 s, and a stop of its own). At
-    the goal it holds the goal. It never uses the goal's arc before it arrives."""
+    slave stops short after its perception delay, 0.15 s, and a stop of its own). With
+    ``hand`` it rules such a station out as soon as the hand pushes on from it (beyond
+    ``dead`` [N] along the trip's way), if that comes before the wait: the moment a
+    learner sees the takeover, so that a student's label changes where its inputs do.
+    At the goal it holds the goal. It never uses the goal's arc before it arrives."""
 
-    def __init__(self, env, wait=0.0, near=0.02, goal_time=0.3):
+    def __init__(self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0):
         goals = env.config["operator"].get("human", {}).get("goals", 0)
         if not goals or not hasattr(env, "hidden_intent"):
             name = env.spec.id if env.spec else type(env).__name__
             raise ConfigError(
                 f"policy 'station_oracle' needs an id with goal stations; {name} has none"
             )
-        check_ranges("station_oracle", {"wait": (wait, wait >= 0.0, ">= 0 [s]")})
+        check_ranges(
+            "station_oracle",
+            {
+                "wait": (wait, wait >= 0.0, ">= 0 [s]"),
+                "hand": (hand, hand in (0, 1), "0 or 1 (a push rules a station out)"),
+                "dead": (dead, dead >= 0.0, ">= 0 [N]"),
+            },
+        )
         self.env, self.filter = env, GoalInferenceAssist(env, near=near, goal_time=goal_time)
         self.wait, self.dt = float(wait), float(env.config["dt_agent"])
+        self.hand, self.dead, self.pushed = bool(hand), float(dead), False
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since
         self.direction, self.reached = 1.0, False  # the trip's way; at its goal yet
+        self.arc = 0.0  # [m] the arc it drove to at the last step
 
     def target(self, observation, goal: int, goal_arc: float) -> float:
         """The arc [m] to drive: the nearest station ahead not ruled out (the goal's arc
@@ -184,8 +192,10 @@ class StationOracle:
             if abs(gaps[station]) >= f.near and not stopped:
                 return float(gaps[station])
             if station != self.at:  # reached a station: the wait starts
-                self.at, self.since = station, 0.0
-            if self.since < self.wait - 1e-9:
+                self.at, self.since, self.pushed = station, 0.0, False
+            if self.hand and hand_along(observation) * self.direction > self.dead:
+                self.pushed = True  # the hand pushes on: the takeover shows
+            if self.since < self.wait - 1e-9 and not self.pushed:
                 self.since += self.dt
                 return float(gaps[station])
             self.ruled_out.add(station)
@@ -205,6 +215,7 @@ class StationOracle:
                 self.ruled_out = {int(i) for i in np.flatnonzero(here)}
                 self.direction = 1.0 if intent["goal_arc"] >= 0.0 else -1.0
             arc = self.target(observation, intent["goal"], intent["goal_arc"])
+        self.arc = arc  # [m] where it drives (a DAgger student's label)
         return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation), state
 
 
@@ -297,6 +308,16 @@ def tangential_speed(observation) -> float:
     return 2.0 * math.atanh(float(np.clip(observation[5], -0.999, 0.999)))
 
 
+def hand_along(observation) -> float:
+    """The hand force [N] along the contour's tangent in the task's direction
+    (observation 15-16, ``tanh(F / FORCE_SCALE)``, on the tangent 1-2)."""
+    tangent = np.asarray(observation[1:3], np.float64)
+    hand = FORCE_SCALE * np.arctanh(
+        np.clip(np.asarray(observation[15:17], np.float64), -0.999, 0.999)
+    )
+    return float(hand @ tangent)
+
+
 def follower_action(observation, gain, dead, pace, damping, max_force) -> np.ndarray:
     """The power assist's levers (``boosted_follower``): :func:`speed_levers` at the
     slave's tangential speed (observation 5, in task paces) times ``gain``, none below
@@ -312,22 +333,136 @@ def goal_action(arc, goal_time, pace, damping, max_force, observation) -> np.nda
     return speed_levers(arc / goal_time / pace, pace, damping, max_force, observation)
 
 
+class StationMemory:
+    """What the hand has said at the stations, kept from the observation alone: the
+    memory a station search needs (docs/scoring.md, "What the oracle knows"), as
+    features for a learned assist. Each step it reads the hand force along the
+    contour (observation 15-16 on the tangent 1-2), the slave's tangential speed and
+    each station's arc (:meth:`GoalInferenceAssist.gaps`). A *push* is the hand's
+    leaky impulse (the force where beyond ``dead`` [N], time constant ``tau`` [s])
+    rising past ``impulse`` [N s] one way: a signal or a takeover (0.5-1.5 N s), not
+    the hand's sag after one nor, mostly, a noisy pilot's spikes of either sign. It
+    keeps:
+
+    - ``way``: the trip's direction along the task's (+1, -1; 0 before any push): the
+      last push's;
+    - the station the slave is at (within ``near`` [m], or stopped, under a fifth of
+      the task pace, within ``reach`` [m]: the v1 human's release tolerance, where it
+      takes a stop for an arrival), and since it arrived: the time there, the time the
+      hand pushed beyond ``dead`` along ``way`` and the time against it;
+    - the time since the hand last pushed beyond ``dead``;
+    - each station pushed on from (a push along ``way`` while the slave is at it, or
+      within ``grace`` [s] of leaving it: a takeover moves the slave off at once):
+      passed over on this trip. All are cleared when ``way`` turns, or when the push
+      comes after a dwell of ``trip_dwell`` [s] (the human dwells 1-2 s at a goal and
+      then signals the next trip; at a station not its goal it takes over within
+      about 0.4 s).
+
+    :attr:`features` gives them in [-1, 1] (times over ``horizon`` [s]), the passed
+    flags in the order of the stations' arcs (as :class:`GoalBelief`'s stations)."""
+
+    def __init__(
+        self,
+        stations,
+        dt,
+        dead=1.0,
+        near=0.02,
+        reach=0.15,
+        tau=0.5,
+        impulse=0.4,
+        grace=0.5,
+        trip_dwell=0.8,
+        horizon=2.0,
+    ):
+        self.stations, self.dt = int(stations), float(dt)
+        self.dead, self.near, self.reach = float(dead), float(near), float(reach)
+        self.decay, self.impulse = math.exp(-self.dt / float(tau)), float(impulse)
+        self.grace, self.trip_dwell, self.horizon = float(grace), float(trip_dwell), float(horizon)
+        self.names = [
+            "memory_way",
+            "memory_dwell",
+            "memory_push_on",
+            "memory_push_back",
+            "memory_quiet",
+        ] + [f"memory_passed_{i}" for i in range(self.stations)]
+        self.reset()
+
+    def reset(self) -> None:
+        self.way, self.integral, self.pushing = 0.0, 0.0, 0.0
+        self.at, self.dwell, self.push_on, self.push_back = -1, 0.0, 0.0, 0.0
+        self.last, self.left = -1, self.horizon  # the station last at, [s] since it was left
+        self.last_dwell = 0.0  # [s] the dwell there
+        self.quiet = self.horizon
+        self.passed = np.zeros(self.stations, bool)
+
+    def update(self, along: float, speed: float, gaps) -> None:
+        """One step: ``along`` the hand force [N] along the task's direction, ``speed``
+        the slave's tangential speed [task paces], ``gaps`` each station's arc [m]."""
+        beyond = along if abs(along) > self.dead else 0.0
+        self.quiet = 0.0 if beyond else min(self.quiet + self.dt, self.horizon)
+        self.integral = self.integral * self.decay + beyond * self.dt
+        sign = math.copysign(1.0, self.integral) if abs(self.integral) > self.impulse else 0.0
+        push = sign if sign and sign != self.pushing else 0.0  # a push begins
+        self.pushing = sign
+        nearest = int(np.argmin(np.abs(gaps)))
+        gap = abs(float(gaps[nearest]))
+        at = nearest if gap < self.near or (gap < self.reach and abs(speed) < 0.2) else -1
+        if at != self.at:
+            self.at, self.dwell, self.push_on, self.push_back = at, 0.0, 0.0, 0.0
+        if at >= 0:
+            self.last, self.left = at, 0.0
+            self.dwell = min(self.dwell + self.dt, self.horizon)
+            self.last_dwell = self.dwell
+            if beyond and math.copysign(1.0, beyond) == self.way:
+                self.push_on = min(self.push_on + self.dt, self.horizon)
+            elif beyond:
+                self.push_back = min(self.push_back + self.dt, self.horizon)
+        else:
+            self.left = min(self.left + self.dt, self.horizon)
+        if push:
+            recent = self.last >= 0 and self.left < self.grace
+            if push != self.way or (recent and self.last_dwell >= self.trip_dwell):
+                self.passed[:] = False  # a new trip
+            self.way = push
+            if recent:
+                self.passed[self.last] = True
+
+    def features(self, order) -> np.ndarray:
+        """The memory as features in [-1, 1], the passed flags in ``order``."""
+        times = np.array([self.dwell, self.push_on, self.push_back, self.quiet]) / self.horizon
+        return np.concatenate([[self.way], times, self.passed[order].astype(np.float64)])
+
+
 class GoalBelief:
     """The filter of :class:`GoalInferenceAssist` run on each observation, and what a
     learned assist sees of it: the observation, then (:attr:`names`) the filter's own
     levers (4), each station's belief and arc from the slave over half the contour,
     the stations in the order of their arcs (2 per station), the belief's median arc
     over half the contour, the chance that the goal is ahead along the task's
-    direction and the chance that it is where the slave is (3)."""
+    direction and the chance that it is where the slave is (3); with ``memory``, then
+    :class:`StationMemory`'s features (5 and 1 per station)."""
 
-    def __init__(self, env, **options):
+    def __init__(self, env, memory: bool = False, **options):
         self.filter = GoalInferenceAssist(env, **options)
         self.half = math.pi * self.filter.radius  # [m] half the contour's arc
         n = self.filter.stations
+        human = env.config["operator"].get("human", {})
+        self.memory = (
+            StationMemory(
+                n,
+                float(env.config["dt_agent"]),
+                self.filter.dead,
+                self.filter.near,
+                reach=float(human.get("release_tolerance", 0.15)),
+            )
+            if memory
+            else None
+        )
         self.names = (
             [f"assist_{k}" for k in ("normal", "tangential", "u_x", "u_y")]
             + [f"station_{i}_{q}" for i in range(n) for q in ("belief", "arc")]
             + ["belief_median_arc", "belief_ahead", "belief_here"]
+            + (self.memory.names if memory else [])
         )
 
     @property
@@ -346,6 +481,8 @@ class GoalBelief:
         f = self.filter
         if start or f.belief is None:
             f.reset()
+            if self.memory is not None:
+                self.memory.reset()
         gaps = f.update(observation)
         levers = f.act(observation, gaps)
         order = np.argsort(gaps)
@@ -355,7 +492,11 @@ class GoalBelief:
             float(f.belief[gaps > f.near].sum()),
             float(f.belief[np.abs(gaps) <= f.near].sum()),
         ]
-        extra = np.concatenate([levers, stations, summary])
+        parts = [levers, stations, summary]
+        if self.memory is not None:
+            self.memory.update(hand_along(observation), tangential_speed(observation), gaps)
+            parts.append(self.memory.features(order))
+        extra = np.concatenate(parts)
         return np.concatenate([np.asarray(observation, np.float64), extra]).astype(
             np.float32
         ), levers
@@ -395,12 +536,14 @@ class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     (:func:`residual_action`, ``wrapper: goal_belief`` in a training file), with
     ``residual=False`` (``wrapper: goal_direct``) the four levers themselves, or with
     ``base="blend"`` (``wrapper: goal_blend_residual``) a residual added to
-    ``goal_blend_assist``'s levers. Reward, ends and info are the env's."""
+    ``goal_blend_assist``'s levers; ``memory=True`` adds :class:`StationMemory`'s
+    entries (``wrapper: goal_station_residual``, on the blend). Reward, ends and info
+    are the env's."""
 
-    def __init__(self, env, residual: bool = True, base: str | None = None):
-        gym.utils.RecordConstructorArgs.__init__(self, residual=residual, base=base)
+    def __init__(self, env, residual: bool = True, base: str | None = None, memory: bool = False):
+        gym.utils.RecordConstructorArgs.__init__(self, residual=residual, base=base, memory=memory)
         gym.Wrapper.__init__(self, env)
-        self.belief = GoalBelief(env.unwrapped)
+        self.belief = GoalBelief(env.unwrapped, memory=memory)
         self.base = resolve_base(residual, base, "GoalBeliefWrapper")
         size = env.observation_space.shape[0] + self.belief.size
         self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
@@ -427,10 +570,13 @@ class GoalBeliefWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
 class GoalResidualPolicy:
     """A model trained on :class:`GoalBeliefWrapper`, as a policy of the plain env: it
     keeps its own filter and adds the model's residual to the ``base`` levers
-    (:data:`BASES`; ``residual=False``: none, the model's levers themselves)."""
+    (:data:`BASES`; ``residual=False``: none, the model's levers themselves), with
+    ``memory`` :class:`StationMemory`'s entries in what the model sees."""
 
-    def __init__(self, model, env, residual: bool = True, base: str | None = None):
-        self.model, self.belief = model, GoalBelief(env)
+    def __init__(
+        self, model, env, residual: bool = True, base: str | None = None, memory: bool = False
+    ):
+        self.model, self.belief = model, GoalBelief(env, memory=memory)
         self.base = resolve_base(residual, base, "GoalResidualPolicy")
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
@@ -441,14 +587,92 @@ class GoalResidualPolicy:
         return residual_action(out, base_levers(self.belief, self.base, observation, levers)), state
 
 
+def station_levers(belief: GoalBelief, observation, choice: int) -> np.ndarray:
+    """The levers that drive to station ``choice`` in the order of the stations' arcs
+    (after :meth:`GoalBelief.observe`; 0: the farthest back), with the oracle's goal
+    law (:func:`goal_action`)."""
+    f = belief.filter
+    choice = int(choice)
+    if not 0 <= choice < f.stations:
+        raise ValueError(f"station choice {choice}: expected an integer in [0, {f.stations})")
+    gaps = f.gaps(observation)
+    arc = float(gaps[np.argsort(gaps)[choice]])
+    return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation)
+
+
+def station_choice(belief: GoalBelief, observation, arc: float) -> int:
+    """The choice (:func:`station_levers`) of the station nearest ``arc`` [m]: what a
+    teacher that drives to ``arc`` chose."""
+    gaps = belief.filter.gaps(observation)
+    return int(np.argmin(np.abs(np.sort(gaps) - float(arc))))
+
+
+class GoalStationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """An AssistedGoal env with an action of goals (``wrapper: goal_station_choice``):
+    the learner sees :class:`GoalBelief`'s entries with the station memory (53) and
+    chooses, ``Discrete(stations)``, which station to drive to, in the order of the
+    stations' arcs from the slave (0 the farthest back, the last the farthest ahead);
+    the oracle's goal law drives there (:func:`station_levers`). Acting over goals
+    rather than levers is how hindsight optimisation for shared autonomy acts (Javdani
+    et al. 2015): what is learned is the decision, the driving is the goal law's.
+    Reward, ends and info are the env's."""
+
+    def __init__(self, env):
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.Wrapper.__init__(self, env)
+        self.belief = GoalBelief(env.unwrapped, memory=True)
+        size = env.observation_space.shape[0] + self.belief.size
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (size,), np.float32)
+        self.action_space = gym.spaces.Discrete(self.belief.filter.stations)
+        self.observation = None
+
+    def _seen(self, observation, start: bool):
+        self.observation = observation
+        seen, _ = self.belief.observe(observation, start=start)
+        return np.clip(seen, -1.0, 1.0)
+
+    def reset(self, **kwargs):
+        observation, info = self.env.reset(**kwargs)
+        return self._seen(observation, True), info
+
+    def step(self, action):
+        choice = np.asarray(action)
+        if choice.size != 1 or not float(choice.reshape(-1)[0]).is_integer():
+            raise ValueError(f"action {choice.tolist()}: expected one station choice, an integer")
+        levers = station_levers(self.belief, self.observation, int(choice.reshape(-1)[0]))
+        observation, reward, terminated, truncated, info = self.env.step(levers)
+        return self._seen(observation, False), reward, terminated, truncated, info
+
+
+class GoalStationPolicy:
+    """A model trained on :class:`GoalStationWrapper`, as a policy of the plain env: it
+    keeps its own filter and memory and drives to the station the model chooses."""
+
+    def __init__(self, model, env):
+        self.model, self.belief = model, GoalBelief(env, memory=True)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
+        start = start or float(observation[14]) >= 1.0
+        seen, _ = self.belief.observe(observation, start)
+        choice, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
+        return station_levers(
+            self.belief, observation, int(np.asarray(choice).reshape(-1)[0])
+        ), state
+
+
 # none: the env as it is; goal_belief: the filter's belief seen, a residual on its
 # levers; goal_direct: the belief seen, the levers put out directly (the DAgger student
-# of v0); goal_blend_residual: the belief seen, a residual on goal_blend_assist's levers
+# of v0); goal_blend_residual: the belief seen, a residual on goal_blend_assist's levers;
+# goal_station_residual: that, and the station memory seen; each: (base, memory);
+# goal_station_choice: the belief and the memory seen, the action a station to drive to
 WRAPPERS = {
     "none": None,
-    "goal_belief": "filter",
-    "goal_direct": "none",
-    "goal_blend_residual": "blend",
+    "goal_belief": ("filter", False),
+    "goal_direct": ("none", False),
+    "goal_blend_residual": ("blend", False),
+    "goal_station_residual": ("blend", True),
+    "goal_station_choice": "stations",
 }
 
 
@@ -456,7 +680,12 @@ def wrap_env(env, name: str):
     """The env as a training file's ``wrapper`` names it."""
     if name not in WRAPPERS:
         raise ConfigError(f"wrapper = {name!r}; allowed: {list(WRAPPERS)}")
-    return env if name == "none" else GoalBeliefWrapper(env, base=WRAPPERS[name])
+    if name == "none":
+        return env
+    if name == "goal_station_choice":
+        return GoalStationWrapper(env)
+    base, memory = WRAPPERS[name]
+    return GoalBeliefWrapper(env, base=base, memory=memory)
 
 
 def wrap_policy(model, env, name: str):
@@ -465,4 +694,7 @@ def wrap_policy(model, env, name: str):
         raise ConfigError(f"a model card's wrapper = {name!r}; allowed: {list(WRAPPERS)}")
     if name == "none":
         return model
-    return GoalResidualPolicy(model, env, base=WRAPPERS[name])
+    if name == "goal_station_choice":
+        return GoalStationPolicy(model, env)
+    base, memory = WRAPPERS[name]
+    return GoalResidualPolicy(model, env, base=base, memory=memory)
