@@ -29,6 +29,14 @@ cell's references: the learning curve.
 blend's (within the action box), its action the blend's plus its output, and round 0
 visits the states of the blend acting; a student that puts out zeros is the blend.
 
+``--inputs station`` adds the station memory to what the student sees
+(:class:`teleop_gym.learning.goal_belief.StationMemory`, 53 entries: the trip's way,
+the dwell and the pushes at the station, the stations pushed on from), and ``--action
+station`` makes it choose which station to drive to instead of the levers (``wrapper:
+goal_station_choice``, an MLP 53-256-256-6, cross entropy on the station the teacher
+drives to, which needs ``--teacher station:WAIT[:hand]``; round 0 visits the blend's
+states). docs/scoring.md, "A learner with the station memory", has what they scored.
+
 Written into ``--out``, each file atomically: ``model.zip`` (a stable-baselines3 PPO
 zip whose policy mean is the student, so that ``make_policy``, ``teleop-gym evaluate``
 and ``bench`` load it with its card), ``card.json`` (``algorithm: DAgger``,

@@ -6,7 +6,10 @@ The learned assist of AssistedGoal acts on the filter's belief and adds a residu
 to the filter's own levers (residual policy learning for shared autonomy, Schaff and
 Walter 2020): the belief is its memory of the episode (which stations the human went
 past or held at), a recurrent state computed by a fixed Bayesian filter rather than
-learned.
+learned. :class:`StationMemory` adds what the hand did at each station (its dwell, its
+pushes, the stations pushed on from), and :class:`GoalStationWrapper` an action over
+goals: which station to drive to, the oracle's goal law driving (docs/scoring.md, "A
+learner with the station memory").
 """
 
 from __future__ import annotations
@@ -650,15 +653,16 @@ class GoalStationPolicy:
 
     def __init__(self, model, env):
         self.model, self.belief = model, GoalBelief(env, memory=True)
+        self.seen, self.choice = None, None
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         start = start or float(observation[14]) >= 1.0
         seen, _ = self.belief.observe(observation, start)
-        choice, _ = self.model.predict(np.clip(seen, -1.0, 1.0), deterministic=deterministic)
-        return station_levers(
-            self.belief, observation, int(np.asarray(choice).reshape(-1)[0])
-        ), state
+        self.seen = np.clip(seen, -1.0, 1.0)  # what it saw and chose: kept for a look inside
+        choice, _ = self.model.predict(self.seen, deterministic=deterministic)
+        self.choice = int(np.asarray(choice).reshape(-1)[0])
+        return station_levers(self.belief, observation, self.choice), state
 
 
 # none: the env as it is; goal_belief: the filter's belief seen, a residual on its
