@@ -36,6 +36,9 @@ station`` makes it choose which station to drive to instead of the levers (``wra
 goal_station_choice``, an MLP 53-256-256-6, cross entropy on the station the teacher
 drives to, which needs ``--teacher station:WAIT[:hand]``; round 0 visits the blend's
 states). docs/scoring.md, "A learner with the station memory", has what they scored.
+``--mixture BETA`` is DAgger's mixture roll-in: in round i >= 1 the teacher acts at
+each step with probability BETA**i (drawn from the episode's seed), the student
+otherwise; the labels are the teacher's at every step as before.
 
 Written into ``--out``, each file atomically: ``model.zip`` (a stable-baselines3 PPO
 zip whose policy mean is the student, so that ``make_policy``, ``teleop-gym evaluate``
@@ -117,7 +120,7 @@ def _episodes(job):
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)
-    state, seeds, env_id, config, inputs, base, station, kind = job
+    state, seeds, env_id, config, inputs, base, station, kind, mixture = job
     env = gym.make(env_id, config=config)
     plain = env.unwrapped
     student = _network(state, inputs, kind) if state is not None else None
@@ -128,6 +131,7 @@ def _episodes(job):
         else:
             teacher = StationOracle(plain, wait=station[0], hand=station[1])
         belief = GoalBelief(plain, memory=inputs == "station")
+        coin = np.random.default_rng(seed)  # the mixture's draws: the teacher acts or not
         observation, _ = env.reset(seed=seed)
         total = 0.0
         for k in range(plain.max_steps):
@@ -140,7 +144,9 @@ def _episodes(job):
                 labels.append(station_choice(belief, observation, teacher.arc))
             else:  # the residual to learn, within the action box as the wrapper takes it
                 labels.append(np.clip(np.asarray(label, np.float64) - under, -1.0, 1.0))
-            if student is None:  # round 0: goal inference, or the blend (under its residual)
+            if student is not None and mixture > 0.0 and coin.random() < mixture:
+                action = label  # DAgger's mixture roll-in: the teacher acts this step
+            elif student is None:  # round 0: goal inference, or the blend (under its residual)
                 if kind == "station":
                     action = belief.blend_levers(observation, levers)
                 else:
@@ -293,6 +299,14 @@ def main() -> None:
         "drive to (wrapper goal_station_choice: the goal law drives; the label the station "
         "the teacher drives to, cross entropy; round 0 on the blend's states)",
     )
+    parser.add_argument(
+        "--mixture",
+        type=float,
+        default=0.0,
+        help="DAgger's mixture roll-in (Ross et al. 2011): in round i >= 1 the teacher "
+        "acts at each step with probability MIXTURE**i, the student otherwise (0: the "
+        "student alone)",
+    )
     parser.add_argument("--out", type=Path, required=True, help="the run folder")
     args = parser.parse_args()
     station = None  # the station oracle's (wait, hand)
@@ -317,6 +331,8 @@ def main() -> None:
             f"--inputs {args.inputs} --base {args.base}: allowed: "
             + ", ".join(f"--inputs {i} --base {b}" for i, b in WRAPPER)
         )
+    if not 0.0 <= args.mixture < 1.0:
+        parser.error(f"--mixture {args.mixture!r}: expected in [0, 1)")
     torch.set_num_threads(1)
     cells = [deep_merge(c, json.loads(args.config)) for c in TASKS["goal"]["sets"].values()]
     refs = [reference(args.env, gym.make(args.env, config=c).unwrapped.config) for c in cells]
@@ -328,7 +344,7 @@ def main() -> None:
     steps = 0
     with ProcessPoolExecutor(args.jobs) as pool:
 
-        def run(state, seeds):
+        def run(state, seeds, mixture=0.0):
             """Episode k of ``seeds`` in cell k mod 5; returns also per episode's cell."""
             jobs = [
                 (
@@ -340,6 +356,7 @@ def main() -> None:
                     args.base,
                     station,
                     args.action,
+                    mixture,
                 )
                 for k, s in enumerate(seeds)
             ]
@@ -354,7 +371,8 @@ def main() -> None:
 
         for rnd in range(args.rounds):
             first = 200_000 + 10_000 * args.seed + 1_000 * rnd  # apart from every evaluation
-            x, y, acting = run(state, list(range(first, first + args.episodes)))
+            mixture = args.mixture**rnd if args.mixture > 0.0 else 0.0
+            x, y, acting = run(state, list(range(first, first + args.episodes)), mixture)
             steps += len(x)
             features = x if features is None else np.concatenate([features, x])
             labels = y if labels is None else np.concatenate([labels, y])
@@ -403,6 +421,7 @@ def main() -> None:
                 "teacher": "oracle_assist (the cell's variant)"
                 if station is None
                 else f"station_oracle:{station[0]:g}" + (":1 (hand)" if station[1] else ""),
+                "mixture": args.mixture,
                 "round_0_actor": "goal_blend_assist"
                 if args.base == "blend"
                 else "goal_inference_assist",

@@ -361,3 +361,41 @@ def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on():
     assert ruled >= 2
     with pytest.raises(ConfigError, match=r"hand = 2.0: expected 0 or 1"):
         make_policy("station_oracle:0.4:2", env)
+
+
+def test_the_station_oracle_gives_way_to_a_hand_that_pushes_against_it():
+    """station_oracle:WAIT:HAND:GIVE: where the hand pushes beyond GIVE [N] against the
+    way it drives, it follows the hand (the power assist's levers) for 0.5 s, its label
+    ``arc`` None; never otherwise, and never with GIVE 0."""
+    from teleop_gym.learning.goal_belief import BLEND_DEFAULTS, follower_action, hand_along
+    from teleop_gym.learning.reference_runs import NOISY_GOAL
+
+    env = gym.make("TeleopGym/AssistedGoal-v1", config=NOISY_GOAL).unwrapped
+    dt = env.config["dt_agent"]
+    for give in (0.0, 3.0):
+        policy = make_policy(f"station_oracle:0.6:1:{give:g}", env)
+        observation, _ = env.reset(seed=3)
+        since, followed = 1e9, 0  # [s] since the last push against it
+        for _ in range(env.max_steps):
+            push = hand_along(observation)
+            action, _ = policy.predict(observation)
+            drive = policy.drive
+            against = abs(drive) >= policy.filter.near and push * np.sign(drive) < -give
+            since = 0.0 if give > 0 and against else since + dt
+            if policy.arc is None:
+                assert since < 0.5 - 1e-9, since
+                f = policy.filter
+                d = BLEND_DEFAULTS
+                expected = follower_action(
+                    observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force
+                )
+                np.testing.assert_array_equal(action, expected)
+                followed += 1
+            else:
+                assert since >= 0.5 - 1e-9 and policy.arc == drive, since
+            observation, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        assert (followed > 0) == (give > 0), (give, followed)
+    with pytest.raises(ConfigError, match=r"give = -1.0: expected >= 0"):
+        make_policy("station_oracle:0.6:1:-1", env)

@@ -436,3 +436,21 @@ def test_the_goal_imitation_trainer_learns_a_station_choice_that_loads_as_a_poli
     observation, _ = env.reset(seed=1)
     action, _ = policy.predict(observation)
     assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
+
+
+def test_the_goal_imitation_trainer_mixture_roll_in_lets_the_teacher_act(monkeypatch):
+    """--mixture: in a round of DAgger's mixture roll-in the teacher acts at each step
+    with the round's probability; at 1 the episode is the teacher's own (its return
+    that of station_oracle evaluated alone), at 0 the student's."""
+    from teleop_gym.learning.evaluation import evaluate_policy
+
+    monkeypatch.syspath_prepend(str(ROOT / "agents"))
+    import train_goal_imitation as trainer
+
+    config = {"episode_length": 2.0}
+    student = trainer._network(None, "station", "station").state_dict()
+    job = ("TeleopGym/AssistedGoal-v1", config, "station", "none", (0.4, False), "station")
+    returns = {m: trainer._episodes((student, [7], *job, m))[2][0] for m in (0.0, 0.5, 1.0)}
+    alone = evaluate_policy("station_oracle:0.4", "TeleopGym/AssistedGoal-v1", config, 1, 7)
+    assert returns[1.0] == pytest.approx(alone["episodes"][0]["return"], abs=1e-9)
+    assert len({round(r, 6) for r in returns.values()}) == 3, returns

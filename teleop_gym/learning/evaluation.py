@@ -15,10 +15,11 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
   (:mod:`teleop_gym.learning.goal_belief`); ``goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]``:
   that filter's levers blended with the boosted follower's by the filter's confidence
   (policy blending); ``oracle_assist``: the cell's oracle,
-  which reads the hidden intent (docs/scoring.md); ``station_oracle[:WAIT[:HAND]]``
+  which reads the hidden intent (docs/scoring.md); ``station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]]``
   (AssistedGoal): an oracle told at each station it reaches whether it is the goal,
   at once or WAIT seconds after reaching it (what the oracle's lead is made of), with
-  HAND 1 as soon as the hand pushes on from it if that comes first.
+  HAND 1 as soon as the hand pushes on from it if that comes first; with GIVE > 0 it
+  follows the hand for HOLD s (0.5) where the hand pushes beyond GIVE N against it.
 
 Episode ``k`` of an evaluation resets with seed ``seed + k``: every policy meets the
 same starts, humans and draws.  Torch is imported only to load a model.
@@ -261,7 +262,7 @@ def make_policy(spec, env):
     if spec == "station_oracle" or spec.startswith("station_oracle:"):
         from teleop_gym.learning.goal_belief import StationOracle
 
-        return StationOracle(env, **_spec_arguments(spec, ("wait", "hand")))
+        return StationOracle(env, **_spec_arguments(spec, ("wait", "hand", "give", "hold")))
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
         from teleop_gym.learning.references import oracle_for
 
@@ -294,7 +295,8 @@ def make_policy(spec, env):
     raise ConfigError(
         f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
         "human:PRESET, no_assist, full_assist, scripted_assist, boosted_follower[:GAIN[:DEAD]], "
-        "goal_inference_assist, goal_blend_assist, station_oracle[:WAIT[:HAND]] or oracle_assist"
+        "goal_inference_assist, goal_blend_assist, station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]] "
+        "or oracle_assist"
     )
 
 

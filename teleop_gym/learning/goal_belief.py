@@ -147,9 +147,16 @@ class StationOracle:
     ``hand`` it rules such a station out as soon as the hand pushes on from it (beyond
     ``dead`` [N] along the trip's way), if that comes before the wait: the moment a
     learner sees the takeover, so that a student's label changes where its inputs do.
-    At the goal it holds the goal. It never uses the goal's arc before it arrives."""
+    At the goal it holds the goal. It never uses the goal's arc before it arrives.
+    With ``give`` [N] > 0 it gives way to the hand: where the hand pushes beyond
+    ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
+    assist's levers, :func:`follower_action` with goal_blend_assist's gain and dead band;
+    :attr:`arc` is None then), as a student with a choice of "follow" can
+    (:class:`GoalStationWrapper` with ``follow``)."""
 
-    def __init__(self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0):
+    def __init__(
+        self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0, give=0.0, hold=0.5
+    ):
         goals = env.config["operator"].get("human", {}).get("goals", 0)
         if not goals or not hasattr(env, "hidden_intent"):
             name = env.spec.id if env.spec else type(env).__name__
@@ -162,16 +169,19 @@ class StationOracle:
                 "wait": (wait, wait >= 0.0, ">= 0 [s]"),
                 "hand": (hand, hand in (0, 1), "0 or 1 (a push rules a station out)"),
                 "dead": (dead, dead >= 0.0, ">= 0 [N]"),
+                "give": (give, give >= 0.0, ">= 0 [N] (0: it never gives way)"),
+                "hold": (hold, hold > 0.0, "> 0 [s]"),
             },
         )
         self.env, self.filter = env, GoalInferenceAssist(env, near=near, goal_time=goal_time)
+        self.give, self.hold, self.giving = float(give), float(hold), 0.0
         self.wait, self.dt = float(wait), float(env.config["dt_agent"])
         self.hand, self.dead, self.pushed = bool(hand), float(dead), False
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since
         self.direction, self.reached = 1.0, False  # the trip's way; at its goal yet
-        self.arc = 0.0  # [m] the arc it drove to at the last step
+        self.arc = self.drive = 0.0  # [m] the arc it drove to at the last step (None: followed)
 
     def target(self, observation, goal: int, goal_arc: float) -> float:
         """The arc [m] to drive: the nearest station ahead not ruled out (the goal's arc
@@ -218,6 +228,23 @@ class StationOracle:
                 self.ruled_out = {int(i) for i in np.flatnonzero(here)}
                 self.direction = 1.0 if intent["goal_arc"] >= 0.0 else -1.0
             arc = self.target(observation, intent["goal"], intent["goal_arc"])
+        if start or self.trip is None:
+            self.giving = 0.0
+        self.drive = arc  # [m] where the goal law would drive
+        if self.give > 0.0:  # the hand pushes hard against the way it drives: follow it
+            if (
+                abs(arc) >= f.near
+                and hand_along(observation) * math.copysign(1.0, arc) < -self.give
+            ):
+                self.giving = self.hold
+            if self.giving > 1e-9:
+                self.giving -= self.dt
+                self.arc = None  # it follows (a DAgger student's label: "follow")
+                d = BLEND_DEFAULTS
+                levers = follower_action(
+                    observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force
+                )
+                return levers, state
         self.arc = arc  # [m] where it drives (a DAgger student's label)
         return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation), state
 
