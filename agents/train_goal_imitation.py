@@ -30,10 +30,10 @@ blend's (within the action box), its action the blend's plus its output, and rou
 visits the states of the blend acting; a student that puts out zeros is the blend.
 
 ``--inputs station`` adds the station memory to what the student sees
-(:class:`teleop_gym.learning.goal_belief.StationMemory`, 53 entries: the trip's way,
+(:class:`teleop_gym.learning.goal_belief.StationMemory`, 55 entries: the trip's way,
 the dwell and the pushes at the station, the stations pushed on from), and ``--action
 station`` makes it choose which station to drive to instead of the levers (``wrapper:
-goal_station_choice``, an MLP 53-256-256-6, cross entropy on the station the teacher
+goal_station_choice``, an MLP 55-256-256-6, cross entropy on the station the teacher
 drives to, which needs ``--teacher station:WAIT[:hand]``; round 0 visits the blend's
 states). docs/scoring.md, "A learner with the station memory", has what they scored.
 ``--mixture BETA`` is DAgger's mixture roll-in: in round i >= 1 the teacher acts at
@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 SIZES = (42, 256, 256, 4)
-INPUTS = {"belief": 42, "station": 53, "observation": 23}  # what the student sees: --inputs
+INPUTS = {"belief": 42, "station": 55, "observation": 23}  # what the student sees: --inputs
 # the card's wrapper for (--inputs, --base): the levers themselves or a residual on the blend
 WRAPPER = {
     ("belief", "none"): "goal_direct",
@@ -272,7 +272,7 @@ def main() -> None:
         default="belief",
         help="belief: the observation and the filter's belief (its memory); station: "
         "those and the station memory (StationMemory: what the hand said at the "
-        "stations, 53 entries; with --base blend); observation: the 23 entries alone "
+        "stations, 55 entries; with --base blend); observation: the 23 entries alone "
         "(the ablation: no memory)",
     )
     parser.add_argument(

@@ -266,7 +266,8 @@ def test_the_station_memory_keeps_the_way_and_the_stations_pushed_on_from():
     """StationMemory (docs/scoring.md, "A learner with the station memory"): a push (the
     hand's leaky impulse past 0.4 N s) sets the trip's way and marks the station the
     slave is at, or has just left, as passed; a lone spike is no push; a push the other
-    way, or one after a long dwell (a new trip from a goal), clears the passed."""
+    way, or one after a long dwell (a new trip from a goal), clears the passed; the
+    time the hand pushes against a moving slave counts while it lasts."""
     from teleop_gym.learning.goal_belief import StationMemory
 
     memory = StationMemory(6, 0.02)
@@ -298,8 +299,13 @@ def test_the_station_memory_keeps_the_way_and_the_stations_pushed_on_from():
     run(0.3, -5.0, 3.0)
     assert memory.passed.tolist() == [0, 0, 0, 1, 0, 0]
     features = memory.features(np.array([3, 2, 4, 1, 5, 0]))
-    assert features[0] == -1.0 and features[5:].tolist() == [1, 0, 0, 0, 0, 0]
+    assert features[0] == -1.0 and features[7:].tolist() == [1, 0, 0, 0, 0, 0]
+    assert features[5] == 0.0 and features[6] < -0.5  # no motion to push against
     assert np.all(np.abs(features) <= 1.0)
+    run(0.5, -6.0, 3.5, speed=0.8)  # the hand against a moving slave: unbroken for 0.5 s
+    assert memory.against == pytest.approx(0.5)
+    memory.update(-6.0, 0.1, arcs - 3.5)  # the slave stopped: it no longer counts
+    assert memory.against == 0.0
     memory.reset()
     assert memory.way == 0.0 and not memory.passed.any() and memory.at == -1
 
@@ -320,7 +326,7 @@ def test_the_station_memory_on_the_v1_human_marks_the_stations_it_leaves():
         marked = wrong = steps = 0
         while True:
             seen, _ = belief.observe(observation, start=steps == 0)
-            assert seen.shape == (53,) and np.all(np.isfinite(seen))
+            assert seen.shape == (55,) and np.all(np.isfinite(seen))
             action, _ = policy.predict(observation, episode_start=np.array([steps == 0]))
             goal = env.hidden_intent().get("goal")
             wrong += goal is not None and bool(belief.memory.passed[goal])
@@ -399,3 +405,19 @@ def test_the_station_oracle_gives_way_to_a_hand_that_pushes_against_it():
         assert (followed > 0) == (give > 0), (give, followed)
     with pytest.raises(ConfigError, match=r"give = -1.0: expected >= 0"):
         make_policy("station_oracle:0.6:1:-1", env)
+
+
+def test_the_learner_sees_the_nearest_station_third_with_the_memory():
+    """GoalBelief.order: without the memory the stations by their arcs; with it the
+    nearest is always third, two behind and three ahead along the task's direction,
+    on either side of a station (where the station opposite wraps)."""
+    from teleop_gym.learning.goal_belief import GoalBelief
+
+    env = gym.make("TeleopGym/AssistedGoal-v1").unwrapped
+    plain, memory = GoalBelief(env), GoalBelief(env, memory=True)
+    spacing = 2.0 * memory.half / 6
+    for offset in (-0.4, -1e-4, 0.0, 1e-4, 0.3):
+        gaps = (np.arange(6) - 2 + offset) * spacing  # station 2 the nearest
+        gaps = (gaps + memory.half) % (2 * memory.half) - memory.half
+        np.testing.assert_array_equal(plain.order(gaps), np.argsort(gaps))
+        assert memory.order(gaps).tolist() == [0, 1, 2, 3, 4, 5], offset

@@ -183,7 +183,7 @@ def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero(wrapper
     memory = wrapper == "goal_station_residual"
     wrapped, plain = GoalBeliefWrapper(goal_env(), base="blend", memory=memory), goal_env()
     seen, _ = wrapped.reset(seed=8)
-    assert wrapped.observation_space.shape == seen.shape == ((53,) if memory else (42,))
+    assert wrapped.observation_space.shape == seen.shape == ((55,) if memory else (42,))
     observation, _ = plain.reset(seed=8)
     blend = make_policy("goal_blend_assist", plain)
     residual = np.array([0.0, 0.3, -0.2, 0.1], np.float32)
@@ -199,7 +199,7 @@ def test_a_residual_on_the_blend_is_the_blend_where_the_residual_is_zero(wrapper
 
 def test_a_learner_over_goals_chooses_a_station_and_the_goal_law_drives(tmp_path):
     """wrapper goal_station_choice: the learner sees the belief and the station memory
-    (53) and chooses one of the 6 stations in the order of their arcs; the goal law
+    (55) and chooses one of the 6 stations (GoalBelief.order: the nearest third); the goal law
     drives there (a plain env fed station_levers stays bit-identical). PPO trains on it,
     and a loaded model acts on the plain env through its own filter and memory. A
     choice out of range is refused by name."""
@@ -222,12 +222,13 @@ def test_a_learner_over_goals_chooses_a_station_and_the_goal_law_drives(tmp_path
     seen, _ = wrapped.reset(seed=5)
     observation, _ = plain.reset(seed=5)
     check = GoalBelief(plain, memory=True)
-    assert seen.shape == wrapped.observation_space.shape == (53,)
+    assert seen.shape == wrapped.observation_space.shape == (55,)
     for k in range(60):
         check.observe(observation, start=k == 0)
-        choice = (k // 20) % 6  # the farthest back, then the next
+        choice = (k // 20) % 6  # two stations back, one back, the nearest
         levers = station_levers(check, observation, choice)
-        gaps = np.sort(check.filter.gaps(observation))
+        gaps = check.filter.gaps(observation)
+        gaps = gaps[check.order(gaps)]
         assert np.sign(levers[1]) == np.sign(gaps[choice]) or abs(gaps[choice]) < 1e-3
         seen, *_ = wrapped.step(np.int64(choice))
         observation, *_ = plain.step(levers)
@@ -427,7 +428,7 @@ def test_the_goal_imitation_trainer_learns_a_station_choice_that_loads_as_a_poli
     assert done.returncode == 0, done.stderr
     card = json.loads((out / "card.json").read_text())
     assert card["wrapper"] == "goal_station_choice" and card["timesteps"] == 5 * 100
-    assert card["hyperparameters"]["net"] == [53, 256, 256, 6]
+    assert card["hyperparameters"]["net"] == [55, 256, 256, 6]
     (row,) = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
     assert np.isfinite(row["return"])
     env = gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped

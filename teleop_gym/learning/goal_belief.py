@@ -381,6 +381,9 @@ class StationMemory:
       takes a stop for an arrival), and since it arrived: the time there, the time the
       hand pushed beyond ``dead`` along ``way`` and the time against it;
     - the time since the hand last pushed beyond ``dead``;
+    - the time the hand has pushed beyond ``dead`` against the slave's motion (over a
+      fifth of the task pace) without a break: a takeover the assist drives against;
+    - the leaky impulse itself (``tanh`` of it in N s): how hard and how long;
     - each station pushed on from (a push along ``way`` while the slave is at it, or
       within ``grace`` [s] of leaving it: a takeover moves the slave off at once):
       passed over on this trip. All are cleared when ``way`` turns, or when the push
@@ -414,6 +417,8 @@ class StationMemory:
             "memory_push_on",
             "memory_push_back",
             "memory_quiet",
+            "memory_against",
+            "memory_impulse",
         ] + [f"memory_passed_{i}" for i in range(self.stations)]
         self.reset()
 
@@ -423,6 +428,7 @@ class StationMemory:
         self.last, self.left = -1, self.horizon  # the station last at, [s] since it was left
         self.last_dwell = 0.0  # [s] the dwell there
         self.quiet = self.horizon
+        self.against = 0.0  # [s] the hand pushing against the slave's motion, unbroken
         self.passed = np.zeros(self.stations, bool)
 
     def update(self, along: float, speed: float, gaps) -> None:
@@ -431,6 +437,8 @@ class StationMemory:
         beyond = along if abs(along) > self.dead else 0.0
         self.quiet = 0.0 if beyond else min(self.quiet + self.dt, self.horizon)
         self.integral = self.integral * self.decay + beyond * self.dt
+        opposed = beyond * speed < 0.0 and abs(speed) > 0.2  # against a moving slave
+        self.against = min(self.against + self.dt, self.horizon) if opposed else 0.0
         sign = math.copysign(1.0, self.integral) if abs(self.integral) > self.impulse else 0.0
         push = sign if sign and sign != self.pushing else 0.0  # a push begins
         self.pushing = sign
@@ -459,8 +467,15 @@ class StationMemory:
 
     def features(self, order) -> np.ndarray:
         """The memory as features in [-1, 1], the passed flags in ``order``."""
-        times = np.array([self.dwell, self.push_on, self.push_back, self.quiet]) / self.horizon
-        return np.concatenate([[self.way], times, self.passed[order].astype(np.float64)])
+        times = [self.dwell, self.push_on, self.push_back, self.quiet, self.against]
+        return np.concatenate(
+            [
+                [self.way],
+                np.array(times) / self.horizon,
+                [math.tanh(self.integral)],
+                self.passed[order].astype(np.float64),
+            ]
+        )
 
 
 class GoalBelief:
@@ -470,7 +485,8 @@ class GoalBelief:
     the stations in the order of their arcs (2 per station), the belief's median arc
     over half the contour, the chance that the goal is ahead along the task's
     direction and the chance that it is where the slave is (3); with ``memory``, then
-    :class:`StationMemory`'s features (5 and 1 per station)."""
+    :class:`StationMemory`'s features (7 and 1 per station); the stations in the order
+    of :meth:`order`."""
 
     def __init__(self, env, memory: bool = False, **options):
         self.filter = GoalInferenceAssist(env, **options)
@@ -499,6 +515,21 @@ class GoalBelief:
     def size(self) -> int:
         return len(self.names)
 
+    def order(self, gaps) -> np.ndarray:
+        """The stations in the order the learner sees them: by their arcs from the slave
+        (0 the farthest back); with the memory, anchored on the nearest station, which
+        is always third (two behind it, three ahead along the task's direction), so
+        that no index jumps where the slave stops at a station and the one opposite
+        wraps from behind to ahead."""
+        gaps = np.asarray(gaps, np.float64)
+        if self.memory is None:
+            return np.argsort(gaps)
+        n = self.filter.stations
+        spacing = 2.0 * self.half / n
+        nearest = int(np.argmin(np.abs(gaps)))
+        key = (gaps - gaps[nearest] + 2.5 * spacing) % (n * spacing)
+        return np.argsort(key)
+
     def blend_levers(self, observation, levers):
         """``goal_blend_assist``'s levers (:data:`BLEND_DEFAULTS`) from the filter's
         ``levers`` after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
@@ -515,7 +546,7 @@ class GoalBelief:
                 self.memory.reset()
         gaps = f.update(observation)
         levers = f.act(observation, gaps)
-        order = np.argsort(gaps)
+        order = self.order(gaps)
         stations = np.stack([f.belief[order], gaps[order] / self.half], 1).ravel()
         summary = [
             f.target / self.half,
@@ -618,15 +649,15 @@ class GoalResidualPolicy:
 
 
 def station_levers(belief: GoalBelief, observation, choice: int) -> np.ndarray:
-    """The levers that drive to station ``choice`` in the order of the stations' arcs
-    (after :meth:`GoalBelief.observe`; 0: the farthest back), with the oracle's goal
-    law (:func:`goal_action`)."""
+    """The levers that drive to station ``choice`` in the order the learner sees the
+    stations (:meth:`GoalBelief.order`, after :meth:`GoalBelief.observe`; with the
+    memory 2 is the nearest), with the oracle's goal law (:func:`goal_action`)."""
     f = belief.filter
     choice = int(choice)
     if not 0 <= choice < f.stations:
         raise ValueError(f"station choice {choice}: expected an integer in [0, {f.stations})")
     gaps = f.gaps(observation)
-    arc = float(gaps[np.argsort(gaps)[choice]])
+    arc = float(gaps[belief.order(gaps)[choice]])
     return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation)
 
 
@@ -634,14 +665,14 @@ def station_choice(belief: GoalBelief, observation, arc: float) -> int:
     """The choice (:func:`station_levers`) of the station nearest ``arc`` [m]: what a
     teacher that drives to ``arc`` chose."""
     gaps = belief.filter.gaps(observation)
-    return int(np.argmin(np.abs(np.sort(gaps) - float(arc))))
+    return int(np.argmin(np.abs(gaps[belief.order(gaps)] - float(arc))))
 
 
 class GoalStationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """An AssistedGoal env with an action of goals (``wrapper: goal_station_choice``):
-    the learner sees :class:`GoalBelief`'s entries with the station memory (53) and
-    chooses, ``Discrete(stations)``, which station to drive to, in the order of the
-    stations' arcs from the slave (0 the farthest back, the last the farthest ahead);
+    the learner sees :class:`GoalBelief`'s entries with the station memory (55) and
+    chooses, ``Discrete(stations)``, which station to drive to, in the order of
+    :meth:`GoalBelief.order` (the nearest station third, two behind it, three ahead);
     the oracle's goal law drives there (:func:`station_levers`). Acting over goals
     rather than levers is how hindsight optimisation for shared autonomy acts (Javdani
     et al. 2015): what is learned is the decision, the driving is the goal law's.
