@@ -423,12 +423,14 @@ def main() -> None:
                 else f"station_oracle:{station[0]:g}" + (":1 (hand)" if station[1] else ""),
                 "mixture": args.mixture,
                 "round_0_actor": "goal_blend_assist"
-                if args.base == "blend"
+                if args.base == "blend" or args.action == "station"
                 else "goal_inference_assist",
                 "base": args.base,
             },
             "cells": cells,
-            "format": "a stable-baselines3 PPO zip whose policy mean is the student",
+            "format": "a stable-baselines3 PPO zip whose policy "
+            + ("logits are" if args.action == "station" else "mean is")
+            + " the student",
             "teleop_gym": teleop_gym.__version__,
         },
     )

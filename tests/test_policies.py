@@ -17,7 +17,13 @@ SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir
 
 def test_the_operator_and_assist_policies_are_shipped():
     names = [p.name for p in SHIPPED]
-    shipped = {"operator_ppo", "assist_intent_ppo", "assist_goal_dagger", "assist_goal_v1_dagger"}
+    shipped = {
+        "operator_ppo",
+        "assist_intent_ppo",
+        "assist_goal_dagger",
+        "assist_goal_v1_dagger",
+        "assist_goal_v1_stations",
+    }
     assert shipped <= set(names), names
 
 
