@@ -151,8 +151,9 @@ class StationOracle:
     With ``give`` [N] > 0 it gives way to the hand: where the hand pushes beyond
     ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
     assist's levers, :func:`follower_action` with goal_blend_assist's gain and dead band;
-    :attr:`arc` is None then), as a student with a choice of "follow" can
-    (:class:`GoalStationWrapper` with ``follow``)."""
+    :attr:`arc` is None then): the label a choice of "follow" beside the stations
+    would learn (docs/scoring.md, "A learner with the station memory": tried, not
+    kept, since the noisy pilot's random forces look like such pushes)."""
 
     def __init__(
         self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0, give=0.0, hold=0.5
@@ -518,9 +519,9 @@ class GoalBelief:
     def order(self, gaps) -> np.ndarray:
         """The stations in the order the learner sees them: by their arcs from the slave
         (0 the farthest back); with the memory, anchored on the nearest station, which
-        is always third (two behind it, three ahead along the task's direction), so
-        that no index jumps where the slave stops at a station and the one opposite
-        wraps from behind to ahead."""
+        is always third with three or more stations (two behind it, the rest ahead
+        along the task's direction: three of six), so that no index jumps where the
+        slave stops at a station and the one opposite wraps from behind to ahead."""
         gaps = np.asarray(gaps, np.float64)
         if self.memory is None:
             return np.argsort(gaps)
