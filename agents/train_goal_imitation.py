@@ -371,8 +371,8 @@ def main() -> None:
 
         for rnd in range(args.rounds):
             first = 200_000 + 10_000 * args.seed + 1_000 * rnd  # apart from every evaluation
-            mixture = args.mixture**rnd if args.mixture > 0.0 else 0.0
-            x, y, acting = run(state, list(range(first, first + args.episodes)), mixture)
+            # (round 0 has no student: the blend or goal inference acts whatever the draw)
+            x, y, acting = run(state, list(range(first, first + args.episodes)), args.mixture**rnd)
             steps += len(x)
             features = x if features is None else np.concatenate([features, x])
             labels = y if labels is None else np.concatenate([labels, y])

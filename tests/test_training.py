@@ -449,7 +449,13 @@ def test_the_goal_imitation_trainer_mixture_roll_in_lets_the_teacher_act(monkeyp
     import train_goal_imitation as trainer
 
     config = {"episode_length": 2.0}
-    student = trainer._network(None, "station", "station").state_dict()
+    import torch
+
+    net = trainer._network(None, "station", "station")
+    with torch.no_grad():  # a student that always drives to the station farthest ahead
+        net[-1].weight.zero_()
+        net[-1].bias.copy_(torch.tensor([0.0, 0, 0, 0, 0, 1]))
+    student = net.state_dict()
     job = ("TeleopGym/AssistedGoal-v1", config, "station", "none", (0.4, False), "station")
     returns = {m: trainer._episodes((student, [7], *job, m))[2][0] for m in (0.0, 0.5, 1.0)}
     alone = evaluate_policy("station_oracle:0.4", "TeleopGym/AssistedGoal-v1", config, 1, 7)

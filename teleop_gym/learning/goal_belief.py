@@ -150,7 +150,7 @@ class StationOracle:
     At the goal it holds the goal. It never uses the goal's arc before it arrives.
     With ``give`` [N] > 0 it gives way to the hand: where the hand pushes beyond
     ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
-    assist's levers, :func:`follower_action` with goal_blend_assist's gain and dead band;
+    assist's levers with goal_blend_assist's gain and dead band, :func:`blend_follower`;
     :attr:`arc` is None then): the label a choice of "follow" beside the stations
     would learn (docs/scoring.md, "A learner with the station memory": tried, not
     kept, since the noisy pilot's random forces look like such pushes)."""
@@ -241,11 +241,7 @@ class StationOracle:
             if self.giving > 1e-9:
                 self.giving -= self.dt
                 self.arc = None  # it follows (a DAgger student's label: "follow")
-                d = BLEND_DEFAULTS
-                levers = follower_action(
-                    observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force
-                )
-                return levers, state
+                return blend_follower(f, observation), state
         self.arc = arc  # [m] where it drives (a DAgger student's label)
         return goal_action(arc, f.goal_time, f.pace, f.damping, f.max_force, observation), state
 
@@ -356,6 +352,13 @@ def follower_action(observation, gain, dead, pace, damping, max_force) -> np.nda
     measured = tangential_speed(observation)  # paces
     speed = gain * measured if abs(measured) > dead else 0.0
     return speed_levers(speed, pace, damping, max_force, observation)
+
+
+def blend_follower(f: GoalInferenceAssist, observation) -> np.ndarray:
+    """The power assist's levers (:func:`follower_action`) with goal_blend_assist's
+    gain and dead band (:data:`BLEND_DEFAULTS`), for the task of filter ``f``."""
+    d = BLEND_DEFAULTS
+    return follower_action(observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force)
 
 
 def goal_action(arc, goal_time, pace, damping, max_force, observation) -> np.ndarray:
@@ -535,8 +538,7 @@ class GoalBelief:
         """``goal_blend_assist``'s levers (:data:`BLEND_DEFAULTS`) from the filter's
         ``levers`` after :meth:`observe`: the same arithmetic as :class:`GoalBlendAssist`."""
         f, d = self.filter, BLEND_DEFAULTS
-        follow = follower_action(observation, d["gain"], d["dead"], f.pace, f.damping, f.max_force)
-        return blend(levers, follow, f.belief, d["low"], d["high"])
+        return blend(levers, blend_follower(f, observation), f.belief, d["low"], d["high"])
 
     def observe(self, observation, start: bool) -> tuple[np.ndarray, np.ndarray]:
         """(the observation with the belief's entries, the filter's levers)."""
