@@ -34,8 +34,8 @@ visits the states of the blend acting; a student that puts out zeros is the blen
 the dwell and the pushes at the station, the stations pushed on from), and ``--action
 station`` makes it choose which station to drive to instead of the levers (``wrapper:
 goal_station_choice``, an MLP 55-256-256-6, cross entropy on the station the teacher
-drives to, which needs ``--teacher station:WAIT[:hand]``; round 0 visits the blend's
-states). docs/scoring.md, "A learner with the station memory", has what they scored.
+drives to, which needs ``--teacher station:WAIT[:hand|:impulse]``; round 0 visits the
+blend's states). docs/scoring.md, "A learner with the station memory", has what they scored.
 ``--mixture BETA`` is DAgger's mixture roll-in: in round i >= 1 the teacher acts at
 each step with probability BETA**i (drawn from the episode's seed), the student
 otherwise; the labels are the teacher's at every step as before.
@@ -68,6 +68,8 @@ WRAPPER = {
 }
 
 
+# --teacher station:WAIT:RULE: the station oracle's hand rule (StationOracle's hand)
+HAND_RULES = {"": 0, "hand": 1, "impulse": 2}
 STATIONS = 6  # AssistedGoal's stations: the outputs of a station choice (--action station)
 
 
@@ -287,9 +289,10 @@ def main() -> None:
         "--teacher",
         default="oracle",
         help="oracle: oracle_assist with the cell's variant (it reads the goal); "
-        "station:WAIT[:hand]: station_oracle:WAIT (the goal only at the stations, WAIT s "
+        "station:WAIT[:hand|:impulse]: station_oracle:WAIT (the goal only at the stations, WAIT s "
         "after reaching each: a teacher with about the student's information; with hand, "
-        "or as soon as the hand pushes on from the station: station_oracle:WAIT:1)",
+        "or as soon as the hand pushes on from the station: station_oracle:WAIT:1; with "
+        "impulse, as soon as the hand's leaky impulse does: station_oracle:WAIT:2)",
     )
     parser.add_argument(
         "--action",
@@ -314,12 +317,13 @@ def main() -> None:
         name, _, rest = args.teacher.partition(":")
         wait, _, hand = rest.partition(":")
         try:
-            station = (float(wait or 0.0), hand == "hand")
+            station = (float(wait or 0.0), HAND_RULES.get(hand, -1))
         except ValueError:
-            station = (-1.0, False)
-        if name != "station" or not station[0] >= 0.0 or hand not in ("", "hand"):
+            station = (-1.0, 0)
+        if name != "station" or not station[0] >= 0.0 or station[1] < 0:
             parser.error(
-                f"--teacher {args.teacher!r}: expected oracle or station:WAIT[:hand], WAIT >= 0"
+                f"--teacher {args.teacher!r}: expected oracle or "
+                "station:WAIT[:hand|:impulse], WAIT >= 0"
             )
     if args.action == "station" and (station is None or args.inputs != "station"):
         parser.error(
@@ -420,7 +424,8 @@ def main() -> None:
                 "inputs": args.inputs,
                 "teacher": "oracle_assist (the cell's variant)"
                 if station is None
-                else f"station_oracle:{station[0]:g}" + (":1 (hand)" if station[1] else ""),
+                else f"station_oracle:{station[0]:g}"
+                + {0: "", 1: ":1 (hand)", 2: ":2 (impulse)"}[station[1]],
                 "mixture": args.mixture,
                 "round_0_actor": "goal_blend_assist"
                 if args.base == "blend" or args.action == "station"

@@ -339,21 +339,28 @@ def test_the_station_memory_on_the_v1_human_marks_the_stations_it_leaves():
         assert wrong <= 0.02 * steps, (seed, wrong, steps)
 
 
-def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on():
+@pytest.mark.parametrize("rule", [1, 2])
+def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on(rule):
     """station_oracle:WAIT:1: a station that is not the goal is ruled out as soon as the
-    hand pushes on from it (beyond 1 N along the trip's way), before the wait is up; a
-    hand that has not pushed leaves it to the wait."""
+    hand pushes on from it (beyond 1 N along the trip's way), before the wait is up;
+    station_oracle:WAIT:2: as soon as the hand's leaky impulse (beyond 1 N, 0.5 s) along
+    the trip's way passes 0.4 N s, StationMemory's push; a hand that has not pushed
+    leaves it to the wait."""
     from teleop_gym.learning.goal_belief import hand_along
 
     env = gym.make("TeleopGym/AssistedGoal-v1", config=CLEAN).unwrapped
-    policy = make_policy("station_oracle:5:1", env)  # a wait no stop lasts
+    dt = env.config["dt_agent"]
+    policy = make_policy(f"station_oracle:5:{rule}", env)  # a wait no stop lasts
     observation, _ = env.reset(seed=1)
     ruled, at, pushed = 0, None, False  # the station reached, pushed on from since
+    impulse = 0.0
     for _ in range(env.max_steps):
         before = set(policy.ruled_out) if policy.trip is not None else set()
         trip = policy.trip
-        push = hand_along(observation) * policy.direction > 1.0
+        along = hand_along(observation)
+        impulse = impulse * np.exp(-dt / 0.5) + (along if abs(along) > 1.0 else 0.0) * dt
         action, _ = policy.predict(observation)
+        push = (along if rule == 1 else impulse / 0.4) * policy.direction > 1.0
         if policy.at != at:
             at, pushed = policy.at, False
         pushed = pushed or (at is not None and push)
@@ -365,8 +372,8 @@ def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on():
         if terminated or truncated:
             break
     assert ruled >= 2
-    with pytest.raises(ConfigError, match=r"hand = 2.0: expected 0 or 1"):
-        make_policy("station_oracle:0.4:2", env)
+    with pytest.raises(ConfigError, match=r"hand = 3.0: expected 0, 1 .* or 2"):
+        make_policy("station_oracle:0.4:3", env)
 
 
 def test_the_station_oracle_gives_way_to_a_hand_that_pushes_against_it():

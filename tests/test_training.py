@@ -373,7 +373,7 @@ def test_seeds_train_as_ray_tasks(tmp_path):
     assert "seed 4:" in done.stdout
 
 
-@pytest.mark.parametrize("teacher", ["magic", "station:soon", "station:-1"])
+@pytest.mark.parametrize("teacher", ["magic", "station:soon", "station:-1", "station:0.4:slow"])
 def test_the_goal_imitation_trainer_refuses_a_bad_teacher_by_name(tmp_path, teacher):
     """agents/train_goal_imitation.py --teacher: oracle or station:WAIT (WAIT >= 0)."""
     script = ROOT / "agents" / "train_goal_imitation.py"
@@ -461,3 +461,127 @@ def test_the_goal_imitation_trainer_mixture_roll_in_lets_the_teacher_act(monkeyp
     alone = evaluate_policy("station_oracle:0.4", "TeleopGym/AssistedGoal-v1", config, 1, 7)
     assert returns[1.0] == pytest.approx(alone["episodes"][0]["return"], abs=1e-9)
     assert len({round(r, 6) for r in returns.values()}) == 3, returns
+
+
+def test_the_ppo_fine_tune_trains_the_value_net_alone_first_then_the_policy(tmp_path):
+    """agents/finetune_goal_ppo.py from a tiny DAgger station student (2 s episodes):
+    during --warmup only the value network learns (the policy's weights as loaded),
+    then the policy too; the result loads as a GoalStationPolicy with its start's card."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import GoalStationPolicy
+
+    config = '{"episode_length": 2.0}'
+    start = tmp_path / "dagger"
+    args = ["--action", "station", "--inputs", "station", "--teacher", "station:0.4"]
+    args += ["--rounds", "1", "--episodes", "5", "--epochs", "1", "--jobs", "1"]
+    script = ROOT / "agents" / "train_goal_imitation.py"
+    run = dict(capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    done = subprocess.run(
+        [sys.executable, str(script), *args, "--config", config, "--out", str(start)], **run
+    )
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "ppo"
+    tune = ["--init", str(start), "--steps", "640", "--warmup", "320", "--n-steps", "64"]
+    tune += ["--batch-size", "64", "--epochs", "2", "--eval-every", "320"]
+    tune += ["--eval-episodes", "1", "--learning-rate", "0.01", "--config", config]
+    script = ROOT / "agents" / "finetune_goal_ppo.py"
+    done = subprocess.run([sys.executable, str(script), *tune, "--out", str(out)], **run)
+    assert done.returncode == 0, done.stderr
+
+    def weights(path):
+        policy = PPO.load(path, device="cpu").policy
+        actor = [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters()]
+        critic = [*policy.mlp_extractor.value_net.parameters(), *policy.value_net.parameters()]
+        return torch.cat([p.flatten() for p in actor]), torch.cat([p.flatten() for p in critic])
+
+    actor0, critic0 = weights(start / "model.zip")
+    actor1, critic1 = weights(out / "checkpoints" / "320" / "model.zip")
+    actor2, _ = weights(out / "model.zip")
+    assert torch.equal(actor0, actor1) and not torch.equal(critic0, critic1)
+    assert not torch.equal(actor1, actor2)
+    rows = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
+    assert [r["timesteps"] for r in rows] == [0, 320, 640] and all(
+        np.isfinite(r["return"]) for r in rows
+    )
+    card = json.loads((out / "card.json").read_text())
+    assert card["algorithm"] == "PPO" and card["init"]["algorithm"] == "DAgger"
+    assert card["wrapper"] == "goal_station_choice" and card["timesteps"] == 640
+    env = gym_make_short()
+    assert isinstance(make_policy(str(out / "model.zip"), env), GoalStationPolicy)
+
+
+def gym_make_short():
+    import gymnasium as gym
+
+    return gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped
+
+
+def _station_student(monkeypatch, folder, seed):
+    """A random station student written as the DAgger trainer writes one."""
+    import gymnasium as gym
+    import torch
+
+    monkeypatch.syspath_prepend(str(ROOT / "agents"))
+    import train_goal_imitation as trainer
+
+    torch.manual_seed(seed)
+    net = trainer._network(None, "station", "station")
+    env = gym.make("TeleopGym/AssistedGoal-v1").unwrapped
+    model = trainer.student_model(net.state_dict(), env, "station", "none", "station")
+    folder.mkdir(parents=True)
+    model.save(folder / "model.zip")
+    card = {"algorithm": "DAgger", "env_id": "TeleopGym/AssistedGoal-v1", "env_config": {}}
+    card |= {"wrapper": "goal_station_choice", "seed": seed, "timesteps": 10, "wall_time_s": 1.0}
+    (folder / "card.json").write_text(json.dumps(card))
+    return net
+
+
+def test_an_ensemble_of_station_students_is_one_model_with_their_mean_logits(tmp_path, monkeypatch):
+    """agents/ensemble_students.py: the members' MLPs side by side, the logits the
+    mean of theirs; it loads as a GoalStationPolicy whose choice is their mean's
+    argmax; a single member or a member that is not a station student is refused."""
+    import gymnasium as gym
+    import torch
+
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import GoalStationPolicy
+    from teleop_gym.learning.models import load_card, load_model
+
+    nets = [_station_student(monkeypatch, tmp_path / f"s{i}", i) for i in range(3)]
+    script = ROOT / "agents" / "ensemble_students.py"
+    run = dict(capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    members = [str(tmp_path / f"s{i}") for i in range(3)]
+    out = tmp_path / "ensemble"
+    done = subprocess.run([sys.executable, str(script), *members, "--out", str(out)], **run)
+    assert done.returncode == 0, done.stderr
+    policy = load_model(out / "model.zip").policy
+    x = torch.as_tensor(np.random.default_rng(5).uniform(-1, 1, (200, 55)), dtype=torch.float32)
+    with torch.no_grad():
+        ours = policy.action_net(policy.mlp_extractor.forward_actor(x))
+        mean = sum(net(x) for net in nets) / 3
+    torch.testing.assert_close(ours, mean, atol=1e-5, rtol=0)
+    assert not torch.allclose(mean, nets[0](x), atol=1e-3)  # the members differ
+    card = load_card(out / "model.zip")
+    assert card["seed"] == [0, 1, 2] and card["timesteps"] == 30
+    assert card["hyperparameters"]["net"] == [55, 768, 768, 6]
+    env = gym.make("TeleopGym/AssistedGoal-v1").unwrapped
+    student = make_policy(str(out / "model.zip"), env)
+    assert isinstance(student, GoalStationPolicy)
+    observation, _ = env.reset(seed=2)
+    for _ in range(30):
+        action, _ = student.predict(observation)
+        with torch.no_grad():
+            seen = torch.as_tensor(student.seen[None])
+            expected = int((sum(net(seen) for net in nets)).argmax())
+        assert student.choice == expected
+        observation, *_ = env.step(action)
+    done = subprocess.run([sys.executable, str(script), members[0], "--out", "x"], **run)
+    assert done.returncode == 2 and "an ensemble needs 2 or more" in done.stderr
+    card = json.loads((tmp_path / "s2" / "card.json").read_text())
+    (tmp_path / "s2" / "card.json").write_text(json.dumps({**card, "wrapper": "goal_direct"}))
+    done = subprocess.run([sys.executable, str(script), *members, "--out", "x"], **run)
+    assert done.returncode == 2 and "its wrapper is 'goal_direct'" in done.stderr
+    assert not (tmp_path / "x").exists()

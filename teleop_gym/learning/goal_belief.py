@@ -146,7 +146,10 @@ class StationOracle:
     slave stops short after its perception delay, 0.15 s, and a stop of its own). With
     ``hand`` it rules such a station out as soon as the hand pushes on from it (beyond
     ``dead`` [N] along the trip's way), if that comes before the wait: the moment a
-    learner sees the takeover, so that a student's label changes where its inputs do.
+    learner sees the takeover, so that a student's label changes where its inputs do;
+    with ``hand`` 2, as soon as the hand's leaky impulse along the trip's way passes
+    :class:`StationMemory`'s push threshold (a push as the memory sees it: a noisy
+    pilot's random spikes at a station do not rule it out).
     At the goal it holds the goal. It never uses the goal's arc before it arrives.
     With ``give`` [N] > 0 it gives way to the hand: where the hand pushes beyond
     ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
@@ -168,7 +171,11 @@ class StationOracle:
             "station_oracle",
             {
                 "wait": (wait, wait >= 0.0, ">= 0 [s]"),
-                "hand": (hand, hand in (0, 1), "0 or 1 (a push rules a station out)"),
+                "hand": (
+                    hand,
+                    hand in (0, 1, 2),
+                    "0, 1 (a push beyond dead rules a station out) or 2 (the leaky impulse)",
+                ),
                 "dead": (dead, dead >= 0.0, ">= 0 [N]"),
                 "give": (give, give >= 0.0, ">= 0 [N] (0: it never gives way)"),
                 "hold": (hold, hold > 0.0, "> 0 [s]"),
@@ -177,7 +184,10 @@ class StationOracle:
         self.env, self.filter = env, GoalInferenceAssist(env, near=near, goal_time=goal_time)
         self.give, self.hold, self.giving = float(give), float(hold), 0.0
         self.wait, self.dt = float(wait), float(env.config["dt_agent"])
-        self.hand, self.dead, self.pushed = bool(hand), float(dead), False
+        self.hand, self.dead, self.pushed = int(hand), float(dead), False
+        memory = StationMemory(self.filter.stations, self.dt, dead, near)
+        self.decay, self.threshold = memory.decay, memory.impulse
+        self.impulse = 0.0  # [N s] the hand's leaky impulse along the task's direction
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since
@@ -207,8 +217,10 @@ class StationOracle:
                 return float(gaps[station])
             if station != self.at:  # reached a station: the wait starts
                 self.at, self.since, self.pushed = station, 0.0, False
-            if self.hand and hand_along(observation) * self.direction > self.dead:
+            if self.hand == 1 and hand_along(observation) * self.direction > self.dead:
                 self.pushed = True  # the hand pushes on: the takeover shows
+            if self.hand == 2 and self.impulse * self.direction > self.threshold:
+                self.pushed = True  # the hand's impulse pushes on
             if self.since < self.wait - 1e-9 and not self.pushed:
                 self.since += self.dt
                 return float(gaps[station])
@@ -219,7 +231,10 @@ class StationOracle:
         intent = self.env.hidden_intent()
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         if start or float(observation[14]) >= 1.0:
-            self.trip = None
+            self.trip, self.impulse = None, 0.0
+        along = hand_along(observation)
+        beyond = along if abs(along) > self.dead else 0.0
+        self.impulse = self.impulse * self.decay + beyond * self.dt
         if "goal_arc" not in intent:  # before the human's first step: hold
             arc = 0.0
         else:
