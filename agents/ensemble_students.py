@@ -13,7 +13,8 @@ tanh) side by side make one MLP 55-(256 K)-(256 K)-6 whose hidden layers are the
 members' stacked (the second block-diagonal) and whose logits are the mean of theirs,
 so that ``make_policy``, ``teleop-gym evaluate`` and ``bench`` load it with its card
 (``wrapper: goal_station_choice``) like any student. The card lists the members'
-cards; its ``timesteps`` and ``wall_time_s`` are the members' sums.
+cards; its ``timesteps`` is the members' sum, its ``wall_time_s`` the longest member's
+(each member a run of its own, side by side; all of them in ``members_wall_time_s``).
 """
 
 from __future__ import annotations
@@ -122,7 +123,9 @@ def main() -> None:
             "wrapper": "goal_station_choice",
             "seed": [c["seed"] for c in cards],
             "timesteps": sum(int(c["timesteps"]) for c in cards),
-            "wall_time_s": round(sum(float(c["wall_time_s"]) for c in cards), 1),
+            # the members train as runs of their own, side by side: the longest of them
+            "wall_time_s": max(float(c["wall_time_s"]) for c in cards),
+            "members_wall_time_s": [float(c["wall_time_s"]) for c in cards],
             "threads": 1,
             "n_envs": 1,
             "hyperparameters": {

@@ -95,13 +95,16 @@ def main() -> None:
     out = ROOT / "policies" / args.name
     card = json.loads((args.run / "card.json").read_text())
     report = json.loads(args.evaluation.read_text())
-    curve = [json.loads(line) for line in (args.run / "evaluations.jsonl").read_text().splitlines()]
+    curve_path = args.run / "evaluations.jsonl"  # none for an ensemble: its members' cards
+    curve = (
+        [json.loads(line) for line in curve_path.read_text().splitlines()]
+        if (curve_path.exists())
+        else None
+    )
     write_atomically(out / "model.zip", lambda tmp: shutil.copyfile(args.run / "model.zip", tmp))
     write_json_atomically(out / "card.json", {**card, "training_config": str(args.config)})
-    write_atomically(
-        out / "evaluations.jsonl",
-        lambda tmp: shutil.copyfile(args.run / "evaluations.jsonl", tmp),
-    )
+    if curve is not None:
+        write_atomically(out / "evaluations.jsonl", lambda tmp: shutil.copyfile(curve_path, tmp))
     slim = {
         **report,
         "sets": {
@@ -116,6 +119,13 @@ def main() -> None:
     )
     if card.get("wrapper", "none") != "none":
         algorithm += f", wrapper `{card['wrapper']}`"
+    curve_section = (
+        f"## Learning curve (deterministic policy, {args.curve_episodes} at each point)\n\n"
+        + curve_table(curve)
+        if curve is not None
+        else "## Learning curves\n\nAn ensemble: its members' curves are in their cards "
+        "(`members` in card.json).\n"
+    )
     text = f"""# {args.title or args.name}
 
 | | |
@@ -135,9 +145,7 @@ the tables below: `python agents/evaluate_policies.py ... --model agents/policie
 ## Evaluation (mean ± 95% confidence half-width; the paired column: the learned policy's return minus the baseline's, seed by seed)
 
 {evaluation_table(report)}
-## Learning curve (deterministic policy, {args.curve_episodes} at each point)
-
-{curve_table(curve)}
+{curve_section}
 
 ## Known limits
 

@@ -49,7 +49,7 @@ def test_the_shipped_suites_load_and_expand():
         "delay_operator": 3 * 2 * 5,  # controllers x operators x seeds
         "delay_tools": 3 * 2 * 5,  # passivity tools x operators x seeds
         "delay_assist": 3 * 3 * 2 * 5,  # controllers x assists x operators x seeds
-        "goal": 3 * 6 * 5 * 5,  # controllers x assists x operators x seeds
+        "goal": 3 * 7 * 5 * 5,  # controllers x assists x operators x seeds
     }
     assert sizes["operators"] == sum(groups.values())
     for e in episodes(*load_suite("operators")):
@@ -57,7 +57,7 @@ def test_the_shipped_suites_load_and_expand():
     policies = {}
     for e in episodes(*load_suite("policies")):
         policies[e.group] = policies.get(e.group, 0) + 1
-    assert policies["goal"] == 3 * 9 * 5 and policies["goal_pilots"] == 2 * 9 * 5
+    assert policies["goal"] == 3 * 10 * 5 and policies["goal_pilots"] == 2 * 10 * 5
     paper = episodes(*load_suite("paper"))
     assert len({e.key for e in paper}) == len(paper) == 5
 
@@ -122,11 +122,13 @@ def test_every_row_names_its_cell_and_carries_metrics_and_score(tmp_path):
     [
         ("assist_goal_dagger", "TeleopGym/AssistedGoal-v0"),
         ("assist_goal_v1_dagger", "TeleopGym/AssistedGoal-v1"),
+        ("assist_goal_v1_station_ensemble", "TeleopGym/AssistedGoal-v1"),
     ],
 )
 def test_a_shipped_model_runs_behind_the_wrapper_its_card_names(tmp_path, name, env_id):
-    """policy:assist_goal_dagger (card: wrapper goal_direct) and
-    policy:assist_goal_v1_dagger (goal_blend_residual) see the goal filter's belief in
+    """policy:assist_goal_dagger (card: wrapper goal_direct),
+    policy:assist_goal_v1_dagger (goal_blend_residual) and
+    policy:assist_goal_v1_station_ensemble (goal_station_choice) see the goal filter's belief in
     the suite as in `teleop-gym evaluate`: the same return, seed for seed."""
     from teleop_gym.learning.evaluation import evaluate_policy
 

@@ -23,6 +23,7 @@ def test_the_operator_and_assist_policies_are_shipped():
         "assist_goal_dagger",
         "assist_goal_v1_dagger",
         "assist_goal_v1_stations",
+        "assist_goal_v1_station_ensemble",
     }
     assert shipped <= set(names), names
 

@@ -2,8 +2,8 @@
 # AssistedIntent-v1 (target damping 40 N s/m; the human's direction and pace drawn
 # and hidden), 10 s episodes; every controller x assist x operator x world x 5 seeds
 # (630 rows), three groups over a delayed channel (150 rows), and AssistedGoal-v1's
-# follower, boosted follower, goal inference, its blend and the learned assist for each
-# controller, preset and pilot (450 rows).
+# follower, boosted follower, goal inference, its blend and the two learned assists
+# for each controller, preset and pilot (525 rows).
 #   assist: off (no field), field (the papers' velocity field in full, along the
 #   task's direction: it knows the contour, not the human), policy (the shipped assist
 #   policy, agents/policies/assist_intent_ppo, which infers the human's intent).
@@ -66,7 +66,8 @@ groups:
         scripted: {policy: scripted_assist}
       operator: [expert, novice]
   # which station (AssistedGoal-v1, 10 s): the followers, goal inference, its blend and
-  # the learned assist beside no assist, for every controller, preset and pilot
+  # the learned assists (the residual on the blend, the station ensemble) beside no
+  # assist, for every controller, preset and pilot
   - name: goal
     env: TeleopGym/AssistedGoal-v1
     config: {episode_length: 10.0}
@@ -80,6 +81,7 @@ groups:
         goal_inference: {policy: goal_inference_assist}
         blend: {policy: goal_blend_assist}
         policy: {policy: "policy:assist_goal_v1_dagger"}
+        ensemble: {policy: "policy:assist_goal_v1_station_ensemble"}  # six station students
       operator:
         expert: expert
         novice: novice
