@@ -96,6 +96,8 @@ def main() -> None:
     )
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args()
+    if not (args.init / "card.json").is_file() or not (args.init / "model.zip").is_file():
+        parser.error(f"--init {args.init}: expected a run folder with model.zip and card.json")
     card = json.loads((args.init / "card.json").read_text())
     if card.get("wrapper") != "goal_station_choice":
         parser.error(

@@ -585,3 +585,20 @@ def test_an_ensemble_of_station_students_is_one_model_with_their_mean_logits(tmp
     done = subprocess.run([sys.executable, str(script), *members, "--out", "x"], **run)
     assert done.returncode == 2 and "its wrapper is 'goal_direct'" in done.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_the_ppo_fine_tune_refuses_a_start_that_is_not_a_station_student(tmp_path):
+    """--init: a run folder with model.zip and card.json, its wrapper a station choice."""
+    script = ROOT / "agents" / "finetune_goal_ppo.py"
+    run = dict(capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    done = subprocess.run([sys.executable, str(script), "--init", str(empty), "--out", "o"], **run)
+    assert done.returncode == 2 and "expected a run folder with model.zip and card.json" in (
+        done.stderr
+    )
+    (empty / "model.zip").write_bytes(b"")
+    (empty / "card.json").write_text(json.dumps({"wrapper": "goal_direct"}))
+    done = subprocess.run([sys.executable, str(script), "--init", str(empty), "--out", "o"], **run)
+    assert done.returncode == 2 and "its wrapper is 'goal_direct'" in done.stderr
+    assert not (tmp_path / "o").exists()
