@@ -190,7 +190,7 @@ def main() -> None:
         {
             "algorithm": "PPO",  # fine-tuned: the start is under "init"
             "env_id": env_id,
-            "env_config": {**card.get("env_config", {}), **json.loads(args.config)},
+            "env_config": deep_merge(card.get("env_config", {}), json.loads(args.config)),
             "wrapper": "goal_station_choice",
             "seed": args.seed,
             "timesteps": int(model.num_timesteps),

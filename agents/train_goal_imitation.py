@@ -425,7 +425,7 @@ def main() -> None:
                 "teacher": "oracle_assist (the cell's variant)"
                 if station is None
                 else f"station_oracle:{station[0]:g}"
-                + {0: "", 1: ":1 (hand)", 2: ":2 (impulse)"}[station[1]],
+                + {v: f":{v} ({k})" for k, v in HAND_RULES.items() if v}.get(station[1], ""),
                 "mixture": args.mixture,
                 "round_0_actor": "goal_blend_assist"
                 if args.base == "blend" or args.action == "station"

@@ -98,7 +98,7 @@ def main() -> None:
     curve_path = args.run / "evaluations.jsonl"  # none for an ensemble: its members' cards
     curve = (
         [json.loads(line) for line in curve_path.read_text().splitlines()]
-        if (curve_path.exists())
+        if curve_path.exists()
         else None
     )
     write_atomically(out / "model.zip", lambda tmp: shutil.copyfile(args.run / "model.zip", tmp))

@@ -405,6 +405,11 @@ def test_the_goal_imitation_trainer_refuses_a_station_choice_without_a_station_t
         assert "--action station needs --teacher station:WAIT" in done.stderr
 
 
+# one tiny DAgger round of a station choice (the trainer's arguments)
+TINY_STATION_RUN = ["--action", "station", "--inputs", "station", "--teacher", "station:0.4"]
+TINY_STATION_RUN += ["--rounds", "1", "--episodes", "5", "--epochs", "1", "--jobs", "1"]
+
+
 def test_the_goal_imitation_trainer_learns_a_station_choice_that_loads_as_a_policy(tmp_path):
     """One tiny DAgger round of a station choice (2 s episodes): the model card names
     the wrapper and the run; the model acts on the plain env as a GoalStationPolicy."""
@@ -415,9 +420,7 @@ def test_the_goal_imitation_trainer_learns_a_station_choice_that_loads_as_a_poli
 
     script = ROOT / "agents" / "train_goal_imitation.py"
     out = tmp_path / "run"
-    args = ["--action", "station", "--inputs", "station", "--teacher", "station:0.4"]
-    args += ["--rounds", "1", "--episodes", "5", "--epochs", "1", "--jobs", "1"]
-    args += ["--config", '{"episode_length": 2.0}', "--out", str(out)]
+    args = [*TINY_STATION_RUN, "--config", '{"episode_length": 2.0}', "--out", str(out)]
     done = subprocess.run(
         [sys.executable, str(script), *args],
         capture_output=True,
@@ -467,6 +470,7 @@ def test_the_ppo_fine_tune_trains_the_value_net_alone_first_then_the_policy(tmp_
     """agents/finetune_goal_ppo.py from a tiny DAgger station student (2 s episodes):
     during --warmup only the value network learns (the policy's weights as loaded),
     then the policy too; the result loads as a GoalStationPolicy with its start's card."""
+    import gymnasium as gym
     import torch
     from stable_baselines3 import PPO
 
@@ -475,13 +479,10 @@ def test_the_ppo_fine_tune_trains_the_value_net_alone_first_then_the_policy(tmp_
 
     config = '{"episode_length": 2.0}'
     start = tmp_path / "dagger"
-    args = ["--action", "station", "--inputs", "station", "--teacher", "station:0.4"]
-    args += ["--rounds", "1", "--episodes", "5", "--epochs", "1", "--jobs", "1"]
     script = ROOT / "agents" / "train_goal_imitation.py"
     run = dict(capture_output=True, text=True, cwd=tmp_path, timeout=600)
-    done = subprocess.run(
-        [sys.executable, str(script), *args, "--config", config, "--out", str(start)], **run
-    )
+    args = [*TINY_STATION_RUN, "--config", config, "--out", str(start)]
+    done = subprocess.run([sys.executable, str(script), *args], **run)
     assert done.returncode == 0, done.stderr
     out = tmp_path / "ppo"
     tune = ["--init", str(start), "--steps", "640", "--warmup", "320", "--n-steps", "64"]
@@ -509,14 +510,8 @@ def test_the_ppo_fine_tune_trains_the_value_net_alone_first_then_the_policy(tmp_
     card = json.loads((out / "card.json").read_text())
     assert card["algorithm"] == "PPO" and card["init"]["algorithm"] == "DAgger"
     assert card["wrapper"] == "goal_station_choice" and card["timesteps"] == 640
-    env = gym_make_short()
+    env = gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped
     assert isinstance(make_policy(str(out / "model.zip"), env), GoalStationPolicy)
-
-
-def gym_make_short():
-    import gymnasium as gym
-
-    return gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 2.0}).unwrapped
 
 
 def _station_student(monkeypatch, folder, seed):

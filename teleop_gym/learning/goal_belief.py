@@ -185,9 +185,8 @@ class StationOracle:
         self.give, self.hold, self.giving = float(give), float(hold), 0.0
         self.wait, self.dt = float(wait), float(env.config["dt_agent"])
         self.hand, self.dead, self.pushed = int(hand), float(dead), False
-        memory = StationMemory(self.filter.stations, self.dt, dead, near)
-        self.decay, self.threshold = memory.decay, memory.impulse
-        self.impulse = 0.0  # [N s] the hand's leaky impulse along the task's direction
+        # keeps the hand's leaky impulse [N s] along the task's direction (hand 2)
+        self.memory = StationMemory(self.filter.stations, self.dt, dead, near)
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since
@@ -219,7 +218,7 @@ class StationOracle:
                 self.at, self.since, self.pushed = station, 0.0, False
             if self.hand == 1 and hand_along(observation) * self.direction > self.dead:
                 self.pushed = True  # the hand pushes on: the takeover shows
-            if self.hand == 2 and self.impulse * self.direction > self.threshold:
+            if self.hand == 2 and self.memory.integral * self.direction > self.memory.impulse:
                 self.pushed = True  # the hand's impulse pushes on
             if self.since < self.wait - 1e-9 and not self.pushed:
                 self.since += self.dt
@@ -231,10 +230,9 @@ class StationOracle:
         intent = self.env.hidden_intent()
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         if start or float(observation[14]) >= 1.0:
-            self.trip, self.impulse = None, 0.0
-        along = hand_along(observation)
-        beyond = along if abs(along) > self.dead else 0.0
-        self.impulse = self.impulse * self.decay + beyond * self.dt
+            self.trip = None
+            self.memory.reset()
+        self.memory.integrate(hand_along(observation))
         if "goal_arc" not in intent:  # before the human's first step: hold
             arc = 0.0
         else:
@@ -450,12 +448,18 @@ class StationMemory:
         self.against = 0.0  # [s] the hand pushing against the slave's motion, unbroken
         self.passed = np.zeros(self.stations, bool)
 
+    def integrate(self, along: float) -> float:
+        """One step of the leaky impulse from ``along``, the hand force [N] along the
+        task's direction; the force counted (``along`` where beyond ``dead``, else 0)."""
+        beyond = along if abs(along) > self.dead else 0.0
+        self.integral = self.integral * self.decay + beyond * self.dt
+        return beyond
+
     def update(self, along: float, speed: float, gaps) -> None:
         """One step: ``along`` the hand force [N] along the task's direction, ``speed``
         the slave's tangential speed [task paces], ``gaps`` each station's arc [m]."""
-        beyond = along if abs(along) > self.dead else 0.0
+        beyond = self.integrate(along)
         self.quiet = 0.0 if beyond else min(self.quiet + self.dt, self.horizon)
-        self.integral = self.integral * self.decay + beyond * self.dt
         opposed = beyond * speed < 0.0 and abs(speed) > 0.2  # against a moving slave
         self.against = min(self.against + self.dt, self.horizon) if opposed else 0.0
         sign = math.copysign(1.0, self.integral) if abs(self.integral) > self.impulse else 0.0
