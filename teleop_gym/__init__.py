@@ -182,21 +182,35 @@ class _MovedModules:
         return importlib.util.spec_from_loader(name, _MovedModules)
 
     @staticmethod
-    def create_module(spec):
-        import importlib
+    def moved(name: str) -> str:
+        """The new path of ``name``, with the warning that it moved."""
         import warnings
 
-        new = MOVED_MODULES[spec.name]
+        new = MOVED_MODULES[name]
         warnings.warn(
-            f"{spec.name} moved to {new} in teleop_gym 0.2; the old path goes in the next release",
+            f"{name} moved to {new} in teleop_gym 0.2; the old path goes in the next release",
             DeprecationWarning,
-            stacklevel=2,
+            stacklevel=3,
         )
-        return importlib.import_module(new)
+        return new
+
+    @staticmethod
+    def create_module(spec):
+        import importlib
+
+        return importlib.import_module(_MovedModules.moved(spec.name))
 
     @staticmethod
     def exec_module(module):
         pass  # the module at the new path is already executed
+
+    @staticmethod
+    def get_code(name):
+        """The new module's code, for ``python -m OLD.PATH`` (runpy runs it as __main__)."""
+        import importlib.util
+
+        new = _MovedModules.moved(name)
+        return importlib.util.find_spec(new).loader.get_code(new)
 
 
 def _install_moved_modules() -> None:

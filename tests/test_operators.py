@@ -1,11 +1,14 @@
 """Operators: the scripted human with an intent and presets, pilots, policies, the mouse."""
 
+import contextlib
 import os
+import select
 import shutil
 import subprocess
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -293,6 +296,64 @@ def test_play_headless_on_purpose_runs_and_names_return_and_score(tmp_path):
     assert "DeprecationWarning" not in out.stderr
 
 
+def test_play_where_display_names_no_x_server_refuses_the_offscreen_fallback(tmp_path):
+    """SDL falls back to its offscreen driver when DISPLAY names no X server; play (and
+    render_mode="human") must say so instead of running with no window."""
+    display = next(f":{n}" for n in range(4321, 4400) if not Path(f"/tmp/.X{n}-lock").exists())
+    env = {**os.environ, "DISPLAY": display}
+    env.pop("SDL_VIDEODRIVER", None)
+    command = [sys.executable, "-m", "teleop_gym.app.cli", "play", "--seconds", "1"]
+    out = subprocess.run(
+        [*command, "--out", str(tmp_path / "p.csv")], env=env, capture_output=True, text=True
+    )
+    assert out.returncode == 2, out.stderr
+    assert out.stderr.startswith("teleop-gym: error: render_mode='human' opened no window")
+    assert f"DISPLAY='{display}'" in out.stderr and "Traceback" not in out.stderr
+    assert not (tmp_path / "p.csv").exists()
+
+
+def _virtual_screen(stack):
+    """An Xvfb server on a display number it picks itself (``-displayfd``: no clash with
+    another server or a stale lock), returned as ``DISPLAY`` once it accepts clients
+    (Xvfb writes the number only then). SDL falls back to its offscreen driver when no
+    X server answers, so a game started before the server is ready opens no window."""
+    read, write = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        pass_fds=(write,),
+        stderr=subprocess.DEVNULL,
+    )
+    stack.callback(server.wait)
+    stack.callback(server.terminate)
+    os.close(write)
+    with os.fdopen(read) as announced:
+        ready, _, _ = select.select([announced], [], [], 60.0)
+        number = announced.readline().strip() if ready else ""
+    assert number.isdigit(), f"Xvfb did not announce a display in 60 s (rc {server.poll()})"
+    return f":{number}"
+
+
+def _wait_for_window(env, game, log, deadline=600.0):
+    """The id of the window titled teleop_gym, waiting while the game is alive: on a
+    fresh machine it compiles its kernels (about a minute on 2 cores) before the
+    window opens. A game that ends first fails the test with its own stderr."""
+
+    def run(*args):
+        return subprocess.run(args, env=env, capture_output=True, text=True).stdout.split()
+
+    started = time.monotonic()
+    while time.monotonic() - started < deadline:
+        # (with no window manager, xdotool's --name search misses SDL's title)
+        for candidate in run("xdotool", "search", "--onlyvisible", "--class", ""):
+            if " ".join(run("xdotool", "getwindowname", candidate)) == "teleop_gym":
+                return candidate
+        assert game.poll() is None, f"play ended (rc {game.returncode}) with no window: " + (
+            log.read_text()[-2000:]
+        )
+        time.sleep(0.2)
+    raise AssertionError(f"no window in {deadline:.0f} s: " + log.read_text()[-2000:])
+
+
 @pytest.mark.skipif(
     not (shutil.which("Xvfb") and shutil.which("xdotool")),
     reason="needs Xvfb and xdotool (apt-get install xvfb xdotool)",
@@ -300,50 +361,33 @@ def test_play_headless_on_purpose_runs_and_names_return_and_score(tmp_path):
 def test_play_in_a_real_window_under_xvfb(tmp_path):
     """A real pygame window on a virtual screen; xdotool presses over the master panel,
     drags round the circle and lets go, as a person would."""
-    display = f":{90 + os.getpid() % 50}"
-    server = subprocess.Popen(["Xvfb", display, "-screen", "0", "1024x768x24"])
-    try:
-        env = {**os.environ, "DISPLAY": display}
+    with contextlib.ExitStack() as stack:
+        env = {**os.environ, "DISPLAY": _virtual_screen(stack)}
         env.pop("SDL_VIDEODRIVER", None)
-        out = tmp_path / "play.csv"
+        out, log = tmp_path / "play.csv", tmp_path / "play.stderr"
         command = [sys.executable, "-m", "teleop_gym.app.cli", "play", "--seconds", "4"]
         game = subprocess.Popen(
-            [*command, "--out", str(out)], env=env, stdout=subprocess.PIPE, text=True
+            [*command, "--out", str(out)],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=stack.enter_context(log.open("w")),
+            text=True,
         )
-
-        def run(*args):
-            return subprocess.run(args, env=env, capture_output=True, text=True).stdout.split()
-
-        window = ""
-        for _ in range(300):  # the window appears once the env is made
-            # (with no window manager, xdotool's --name search misses SDL's title)
-            for candidate in run("xdotool", "search", "--onlyvisible", "--class", ""):
-                if " ".join(run("xdotool", "getwindowname", candidate)) == "teleop_gym":
-                    window = candidate
-            if window:
-                break
-            time.sleep(0.1)
-        assert window, "no window appeared"
-
-        def xdo(*args):
-            subprocess.run(["xdotool", *args], env=env, check=True)
-
-        xdo("mousemove", "--window", window, *map(str, _circling(0)))
-        xdo("mousedown", "1")
+        stack.callback(game.kill)
+        window = _wait_for_window(env, game, log)
+        # one xdotool run chains the whole drag (1.2 s), so that spawning 120 processes
+        # on a busy machine cannot stretch it past the episode's 4 s
+        drag = ["mousemove", "--window", window, *map(str, _circling(0)), "mousedown", "1"]
         for k in range(1, 60):
-            xdo("mousemove", "--window", window, *map(str, _circling(2 * k)))
-            time.sleep(0.02)
-        xdo("mouseup", "1")
+            drag += ["mousemove", "--window", window, *map(str, _circling(2 * k)), "sleep", "0.02"]
+        subprocess.run(["xdotool", *drag, "mouseup", "1"], env=env, check=True)
         stdout, _ = game.communicate(timeout=120)
-        assert game.returncode == 0
+        assert game.returncode == 0, log.read_text()[-2000:]
         assert "time_limit" in stdout and "/ 100" in stdout
         header = out.read_text().splitlines()[0].split(",")
-        log = np.loadtxt(out, delimiter=",", skiprows=1)
-        hand = np.linalg.norm(log[:, [header.index("FH_x"), header.index("FH_y")]], axis=1)
+        played = np.loadtxt(out, delimiter=",", skiprows=1)
+        hand = np.linalg.norm(played[:, [header.index("FH_x"), header.index("FH_y")]], axis=1)
         assert hand.max() > 1.0 and hand[-200:].max() == 0.0  # pulled, then let go
-    finally:
-        server.terminate()
-        server.wait()
 
 
 def test_the_hand_limit_holds_in_the_plant():

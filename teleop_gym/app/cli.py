@@ -7,6 +7,7 @@ import argparse
 import contextlib
 import io
 import json
+import os
 import sys
 import tempfile
 import time
@@ -307,10 +308,11 @@ def _evaluate(args) -> int:
     from teleop_gym.learning.evaluation import evaluate_policy, format_summary
     from teleop_gym.learning.training import load_card
 
+    looks_like_a_path = args.model.endswith(".zip") or os.sep in args.model or "/" in args.model
+    if looks_like_a_path and not Path(args.model).exists():  # (a baseline is a bare name)
+        raise ValueError(f"model {args.model!r}: no such file or folder")
     if Path(args.model).is_dir():  # a folder of seeds: each evaluated, then aggregated
         return _evaluate_seeds(args)
-    if args.model.endswith(".zip") and not Path(args.model).is_file():
-        raise ValueError(f"model {args.model!r}: no such file")
     card = load_card(args.model) if args.model.endswith(".zip") else {}
     env_id = args.env or card.get("env_id")
     if env_id is None:

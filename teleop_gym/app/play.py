@@ -24,15 +24,15 @@ from pathlib import Path
 
 import numpy as np
 
+from teleop_gym.envs.render import NoWindowError
+
 ENV_ID = "TeleopGym/AssistedContour-v2"  # the current assist id: its levers, the task's reward
 GRAB_BUTTON = 1  # the left button holds the handle
 
 
-class NoDisplayError(RuntimeError):
+class NoDisplayError(NoWindowError):
     """``teleop-gym play`` was started where no window can open (its message says how
     to get one)."""
-
-    user_facing = True  # the CLI prints the message alone
 
 
 def display_problem() -> str | None:

@@ -221,12 +221,24 @@ def _damaged(path: Path, number: int, what: str) -> str:
 
 
 def check_rows(rows: list[dict], path: Path) -> None:
-    """Every row has the keys that place it in its suite (a damaged row says where)."""
-    needed = ("group", "env_id", *AXES, "seed")
+    """Every row has the keys that place it in its suite, each a name or a whole number
+    (a damaged row says where)."""
+    needed = ("suite", "group", "env_id", *AXES, "seed")
     for number, row in enumerate(rows, 1):
         missing = [k for k in needed if k not in row]
         if missing:
             raise ConfigError(_damaged(path, number, f"a row without {missing}"))
+        for key in needed:
+            value = row[key]
+            ok = (
+                isinstance(value, int) and not isinstance(value, bool)
+                if key == "seed"
+                else value is None or isinstance(value, (str, int, float))
+            )
+            if not ok:
+                kind = "a whole number" if key == "seed" else "a name"
+                what = f"a row whose {key} {value!r} is not {kind}"
+                raise ConfigError(_damaged(path, number, what))
 
 
 def append_row(path: Path, row: dict) -> None:
@@ -320,10 +332,10 @@ def _run_rows(name, specs, out, jobs, backend, address, plots, progress, limit) 
 
     results = out / "results.jsonl"
     rows = read_rows(results)
-    other = sorted({str(r.get("suite")) for r in rows} - {name})
+    check_rows(rows, results)  # a damaged row is named before the rows are read as a suite's
+    other = sorted({str(r["suite"]) for r in rows} - {name})
     if other:
         raise ConfigError(f"{results} holds rows of suite(s) {other}, not {name!r}")
-    check_rows(rows, results)
     done = {row_key(r) for r in rows}
     todo = [e for e in specs if e.key not in done]
     before = len(specs) - len(todo)

@@ -140,12 +140,19 @@ def _is_assist_env(env_id: str) -> bool:
 
 
 def load_suite(name_or_path: str | Path) -> tuple[str, dict]:
-    """(name, validated suite) from a suite name or YAML path."""
+    """(name, validated suite) from a suite name or YAML path; a bad suite's error
+    names its file."""
+    path = suite_path(name_or_path)
+    data = load_yaml(path)
+    try:
+        return _validated_suite(path.stem, data)
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
+
+
+def _validated_suite(name: str, data: dict) -> tuple[str, dict]:
     import teleop_gym
 
-    path = suite_path(name_or_path)
-    name = path.stem
-    data = load_yaml(path)
     _unknown(f"suite {name}", data, SUITE_KEYS)
     if data.get("version", SUITE_VERSION) != SUITE_VERSION:
         raise ConfigError(f"suite {name}: version = {data['version']!r}; expected {SUITE_VERSION}")

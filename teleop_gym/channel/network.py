@@ -67,6 +67,10 @@ from teleop_gym.controllers.layout import PARAMETER_SIZE, STATE_SIZE
 from teleop_gym.core.config import ConfigError
 
 MAX_DELAY = 2.0  # [s] the longest delay + jitter a channel may hold
+MIN_RATE = 1.0  # [Hz] the fewest packets a site may send a second (a haptic channel)
+# [N/m] the stiffest master-site spring: 5e4 holds with MIF and UMIF per arm at 10 ms
+# (docs/delay.md); at 1e6 both run away within 0.05 s
+MAX_POSITION_COUPLING = 1e5
 CHANNEL_DEFAULTS = {
     "delay": 0.0,  # [s] one way, each direction
     "jitter": 0.0,  # [s] a packet's extra delay, uniform in [0, jitter]
@@ -155,9 +159,9 @@ class Channel:
                 burst = None  # no bursts
         rate = c["rate"]
         if rate is not None:
-            rate = _number("rate", rate, 0.0, math.inf, "packets per second > 0, or null")
-            if rate == 0.0:
-                raise ConfigError("channel.rate = 0 is not allowed: expected packets a second > 0")
+            rate = _number(
+                "rate", rate, MIN_RATE, math.inf, f"packets per second >= {MIN_RATE:g}, or null"
+            )
         if c["passivity"] not in MODES:
             raise ConfigError(
                 f"channel.passivity = {c['passivity']!r} is not allowed: expected one of "
@@ -176,7 +180,11 @@ class Channel:
             if wave_filter == 0.0:
                 raise ConfigError("channel.wave_filter = 0 is not allowed: a cutoff > 0 [Hz]")
         coupling = _number(
-            "position_coupling", c["position_coupling"], 0.0, math.inf, "a stiffness >= 0 [N/m]"
+            "position_coupling",
+            c["position_coupling"],
+            0.0,
+            MAX_POSITION_COUPLING,
+            f"a stiffness in [0, {MAX_POSITION_COUPLING:g}] [N/m]",
         )
         if coupling > 0.0 and c["passivity"] != "tdpa":
             raise ConfigError(

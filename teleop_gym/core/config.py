@@ -31,14 +31,55 @@ def load_yaml(path: str | os.PathLike) -> dict:
         raise ConfigError(f"config file {str(path)!r} does not exist")
     try:
         with path.open(encoding="utf-8") as handle:
-            data = yaml.safe_load(handle) or {}
+            data = yaml.load(handle, Loader=_unique_key_loader(yaml)) or {}
     except UnicodeDecodeError as error:
         raise ConfigError(f"config file {str(path)!r} is not UTF-8 text: {error}") from None
     except yaml.YAMLError as error:
-        raise ConfigError(f"config file {str(path)!r} is not valid YAML: {error}") from None
+        detail = " ".join(str(error).split())  # one line: PyYAML's marks span three
+        raise ConfigError(f"config file {str(path)!r} is not valid YAML: {detail}") from None
     if not isinstance(data, Mapping):
         raise ConfigError(
             f"config file {str(path)!r} must hold a mapping, got {type(data).__name__}"
+        )
+    return dict(data)
+
+
+def _unique_key_loader(yaml):
+    """PyYAML's safe loader, refusing a key twice in one mapping (plain PyYAML keeps the
+    last one silently, so a typo'd copy of a block would win unseen)."""
+
+    class UniqueKeyLoader(yaml.SafeLoader):
+        def construct_mapping(self, node, deep=False):
+            seen = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                if key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {key!r}", key_node.start_mark
+                    )
+                seen.add(key)
+            return super().construct_mapping(node, deep=deep)
+
+    return UniqueKeyLoader
+
+
+def load_json(path: str | os.PathLike, what: str = "JSON file") -> dict:
+    """A JSON object from ``path``; a missing, damaged or foreign file is refused in one
+    line that names it (``what``: what the file should be, for the message)."""
+    import json
+
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{what} {str(path)!r} does not exist")
+    try:
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise ConfigError(f"{what} {str(path)!r} is not UTF-8 text (a binary file?)") from None
+    except json.JSONDecodeError as error:
+        raise ConfigError(f"{what} {str(path)!r} is not valid JSON: {error}") from None
+    if not isinstance(data, Mapping):
+        raise ConfigError(
+            f"{what} {str(path)!r} must hold a JSON object, got a {type(data).__name__}"
         )
     return dict(data)
 
@@ -71,8 +112,79 @@ NULLABLE = {
 }
 
 
+# [low, high] of a number key (of each entry of a list of numbers), by its path below
+# the root, "*" for any one name: past them the machine is useless (an hour's episode
+# of ticks, or more) or the arithmetic overflows; each is far beyond what a study runs
+# (docs/configuration.md, "Limits"). The parts check what is physical within them.
+LIMITS = {
+    "episode_length": (0.0, 3600.0),  # [s]
+    "max_joint_speed": (0.0, 1e3),  # [rad/s]
+    "target_system.mass": (0.0, 1e4),  # [kg]
+    "target_system.damping": (0.0, 1e5),  # [N s/m]
+    "target_system.stiffness": (0.0, 1e5),  # [N/m]
+    "contour.center": (-10.0, 10.0),  # [m]
+    "contour.radius": (0.0, 10.0),  # [m]
+    "contour.a": (0.0, 10.0),
+    "contour.b": (0.0, 10.0),
+    "contour.exponent": (2.0, 40.0),  # the superellipse's (docs/model.md 3a)
+    "contour.pace": (0.0, 10.0),  # [m/s]
+    "contour.start_phase": (-100.0, 100.0),  # [rad]
+    "velocity_field.gamma": (0.0, 1.0),
+    "velocity_field.k_o": (0.0, 1e3),  # [m/s]
+    "velocity_field.eps": (0.0, 1e3),  # [m^3]
+    "velocity_field.mu": (0.0, 1e4),  # [1/m]
+    "velocity_field.normal": (0.0, 1.0),
+    "velocity_field.tangential": (0.0, 1.0),
+    "world.stiffness": (0.0, 1e6),  # [N/m]
+    "world.damping": (0.0, 1e4),  # [N s/m]
+    "world.coupling.stiffness": (0.0, 1e6),
+    "world.coupling.damping": (0.0, 1e4),
+    "reward.*": (-1e6, 1e6),  # weights and scales: a return stays far from overflow
+    "max_hand_force": (0.0, 1e3),  # [N]
+    "max_correction_force": (0.0, 1e3),  # [N]
+    "assist_rates.*": (0.0, 1e6),  # [1/s]
+    "termination.*": (0.0, 1e6),  # [N], [m]
+    "operator.*.max_force": (0.0, 1e3),  # [N]
+    "operator.*.stiffness": (0.0, 1e5),  # [N/m]
+    "operator.*.damping": (0.0, 1e4),  # [N s/m]
+    "operator.pursuit.lookahead": (0.0, 100.0),  # [s]
+    "operator.pursuit.delay": (0.0, 10.0),  # [s]
+    "operator.pursuit.lag": (0.0, 10.0),  # [s]
+    "operator.pursuit.tremor": (0.0, 100.0),  # [N]
+    "operator.harmonic.omega": (0.0, 1e3),  # [rad/s]
+    "operator.paper.omega": (0.0, 1e3),  # [rad/s]
+}
+
+
+def _bare(path: str) -> str:
+    return path.split(".", 1)[1] if path.startswith(("config.", "preset.")) else path
+
+
+def limits_of(path: str) -> tuple[float, float] | None:
+    """The [low, high] of a number key (:data:`LIMITS`), None where it has none."""
+    names = _bare(path).split(".")
+    for key, bounds in LIMITS.items():
+        parts = key.split(".")
+        if len(parts) != len(names):
+            continue
+        if all(p in ("*", n) for p, n in zip(parts, names, strict=True)):
+            return bounds
+    return None
+
+
+def _check_limits(path: str, value):
+    bounds = limits_of(path)
+    values = value if isinstance(value, list) else [value]
+    if bounds is not None and not all(bounds[0] <= v <= bounds[1] for v in values):
+        raise ConfigError(
+            f"config key {path!r} = {value!r} is not allowed: expected "
+            f"{'each in ' if isinstance(value, list) else ''}[{bounds[0]:g}, {bounds[1]:g}]"
+        )
+    return value
+
+
 def _nullable_kind(path: str) -> str | None:
-    bare = path.split(".", 1)[1] if path.startswith(("config.", "preset.")) else path
+    bare = _bare(path)
     for key, kind in NULLABLE.items():
         if bare == key or bare.endswith("." + key):
             return kind
@@ -89,7 +201,7 @@ def _check_nullable(path: str, value):
             raise ConfigError(
                 f"config key {path!r}: expected a finite number or null, got {value!r}"
             )
-        return float(value)
+        return _check_limits(path, float(value))
     if kind == "point":
         if (
             got != "list"
@@ -97,7 +209,7 @@ def _check_nullable(path: str, value):
             or not all(_type_name(v) == "number" and math.isfinite(v) for v in value)
         ):
             raise ConfigError(f"config key {path!r}: expected [x, y] in m or null, got {value!r}")
-        return [float(v) for v in value]
+        return _check_limits(path, [float(v) for v in value])
     if got not in ("number", "list", "string"):
         raise ConfigError(f"config key {path!r}: expected a number, a list or null, got {value!r}")
     return copy.deepcopy(value)
@@ -115,7 +227,7 @@ def _check_value(path: str, default, value):
     if got == "number":
         if not math.isfinite(value):
             raise ConfigError(f"config key {path!r}: expected a finite number, got {value!r}")
-        return float(value) if isinstance(default, float) else value
+        return _check_limits(path, float(value) if isinstance(default, float) else value)
     if got == "list":
         if default and all(_type_name(v) == "number" for v in default):
             for v in value:
@@ -128,7 +240,7 @@ def _check_value(path: str, default, value):
                     f"config key {path!r}: expected {len(default)} numbers, "
                     f"got {len(value)} ({value!r})"
                 )
-            return [float(v) for v in value]
+            return _check_limits(path, [float(v) for v in value])
         return copy.deepcopy(list(value))
     return copy.deepcopy(value)
 
@@ -143,7 +255,13 @@ def merge(defaults: Mapping, override: Mapping | None, path: str = "") -> dict:
     for key, value in override.items():
         where = f"{path}.{key}" if path else str(key)
         if key not in defaults:
-            raise ConfigError(f"unknown config key {where!r}; allowed here: {sorted(defaults)}")
+            import difflib
+
+            close = difflib.get_close_matches(str(key), [str(k) for k in defaults], n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(
+                f"unknown config key {where!r}{hint}; allowed here: {sorted(defaults)}"
+            )
         default = defaults[key]
         if isinstance(default, Mapping) and default:
             result[key] = merge(default, value, where)

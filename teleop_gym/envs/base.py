@@ -16,6 +16,7 @@ No physics lives here.  The configuration is the simulation schema of
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 
 import gymnasium as gym
@@ -68,7 +69,12 @@ def checked_actions(action, shape: tuple) -> np.ndarray:
     shape and type received and those expected (no reshaping: a (2, 1) action for a
     (2,) space is a mistake, not a vector; strings, booleans and complex numbers are
     refused)."""
-    a = np.asarray(action)
+    try:
+        a = np.asarray(action)
+    except ValueError:  # a ragged list: numpy's "inhomogeneous shape"
+        raise ValueError(
+            f"action {action!r} is ragged; expected shape {shape} of real numbers in [-1, 1]"
+        ) from None
     if a.shape != shape or a.dtype.kind not in REAL_KINDS:
         got = f"shape {a.shape} and dtype {a.dtype}"
         raise ValueError(f"action has {got}; expected shape {shape} of real numbers in [-1, 1]")
@@ -89,6 +95,8 @@ def changed_keys(config: dict, defaults: dict, prefix: str = "") -> list[str]:
             out += changed_keys(value, base if isinstance(base, dict) else {}, f"{name}.")
         elif isinstance(value, (int, float)) and not isinstance(value, bool) and value != base:
             out.append(f"{name} = {value:g}")
+        elif isinstance(value, list) and value != base:
+            out.append(f"{name} = {value!r}")
     return out
 
 
@@ -319,7 +327,12 @@ class TeleopEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if options:  # first, so that a config that fails changes nothing, the seed neither
-            unknown = sorted(set(options) - {"config"})
+            if not isinstance(options, Mapping):
+                raise ValueError(
+                    f"reset options {options!r}: expected a mapping such as "
+                    "{'config': {...}}, got a " + type(options).__name__
+                )
+            unknown = sorted(map(str, set(options) - {"config"}))
             if unknown:
                 raise ValueError(f"unknown reset option(s) {unknown}; allowed: ['config']")
             self._configure(merge(self.config, upgrade(options["config"]), "config"))

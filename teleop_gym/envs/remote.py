@@ -8,7 +8,7 @@ import copy
 
 import numpy as np
 
-from teleop_gym.channel.network import MAX_DELAY
+from teleop_gym.channel.network import CHANNEL_DEFAULTS, MAX_DELAY
 from teleop_gym.core.config import require
 from teleop_gym.envs.assist import AssistedIntentEnv
 from teleop_gym.envs.contour import ContourFollowingEnv
@@ -21,7 +21,8 @@ DELAY_DOC = """
     The master and the slave are two sites over a channel (docs/model.md section 10)
     whose one-way delay is drawn per episode, uniformly in ``delay_range`` (default
     0 to 0.2 s; ``info["delay"]``), with the rest of ``channel`` as configured
-    (default: no jitter or loss, no passivity tool). The agent works at the master
+    (default: no jitter or loss, no passivity tool); ``channel.delay`` itself is
+    refused (for a fixed delay ``d``, set ``delay_range: [d, d]``). The agent works at the master
     site, as the operator's hand or a copilot beside it, so it sees the slave late:
     every slave entry of the observation (its distance, tangent, phase, velocity,
     the coordination error, F_E, the lead over the pace) is what the master site
@@ -42,8 +43,10 @@ class MasterSite:
         config["delay_range"] = list(DELAY_RANGE)
         return config
 
-    def _check(self, config: dict) -> None:
-        super()._check(config)
+    @staticmethod
+    def _check_delay(config: dict) -> None:
+        """The delay is the id's to draw: ``delay_range`` is checked here, before it
+        sizes the channel, and an explicit ``channel.delay`` is refused."""
         r = config["delay_range"]
         require(
             len(r) == 2 and 0.0 <= r[0] <= r[1] <= MAX_DELAY,
@@ -51,8 +54,24 @@ class MasterSite:
             r,
             f"[low, high] with 0 <= low <= high <= {MAX_DELAY} [s]",
         )
+        jitter = config["channel"]["jitter"]
+        require(
+            not isinstance(jitter, (int, float)) or r[1] + jitter <= MAX_DELAY,
+            "delay_range",
+            r,
+            f"a high end + channel.jitter ({jitter:g} s) <= {MAX_DELAY} s",
+        )
+        delay = config["channel"]["delay"]
+        require(
+            delay == CHANNEL_DEFAULTS["delay"],
+            "channel.delay",
+            delay,
+            "it unset: a delay id draws its delay per episode from delay_range (for a "
+            "fixed delay d, set delay_range: [d, d])",
+        )
 
     def _configure(self, config: dict) -> None:
+        self._check_delay(config)
         config = copy.deepcopy(config)
         config["channel"]["delay"] = config["delay_range"][1]  # sizes the channel's ring
         config["channel"]["two_sites"] = True

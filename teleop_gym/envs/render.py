@@ -23,6 +23,13 @@ TARGET, HAND, ENVIRONMENT = (30, 160, 60), (210, 30, 40), (140, 50, 170)
 GHOST = (200, 210, 235)
 
 
+class NoWindowError(RuntimeError):
+    """``render_mode="human"`` asked for a window where none opened: SDL falls back to
+    its offscreen driver when ``DISPLAY`` names no X server that answers."""
+
+    user_facing = True  # the CLI prints the message alone
+
+
 class Renderer:
     def __init__(self, mode: str, fps: int):
         if mode == "rgb_array":
@@ -33,15 +40,46 @@ class Renderer:
 
         self.pygame = pygame
         self.mode, self.fps = mode, fps
-        pygame.display.init()
+        if mode == "human":
+            self._init_window_driver(pygame)
+        else:
+            pygame.display.init()
         pygame.font.init()
         self.size = (2 * PANEL, PANEL + TOP)
         if mode == "human":
             self.window = pygame.display.set_mode(self.size)
+            driver = pygame.display.get_driver()
+            if driver in ("offscreen", "dummy") and os.environ.get("SDL_VIDEODRIVER") != driver:
+                pygame.display.quit()
+                raise NoWindowError(f"render_mode='human' opened no window: SDL chose {driver}")
             pygame.display.set_caption("teleop_gym")
             self.clock = pygame.time.Clock()
         self.surface = pygame.Surface(self.size)
         self.font = pygame.font.Font(None, 22)
+
+    @staticmethod
+    def _init_window_driver(pygame) -> None:
+        """Open SDL's video for a window. Where only ``DISPLAY`` is set (Linux, X11),
+        SDL is held to its x11 driver for the init: left to choose, it falls back to
+        the offscreen driver, with no window and no error, when no X server answers."""
+        x11_only = (
+            "SDL_VIDEODRIVER" not in os.environ
+            and os.environ.get("DISPLAY")
+            and not os.environ.get("WAYLAND_DISPLAY")
+        )
+        if x11_only:
+            os.environ["SDL_VIDEODRIVER"] = "x11"
+        try:
+            pygame.display.init()
+        except pygame.error as error:
+            raise NoWindowError(
+                f"render_mode='human' opened no window: DISPLAY="
+                f"{os.environ.get('DISPLAY', '')!r} names no X server that answers ({error}); "
+                "start one (xvfb-run) or use render_mode='rgb_array'"
+            ) from None
+        finally:
+            if x11_only:
+                del os.environ["SDL_VIDEODRIVER"]
 
     def to_px(self, p, panel: int) -> tuple[int, int]:
         scale = PANEL / (2 * EXTENT)

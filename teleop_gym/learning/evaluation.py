@@ -353,9 +353,11 @@ def evaluate_policy(
     seed: int = 0,
     env=None,
     progress: bool = False,
+    on_episode=None,
 ) -> dict:
     """``episodes`` seeded episodes (seeds ``seed``, ``seed + 1``, ...) of a policy;
-    ``progress``: a progress line on stderr (:mod:`teleop_gym.core.progress`)."""
+    ``progress``: a progress line on stderr (:mod:`teleop_gym.core.progress`);
+    ``on_episode``: called after each episode (a caller's own progress line)."""
     from teleop_gym.core.progress import Progress
     from teleop_gym.learning.models import make_env
 
@@ -372,6 +374,8 @@ def evaluate_policy(
                 row["normalised"] = normalised(row["return"], ref)
             rows.append(row)
             line.update(k + 1)
+            if on_episode is not None:
+                on_episode()
         line.close()
     finally:
         if own:

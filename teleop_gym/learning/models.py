@@ -7,10 +7,9 @@ import time). Torch and SB3 are imported inside the functions only.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
-from teleop_gym.core.config import ConfigError
+from teleop_gym.core.config import ConfigError, load_json
 
 
 def make_env(env_id: str, config: dict | None = None):
@@ -46,5 +45,5 @@ def load_card(path: str | Path) -> dict:
     path = Path(path)
     for candidate in (path.with_suffix(".json"), path.parent / "card.json"):
         if candidate.is_file():
-            return json.loads(candidate.read_text())
+            return load_json(candidate, "model card")
     return {}

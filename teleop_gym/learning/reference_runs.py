@@ -46,7 +46,24 @@ def default_cells(env_id: str | None = None) -> dict[str, dict]:
     return cells
 
 
-def _cell_returns(job) -> tuple[str, dict]:
+def _cell_episodes(job) -> int:
+    """The episodes a cell runs: each oracle variant on the selection seeds, then the
+    two reference policies on the reference seeds."""
+    import warnings
+
+    from teleop_gym.learning.models import make_env
+
+    env_id, config, episodes, (_, count) = job
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = make_env(env_id, config)
+    try:
+        return len(oracle_variants(env.unwrapped.config)) * count + 2 * episodes
+    finally:
+        env.close()
+
+
+def _cell_returns(job, on_episode=None) -> tuple[str, dict]:
     import warnings
 
     from teleop_gym.learning.evaluation import OracleAssist, evaluate_policy, mean_ci
@@ -62,7 +79,9 @@ def _cell_returns(job) -> tuple[str, dict]:
             variants = oracle_variants(env.unwrapped.config)
             for name, options in variants.items():
                 oracle = OracleAssist(env.unwrapped, **options)
-                rows = evaluate_policy(oracle, env_id, config, count, first, env=env)["episodes"]
+                rows = evaluate_policy(
+                    oracle, env_id, config, count, first, env=env, on_episode=on_episode
+                )["episodes"]
                 tried[name] = float(np.mean([r["return"] for r in rows]))
             best = max(tried, key=tried.get)
             out = {"oracle_variant": best}
@@ -71,7 +90,9 @@ def _cell_returns(job) -> tuple[str, dict]:
                 ("oracle", OracleAssist(env.unwrapped, **variants[best])),
             )
             for name, policy in policies:
-                rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env)["episodes"]
+                rows = evaluate_policy(
+                    policy, env_id, config, episodes, 0, env=env, on_episode=on_episode
+                )["episodes"]
                 mean, half = mean_ci([r["return"] for r in rows])
                 out[name], out[f"{name}_ci95"] = float(mean), float(half)
             out["selection"] = {k: round(v, 1) for k, v in tried.items()}
@@ -88,11 +109,14 @@ def generate_references(
     log=print,
     cells: dict | None = None,
     selection: tuple[int, int] = SELECTION_SEEDS,
+    progress: bool = True,
 ) -> list[Path]:
     """Compute and write (atomically) the reference file of each id over ``cells``
     (:func:`default_cells`); ``jobs`` processes run the cells; ``selection`` the
     (first seed, episodes) on which each cell's oracle variant is chosen."""
     from concurrent.futures import ProcessPoolExecutor
+
+    from teleop_gym.core.progress import Progress
 
     work = [
         (e, cfg, episodes, selection)
@@ -100,18 +124,28 @@ def generate_references(
         for cfg in (default_cells(e) if cells is None else cells).values()
     ]
     results: dict[str, dict] = {e: {} for e in env_ids}
-    if jobs > 1:
+    sizes = [_cell_episodes(job) for job in work]
+    bar = Progress("references", sum(sizes), " episodes", enabled=progress)
+    done = 0
+
+    def tick(episodes: int = 1) -> None:
+        nonlocal done
+        done += episodes
+        bar.update(done)
+
+    def keep(job, key: str, out: dict) -> None:
+        results[job[0]][key] = out
+        log(f"{job[0]} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
+
+    if jobs > 1:  # the workers' episodes counted as each cell comes back
         with ProcessPoolExecutor(jobs) as pool:
-            done = pool.map(_cell_returns, work)
-            for job, (key, out) in zip(work, done, strict=True):
-                env_id = job[0]
-                results[env_id][key] = out
-                log(f"{env_id} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
+            for job, size, cell in zip(work, sizes, pool.map(_cell_returns, work), strict=True):
+                tick(size)
+                keep(job, *cell)
     else:
         for job in work:
-            key, out = _cell_returns(job)
-            results[job[0]][key] = out
-            log(f"{job[0]} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
+            keep(job, *_cell_returns(job, tick))
+    bar.close()
     paths = []
     for env_id, cells in results.items():
         path = reference_path(env_id, root)

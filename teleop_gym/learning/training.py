@@ -19,12 +19,13 @@ Torch and SB3 are imported here only, never by ``import teleop_gym``; torch runs
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 import time
 from pathlib import Path
 
-from teleop_gym.core.config import ConfigError, load_yaml, merge
+from teleop_gym.core.config import ConfigError, load_json, load_yaml, merge
 from teleop_gym.learning.models import load_card, load_model, make_env  # noqa: F401 (public here)
 
 ALGORITHMS = ("PPO", "SAC")
@@ -48,9 +49,22 @@ TRAIN_DEFAULTS = {
 }
 
 
+MAX_N_ENVS = 512  # environments a run may step at once (more only fills the memory)
+REQUIRED = ("env", "timesteps")  # a training file names what it trains and for how long
+
+
 def load_training_config(path: str | Path) -> dict:
-    """A training file merged over :data:`TRAIN_DEFAULTS` (an unknown key is an error)."""
+    """A training file merged over :data:`TRAIN_DEFAULTS` (an unknown key is an error;
+    ``env`` with its ``id`` and ``timesteps`` must be given)."""
     data = load_yaml(path) or {}
+    missing = [k for k in REQUIRED if k not in data]
+    if not missing and not (isinstance(data["env"], dict) and "id" in data["env"]):
+        missing = ["env.id"]
+    if missing:
+        raise ConfigError(
+            f"{path}: a training file names {' and '.join(missing)} (see configs/train/); "
+            "nothing is trained from defaults alone"
+        )
     # free-form parts, checked by SB3 and by the environment: taken as given
     free = {"seeds": data.pop("seeds", [0]), "hyperparameters": data.pop("hyperparameters", {})}
     env = data.get("env")
@@ -73,13 +87,20 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(c["algorithm"] in ALGORITHMS, "algorithm", f"one of {list(ALGORITHMS)}")
     need(isinstance(c["timesteps"], int) and c["timesteps"] > 0, "timesteps", "an integer > 0")
     need(
-        isinstance(c["seeds"], list) and c["seeds"] and all(isinstance(s, int) for s in c["seeds"]),
+        isinstance(c["seeds"], list)
+        and c["seeds"]
+        and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in c["seeds"]),
         "seeds",
-        "a non-empty list of integers",
+        "a non-empty list of integers >= 0",
     )
+    need(len(set(c["seeds"])) == len(c["seeds"]), "seeds", "each seed once")
     need(isinstance(c["hyperparameters"], dict), "hyperparameters", "a mapping")
     need(isinstance(c["env"]["config"], dict), "env.config", "a mapping")
-    need(isinstance(c["n_envs"], int) and c["n_envs"] >= 1, "n_envs", "an integer >= 1")
+    need(
+        isinstance(c["n_envs"], int) and 1 <= c["n_envs"] <= MAX_N_ENVS,
+        "n_envs",
+        f"an integer in [1, {MAX_N_ENVS}]",
+    )
     need(c["vec_env"] in ("dummy", "subproc", "native"), "vec_env", "dummy, subproc or native")
     need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
@@ -133,6 +154,55 @@ def check_hyperparameters(c: dict, where: str = "training config") -> None:
                 f"{where}: hyperparameters.{key} is not a {c['algorithm']} argument; "
                 f"{hint}allowed: {allowed}"
             )
+    for key, value in c["hyperparameters"].items():
+        rule = HYPERPARAMETER_RULES.get(key)
+        if rule is not None and not rule[0](value):
+            raise ConfigError(f"{where}: hyperparameters.{key} = {value!r}: expected {rule[1]}")
+    kwargs = c["hyperparameters"].get("policy_kwargs")
+    arch = kwargs.get("net_arch") if isinstance(kwargs, dict) else None
+    if arch is not None:
+        layers = list(arch.values()) if isinstance(arch, dict) else [arch]
+        if not all(
+            isinstance(layer, list) and all(_whole(n, 1) for n in layer) for layer in layers
+        ):
+            raise ConfigError(
+                f"{where}: hyperparameters.policy_kwargs.net_arch = {arch!r}: expected a list "
+                "of layer widths >= 1 (or pi/vf/qf lists of them)"
+            )
+
+
+def _number(value, low=-math.inf, high=math.inf, open_low=False) -> bool:
+    return (
+        isinstance(value, (int, float))
+        and not isinstance(value, bool)
+        and math.isfinite(value)
+        and (low < value if open_low else low <= value)
+        and value <= high
+    )
+
+
+def _whole(value, low: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= low
+
+
+# the values SB3 takes without a check and fails on late (or trains on silently): each
+# key's test and what it allows
+HYPERPARAMETER_RULES = {
+    "learning_rate": (lambda v: _number(v, 0.0, 1.0, open_low=True), "a number in (0, 1]"),
+    "gamma": (lambda v: _number(v, 0.0, 1.0), "a discount in [0, 1]"),
+    "gae_lambda": (lambda v: _number(v, 0.0, 1.0), "a number in [0, 1]"),
+    "tau": (lambda v: _number(v, 0.0, 1.0, open_low=True), "a number in (0, 1]"),
+    "n_steps": (lambda v: _whole(v, 2), "a whole number >= 2"),
+    "batch_size": (lambda v: _whole(v, 2), "a whole number >= 2"),
+    "n_epochs": (lambda v: _whole(v, 1), "a whole number >= 1"),
+    "buffer_size": (lambda v: _whole(v, 1), "a whole number >= 1"),
+    "learning_starts": (lambda v: _whole(v, 0), "a whole number >= 0"),
+    "clip_range": (lambda v: _number(v, 0.0, open_low=True), "a number > 0"),
+    "ent_coef": (lambda v: _number(v, 0.0) or (isinstance(v, str) and v.startswith("auto")),
+                 "a number >= 0 (or auto for SAC)"),
+    "vf_coef": (lambda v: _number(v, 0.0), "a number >= 0"),
+    "max_grad_norm": (lambda v: _number(v, 0.0, open_low=True), "a number > 0"),
+}  # fmt: skip
 
 
 # -- atomic files -------------------------------------------------------------------------
@@ -256,6 +326,20 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
     return Progress()
 
 
+def whole_model_zip(path: Path) -> bool:
+    """Whether ``path`` is a whole stable-baselines3 zip: SB3's members there and every
+    CRC right. (A model cut short can still open as a zip: the policy's own torch zip is
+    stored inside it, and a cut past it finds that one's directory.)"""
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(path) as archive:
+            members = set(archive.namelist())
+            return {"data", "policy.pth"} <= members and archive.testzip() is None
+    except (zipfile.BadZipFile, OSError, EOFError):
+        return False
+
+
 def _next(n: int, every: int) -> int:
     return (n // every + 1) * every
 
@@ -277,6 +361,7 @@ def train(
     from teleop_gym.core.lock import FolderLock
 
     check_hyperparameters(config)
+    make_env(config["env"]["id"], config["env"]["config"]).close()  # a bad key: before any file
     if backend not in ("local", "ray"):
         raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
@@ -319,18 +404,33 @@ def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print
     log = log or (lambda *_: None)
     import torch
     from stable_baselines3 import PPO, SAC
-    from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
-    torch.set_num_threads(c_threads := config["threads"])
+    torch.set_num_threads(config["threads"])
     algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
     out = Path(out)
     run_dir = out / f"seed_{seed}"
+    made = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        return _train_seed(config, run_dir, seed, resume, log, algorithm)
+    except BaseException:
+        if made and not any(run_dir.iterdir()):  # a run that failed before writing a file
+            run_dir.rmdir()
+        raise
+
+
+def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algorithm) -> Path:
+    """:func:`train_seed` once its folder exists."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    c_threads = config["threads"]
     final = run_dir / "model.zip"
     if resume and final.exists() and (run_dir / "card.json").exists():
-        log(f"seed {seed}: done before ({final}), skipped")
-        return final
+        if whole_model_zip(final):
+            log(f"seed {seed}: done before ({final}), skipped")
+            return final
+        log(f"seed {seed}: {final} is damaged (not a whole zip): trained again from its checkpoint")
 
     def factory(rank, seed=seed):
         def make():
@@ -372,8 +472,13 @@ def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print
     checkpoint = run_dir / "checkpoint.zip"
     wall_before = 0.0
     if resume and checkpoint.exists():
+        marker = load_json(run_dir / "checkpoint.json", "checkpoint record")
+        if not whole_model_zip(checkpoint):
+            raise ConfigError(
+                f"checkpoint {str(checkpoint)!r} is not a whole stable-baselines3 zip; move "
+                "it aside to train this seed from the start"
+            )
         model = algorithm.load(checkpoint, env=venv, device="cpu")
-        marker = json.loads((run_dir / "checkpoint.json").read_text())
         wall_before = float(marker.get("wall_time_s", 0.0))
         log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
     else:

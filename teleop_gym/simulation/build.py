@@ -24,7 +24,7 @@ from teleop_gym.controllers import CONTROLLERS, FieldAssist, TargetSystem, make_
 from teleop_gym.core.config import ConfigError, merge, require, upgrade
 from teleop_gym.model.arms import inverse_kinematics, jacobian, make_arm
 from teleop_gym.model.contour_task import ContourTask
-from teleop_gym.model.contours import contour_point, make_contour
+from teleop_gym.model.contours import SHAPES, contour_point, make_contour
 from teleop_gym.model.linalg import inverse2
 from teleop_gym.model.velocity_field import VelocityField
 from teleop_gym.operators import OPERATORS, PILOT_DEFAULTS, make_operator, wrap_pilot
@@ -32,6 +32,9 @@ from teleop_gym.simulation.sim import TARGET_STARTS, Simulation
 from teleop_gym.world import PAPER_SPRING_DAMPING, PAPER_SPRING_STIFFNESS, make_world, world_names
 
 PLACEMENTS = ("joints", "target", "contour")
+# more RK4 steps of the plant per tick than this buy no accuracy (the plant's error is
+# already far below the tick's zero-order hold) and make a tick cost seconds
+MAX_PLANT_SUBSTEPS = 100
 
 
 def _operator_defaults() -> dict:
@@ -145,10 +148,10 @@ def check_config(c: dict) -> None:
         f"an integer multiple of dt_control = {c['dt_control']}",
     )
     require(
-        isinstance(c["plant_substeps"], int) and c["plant_substeps"] >= 1,
+        isinstance(c["plant_substeps"], int) and 1 <= c["plant_substeps"] <= MAX_PLANT_SUBSTEPS,
         "plant_substeps",
         c["plant_substeps"],
-        "an integer >= 1",
+        f"an integer in [1, {MAX_PLANT_SUBSTEPS}] (RK4 steps of the plant per tick)",
     )
     require(
         0 < c["singularity_margin"] < 1,
@@ -175,6 +178,7 @@ def check_config(c: dict) -> None:
         f"> 0 and <= dt_control = {c['dt_control']} [s]",
     )
     ct = c["contour"]
+    require(ct["shape"] in SHAPES, "contour.shape", ct["shape"], f"one of {list(SHAPES)}")
     require(ct["pace"] > 0, "contour.pace", ct["pace"], "> 0 [m/s]")
     require(ct["direction"] in (1.0, -1.0), "contour.direction", ct["direction"], "+1 or -1")
     kind = c["operator"]["type"]
@@ -304,7 +308,8 @@ def contour_start_joints(arm, contour, phase: float, offset: float, margin: floa
             f"contour start point {np.round(start, 4).tolist()} is "
             f"{float(np.hypot(*start)):.3g} m from the arms' base; a start must lie between "
             f"{near:.3g} and {far:.3g} m from it (singularity_margin = {margin:g}): move "
-            "or resize the contour, or change contour.start_phase"
+            "or resize the contour (contour.center, contour.radius, contour.a, contour.b), "
+            "or change contour.start_phase"
         )
     return np.array([q[0], q[1], 0.0, 0.0, q[0], q[1], 0.0, 0.0])
 
