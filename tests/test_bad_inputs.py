@@ -224,7 +224,9 @@ def test_position_coupling_has_an_upper_bound_for_umif_per_arm_too():
         "gains": {"umif": {"observer": "per_arm"}},
         "channel": {"passivity": "tdpa", "delay": 0.01, "position_coupling": 1e6},
     }
-    with pytest.raises(ConfigError, match=r"channel\.position_coupling = 1000000\.0 .*\[0, 100000\]"):
+    with pytest.raises(
+        ConfigError, match=r"channel\.position_coupling = 1000000\.0 .*\[0, 100000\]"
+    ):
         gym.make("TeleopGym/ContourFollowing-v2", config=config)
 
 

@@ -218,7 +218,9 @@ def test_a_resumed_run_equals_an_uninterrupted_one(tmp_path):
 def test_rows_of_another_suite_are_refused(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
-    (out / "results.jsonl").write_text(json.dumps({"suite": "other"}) + "\n")
+    row = {"suite": "other", "group": "g", "env_id": "e", "seed": 0}
+    row.update({axis: "a" for axis in ("controller", "assist", "operator", "world")})
+    (out / "results.jsonl").write_text(json.dumps(row) + "\n")
     with pytest.raises(ConfigError, match=r"rows of suite\(s\) \['other'\]"):
         run_suite(write(tmp_path, SMALL), out, progress=False, plots=False)
 

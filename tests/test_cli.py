@@ -52,7 +52,10 @@ def test_a_truncated_model_zip_is_named(capsys, tmp_path):
 
 def test_a_misspelled_hyperparameter_names_the_closest(capsys, tmp_path):
     config = tmp_path / "train.yaml"
-    config.write_text("algorithm: PPO\nhyperparameters: {n_epoch: 3}\n")
+    config.write_text(
+        "algorithm: PPO\nenv: {id: TeleopGym/ContourFollowing-v2}\ntimesteps: 64\n"
+        "hyperparameters: {n_epoch: 3}\n"
+    )
     out = tmp_path / "runs"
     line = _error(capsys, "train", str(config), "--out", str(out))
     assert "hyperparameters.n_epoch" in line and "did you mean n_epochs" in line

@@ -31,8 +31,8 @@ def test_bad_configs_name_the_key(override, match):
         ({"gains": {"mif": {"ks": 0.0}}}, r"gains.mif.ks = 0.0"),
         ({"gains": {"mif": {"beta": -1.0}}}, r"gains.mif.beta"),
         ({"target_system": {"mass": 0.0}}, r"target_system.mass = 0.0"),
-        ({"velocity_field": {"gamma": 1.5}}, r"velocity_field.gamma = 1.5.*\[0, 1\]"),
-        ({"velocity_field": {"k_o": -3.0}}, r"k_o must be >= 0"),
+        ({"velocity_field": {"gamma": 1.5}}, r"velocity_field.gamma'? = 1.5.*\[0, 1\]"),
+        ({"velocity_field": {"k_o": -3.0}}, r"velocity_field.k_o' = -3.0 .*\[0, 1000\]"),
         ({"target_system": {"max_substep": 0.01}}, r"target_system.max_substep.*dt_control"),
     ],
 )

@@ -59,7 +59,7 @@ def test_perf_loop_ticks_are_checked(ticks, code):
 
 # 2. no NaN observation or reward: the exponent is bounded, the ends are NaN-safe
 def test_a_huge_superellipse_exponent_is_refused_naming_the_key():
-    with pytest.raises(ConfigError, match="contour.*exponent must be in"):
+    with pytest.raises(ConfigError, match=r"'config\.contour\.exponent' = 400\.0 .*\[2, 40\]"):
         gym.make(CURRENT, config={"contour": {"shape": "superellipse", "exponent": 400.0}})
 
 
@@ -159,9 +159,10 @@ ID = "TeleopGym/ContourFollowing-v2"
         (ID, {"gains": {"mif": {"beta": 1e12}}}, r"'runaway'.*gains.mif.beta = 1e\+12"),
         (ID, {"controller": "umif", "gains": {"umif": {"ks": 1e12}}}, r"gains.umif.ks < 1999"),
         (ID, {"controller": "umif", "gains": {"umif": {"alpha": 1e9}}}, r"gains.umif.alpha < 2000"),
-        (ID, {"max_hand_force": 1e12}, r"'runaway'.*max_hand_force = 1e\+12"),
+        # (within the limits of docs/configuration.md: 1e12 is refused by them first)
+        (ID, {"max_hand_force": 1000.0}, r"'runaway'.*max_hand_force = 1000"),
         (ID, {"target_system": {"mass": 1e-12}}, r"target_system: mass = 1e-12.*2.785e\+04"),
-        (ID, {"target_system": {"damping": 1e12}}, r"target_system: .*damping = 1e\+12"),
+        (ID, {"target_system": {"damping": 5e4}}, r"target_system: .*damping = 50000"),
         (ID, {"controller": "umif", "target_system": {"mass": 0.01}}, r"target_system.mass = 0.01"),
         (ID, {"episode_length": 0.001}, r"'episode_length' = 0.001.*>= dt_agent = 0.02"),
         ("TeleopGym/AssistedContour-v2", {"assist_rates": {"gain": 0}}, r"assist_rates.gain"),

@@ -347,8 +347,8 @@ def _wait_for_window(env, game, log, deadline=600.0):
         for candidate in run("xdotool", "search", "--onlyvisible", "--class", ""):
             if " ".join(run("xdotool", "getwindowname", candidate)) == "teleop_gym":
                 return candidate
-        assert game.poll() is None, f"play ended (rc {game.returncode}) with no window: " + (
-            log.read_text()[-2000:]
+        assert game.poll() is None, (
+            f"play ended (rc {game.returncode}) with no window: " + (log.read_text()[-2000:])
         )
         time.sleep(0.2)
     raise AssertionError(f"no window in {deadline:.0f} s: " + log.read_text()[-2000:])
