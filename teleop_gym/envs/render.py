@@ -11,6 +11,7 @@ top gives time, controller, progress and the return so far.
 from __future__ import annotations
 
 import os
+import sys
 
 import numpy as np
 
@@ -63,7 +64,8 @@ class Renderer:
         SDL is held to its x11 driver for the init: left to choose, it falls back to
         the offscreen driver, with no window and no error, when no X server answers."""
         x11_only = (
-            "SDL_VIDEODRIVER" not in os.environ
+            sys.platform.startswith("linux")
+            and "SDL_VIDEODRIVER" not in os.environ
             and os.environ.get("DISPLAY")
             and not os.environ.get("WAYLAND_DISPLAY")
         )

@@ -432,6 +432,15 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             return final
         log(f"seed {seed}: {final} is damaged (not a whole zip): trained again from its checkpoint")
 
+    checkpoint = run_dir / "checkpoint.zip"
+    if resume and checkpoint.exists():  # both files whole before any environment is made
+        marker = load_json(run_dir / "checkpoint.json", "checkpoint record")
+        if not whole_model_zip(checkpoint):
+            raise ConfigError(
+                f"checkpoint {str(checkpoint)!r} is not a whole stable-baselines3 zip; move "
+                "it aside to train this seed from the start"
+            )
+
     def factory(rank, seed=seed):
         def make():
             from teleop_gym.learning.goal_belief import wrap_env
@@ -469,15 +478,8 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
                 "tensorboard: true needs the tensorboard package (pip install tensorboard)"
             ) from None
         tensorboard = str(run_dir / "tensorboard")
-    checkpoint = run_dir / "checkpoint.zip"
     wall_before = 0.0
     if resume and checkpoint.exists():
-        marker = load_json(run_dir / "checkpoint.json", "checkpoint record")
-        if not whole_model_zip(checkpoint):
-            raise ConfigError(
-                f"checkpoint {str(checkpoint)!r} is not a whole stable-baselines3 zip; move "
-                "it aside to train this seed from the start"
-            )
         model = algorithm.load(checkpoint, env=venv, device="cpu")
         wall_before = float(marker.get("wall_time_s", 0.0))
         log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
