@@ -509,3 +509,18 @@ def test_play_with_a_bad_assist_file_names_it(tmp_path, capsys, kind):
     argv = ["play", "--headless", "--seconds", "0.1", "--assist", str(model), "--out", str(out)]
     assert "assist.zip" in _run(argv, capsys)
     assert not out.exists()
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_reproduce_with_a_bad_run_file_names_it_and_writes_nothing(tmp_path, capsys, kind):
+    run = _damage(tmp_path / "run.yaml", kind)
+    out = tmp_path / "out"
+    line = _run(["reproduce", str(run), "--out", str(out)], capsys)
+    assert "run.yaml" in line, line
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("kind", ["missing", "damaged", "binary", "foreign"])
+def test_conditions_with_a_bad_config_names_it(tmp_path, capsys, kind):
+    config = _damage(tmp_path / "sim.yaml", kind)
+    assert "sim.yaml" in _run(["conditions", "--config", str(config)], capsys)

@@ -82,6 +82,11 @@ def load_reproduction(name_or_path: str) -> tuple[str, dict]:
     unknown = sorted(set(data) - set(REPRODUCTION_KEYS))
     if unknown:
         raise ConfigError(f"{path}: unknown key(s) {unknown}; allowed: {sorted(REPRODUCTION_KEYS)}")
+    if "simulation" not in data:
+        raise ConfigError(
+            f"{path}: a reproduction file names its simulation (see configs/paper/); nothing "
+            "is reproduced from defaults alone"
+        )
     if data.get("kind", "teleoperator") not in KINDS:
         raise ConfigError(f"{path}: kind = {data['kind']!r}; allowed: {list(KINDS)}")
     return path.stem, {**REPRODUCTION_KEYS, **data}
