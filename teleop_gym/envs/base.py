@@ -58,7 +58,14 @@ def base_config() -> dict:
     # reset(seed=...) draws the start: a phase within +-start_phase of contour.start_phase
     # (pi: anywhere) and a normal offset within +-offset
     config["randomize"] = {"enabled": True, "start_phase": np.pi, "offset": 0.02}  # [rad], [m]
+    # full: every documented info entry each step; lean: what Gymnasium, stable-baselines3
+    # and the suite's wrappers read (the termination reason and, at the episode's end,
+    # its metrics); observations, rewards and ends are the same (docs/configuration.md)
+    config["info_level"] = "full"
     return config
+
+
+INFO_LEVELS = ("full", "lean")
 
 
 REAL_KINDS = "fiu"  # numpy dtype kinds of real numbers: float, signed and unsigned int
@@ -163,6 +170,8 @@ class TeleopEnv(gym.Env):
     # -- configuration ------------------------------------------------------------------
     def _check(self, c: dict) -> None:
         check_config(c)
+        level = c["info_level"]
+        require(level in INFO_LEVELS, "info_level", level, f"one of {list(INFO_LEVELS)}")
         require(c["max_hand_force"] > 0, "max_hand_force", c["max_hand_force"], "> 0 [N]")
         require(
             c["episode_length"] >= c["dt_agent"],
@@ -265,6 +274,7 @@ class TeleopEnv(gym.Env):
             )
         ticks_per_step = int(round(config["dt_agent"] / config["dt_control"]))
         self.config, self.sim, self.episode_task, self.role = config, sim, task, role
+        self.lean_info = config["info_level"] == "lean"
         self.humans = humans
         self.reward_weights = dict(config["reward"])
         if hasattr(task, "resolve_weights"):
@@ -416,11 +426,16 @@ class TeleopEnv(gym.Env):
             task.set_intent(*self.role.intent(self))
         task.add_return(reward)
         self.previous_action = a
-        extra = {
-            "reward_terms": terms,
-            "reward_weights": {k: weights[k] for k in terms},
-            "ticks": done,
-        }
+        lean = self.lean_info
+        extra = (
+            {}
+            if lean
+            else {
+                "reward_terms": terms,
+                "reward_weights": {k: weights[k] for k in terms},
+                "ticks": done,
+            }
+        )
         if result is None:
             observation = self._observation(self.last_row, self.last_features)
         else:  # the task's part is in the step's result already
@@ -437,7 +452,15 @@ class TeleopEnv(gym.Env):
             self._ended = extra["termination_reason"]
         if self.render_mode == "human":
             self.render()
-        return observation, reward, terminated, truncated, self._info(extra)
+        info = self._lean_info(extra) if lean else self._info(extra)
+        return observation, reward, terminated, truncated, info
+
+    def _lean_info(self, extra: dict) -> dict:
+        """``info_level: lean``: nothing during the episode; at its end the termination
+        reason and the episode's metrics (as the full info has them)."""
+        if "termination_reason" in extra:
+            extra["metrics"] = self.episode_task.metrics_view(self.steps)
+        return extra
 
     @property
     def metrics(self) -> dict:

@@ -302,6 +302,9 @@ class TeleopVectorEnv(VectorEnv):
         """The vector info :func:`stack_infos` builds from the copies' ``_info`` dicts,
         from the stacked arrays (every key in every copy: masks all true)."""
         n = self.num_envs
+        if self.envs[0].lean_info:  # what the copies' own lean infos stack to
+            cut = [{"termination_reason": "time_limit"} if t else {} for t in truncated]
+            return stack_infos([e._lean_info(c) for e, c in zip(self.envs, cut, strict=True)], n)
         info = info_head(self, lasts, times)
         add_step_info(info, terms, weights, done)
         if truncated.any():

@@ -345,6 +345,8 @@ def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
     copies' ``_info`` dicts (no copy ends in this step: every key in every copy)."""
     envs, n = venv.envs, venv.num_envs
     first = envs[0]
+    if first.lean_info:  # no copy ends in this step: its lean info is empty
+        return {}
     info = info_head(venv, lasts, times)
     if first.humans:
         presets = np.full(n, fill_value=None, dtype=object)

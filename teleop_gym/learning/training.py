@@ -326,6 +326,13 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
     return Progress()
 
 
+def rollout_config(config: dict) -> dict:
+    """The environments' config for the rollouts: the lean info (SB3 reads none of the
+    full one's entries; docs/configuration.md), unless the file sets ``info_level``.
+    The periodic evaluation and the card keep the file's own config."""
+    return {"info_level": "lean", **config["env"]["config"]}
+
+
 def whole_model_zip(path: Path) -> bool:
     """Whether ``path`` is a whole stable-baselines3 zip: SB3's members there and every
     CRC right. (A model cut short can still open as a zip: the policy's own torch zip is
@@ -445,7 +452,7 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
         def make():
             from teleop_gym.learning.goal_belief import wrap_env
 
-            plain = make_env(config["env"]["id"], config["env"]["config"])
+            plain = make_env(config["env"]["id"], rollout_config(config))
             env = Monitor(wrap_env(plain, config["wrapper"]))
             env.reset(seed=seed * 1000 + rank)
             return env
@@ -456,7 +463,7 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
         from teleop_gym.learning.sb3vec import make_sb3_vec_env
 
         venv = make_sb3_vec_env(
-            config["env"]["id"], config["n_envs"], config["env"]["config"], seed * 1000
+            config["env"]["id"], config["n_envs"], rollout_config(config), seed * 1000
         )
     else:
         kind = SubprocVecEnv if config["vec_env"] == "subproc" else DummyVecEnv
