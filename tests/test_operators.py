@@ -312,16 +312,22 @@ def test_play_where_display_names_no_x_server_refuses_the_offscreen_fallback(tmp
     assert not (tmp_path / "p.csv").exists()
 
 
-def _virtual_screen(stack):
+def _virtual_screen(stack, tmp_path):
     """An Xvfb server on a display number it picks itself (``-displayfd``: no clash with
-    another server or a stale lock), returned as ``DISPLAY`` once it accepts clients
-    (Xvfb writes the number only then). SDL falls back to its offscreen driver when no
-    X server answers, so a game started before the server is ready opens no window."""
+    another server or a stale lock), returned as ``DISPLAY`` once a client has talked
+    to it (Xvfb announces the number once its sockets are open; xdotool's answer says
+    that it serves). SDL falls back to its offscreen driver when no X server answers,
+    so a game started before the server serves opens no window."""
     read, write = os.pipe()
+    log = tmp_path / "xvfb.stderr"
     server = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        # -noreset: by default an X server resets when its last client leaves, and
+        # refuses connections while it does; each xdotool poll below is such a client,
+        # and a game connecting in that moment got "x11 not available" (the flake)
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"]
+        + ["-noreset"],
         pass_fds=(write,),
-        stderr=subprocess.DEVNULL,
+        stderr=stack.enter_context(log.open("w")),
     )
     stack.callback(server.wait)
     stack.callback(server.terminate)
@@ -329,11 +335,17 @@ def _virtual_screen(stack):
     with os.fdopen(read) as announced:
         ready, _, _ = select.select([announced], [], [], 60.0)
         number = announced.readline().strip() if ready else ""
-    assert number.isdigit(), f"Xvfb did not announce a display in 60 s (rc {server.poll()})"
-    return f":{number}"
+    assert number.isdigit(), f"Xvfb announced no display in 60 s: {log.read_text()[-2000:]}"
+    env = {**os.environ, "DISPLAY": f":{number}"}
+    for _ in range(300):
+        probe = ["xdotool", "getdisplaygeometry"]
+        if subprocess.run(probe, env=env, capture_output=True).returncode == 0:
+            return f":{number}", server, log
+        time.sleep(0.1)
+    raise AssertionError(f"Xvfb :{number} serves no client: {log.read_text()[-2000:]}")
 
 
-def _wait_for_window(env, game, log, deadline=600.0):
+def _wait_for_window(env, game, log, server, deadline=600.0):
     """The id of the window titled teleop_gym, waiting while the game is alive: on a
     fresh machine it compiles its kernels (about a minute on 2 cores) before the
     window opens. A game that ends first fails the test with its own stderr."""
@@ -347,9 +359,12 @@ def _wait_for_window(env, game, log, deadline=600.0):
         for candidate in run("xdotool", "search", "--onlyvisible", "--class", ""):
             if " ".join(run("xdotool", "getwindowname", candidate)) == "teleop_gym":
                 return candidate
-        assert game.poll() is None, (
-            f"play ended (rc {game.returncode}) with no window: " + (log.read_text()[-2000:])
-        )
+        if game.poll() is not None:
+            state = "running" if server.poll() is None else f"ended (rc {server.poll()})"
+            raise AssertionError(
+                f"play ended (rc {game.returncode}) with no window: {log.read_text()[-2000:]}; "
+                f"Xvfb {state}: {(log.parent / 'xvfb.stderr').read_text()[-2000:]}"
+            )
         time.sleep(0.2)
     raise AssertionError(f"no window in {deadline:.0f} s: " + log.read_text()[-2000:])
 
@@ -362,7 +377,8 @@ def test_play_in_a_real_window_under_xvfb(tmp_path):
     """A real pygame window on a virtual screen; xdotool presses over the master panel,
     drags round the circle and lets go, as a person would."""
     with contextlib.ExitStack() as stack:
-        env = {**os.environ, "DISPLAY": _virtual_screen(stack)}
+        display, server, _ = _virtual_screen(stack, tmp_path)
+        env = {**os.environ, "DISPLAY": display}
         env.pop("SDL_VIDEODRIVER", None)
         out, log = tmp_path / "play.csv", tmp_path / "play.stderr"
         command = [sys.executable, "-m", "teleop_gym.app.cli", "play", "--seconds", "4"]
@@ -374,7 +390,7 @@ def test_play_in_a_real_window_under_xvfb(tmp_path):
             text=True,
         )
         stack.callback(game.kill)
-        window = _wait_for_window(env, game, log)
+        window = _wait_for_window(env, game, log, server)
         # one xdotool run chains the whole drag (1.2 s), so that spawning 120 processes
         # on a busy machine cannot stretch it past the episode's 4 s
         drag = ["mousemove", "--window", window, *map(str, _circling(0)), "mousedown", "1"]

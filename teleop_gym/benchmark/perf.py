@@ -18,6 +18,9 @@ warm-up step first (compilation excluded):
   AssistedIntent-v1 environment, scripted humans);
 - the assist id's native vector env at the same N (``vector_assist_steps_per_second``)
   and ``vector_assist_speedup_16`` (at 16 over one of its environments);
+- ``info_level``: for ContourFollowing-v2, AssistedIntent-v1, AssistedGoal-v1 and
+  AssistedIntentDelay-v0, one environment and the native vector env at N = 16 with
+  ``info_level: lean`` and ``full``, and the paired ratio lean / full;
 - ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field);
   ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id.
 
@@ -131,6 +134,66 @@ def vector_assist_speeds(sizes=(1, 16, 64), steps: int = 100, repeats: int = 3) 
     return vector_speeds(sizes, steps, repeats, env_id=ASSIST_ID)
 
 
+# the ids whose info level `perf` compares: an operator id and the assist ids
+INFO_IDS = (
+    ENV_ID,
+    ASSIST_ID,
+    "TeleopGym/AssistedGoal-v1",
+    "TeleopGym/AssistedIntentDelay-v0",
+)
+
+
+def info_level_speeds(steps: int = 1000, repeats: int = 3, rounds: int = 5) -> dict:
+    """``info_level: lean`` against ``full`` (docs/configuration.md), paired: for each
+    id of :data:`INFO_IDS` one environment's steps per second with each level and the
+    ratio lean / full (the median of ``rounds`` back-to-back pairs); and the same for
+    the native vector env at N = 16 (aggregate steps per second)."""
+    import gymnasium as gym
+
+    def single(env_id, level):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            env = gym.make(env_id, config={"info_level": level})
+        size = env.action_space.shape[0]
+        return _steps_per_second(env, _actions(steps, size), 1)
+
+    def vector(env_id, level):
+        envs = gym.make_vec(
+            env_id, 16, vectorization_mode="vector_entry_point", config={"info_level": level}
+        )
+        size = envs.single_action_space.shape[0]
+        count = max(10, steps // 10)
+        actions = _actions(count * 16, size).reshape(count, 16, size)
+        envs.reset(seed=0)
+        envs.step(actions[0])
+        envs.reset(seed=0)
+        started = time.perf_counter()
+        for action in actions:
+            envs.step(action)
+        rate = count * 16 / (time.perf_counter() - started)
+        envs.close()
+        return rate
+
+    rows = {}
+    for env_id in INFO_IDS:
+        name = env_id.split("/")[1]
+        for kind, speed in (("one", single), ("vector_16", vector)):
+            lean = [speed(env_id, "lean") for _ in range(repeats)]
+            full = [speed(env_id, "full") for _ in range(repeats)]
+            ratio, ratios = paired_ratio(
+                lambda e=env_id, f=speed: f(e, "lean"),
+                lambda e=env_id, f=speed: f(e, "full"),
+                rounds,
+            )
+            rows[f"{name}/{kind}"] = {
+                "lean_steps_per_second": statistics.median(lean),
+                "full_steps_per_second": statistics.median(full),
+                "lean_over_full": ratio,
+                "lean_over_full_rounds": ratios,
+            }
+    return rows
+
+
 def step_overhead(steps: int = 1000, repeats: int = 3, env_id: str = ENV_ID) -> dict:
     """Where one step's time goes (``env_id``, default ContourFollowing-v2; MIF, the
     spring field): the ticks (the simulator's compiled call) against the whole
@@ -239,6 +302,8 @@ def measure(
     assist = step_overhead(steps, repeats, ASSIST_ID)  # the assist step: human, role, ticks
     result["assist_step_us"] = assist["step_us"]
     result["assist_ticks_us_per_step"] = assist["ticks_us_per_step"]
+    stage("the lean info against the full one")
+    result["info_level"] = info_level_speeds(steps, repeats, rounds)
     stage("import and gym.make in fresh processes")
     result["import_s"] = _subprocess_time(IMPORT, repeats)
     result["warm_make_s"] = _subprocess_time(MAKE, repeats)
@@ -298,6 +363,13 @@ def paired_ratio(numerator, denominator, rounds: int = 5) -> tuple[float, list[f
 
 
 def print_result(result: dict) -> None:
+    if "info_level" in result:
+        print("info_level lean against full, steps per second (one env; vector env at N = 16):")
+        for cell, row in result["info_level"].items():
+            print(
+                f"  {cell:34s} lean {row['lean_steps_per_second']:9,.0f}  full "
+                f"{row['full_steps_per_second']:9,.0f}  lean / full {row['lean_over_full']:.2f}"
+            )
     print("ContourFollowing-v2 steps per second (20 ticks of 1 ms a step):")
     for cell, rate in result["env_steps_per_second"].items():
         print(f"  {cell:24s} {rate:10,.0f}")
