@@ -338,3 +338,9 @@ def test_perf_reports_every_figure_it_promises():
         rounds = result[f"{key}_rounds"]
         assert len(rounds) == 3 and all(r > 0 for r in rounds)
         assert result[key] == sorted(rounds)[1]
+    assert set(result["info_level"]) == {
+        f"{e.split('/')[1]}/{kind}" for e in perf.INFO_IDS for kind in ("one", "vector_16")
+    }
+    for row in result["info_level"].values():  # lean over full, paired like the others
+        assert row["lean_steps_per_second"] > 0 and row["full_steps_per_second"] > 0
+        assert row["lean_over_full"] == sorted(row["lean_over_full_rounds"])[1]
