@@ -64,6 +64,7 @@ REPRODUCTION_KEYS = {
 
 
 KINDS = ("teleoperator", "tracking", "delay")
+KIND_SECTIONS = {"teleoperator": "simulation", "tracking": "tracking", "delay": "sweep"}
 
 
 def reproduction_names() -> list[str]:
@@ -82,13 +83,15 @@ def load_reproduction(name_or_path: str) -> tuple[str, dict]:
     unknown = sorted(set(data) - set(REPRODUCTION_KEYS))
     if unknown:
         raise ConfigError(f"{path}: unknown key(s) {unknown}; allowed: {sorted(REPRODUCTION_KEYS)}")
-    if "simulation" not in data:
-        raise ConfigError(
-            f"{path}: a reproduction file names its simulation (see configs/paper/); nothing "
-            "is reproduced from defaults alone"
-        )
-    if data.get("kind", "teleoperator") not in KINDS:
+    kind = data.get("kind", "teleoperator")
+    if kind not in KINDS:
         raise ConfigError(f"{path}: kind = {data['kind']!r}; allowed: {list(KINDS)}")
+    section = KIND_SECTIONS[kind]
+    if section not in data:
+        raise ConfigError(
+            f"{path}: a {kind} reproduction names its {section!r} (see configs/paper/); "
+            "nothing is reproduced from defaults alone"
+        )
     return path.stem, {**REPRODUCTION_KEYS, **data}
 
 
