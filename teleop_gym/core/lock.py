@@ -5,8 +5,8 @@ The lock is an advisory ``flock`` on the file, which the operating system releas
 when the process ends however it ends (a kill included), so a killed run never
 leaves a stale lock: its file stays, and the next run takes the lock over. A run
 that ends, or fails, removes the file (and the folder it made, where it wrote
-nothing). The file
-holds the holder's process id and start time, for the message a second run gets.
+nothing). The file holds the holder's process id and start time, for the message a
+second run gets.
 Where ``fcntl`` is missing (Windows) the lock is a no-op.
 """
 

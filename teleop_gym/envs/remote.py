@@ -56,7 +56,7 @@ class MasterSite:
         )
         jitter = config["channel"]["jitter"]
         require(
-            not isinstance(jitter, (int, float)) or r[1] + jitter <= MAX_DELAY,
+            r[1] + jitter <= MAX_DELAY,
             "delay_range",
             r,
             f"a high end + channel.jitter ({jitter:g} s) <= {MAX_DELAY} s",
