@@ -158,7 +158,7 @@ def _outcome(env_id: str, config: dict) -> str | None:
 def test_every_config_key_refuses_a_bad_value_by_its_name(env_id, path, default):
     base = acting(path)
     if base is None:
-        pytest.skip("operator.policy's keys act with a model file: the file walk below")
+        pytest.skip("operator.policy's keys act with a model file: the walk of its path below")
     if env_id.split("/")[1].endswith("Delay-v0") and "channel" in base:  # its delay is drawn
         base = {**base, "channel": {k: v for k, v in base["channel"].items() if k != "delay"}}
     dotted = ".".join(path)
@@ -524,3 +524,19 @@ def test_reproduce_with_a_bad_run_file_names_it_and_writes_nothing(tmp_path, cap
 def test_conditions_with_a_bad_config_names_it(tmp_path, capsys, kind):
     config = _damage(tmp_path / "sim.yaml", kind)
     assert "sim.yaml" in _run(["conditions", "--config", str(config)], capsys)
+
+
+@pytest.mark.parametrize("kind", [*KINDS, "blank"])
+def test_a_bad_policy_operator_file_names_its_key_and_file(tmp_path, kind):
+    path = "" if kind == "blank" else str(_damage(tmp_path / "operator.zip", kind))
+    config = {"operator": {"type": "policy", "policy": {"path": path}}}
+    with pytest.raises(ConfigError) as error:
+        gym.make("TeleopGym/ContourFollowing-v2", config=config)
+    message = " ".join(str(error.value).split())
+    assert "operator.policy.path" in message and (kind == "blank" or "operator.zip" in message)
+
+
+def test_a_bad_policy_operator_algorithm_is_named():
+    config = {"operator": {"type": "policy", "policy": {"path": "x.zip", "algorithm": "DQN"}}}
+    with pytest.raises(ConfigError, match=r"operator\.policy\.algorithm = 'DQN'"):
+        gym.make("TeleopGym/ContourFollowing-v2", config=config)

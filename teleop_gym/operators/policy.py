@@ -56,7 +56,16 @@ class PolicyOperator(Operator):
     ):
         if not max_force > 0:
             raise ValueError(f"operator.policy.max_force = {max_force!r}: expected > 0 [N]")
-        self.model = load_model(path, algorithm)
+        if not path:
+            raise ValueError("operator.policy.path is empty: give the path of a trained SB3 .zip")
+        if algorithm != "auto" and algorithm not in ALGORITHMS:
+            raise ValueError(
+                f"operator.policy.algorithm = {algorithm!r}; allowed: auto, {list(ALGORITHMS)}"
+            )
+        try:
+            self.model = load_model(path, algorithm)
+        except ValueError as error:  # the file's own message, under the key that named it
+            raise ValueError(f"operator.policy.path: {error}") from None
         self.deterministic, self.max_force = bool(deterministic), float(max_force)
 
     def reset(self, rng, task) -> None:
