@@ -365,33 +365,30 @@ TINY = (
 )
 
 
+ENV = {"id": "TeleopGym/ContourFollowing-v2"}
+
+
 @pytest.mark.parametrize(
-    "line, named",
+    "change, named",
     [
-        ("", "names env and timesteps"),
-        ("hyperparameters: {batch_size: big}", "hyperparameters.batch_size = 'big'"),
-        ("hyperparameters: {n_steps: 0}", "hyperparameters.n_steps = 0"),
-        ("hyperparameters: {learning_rate: -1}", "hyperparameters.learning_rate = -1"),
-        ("hyperparameters: {gamma: 5.0}", "hyperparameters.gamma = 5.0"),
-        ("hyperparameters: {policy_kwargs: {net_arch: [-8]}}", "net_arch = [-8]"),
-        ("n_envs: 100000", "n_envs = 100000"),
-        ("seeds: [0, 0]", "each seed once"),
-        ("env:\n  id: TeleopGym/ContourFollowing-v2\n  config: {contuor: {}}", "contuor"),
-        (
-            "env:\n  id: TeleopGym/ContourFollowing-v2\n  config: {episode_length: .nan}",
-            "episode_length",
-        ),
+        (None, "names env and timesteps"),  # a file of a description alone
+        ({"hyperparameters": {"batch_size": "big"}}, "hyperparameters.batch_size = 'big'"),
+        ({"hyperparameters": {"n_steps": 0}}, "hyperparameters.n_steps = 0"),
+        ({"hyperparameters": {"learning_rate": -1}}, "hyperparameters.learning_rate = -1"),
+        ({"hyperparameters": {"gamma": 5.0}}, "hyperparameters.gamma = 5.0"),
+        ({"hyperparameters": {"policy_kwargs": {"net_arch": [-8]}}}, "net_arch = [-8]"),
+        ({"n_envs": 100000}, "n_envs = 100000"),
+        ({"seeds": [0, 0]}, "each seed once"),
+        ({"env": {**ENV, "config": {"contuor": {}}}}, "contuor"),
+        ({"env": {**ENV, "config": {"episode_length": math.nan}}}, "episode_length"),
     ],
 )
-def test_train_refuses_a_bad_value_before_it_writes_anything(tmp_path, capsys, line, named):
+def test_train_refuses_a_bad_value_before_it_writes_anything(tmp_path, capsys, change, named):
+    import yaml
+
     path = tmp_path / "train.yaml"
-    if line == "":
-        path.write_text("description: nothing else\n")
-    else:  # a later key replaces TINY's (the YAML keeps no key twice)
-        keys = {entry.split(":")[0] for entry in line.splitlines() if not entry.startswith(" ")}
-        kept = [b for b in TINY.split("\n") if b and b.split(":")[0] not in keys]
-        kept = [b for b in kept if not (b.startswith("  ") and "env" in keys)]
-        path.write_text("\n".join(kept) + "\n" + line + "\n")
+    data = {"description": "nothing else"} if change is None else {**yaml.safe_load(TINY), **change}
+    path.write_text(yaml.safe_dump(data))
     out = tmp_path / "out"
     message = _run(["train", str(path), "--out", str(out)], capsys)
     assert named in message, message
@@ -462,12 +459,11 @@ def test_evaluate_a_missing_folder_says_it_does_not_exist(tmp_path, capsys):
     assert "missing_folder" in line and "no such file or folder" in line
 
 
-@pytest.mark.parametrize("kind", KINDS)
+# (an empty env YAML is the empty config: nothing to refuse)
+@pytest.mark.parametrize("kind", ["missing", "damaged", "binary", "foreign"])
 def test_evaluate_with_a_bad_config_names_it(tmp_path, capsys, kind):
     config = _damage(tmp_path / "env.yaml", kind)
     argv = ["evaluate", "zero", "--env", "TeleopGym/ContourFollowing-v2", "--config", str(config)]
-    if kind == "empty":  # an empty YAML is the empty config: nothing to refuse
-        return
     assert "env.yaml" in _run([*argv, "--episodes", "1"], capsys)
 
 
