@@ -160,11 +160,13 @@ def _bare(path: str) -> str:
     return path.split(".", 1)[1] if path.startswith(("config.", "preset.")) else path
 
 
+_LIMIT_PATHS = [(key.split("."), bounds) for key, bounds in LIMITS.items()]
+
+
 def limits_of(path: str) -> tuple[float, float] | None:
     """The [low, high] of a number key (:data:`LIMITS`), None where it has none."""
     names = _bare(path).split(".")
-    for key, bounds in LIMITS.items():
-        parts = key.split(".")
+    for parts, bounds in _LIMIT_PATHS:
         if len(parts) != len(names):
             continue
         if all(p in ("*", n) for p, n in zip(parts, names, strict=True)):
