@@ -94,14 +94,17 @@ def vector_speeds(
     repeats: int = 3,
     mode: str = "vector_entry_point",
     env_id: str = ENV_ID,
+    config: dict | None = None,
 ) -> dict:
     """{N: aggregate steps per second} of gym.make_vec(env_id, N, mode): the native
-    vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv)."""
+    vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv); ``config``:
+    the environments' config (the id's own by default)."""
     import gymnasium as gym
 
     rows = {}
     for n in sizes:
-        envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode)
+        options = {} if config is None else {"config": config}
+        envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode, **options)
         size = envs.single_action_space.shape[0]
         actions = _actions(steps * n, size).reshape(steps, n, size)
         envs.reset(seed=0)
@@ -158,21 +161,8 @@ def info_level_speeds(steps: int = 1000, repeats: int = 3, rounds: int = 5) -> d
         return _steps_per_second(env, _actions(steps, size), 1)
 
     def vector(env_id, level):
-        envs = gym.make_vec(
-            env_id, 16, vectorization_mode="vector_entry_point", config={"info_level": level}
-        )
-        size = envs.single_action_space.shape[0]
         count = max(10, steps // 10)
-        actions = _actions(count * 16, size).reshape(count, 16, size)
-        envs.reset(seed=0)
-        envs.step(actions[0])
-        envs.reset(seed=0)
-        started = time.perf_counter()
-        for action in actions:
-            envs.step(action)
-        rate = count * 16 / (time.perf_counter() - started)
-        envs.close()
-        return rate
+        return vector_speeds((16,), count, 1, env_id=env_id, config={"info_level": level})[16]
 
     rows = {}
     for env_id in INFO_IDS:
