@@ -37,6 +37,15 @@ _HEAVY = {"target_system": {"damping": 40.0}}
 _SIGNAL_AND_RELEASE = {
     "operator": {"human": {"goal_release": 0.5, "release_gain": 0.0, "release_tolerance": 0.15}}
 }
+# v2: the human drawn per episode from a population (configs/populations/goals.yaml;
+# the held-out one by default), a reversal on a trip a turn to a station the other way
+_POPULATION = {
+    "human_presets": [],
+    "operator": {
+        "population": "heldout",
+        "human": {**_SIGNAL_AND_RELEASE["operator"]["human"], "reversal_goal": 1},
+    },
+}
 
 # id -> (entry point, preset merged under the user's config): the current versions
 ENVIRONMENTS: dict[str, tuple[str, dict]] = {
@@ -64,6 +73,9 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # the force and the motion, on the heavy device; the human signals for 0.5 s and
     # then lets go (the assist benchmark's headline, docs/envs/AssistedGoal.md)
     "TeleopGym/AssistedGoal-v1": (_GOAL, _SIGNAL_AND_RELEASE),
+    # the benchmark on humans it never trained with: a population per episode, the
+    # held-out one by default, `operator.population: train` for training
+    "TeleopGym/AssistedGoal-v2": (_GOAL, _POPULATION),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task, and

@@ -54,6 +54,7 @@ class ReferenceHuman(Operator):
         self.goal = self.goal_phase = None  # the station it is after (goals mode)
         self.station, self.start_phase = 0, None  # it starts on station 0: where the slave is
         self.released, self.signal_until = False, -1.0  # signal and release
+        self.taking_over = False  # from a "takes over" until it lets go or draws a goal
 
     # -- goals ----------------------------------------------------------------------------
     def station_phase(self, k: int) -> float:
@@ -74,7 +75,25 @@ class ReferenceHuman(Operator):
         self.direction = sense
         self.goal_phase = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
         self.events.append((t, f"goal {self.goal}"))
+        self.taking_over = False
         if o["goal_release"] > 0:  # a new trip: it signals first
+            self.released, self.signal_until = False, t + o["goal_release"]
+            if o["signal_delay"] > 0:  # late: it holds still, then signals
+                self.pause_until = max(self.pause_until, t + o["signal_delay"])
+                self.signal_until += o["signal_delay"]
+
+    def _reverse_to_station(self, t: float) -> None:
+        """A reversal on a trip: to the nearest station the other way, a new trip."""
+        o = self.options
+        sense = -self.direction
+        spacing = 2.0 * math.pi / o["goals"]
+        u = (self.phase - self.start_phase) / spacing
+        k = math.floor(u) + 1 if sense > 0 else math.ceil(u) - 1
+        self.direction, self.goal = sense, k % o["goals"]
+        self.goal_phase = self.start_phase + float(k) * spacing
+        self.taking_over = False
+        self.events.append((t, f"goal {self.goal}"))
+        if o["goal_release"] > 0:
             self.released, self.signal_until = False, t + o["goal_release"]
 
     def _perceive(self, view: OperatorView):
@@ -110,7 +129,11 @@ class ReferenceHuman(Operator):
         kind = ("reversal", "pause", "detour")[int(self.rng.integers(3))]
         self.events.append((t, kind))
         if kind == "reversal":
-            self.direction = -self.direction
+            on_trip = self.goal_phase is not None and self.phase is not None
+            if o["goals"] and o["reversal_goal"] and on_trip:
+                self._reverse_to_station(t)
+            else:
+                self.direction = -self.direction
         elif kind == "pause":
             self.pause_until = t + self.rng.uniform(*o["pause_time"])
         else:
@@ -187,9 +210,10 @@ class ReferenceHuman(Operator):
                 return True
         if self.released and (gap > o["release_tolerance"] or stalled):
             self.released, self.signal_until = False, t + o["goal_release"]
+            self.taking_over = True
             self.events.append((t, "takes over"))
         elif not self.released and t >= self.signal_until and gap <= o["release_tolerance"]:
-            self.released = True
+            self.released, self.taking_over = True, False
             self.events.append((t, "lets go"))
         return self.released
 
@@ -231,6 +255,12 @@ class ReferenceHuman(Operator):
             strength = floor + (1.0 - floor) * math.exp(-view.t / o["fatigue_time"])
         if self.released:  # it lets the assist carry it
             strength = strength * o["release_gain"]
+        elif o["signal_pulse"] > 0 and view.t < self.signal_until:  # pulses
+            elapsed = view.t - (self.signal_until - o["goal_release"])
+            if elapsed >= 0 and int(math.floor(elapsed / o["signal_pulse"])) % 2 == 1:
+                strength = strength * o["release_gain"]
+        if self.taking_over:
+            strength = strength * o["takeover_gain"]
         stiffness, damping = o["stiffness"] * strength, o["damping"] * strength
         command = stiffness * (self.aim - view.xm) + damping * (self.aim_velocity - view.xm_dot)
         noise = o["motor_noise"] * float(np.linalg.norm(command)) * self.rng.normal(size=2)

@@ -72,6 +72,23 @@ CASES = [
     ("TeleopGym/AssistedGoal-v1", {}),  # goals, signal and release, changes of mind
     ("TeleopGym/AssistedGoal-v1", {"controller": "spsd", "operator": {"human": {"delay": 0.0}}}),
     ("TeleopGym/AssistedIntentDelay-v0", {}),  # the slave seen late over the channel
+    (  # the population's behaviours: reversals to a station, late and pulsed signals, fights
+        "TeleopGym/AssistedGoal-v1",
+        {
+            "human_presets": ["novice"],
+            "operator": {
+                "human": {
+                    "change_rate": 0.5,
+                    "reversal_goal": 1,
+                    "signal_delay": 0.4,
+                    "signal_pulse": 0.15,
+                    "goal_release": 0.6,
+                    "release_gain": 0.2,
+                    "takeover_gain": 2.0,
+                }
+            },
+        },
+    ),
 ]
 
 

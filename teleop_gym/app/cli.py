@@ -300,6 +300,21 @@ def _references(args) -> int:
     return 0
 
 
+def _leaderboard(args) -> int:
+    import teleop_gym
+    from teleop_gym.benchmark.leaderboard import run_leaderboard, write
+
+    if args.env not in teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS:
+        raise ValueError(f"--env {args.env!r}: not a teleop_gym id")
+    baselines = None
+    if args.baselines is not None:
+        baselines = [b.strip() for b in args.baselines.split(",") if b.strip()]
+    result = run_leaderboard(args.policies, args.env, args.episodes, args.jobs, baselines)
+    for path in write(result, Path(args.out)):
+        print(f"wrote {path}")
+    return 0
+
+
 def _evaluate(args) -> int:
     import json
 
@@ -455,6 +470,31 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=_positive_int, default=1, help="processes")
     p.add_argument("--out", help="folder of the files (default: configs/references/)")
     p.set_defaults(func=_references)
+    p = sub.add_parser(
+        "leaderboard",
+        help="policies beside the id's baselines on every headline cell, normalised",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument(
+        "policies",
+        nargs="*",
+        metavar="POLICY",
+        help="model .zip, training folder of seed_*/model.zip, baseline name, or "
+        "module:Class (each beside the id's baselines)",
+    )
+    p.add_argument("--env", default="TeleopGym/AssistedGoal-v2", help="an assist id")
+    p.add_argument("--episodes", type=_positive_int, default=50, help="seeds 0 .. N-1 a cell")
+    p.add_argument("--jobs", type=_positive_int, default=1, help="processes")
+    p.add_argument(
+        "--baselines",
+        help="comma-separated baselines (default: the id's: for AssistedGoal no_assist, "
+        "boosted_follower, goal_inference_assist, goal_blend_assist, station_hopper, "
+        "oracle_assist)",
+    )
+    p.add_argument(
+        "--out", default="runs/leaderboard", help="folder of leaderboard.json, .md, profile.png"
+    )
+    p.set_defaults(func=_leaderboard)
     p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
     p.add_argument(
         "model",

@@ -109,6 +109,7 @@ NULLABLE = {
     "coupling.damping": "number",  # [N s/m]
     "reward.alive": "number",  # null: the sum of the cost terms' weights
     "center": "point",  # [m] a scene shape's centre; null: placed on the contour
+    "operator.population": "string",  # a population's name; null: the presets (AssistedGoal)
 }
 
 
@@ -212,6 +213,10 @@ def _check_nullable(path: str, value):
         ):
             raise ConfigError(f"config key {path!r}: expected [x, y] in m or null, got {value!r}")
         return _check_limits(path, [float(v) for v in value])
+    if kind == "string":
+        if got != "string":
+            raise ConfigError(f"config key {path!r}: expected a name or null, got {value!r}")
+        return value
     if got not in ("number", "list", "string"):
         raise ConfigError(f"config key {path!r}: expected a number, a list or null, got {value!r}")
     return copy.deepcopy(value)
@@ -220,7 +225,7 @@ def _check_nullable(path: str, value):
 def _check_value(path: str, default, value):
     expected = _type_name(default)
     got = _type_name(value)
-    if default is None:
+    if default is None or (value is None and _nullable_kind(path) is not None):
         return _check_nullable(path, value)
     if expected != got:
         raise ConfigError(

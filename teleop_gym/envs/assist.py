@@ -102,7 +102,27 @@ class AssistedContourEnv(TeleopEnv):
         if arc is not None:  # goals mode: the goal station's arc from the slave
             out["goal"] = holder.station if holder.goal_phase is None else holder.goal
             out["goal_arc"] = arc
+            out["target_arc"] = self._target_arc(holder, xs, arc)
         return out
+
+    def _target_arc(self, holder, xs, arc: float) -> float:
+        """The arc [m] from ``xs`` to where the human acts to take the slave now: its goal,
+        except on a trip that an odd number of reversals has turned away from its goal
+        without drawing a new one (a human without ``reversal_goal``, as v1's): it then
+        heads for its own intended point, and arrives at its goal only from there."""
+        if holder.goal_phase is None or holder.phase is None:
+            return arc
+        turned = False
+        for _, kind in reversed(holder.events):  # the reversals since the trip's goal
+            if kind.startswith("goal "):
+                break
+            turned ^= kind == "reversal"
+        if not turned:
+            return arc
+        center = self.task.vector[0:2]
+        here = math.atan2(xs[1] - center[1], xs[0] - center[0])
+        gap = (holder.phase - here + math.pi) % (2.0 * math.pi) - math.pi
+        return gap * float(self.task.vector[2]) * float(self.task.direction)
 
     def goal_arc(self, xs) -> float | None:
         """Goals mode (a human with ``goals``): the arc [m] from ``xs`` to the human's goal

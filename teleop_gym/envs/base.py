@@ -258,6 +258,21 @@ class TeleopEnv(gym.Env):
                 "change contour.start_phase, or lower randomize.offset"
             )
 
+    def _drawn_human(self):
+        """The human of this episode, drawn from ``operator.population``: its type in
+        ``human_preset``, its drawn options in ``human_draw``; the config's
+        ``operator.human`` under them, its pilot around it."""
+        from teleop_gym.operators import make_operator, wrap_pilot
+        from teleop_gym.operators.population import draw_human
+
+        self.human_preset, self.human_draw = draw_human(self.population, self.np_random)
+        operator = self.config["operator"]
+        options = {**operator["human"], **self.human_draw}
+        try:
+            return wrap_pilot(make_operator("human", **options), operator["pilot"])
+        except (TypeError, ValueError) as error:
+            raise ConfigError(f"operator.population {self.population.name!r}: {error}") from None
+
     def _configure(self, config: dict) -> None:
         """Check the whole config and build everything from it, then take it: a
         config that fails leaves the environment as it was."""
@@ -272,7 +287,13 @@ class TeleopEnv(gym.Env):
             humans[name] = build_operator(
                 merge(config, {"operator": {"human": {"preset": name}}}, "human_presets")
             )
+        population = config["operator"].get("population")
+        if population is not None:  # a human drawn per episode (docs/operators.md)
+            from teleop_gym.operators.population import load_population
+
+            population = load_population(population)
         ticks_per_step = int(round(config["dt_agent"] / config["dt_control"]))
+        self.population = population
         self.config, self.sim, self.episode_task, self.role = config, sim, task, role
         self.lean_info = config["info_level"] == "lean"
         self.humans = humans
@@ -280,6 +301,7 @@ class TeleopEnv(gym.Env):
         if hasattr(task, "resolve_weights"):
             self.reward_weights = task.resolve_weights(config["reward"])
         self.human_preset = config["operator"].get("human", {}).get("preset") if humans else None
+        self.human_draw: dict | None = None  # the episode's drawn options (a population)
         self.ticks_per_step = ticks_per_step
         self.max_steps = int(round(config["episode_length"] / config["dt_agent"]))
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / config["dt_agent"]))}
@@ -356,6 +378,8 @@ class TeleopEnv(gym.Env):
             names = list(self.humans)
             self.human_preset = names[int(self.np_random.integers(len(names)))]
             sim.operator = self.humans[self.human_preset]
+        elif self.population is not None:  # this episode's human, drawn from the population
+            sim.operator = self._drawn_human()
         self.role.reset(self)  # its levers in force before the target system starts
         sim.reset(self._start_joints(), rng=self.np_random)
         self.role.start(self)
@@ -480,8 +504,8 @@ class TeleopEnv(gym.Env):
             info["controller_signals"] = {name: float(row[sim.column[name]]) for name in signals}
         if not self.world.static:
             info["world"] = self.world.info()
-        if self.humans:
-            info["human_preset"] = self.human_preset
+        if self.humans or self.population is not None:
+            info["human_preset"] = self.human_preset  # with a population: the type
         if sim.channel is not None:  # the episode's packets and energies (docs/scoring.md)
             info["channel"] = sim.channel_metrics()
         info.update(self.role.info())

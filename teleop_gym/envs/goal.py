@@ -164,6 +164,9 @@ class AssistedGoalEnv(AssistedIntentEnv):
         human["goals"] = 6
         human["pace_factor"] = 0.6
         human["goal_change"] = 0.05  # [1/s]
+        # a population (configs/populations/goals.yaml: train, heldout) draws the human
+        # per episode in place of human_presets (v2: heldout)
+        config["operator"]["population"] = None
         config["reward"] = {
             "goal_progress": 1.0,
             "contour_error": 1.0,
@@ -186,6 +189,20 @@ class AssistedGoalEnv(AssistedIntentEnv):
             goals,
             "a human with 3-24 stations (AssistedGoal's task is which station)",
         )
+        population = config["operator"]["population"]
+        if population is not None:
+            from teleop_gym.operators.population import population_names
+
+            known = population_names()
+            require(
+                population in known, "operator.population", population, f"one of {known} or null"
+            )
+            require(
+                not config.get("human_presets"),
+                "human_presets",
+                config.get("human_presets"),
+                f"[] with operator.population {population!r} (the population draws the human)",
+            )
         missing = sorted({"goal_progress", "failure", *COST_TERMS} - set(config["reward"]))
         require(not missing, "reward", sorted(config["reward"]), f"the weights {missing} too")
 

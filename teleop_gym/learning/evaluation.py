@@ -28,6 +28,7 @@ same starts, humans and draws.  Torch is imported only to load a model.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -200,13 +201,15 @@ class OracleAssist:
     GOAL_TIME = 0.5  # [s] the goal mode's default time constant: the speed is the arc left over it
 
     def _to_goal(self, intent, observation) -> np.ndarray:
-        """Goal mode (a human with ``goals``): a speed toward the goal station of its arc over
+        """Goal mode (a human with ``goals``): a speed toward where the human acts to go
+        (``target_arc``: its goal station, or its intended point after a reversal that
+        drew no new goal) of its arc over
         GOAL_TIME, the drive up to the task pace and the target force beyond it, to
         the levers' limits (the field's pull in full): :func:`goal_action`."""
         config = self.env.config
         damping = self.env.sim.controller.target.damping
         return goal_action(
-            intent["goal_arc"],
+            intent["target_arc"],
             self.goal_time,
             intent["task_pace"],
             damping,
@@ -263,6 +266,11 @@ def make_policy(spec, env):
         from teleop_gym.learning.goal_belief import StationOracle
 
         return StationOracle(env, **_spec_arguments(spec, ("wait", "hand", "give", "hold")))
+    if spec == "station_hopper" or spec.startswith("station_hopper:"):
+        from teleop_gym.learning.station_hopper import StationHopper
+
+        names = ("impulse", "leak", "near", "goal_time")
+        return StationHopper(env, **_spec_arguments(spec, names))
     if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
         from teleop_gym.learning.references import oracle_for
 
@@ -292,12 +300,34 @@ def make_policy(spec, env):
 
         model = load_model(spec)
         return wrap_policy(model, env, load_card(spec).get("wrapper", "none"))
+    if re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", spec):  # a user's module:Class
+        return _user_policy(spec, env)
     raise ConfigError(
         f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
         "human:PRESET, no_assist, full_assist, scripted_assist, boosted_follower[:GAIN[:DEAD]], "
-        "goal_inference_assist, goal_blend_assist, station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]] "
-        "or oracle_assist"
+        "goal_inference_assist, goal_blend_assist, station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]], "
+        "station_hopper[:IMPULSE[:LEAK[:NEAR[:GOAL_TIME]]]], oracle_assist "
+        "or module:Class (a class of yours, built as Class(env))"
     )
+
+
+def _user_policy(spec: str, env):
+    """``module:Class``: ``Class(env)`` of an importable module, which must have a
+    ``predict(observation, ...)`` returning ``(action, state)``."""
+    import importlib
+
+    module_name, class_name = spec.split(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as error:
+        raise ConfigError(f"policy {spec!r}: cannot import {module_name!r} ({error})") from None
+    cls = getattr(module, class_name, None)
+    if cls is None:
+        raise ConfigError(f"policy {spec!r}: {module_name!r} has no {class_name!r}")
+    policy = cls(env)
+    if not callable(getattr(policy, "predict", None)):
+        raise ConfigError(f"policy {spec!r}: {class_name}(env) has no predict(observation)")
+    return policy
 
 
 def run_episode(env, policy, seed: int, deterministic: bool = True) -> dict:
@@ -354,10 +384,13 @@ def evaluate_policy(
     env=None,
     progress: bool = False,
     on_episode=None,
+    normalise: bool = True,
 ) -> dict:
     """``episodes`` seeded episodes (seeds ``seed``, ``seed + 1``, ...) of a policy;
     ``progress``: a progress line on stderr (:mod:`teleop_gym.core.progress`);
-    ``on_episode``: called after each episode (a caller's own progress line)."""
+    ``on_episode``: called after each episode (a caller's own progress line);
+    ``normalise``: the normalised score where the cell has references (the runs that
+    write the references do without: a stale file must not stop them)."""
     from teleop_gym.core.progress import Progress
     from teleop_gym.learning.models import make_env
 
@@ -366,7 +399,7 @@ def evaluate_policy(
     line = Progress("evaluate", episodes, " episodes", enabled=progress)
     try:
         policy = make_policy(policy, env.unwrapped)
-        ref = cell_reference(env_id, env.unwrapped)
+        ref = cell_reference(env_id, env.unwrapped) if normalise else None
         rows = []
         for k in range(episodes):
             row = run_episode(env, policy, seed + k)

@@ -17,21 +17,45 @@ from teleop_gym.learning.references import (
     NONE_POLICY,
     ORACLE_POLICY,
     REFERENCE_SEEDS,
-    REFERENCE_VERSION,
     SELECTION_SEEDS,
     cell_key,
     oracle_variants,
     reference_path,
+    reference_version,
 )
 
 # the cells `teleop-gym references` computes for every assist id: each controller with
 # the id's default presets, and MIF with each preset alone and with each pilot
 # (AssistedGoal: the noisy pilot at the rate of Reddy et al. 2018, 0.3)
-GOAL_IDS = ("TeleopGym/AssistedGoal-v0", "TeleopGym/AssistedGoal-v1")
+GOAL_IDS = ("TeleopGym/AssistedGoal-v0", "TeleopGym/AssistedGoal-v1", "TeleopGym/AssistedGoal-v2")
+POPULATION_IDS = ("TeleopGym/AssistedGoal-v2",)  # cells per population: its headline cells
 NOISY_GOAL = {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}
+# the population ids' references run on blocks of REFERENCE_SEEDS more seeds until both 95 %
+# intervals are under TARGET_CI normalised points, up to MAX_REFERENCE_EPISODES
+TARGET_CI = 2.0  # [normalised points]
+MAX_REFERENCE_EPISODES = 1000
+
+
+def population_cells() -> dict[str, dict]:
+    """The headline cells of a population id, for each population: the three
+    controllers, and MIF with the laggy and with the noisy pilot."""
+    cells = {}
+    for population in ("train", "heldout"):
+        human = {"operator": {"population": population}}
+        for c in ("mif", "umif", "spsd"):
+            cells[f"{c} {population}"] = {"controller": c, **human}
+        cells[f"mif laggy {population}"] = {
+            "operator": {"population": population, "pilot": {"type": "laggy"}}
+        }
+        cells[f"mif noisy 0.3 {population}"] = {
+            "operator": {"population": population, "pilot": NOISY_GOAL["operator"]["pilot"]}
+        }
+    return cells
 
 
 def default_cells(env_id: str | None = None) -> dict[str, dict]:
+    if env_id in POPULATION_IDS:
+        return population_cells()
     cells = {c: {"controller": c} for c in ("mif", "umif", "spsd")}
     if env_id in GOAL_IDS:
         for preset in ("expert", "novice", "fatigued"):
@@ -80,21 +104,48 @@ def _cell_returns(job, on_episode=None) -> tuple[str, dict]:
             for name, options in variants.items():
                 oracle = OracleAssist(env.unwrapped, **options)
                 rows = evaluate_policy(
-                    oracle, env_id, config, count, first, env=env, on_episode=on_episode
+                    oracle,
+                    env_id,
+                    config,
+                    count,
+                    first,
+                    env=env,
+                    on_episode=on_episode,
+                    normalise=False,
                 )["episodes"]
                 tried[name] = float(np.mean([r["return"] for r in rows]))
             best = max(tried, key=tried.get)
             out = {"oracle_variant": best}
-            policies = (
-                ("none", NONE_POLICY),
-                ("oracle", OracleAssist(env.unwrapped, **variants[best])),
-            )
-            for name, policy in policies:
-                rows = evaluate_policy(
-                    policy, env_id, config, episodes, 0, env=env, on_episode=on_episode
-                )["episodes"]
-                mean, half = mean_ci([r["return"] for r in rows])
+            policies = {
+                "none": NONE_POLICY,
+                "oracle": OracleAssist(env.unwrapped, **variants[best]),
+            }
+            rows = {name: [] for name in policies}
+            while True:  # blocks of `episodes` seeds, 0 .. until the intervals are small
+                for name, policy in policies.items():
+                    rows[name] += evaluate_policy(
+                        policy,
+                        env_id,
+                        config,
+                        episodes,
+                        len(rows[name]),
+                        env=env,
+                        on_episode=on_episode,
+                        normalise=False,
+                    )["episodes"]
+                stats = {name: mean_ci([r["return"] for r in rows[name]]) for name in rows}
+                gap = stats["oracle"][0] - stats["none"][0]
+                small = max(stats["none"][1], stats["oracle"][1]) < TARGET_CI / 100.0 * gap
+                done = len(rows["none"])
+                if env_id not in POPULATION_IDS or small or done >= MAX_REFERENCE_EPISODES:
+                    break
+            for name, (mean, half) in stats.items():
                 out[name], out[f"{name}_ci95"] = float(mean), float(half)
+            out["episodes"] = done
+            out["ci95_points"] = {  # each interval on the normalised scale
+                name: round(100.0 * stats[name][1] / gap, 2) if gap > 0 else None for name in stats
+            }
+            out["none_failures"] = sum(1 for r in rows["none"] if r.get("failed"))
             out["selection"] = {k: round(v, 1) for k, v in tried.items()}
         finally:
             env.close()
@@ -151,9 +202,14 @@ def generate_references(
         path = reference_path(env_id, root)
         path.parent.mkdir(parents=True, exist_ok=True)
         data = {
-            "version": REFERENCE_VERSION,
+            "version": reference_version(env_id),
             "env_id": env_id,
-            "seeds": f"0..{episodes - 1}",
+            "seeds": (
+                f"0 .. episodes - 1 of each cell: blocks of {episodes} until both intervals are "
+                f"under {TARGET_CI:g} normalised points (at most {MAX_REFERENCE_EPISODES})"
+                if env_id in POPULATION_IDS
+                else f"0..{episodes - 1}"
+            ),
             "none": NONE_POLICY,
             "oracle": f"{ORACLE_POLICY}, the cell's best variant on seeds "
             f"{selection[0]}..{selection[0] + selection[1] - 1}",

@@ -29,12 +29,26 @@ import yaml
 
 from teleop_gym.core.config import ConfigError
 
-REFERENCE_VERSION = 1  # bump when the oracle or the reference seeds change
+REFERENCE_VERSION = 1  # an id's reference version unless REFERENCE_VERSIONS says otherwise
+# bump an id's when its oracle or its reference seeds change: AssistedGoal v0 and v1 at 2
+# (the oracle follows the human through a reversal that draws no new goal)
+REFERENCE_VERSIONS = {"TeleopGym/AssistedGoal-v0": 2, "TeleopGym/AssistedGoal-v1": 2}
 NONE_POLICY, ORACLE_POLICY = "no_assist", "oracle_assist"
 REFERENCE_SEEDS = 50  # episodes with seeds 0 .. 49: `teleop-gym evaluate`'s default
 
 
-AXIS_KEYS = ("controller", "human_presets", "operator.pilot.type", "world.type")
+AXIS_KEYS = (
+    "controller",
+    "human_presets",
+    "operator.population",
+    "operator.pilot.type",
+    "world.type",
+)
+
+
+def reference_version(env_id: str) -> int:
+    """The version of ``env_id``'s reference file (:data:`REFERENCE_VERSIONS`)."""
+    return REFERENCE_VERSIONS.get(env_id, REFERENCE_VERSION)
 
 
 def _flat(config: dict, prefix: str = "") -> dict:
@@ -64,6 +78,9 @@ def cell_key(config: dict, env_id: str | None = None) -> str:
     id's defaults (an episode length or a reward weight changes the returns: such a
     cell has references of its own, never the default cell's)."""
     presets = config.get("human_presets") or [config["operator"]["human"].get("preset") or "custom"]
+    population = config["operator"].get("population")
+    if population is not None:  # the human drawn from a population
+        presets = [f"{population} population"]
     pilot = config["operator"].get("pilot", {}).get("type", "none")
     key = f"{config['controller']}/{'+'.join(presets)}/{pilot}/{config['world']['type']}"
     if env_id is None:
@@ -96,10 +113,11 @@ def load_references(env_id: str, root: Path | None = None) -> dict:
     if not path.is_file():
         return {}
     data = yaml.safe_load(path.read_text()) or {}
-    if data.get("version") != REFERENCE_VERSION or data.get("env_id") != env_id:
+    version = reference_version(env_id)
+    if data.get("version") != version or data.get("env_id") != env_id:
         raise ConfigError(
             f"{path}: version {data.get('version')!r} for {data.get('env_id')!r}; expected "
-            f"version {REFERENCE_VERSION} for {env_id!r} (`teleop-gym references` rewrites it)"
+            f"version {version} for {env_id!r} (`teleop-gym references` rewrites it)"
         )
     return data["cells"]
 

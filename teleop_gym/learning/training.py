@@ -28,7 +28,7 @@ from pathlib import Path
 from teleop_gym.core.config import ConfigError, load_json, load_yaml, merge
 from teleop_gym.learning.models import load_card, load_model, make_env  # noqa: F401 (public here)
 
-ALGORITHMS = ("PPO", "SAC")
+ALGORITHMS = ("PPO", "SAC", "DAgger")  # DAgger: AssistedGoal imitation (learning/imitation.py)
 
 TRAIN_DEFAULTS = {
     "algorithm": "PPO",
@@ -134,9 +134,16 @@ _SET_BY_TRAIN = frozenset(
 
 def check_hyperparameters(c: dict, where: str = "training config") -> None:
     """Every key of ``hyperparameters`` is an argument of the algorithm's constructor
-    (a misspelling names the closest ones), checked before anything is written."""
+    (a misspelling names the closest ones), checked before anything is written; for
+    DAgger, its own options and cells (:func:`.imitation.check_dagger_config`)."""
     import difflib
     import inspect
+
+    if c["algorithm"] == "DAgger":
+        from teleop_gym.learning.imitation import check_dagger_config
+
+        check_dagger_config(c)
+        return
 
     from stable_baselines3 import PPO, SAC
 
@@ -413,12 +420,16 @@ def train_seed(config: dict, out: str | Path, seed: int, resume: bool, log=print
     from stable_baselines3 import PPO, SAC
 
     torch.set_num_threads(config["threads"])
-    algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
     out = Path(out)
     run_dir = out / f"seed_{seed}"
     made = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
     try:
+        if config["algorithm"] == "DAgger":
+            from teleop_gym.learning.imitation import train_dagger_seed
+
+            return train_dagger_seed(config, run_dir, seed, resume, log)
+        algorithm = {"PPO": PPO, "SAC": SAC}[config["algorithm"]]
         return _train_seed(config, run_dir, seed, resume, log, algorithm)
     except BaseException:
         if made and not any(run_dir.iterdir()):  # a run that failed before writing a file

@@ -111,6 +111,11 @@ HUMAN_DEFAULTS = {
     "goal_release": 0.0,  # [s]
     "release_gain": 0.1,
     "release_tolerance": 0.05,  # [m]
+    # the population's behaviours (docs/operators.md, "Population"; each off by default)
+    "reversal_goal": 0,  # 1: a reversal on a trip turns to the nearest station the other way
+    "signal_delay": 0.0,  # [s] a late signaller holds still this long before each signal
+    "signal_pulse": 0.0,  # [s] the signal in pulses of this length with rests between (0: one)
+    "takeover_gain": 1.0,  # its arm's gains and force limit times this while it takes over
 }
 INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time", "goal_dwell")
 
@@ -185,6 +190,10 @@ class HumanOperator(Operator):
         need(0 <= o["release_gain"] <= 1, "release_gain", "in [0, 1]")
         need(o["release_tolerance"] > 0, "release_tolerance", "> 0 [m]")
         need(o["goal_release"] == 0 or o["goals"], "goal_release", "0 unless goals is on")
+        need(o["reversal_goal"] in (0, 1), "reversal_goal", "0 or 1")
+        need(0 <= o["signal_delay"] <= 5, "signal_delay", "in [0, 5] [s]")
+        need(0 <= o["signal_pulse"] <= 5, "signal_pulse", "in [0, 5] [s] (0: one push)")
+        need(1 <= o["takeover_gain"] <= 5, "takeover_gain", "in [1, 5]")
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")

@@ -52,7 +52,8 @@ S_SIGNAL_UNTIL = 34  # [s]
 S_CARRIED = 35  # [m/s]
 S_MEMORY_COUNT = 36  # views in the ring
 S_MEMORY_HEAD = 37  # the ring's oldest row
-STATE_SIZE = 38
+S_TAKING_OVER = 38  # 1 from a "takes over" until it lets go again or draws a goal
+STATE_SIZE = 39
 
 # -- the options vector ---------------------------------------------------------------
 OPTION_KEYS = (
@@ -81,6 +82,10 @@ OPTION_KEYS = (
     "goal_release",
     "release_gain",
     "release_tolerance",
+    "reversal_goal",
+    "signal_delay",
+    "signal_pulse",
+    "takeover_gain",
 )
 (
     O_DELAY,
@@ -112,8 +117,12 @@ OPTION_KEYS = (
     O_GOAL_RELEASE,
     O_RELEASE_GAIN,
     O_RELEASE_TOLERANCE,
-) = range(29)
-OPTIONS_SIZE = 29
+    O_REVERSAL_GOAL,
+    O_SIGNAL_DELAY,
+    O_SIGNAL_PULSE,
+    O_TAKEOVER_GAIN,
+) = range(33)
+OPTIONS_SIZE = 33
 
 EVENT_KINDS = ("goal", "at", "lapse", "reversal", "pause", "detour", "takes over", "lets go")
 E_GOAL, E_AT, E_LAPSE, E_REVERSAL, E_PAUSE, E_DETOUR, E_TAKES_OVER, E_LETS_GO = range(8)
@@ -168,7 +177,32 @@ def _draw_goal(state, o, rng, t, phase, events, count):
     state[S_DIRECTION] = sense
     state[S_GOAL_PHASE] = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
     count = _event(events, count, t, E_GOAL, goal)
+    state[S_TAKING_OVER] = 0.0
     if o[O_GOAL_RELEASE] > 0:  # a new trip: it signals first
+        state[S_RELEASED] = 0.0
+        state[S_SIGNAL_UNTIL] = t + o[O_GOAL_RELEASE]
+        if o[O_SIGNAL_DELAY] > 0:  # a late signaller: it holds still first
+            state[S_PAUSE_UNTIL] = max(state[S_PAUSE_UNTIL], t + o[O_SIGNAL_DELAY])
+            state[S_SIGNAL_UNTIL] = state[S_SIGNAL_UNTIL] + o[O_SIGNAL_DELAY]
+    return count
+
+
+@kernel(inline=True)
+def _reverse_to_station(state, o, t, events, count):
+    """A reversal on a trip (``reversal_goal``): the new goal is the nearest station the
+    other way from the intended point, and the trip a new one (it signals again)."""
+    goals = int(o[O_GOALS])
+    sense = -state[S_DIRECTION]
+    spacing = 2.0 * math.pi / goals
+    u = (state[S_PHASE] - state[S_START_PHASE]) / spacing  # unwrapped, in stations
+    k = math.floor(u) + 1.0 if sense > 0 else math.ceil(u) - 1.0
+    goal = int(k) % goals
+    state[S_DIRECTION] = sense
+    state[S_GOAL] = goal
+    state[S_GOAL_PHASE] = state[S_START_PHASE] + k * spacing
+    state[S_TAKING_OVER] = 0.0
+    count = _event(events, count, t, E_GOAL, goal)
+    if o[O_GOAL_RELEASE] > 0:
         state[S_RELEASED] = 0.0
         state[S_SIGNAL_UNTIL] = t + o[O_GOAL_RELEASE]
     return count
@@ -196,7 +230,11 @@ def _change_intent(state, o, rng, t, dt, events, count):
     kind = rng.integers(0, 3)
     if kind == 0:
         count = _event(events, count, t, E_REVERSAL, -1)
-        state[S_DIRECTION] = -state[S_DIRECTION]
+        on_trip = not np.isnan(state[S_GOAL_PHASE]) and not np.isnan(state[S_PHASE])
+        if o[O_GOALS] > 0 and o[O_REVERSAL_GOAL] > 0 and on_trip:
+            count = _reverse_to_station(state, o, t, events, count)
+        else:
+            state[S_DIRECTION] = -state[S_DIRECTION]
     elif kind == 1:
         count = _event(events, count, t, E_PAUSE, -1)
         state[S_PAUSE_UNTIL] = t + rng.uniform(o[O_PAUSE_LOW], o[O_PAUSE_HIGH])
@@ -248,9 +286,11 @@ def _release(state, o, rng, contour, seen, t, gap, events, count):
     if state[S_RELEASED] > 0 and (gap > o[O_RELEASE_TOLERANCE] or stalled):
         state[S_RELEASED] = 0.0
         state[S_SIGNAL_UNTIL] = t + o[O_GOAL_RELEASE]
+        state[S_TAKING_OVER] = 1.0
         count = _event(events, count, t, E_TAKES_OVER, -1)
     elif state[S_RELEASED] == 0 and t >= state[S_SIGNAL_UNTIL] and gap <= o[O_RELEASE_TOLERANCE]:
         state[S_RELEASED] = 1.0
+        state[S_TAKING_OVER] = 0.0
         count = _event(events, count, t, E_LETS_GO, -1)
     return state[S_RELEASED] > 0, count
 
@@ -370,6 +410,12 @@ def human_step_body(state, o, rng, contour, t, dt, view, memory, events, vector)
         strength = floor + (1.0 - floor) * math.exp(-t / o[O_FATIGUE_TIME])
     if state[S_RELEASED] > 0:  # it lets the assist carry it
         strength = strength * o[O_RELEASE_GAIN]
+    elif o[O_SIGNAL_PULSE] > 0 and t < state[S_SIGNAL_UNTIL]:  # a signal in pulses
+        elapsed = t - (state[S_SIGNAL_UNTIL] - o[O_GOAL_RELEASE])
+        if elapsed >= 0 and int(math.floor(elapsed / o[O_SIGNAL_PULSE])) % 2 == 1:
+            strength = strength * o[O_RELEASE_GAIN]  # the rest between two pulses
+    if state[S_TAKING_OVER] > 0:  # it takes over: as hard as it fights
+        strength = strength * o[O_TAKEOVER_GAIN]
     stiffness, damping = o[O_STIFFNESS] * strength, o[O_DAMPING] * strength
     command0 = stiffness * (state[S_AIM] - view[0]) + damping * (state[S_AIM_VELOCITY] - view[2])
     command1 = stiffness * (state[S_AIM + 1] - view[1]) + damping * (

@@ -1,0 +1,368 @@
+"""``teleop-gym leaderboard``: policies and the id's baselines on every headline cell
+of an assist id, on the normalised scale (docs/leaderboard.md, docs/scoring.md).
+
+Every policy runs the same reference episodes (seeds 0 .. episodes - 1) of each cell
+that has references (configs/references/: the cells `teleop-gym references` writes);
+an episode's normalised score is ``100 (R - R_none) / (R_oracle - R_none)`` with the
+cell's references. Reported, as rliable reports a benchmark (Agarwal et al. 2021,
+computed here with numpy):
+
+- per cell, the mean with its 95 % Student t interval;
+- the **IQM** over every episode of every cell (the runs are the reference episodes:
+  a folder of training seeds is scored as the mean of its seeds on each episode)
+  with a 95 % **stratified bootstrap** interval (episodes resampled within each cell);
+- per cell, the **paired difference** to each baseline (the same seeds) with its
+  95 % interval, and whether it lies beyond it;
+- the **probability of improvement** P(X > Y) over each baseline: per cell the
+  Mann-Whitney share of episode pairs where X scores more (ties half), averaged over
+  the cells, with its stratified bootstrap interval;
+- the **performance profile**: the share of episodes scoring above each tau.
+
+A policy is a model ``.zip``, a training folder of ``seed_*/model.zip``, a baseline
+name (``teleop-gym evaluate``'s), or ``module:Class`` (a class built as
+``Class(env)`` with a ``predict(observation)``; docs/leaderboard.md).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from teleop_gym.core.config import ConfigError
+
+# the baselines every leaderboard of an id shows beside the given policies
+GOAL_BASELINES = (
+    "no_assist",
+    "boosted_follower",
+    "goal_inference_assist",
+    "goal_blend_assist",
+    "station_hopper",
+    "oracle_assist",
+)
+ASSIST_BASELINES = (
+    "no_assist",
+    "full_assist",
+    "scripted_assist",
+    "boosted_follower",
+    "oracle_assist",
+)
+DEFAULT_ENV = "TeleopGym/AssistedGoal-v2"
+PROFILE_TAUS = np.linspace(-20.0, 120.0, 141)
+RESAMPLES = 2000
+
+
+def baselines_for(env_id: str) -> tuple[str, ...]:
+    return GOAL_BASELINES if "AssistedGoal" in env_id else ASSIST_BASELINES
+
+
+def headline_cells(env_id: str) -> dict[str, dict]:
+    """The cells of ``env_id`` that have references: name -> config."""
+    from teleop_gym.learning.reference_runs import default_cells
+    from teleop_gym.learning.references import load_references
+
+    known = load_references(env_id)
+    if not known:
+        raise ConfigError(
+            f"--env {env_id}: no references (configs/references/); `teleop-gym references "
+            f"--env {env_id}` writes them"
+        )
+    return default_cells(env_id)
+
+
+def policy_members(spec: str) -> list[str]:
+    """The models a policy spec stands for: a training folder's ``seed_*/model.zip``, or
+    the spec itself."""
+    path = Path(spec)
+    if path.is_dir():
+        models = sorted(str(p) for p in path.glob("seed_*/model.zip"))
+        if not models and (path / "model.zip").is_file():
+            models = [str(path / "model.zip")]
+        if not models:
+            raise ConfigError(f"policy {spec!r}: a folder without seed_*/model.zip or model.zip")
+        return models
+    return [spec]
+
+
+def _cell_scores(job) -> dict:
+    """One policy member on one cell: each episode's return and normalised score."""
+    import warnings
+
+    from teleop_gym.learning.evaluation import evaluate_policy, make_policy
+    from teleop_gym.learning.models import make_env
+
+    try:  # a model's forward pass on one thread (two collapse beside another process)
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+    member, env_id, config, episodes = job
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = make_env(env_id, config)
+        try:
+            policy = make_policy(member, env.unwrapped)
+            rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env)["episodes"]
+        finally:
+            env.close()
+    return {
+        "returns": [r["return"] for r in rows],
+        "normalised": [r.get("normalised") for r in rows],
+        "failures": sum(1 for r in rows if r["failed"]),
+    }
+
+
+def _iqm(values: np.ndarray) -> float:
+    v = np.sort(values.ravel())
+    cut = int(0.25 * len(v))
+    return float(v[cut : len(v) - cut].mean())
+
+
+def _stratified(scores: np.ndarray, statistic, rng) -> tuple[float, float]:
+    """95 % percentile interval of ``statistic`` over resamples of the episodes within
+    each cell (``scores``: cells x episodes)."""
+    cells, n = scores.shape
+    boot = np.empty(RESAMPLES)
+    for b in range(RESAMPLES):
+        pick = rng.integers(0, n, (cells, n))
+        boot[b] = statistic(np.take_along_axis(scores, pick, 1))
+    low, high = np.percentile(boot, [2.5, 97.5])
+    return float(low), float(high)
+
+
+def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> float:
+    """P(X > Y): per cell (rows) the share of episode pairs with x above y (ties
+    half), averaged over the cells."""
+    greater = (x[:, :, None] > y[:, None, :]).mean((1, 2))
+    ties = (x[:, :, None] == y[:, None, :]).mean((1, 2))
+    return float((greater + 0.5 * ties).mean())
+
+
+def aggregate(scores: dict[str, np.ndarray], cells: list[str], baselines: list[str]) -> dict:
+    """The leaderboard's numbers from each policy's scores (cells x episodes)."""
+    from teleop_gym.learning.evaluation import mean_ci
+
+    rng = np.random.default_rng(0)
+    out = {}
+    for name, s in scores.items():
+        entry = {"cells": {}}
+        for c, cell in enumerate(cells):
+            mean, half = mean_ci(s[c])
+            entry["cells"][cell] = {"mean": mean, "ci95": half}
+        entry["iqm"] = _iqm(s)
+        entry["iqm_ci95"] = list(_stratified(s, _iqm, rng))
+        entry["mean"] = float(s.mean())
+        entry["paired"], entry["improvement"] = {}, {}
+        for base in baselines:
+            if base == name or base not in scores:
+                continue
+            b = scores[base]
+            paired = {}
+            for c, cell in enumerate(cells):
+                mean, half = mean_ci(s[c] - b[c])
+                paired[cell] = {"mean": mean, "ci95": half, "beyond": bool(abs(mean) > half)}
+            entry["paired"][base] = paired
+            both = np.stack([s, b], 0)
+
+            count = len(cells)
+
+            def improvement(resampled, count=count):
+                return probability_of_improvement(resampled[:count], resampled[count:])
+
+            low, high = _stratified(both.reshape(2 * len(cells), -1), improvement, rng)
+            entry["improvement"][base] = {
+                "p": probability_of_improvement(s, b),
+                "ci95": [low, high],
+            }
+        entry["profile"] = [float((s > tau).mean()) for tau in PROFILE_TAUS]
+        out[name] = entry
+    return out
+
+
+def run_leaderboard(
+    policies: list[str],
+    env_id: str = DEFAULT_ENV,
+    episodes: int = 50,
+    jobs: int = 1,
+    baselines: list[str] | None = None,
+    cells: dict[str, dict] | None = None,
+    progress: bool = True,
+) -> dict:
+    """Every policy and baseline on every headline cell; the result :func:`write`s."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from teleop_gym.core.progress import Progress
+
+    if episodes < 2:
+        raise ConfigError(f"--episodes {episodes}: expected at least 2 (an interval needs two)")
+    cells = headline_cells(env_id) if cells is None else cells
+    baselines = list(baselines_for(env_id) if baselines is None else baselines)
+    names = list(dict.fromkeys([*policies, *baselines]))
+    members = {name: policy_members(name) for name in names}
+    work = [
+        (name, m, cell, (m, env_id, config, episodes))
+        for name in names
+        for m in members[name]
+        for cell, config in cells.items()
+    ]
+    bar = Progress("leaderboard", len(work) * episodes, " episodes", enabled=progress)
+    results = []
+    if jobs > 1:
+        with ProcessPoolExecutor(jobs) as pool:
+            for k, result in enumerate(pool.map(_cell_scores, [w[3] for w in work])):
+                results.append(result)
+                bar.update((k + 1) * episodes)
+    else:
+        for k, w in enumerate(work):
+            results.append(_cell_scores(w[3]))
+            bar.update((k + 1) * episodes)
+    bar.close()
+    cell_names = list(cells)
+    scores, returns, failures = {}, {}, {}
+    for name in names:
+        per_member = []
+        for m in members[name]:
+            rows = [r for w, r in zip(work, results, strict=True) if w[0] == name and w[1] == m]
+            per_member.append(rows)
+        missing = [
+            c for c, r in zip(cell_names, per_member[0], strict=True) if None in r["normalised"]
+        ]
+        if missing:
+            raise ConfigError(f"{env_id}: no references for the cells {missing}")
+        s = np.array([[r["normalised"] for r in rows] for rows in per_member], np.float64)
+        scores[name] = s.mean(0)  # cells x episodes, the members averaged per episode
+        returns[name] = np.array([[r["returns"] for r in rows] for rows in per_member]).mean(0)
+        failures[name] = int(sum(r["failures"] for rows in per_member for r in rows))
+    table = aggregate(scores, cell_names, baselines)
+    for name in names:
+        table[name]["members"] = members[name]
+        table[name]["failures"] = failures[name]
+        table[name]["return"] = {
+            cell: float(returns[name][c].mean()) for c, cell in enumerate(cell_names)
+        }
+    return {
+        "env_id": env_id,
+        "episodes": episodes,
+        "seeds": f"0..{episodes - 1}",
+        "cells": {name: config for name, config in cells.items()},
+        "baselines": baselines,
+        "policies": names,
+        "profile_taus": PROFILE_TAUS.tolist(),
+        "table": table,
+    }
+
+
+def _fmt(mean: float, half: float) -> str:
+    return f"{mean:.1f} ± {half:.1f}" if math.isfinite(half) else f"{mean:.1f}"
+
+
+def markdown(result: dict) -> str:
+    """The leaderboard as Markdown: the cells' table, then the aggregates."""
+    cells, table = list(result["cells"]), result["table"]
+    order = sorted(result["policies"], key=lambda n: -table[n]["iqm"])
+    lines = [
+        f"# Leaderboard: {result['env_id']}",
+        "",
+        f"Normalised score (0 no assist, 100 the oracle), {result['episodes']} reference "
+        f"episodes a cell (seeds {result['seeds']}), mean ± 95 % interval; IQM over every "
+        "episode of every cell with its stratified bootstrap interval. Written by "
+        "`teleop-gym leaderboard`.",
+        "",
+        "| policy | " + " | ".join(cells) + " | IQM [95 % CI] |",
+        "|---|" + "---|" * len(cells) + "---|",
+    ]
+    for name in order:
+        entry = table[name]
+        row = [_fmt(entry["cells"][c]["mean"], entry["cells"][c]["ci95"]) for c in cells]
+        low, high = entry["iqm_ci95"]
+        lines.append(
+            f"| `{name}` | " + " | ".join(row) + f" | {entry['iqm']:.1f} [{low:.1f}, {high:.1f}] |"
+        )
+    lines += ["", "Probability of improvement P(row > baseline), averaged over the cells:", ""]
+    bases = result["baselines"]
+    lines += [
+        "| policy | " + " | ".join(f"`{b}`" for b in bases) + " |",
+        "|---|" + "---|" * len(bases),
+    ]
+    for name in order:
+        imp = table[name]["improvement"]
+        row = [f"{imp[b]['p']:.2f}" if b in imp else "" for b in bases]
+        lines.append(f"| `{name}` | " + " | ".join(row) + " |")
+    lines += [
+        "",
+        "Cells where the paired difference to a baseline lies beyond its 95 % interval, "
+        "ahead (+) or behind (-), out of " + str(len(cells)) + ":",
+        "",
+    ]
+    lines += [
+        "| policy | " + " | ".join(f"`{b}`" for b in bases) + " |",
+        "|---|" + "---|" * len(bases),
+    ]
+    for name in order:
+        paired = table[name]["paired"]
+        row = []
+        for b in bases:
+            if b not in paired:
+                row.append("")
+                continue
+            ahead = sum(1 for p in paired[b].values() if p["beyond"] and p["mean"] > 0)
+            behind = sum(1 for p in paired[b].values() if p["beyond"] and p["mean"] < 0)
+            row.append(f"+{ahead} / -{behind}")
+        lines.append(f"| `{name}` | " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_profile(result: dict, path: Path) -> None:
+    """The performance profile: the share of episodes above each tau, per policy."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    taus = np.asarray(result["profile_taus"])
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
+    table = result["table"]
+    for name in sorted(result["policies"], key=lambda n: -table[n]["iqm"]):
+        ax.plot(taus, table[name]["profile"], label=name)
+    ax.set_xlabel("normalised score tau")
+    ax.set_ylabel("share of episodes scoring above tau")
+    ax.set_title(f"Performance profile, {result['env_id']}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
+    plt.close(fig)
+
+
+def _atomic(path: Path, write) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(handle)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def write(result: dict, out: Path) -> list[Path]:
+    """``leaderboard.json``, ``leaderboard.md`` and ``profile.png`` into ``out``, each
+    atomically."""
+    out = Path(out)
+    paths = [out / "leaderboard.json", out / "leaderboard.md", out / "profile.png"]
+
+    def dump(tmp):
+        with open(tmp, "w") as f:
+            json.dump(result, f, indent=1)
+
+    _atomic(paths[0], dump)
+    text = markdown(result)
+    _atomic(paths[1], lambda tmp: Path(tmp).write_text(text))
+    plot_profile(result, paths[2])
+    return paths

@@ -1,0 +1,115 @@
+"""DAgger as a `teleop-gym train` algorithm (teleop_gym/learning/imitation.py): a short
+run trains, checkpoints each round, resumes after a kill and loads as a policy; its
+options are checked by name; its student's sizes come from the environment."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.training import load_training_config, train
+
+TINY = {
+    "algorithm": "DAgger",
+    "env": {
+        "id": "TeleopGym/AssistedGoal-v2",
+        "config": {"episode_length": 3.0, "operator": {"population": "train"}},
+    },
+    "timesteps": 600,  # 2 rounds of 2 episodes of 150 steps
+    "seeds": [0],
+    "eval": {"episodes": 1, "seed": 100000},
+    "hyperparameters": {"episodes_per_round": 2, "epochs": 2, "hidden": [16]},
+}
+
+
+def _config(tmp_path, **changes):
+    data = json.loads(json.dumps(TINY))
+    for key, value in changes.items():
+        data[key] = value
+    path = tmp_path / "dagger.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return load_training_config(path)
+
+
+def test_dagger_trains_checkpoints_each_round_and_loads_as_a_policy(tmp_path):
+    import gymnasium as gym
+
+    from teleop_gym.learning.evaluation import make_policy
+
+    config = _config(tmp_path)
+    (path,) = train(config, tmp_path / "run", log=lambda *_: None)
+    run = path.parent
+    rows = [json.loads(line) for line in (run / "evaluations.jsonl").read_text().splitlines()]
+    assert [r["round"] for r in rows] == [0, 1]
+    card = json.loads((run / "card.json").read_text())
+    assert card["algorithm"] == "DAgger" and card["wrapper"] == "goal_station_choice"
+    assert card["hyperparameters"]["net"] == [55, 16, 6]
+    env = gym.make(TINY["env"]["id"], config=TINY["env"]["config"]).unwrapped
+    policy = make_policy(str(path), env)
+    observation, _ = env.reset(seed=1)
+    action, _ = policy.predict(observation)
+    assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
+    assert 0 <= policy.choice < 6
+
+
+def test_dagger_resumes_after_its_last_whole_round(tmp_path):
+    config = _config(tmp_path)
+    (path,) = train(config, tmp_path / "run", log=lambda *_: None)
+    run = path.parent
+    path.unlink()  # killed before the final model: the checkpoint of round 1 is whole
+    (run / "card.json").unlink()
+    longer = _config(tmp_path, timesteps=900)  # one round more
+    lines = []
+    train(longer, tmp_path / "run", resume=True, log=lines.append)
+    assert any("resuming after round 1" in line for line in lines)
+    rows = [json.loads(line) for line in (run / "evaluations.jsonl").read_text().splitlines()]
+    assert [r["round"] for r in rows] == [0, 1, 2]
+    marker = json.loads((run / "checkpoint.json").read_text())
+    with np.load(run / "dagger_data.npz") as data:  # every round's states kept
+        assert len(data["features"]) == marker["timesteps"] == rows[-1]["timesteps"]
+        assert len(data["features"]) > 2 * rows[0]["timesteps"]
+
+
+def test_the_students_sizes_come_from_the_environment(tmp_path):
+    import gymnasium as gym
+
+    from teleop_gym.learning.imitation import _sizes, dagger_options
+
+    for goals in (4, 8):
+        env = gym.make(
+            "TeleopGym/AssistedGoal-v1", config={"operator": {"human": {"goals": goals}}}
+        )
+        o = dagger_options({"hyperparameters": {"hidden": [8]}})
+        sizes = _sizes(env.unwrapped, o)
+        assert sizes[-1] == goals and sizes[0] == 23 + 4 + 2 * goals + 3 + 7 + goals
+
+
+@pytest.mark.parametrize(
+    ("hyperparameters", "message"),
+    [
+        ({"teacher": "wizard"}, "hyperparameters.teacher"),
+        ({"teacher": "station:-1"}, "hyperparameters.teacher"),
+        ({"action": "dance"}, "hyperparameters.action"),
+        ({"episodes": 3}, "unknown DAgger key"),
+        ({"hidden": [0]}, "hyperparameters.hidden"),
+        ({"learning_rate": 2.0}, "hyperparameters.learning_rate"),
+        ({"cells": {"bad": {"controller": "nope"}}}, "controller"),
+    ],
+)
+def test_a_bad_dagger_option_is_refused_by_name_before_any_folder(
+    tmp_path, hyperparameters, message
+):
+    config = _config(tmp_path, hyperparameters=hyperparameters)
+    with pytest.raises(ConfigError, match=message):
+        train(config, tmp_path / "run", log=lambda *_: None)
+    assert not (tmp_path / "run").exists()
+
+
+def test_dagger_needs_a_goal_id(tmp_path):
+    config = _config(tmp_path, env={"id": "TeleopGym/AssistedIntent-v1", "config": {}})
+    with pytest.raises(ConfigError, match="goal stations"):
+        train(config, tmp_path / "run", log=lambda *_: None)
