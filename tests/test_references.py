@@ -82,3 +82,34 @@ def test_on_a_headline_cell_the_oracle_beats_the_scripted_follower_beyond_the_ci
     }
     gain, half = mean_ci(np.subtract(returns["oracle_assist"], returns["scripted_assist"]))
     assert gain - half > 0, (gain, half)
+
+
+def test_a_population_ids_references_run_blocks_of_seeds_until_their_intervals_are_small(
+    tmp_path, monkeypatch
+):
+    """AssistedGoal-v2's cells run further blocks of seeds while either interval is
+    wider than TARGET_CI normalised points, up to MAX_REFERENCE_EPISODES; the file says
+    how many each took, and the scale is 0 and 100 over all of them."""
+    import teleop_gym.learning.reference_runs as runs
+
+    env_id = "TeleopGym/AssistedGoal-v2"
+    short = {"episode_length": 2.0, "operator": {"population": "train"}}
+    monkeypatch.setattr(runs, "MAX_REFERENCE_EPISODES", 6)
+    for target, expected in ((1e-9, 6), (1e9, 3)):  # never small enough / at once
+        monkeypatch.setattr(runs, "TARGET_CI", target)
+        root = tmp_path / str(expected)
+        generate_references(
+            [env_id],
+            episodes=3,
+            root=root,
+            log=lambda *_: None,
+            cells={"s": short},
+            selection=(500, 1),
+            progress=False,
+        )
+        monkeypatch.setenv("TELEOP_GYM_REFERENCES", str(root))
+        (cell,) = load_references(env_id).values()
+        assert cell["episodes"] == expected
+        assert set(cell["ci95_points"]) == {"none", "oracle"}
+        summary = evaluate_policy("no_assist", env_id, short, episodes=expected)["summary"]
+        assert summary["normalised"] == pytest.approx(0.0, abs=1e-9)

@@ -597,3 +597,47 @@ def test_the_ppo_fine_tune_refuses_a_start_that_is_not_a_station_student(tmp_pat
     done = subprocess.run([sys.executable, str(script), "--init", str(empty), "--out", "o"], **run)
     assert done.returncode == 2 and "its wrapper is 'goal_direct'" in done.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_train_into_a_finished_run_is_refused_without_force(tmp_path):
+    """A finished seed (model.zip and card.json) is never overwritten by accident:
+    the same command again is refused with what to do; --resume skips it, --force
+    trains it again (and --force with --resume is refused)."""
+    from teleop_gym.learning.training import train
+
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY)
+    config = load_training_config(path)
+    run = tmp_path / "run" / "seed_3"
+    run.mkdir(parents=True)
+    (run / "model.zip").write_bytes(b"a finished model")
+    (run / "card.json").write_text("{}")
+    with pytest.raises(ConfigError, match=r"seed\(s\) \[3\] finished before.*--force"):
+        train(config, tmp_path / "run", log=lambda *_: None)
+    assert (run / "model.zip").read_bytes() == b"a finished model"
+    with pytest.raises(ConfigError, match="choose one"):
+        train(config, tmp_path / "run", resume=True, force=True, log=lambda *_: None)
+    out = subprocess.run(
+        cli("train", str(path), "--out", str(tmp_path / "run")), capture_output=True, text=True
+    )
+    assert out.returncode != 0 and "--force" in out.stderr
+
+
+def test_one_seed_folder_prints_no_nan(tmp_path, monkeypatch, capsys):
+    """`evaluate FOLDER` with one seed: its mean, without an interval over seeds."""
+    import argparse
+
+    import teleop_gym.app.cli as app
+
+    run = tmp_path / "run" / "seed_0"
+    run.mkdir(parents=True)
+    (run / "model.zip").write_bytes(b"")
+
+    def fake(args):
+        print(json.dumps({"return": 5.0, "return_ci95": 1.0}))
+
+    monkeypatch.setattr(app, "_evaluate", fake)
+    args = argparse.Namespace(model=str(tmp_path / "run"), json=False, episodes=3)
+    app._evaluate_seeds(args)
+    text = capsys.readouterr().out
+    assert "nan" not in text and "over 1 seed: return 5.0" in text

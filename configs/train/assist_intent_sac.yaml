@@ -1,4 +1,4 @@
-# The shipped assist policy (agents/policies/assist_intent_sac/): SAC on
+# Not shipped (the shipped assist policy is PPO, agents/policies/assist_intent_ppo/): SAC on
 # AssistedIntent-v1, the human's direction and pace drawn and hidden, presets expert,
 # novice and fatigued drawn per episode (tremor and distracted kept for evaluation).
 # (PPO, configs/train/assist_intent_ppo.yaml, stayed flat over 150k steps.)

@@ -1,4 +1,4 @@
-# The shipped operator policy (agents/policies/operator_sac/): SAC on
+# Not shipped (the shipped operator policy is PPO, agents/policies/operator_ppo/): SAC on
 # ContourFollowing-v2 (MIF, free space), the agent's hand force drives the master.
 # (PPO with the same budget, configs/train/operator_ppo.yaml, reached 52-60 mm RMS at
 # 150k-200k steps and then fell back; SAC's replay of every step suits this precise,

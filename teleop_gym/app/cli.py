@@ -234,7 +234,13 @@ def _train(args) -> int:
     check_hyperparameters(config, args.config)
     out = _writable_folder(args.out or str(Path("runs") / Path(args.config).stem))
     train(
-        config, out, resume=args.resume, jobs=args.jobs, backend=args.backend, address=args.address
+        config,
+        out,
+        resume=args.resume,
+        jobs=args.jobs,
+        backend=args.backend,
+        address=args.address,
+        force=args.force,
     )
     return 0
 
@@ -266,6 +272,9 @@ def _evaluate_seeds(args) -> int:
             f"{name:<10} {key} {r[key]:10.1f} +- {r[key + '_ci95']:.1f} ({args.episodes} episodes)"
         )
     low, high = aggregate["iqm_ci95"]
+    if aggregate["seeds"] == 1:  # one seed: no interval over seeds
+        print(f"over 1 seed: {key} {aggregate['mean']:.1f} (no interval over seeds with one)")
+        return 0
     print(
         f"over {aggregate['seeds']} seeds: IQM {key} {aggregate['iqm']:.1f} "
         f"[{low:.1f}, {high:.1f}] (95% bootstrap), mean {aggregate['mean']:.1f} "
@@ -459,6 +468,12 @@ def main(argv: list[str] | None = None) -> int:
         "--seeds", type=_seed_list, nargs="+", help="override the file's seeds: 0,1,2 or 0 1 2"
     )
     p.add_argument("--jobs", type=_positive_int, default=1, help="seeds trained at once")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="train a seed again whose run is finished (model.zip and card.json); without "
+        "it such a seed is refused (--resume skips it)",
+    )
     p.add_argument("--backend", choices=["local", "ray"], default="local")
     p.add_argument("--address", help="a Ray cluster's address (--backend ray)")
     p.set_defaults(func=_train)

@@ -184,6 +184,17 @@ def aggregate(scores: dict[str, np.ndarray], cells: list[str], baselines: list[s
     return out
 
 
+def population_groups(cells: dict[str, dict]) -> dict[str, list[int]]:
+    """The cells' indices by the population their humans are drawn from (none where
+    the cells do not draw from one)."""
+    groups: dict[str, list[int]] = {}
+    for k, config in enumerate(cells.values()):
+        population = (config.get("operator") or {}).get("population")
+        if population:
+            groups.setdefault(population, []).append(k)
+    return groups
+
+
 def run_leaderboard(
     policies: list[str],
     env_id: str = DEFAULT_ENV,
@@ -239,11 +250,24 @@ def run_leaderboard(
         returns[name] = np.array([[r["returns"] for r in rows] for rows in per_member]).mean(0)
         failures[name] = int(sum(r["failures"] for rows in per_member for r in rows))
     table = aggregate(scores, cell_names, baselines)
+    groups = population_groups(cells)
+    rng = np.random.default_rng(1)
+    for name in names:  # the IQM of each population's cells apart
+        table[name]["groups"] = {}
+        for group, rows in groups.items():
+            s = scores[name][rows]
+            table[name]["groups"][group] = {
+                "iqm": _iqm(s),
+                "iqm_ci95": list(_stratified(s, _iqm, rng)),
+            }
     for name in names:
         table[name]["members"] = members[name]
         table[name]["failures"] = failures[name]
         table[name]["return"] = {
             cell: float(returns[name][c].mean()) for c, cell in enumerate(cell_names)
+        }
+        table[name]["scores"] = {  # each episode's normalised score, seed by seed
+            cell: [round(float(v), 3) for v in scores[name][c]] for c, cell in enumerate(cell_names)
         }
     return {
         "env_id": env_id,
@@ -252,6 +276,7 @@ def run_leaderboard(
         "cells": {name: config for name, config in cells.items()},
         "baselines": baselines,
         "policies": names,
+        "groups": {g: [cell_names[k] for k in rows] for g, rows in groups.items()},
         "profile_taus": PROFILE_TAUS.tolist(),
         "table": table,
     }
@@ -273,12 +298,18 @@ def markdown(result: dict) -> str:
         "episode of every cell with its stratified bootstrap interval. Written by "
         "`teleop-gym leaderboard`.",
         "",
-        "| policy | " + " | ".join(cells) + " | IQM [95 % CI] |",
-        "|---|" + "---|" * len(cells) + "---|",
+        "| policy | "
+        + " | ".join(cells)
+        + "".join(f" | IQM {g}" for g in result.get("groups", {}))
+        + " | IQM [95 % CI] |",
+        "|---|" + "---|" * (len(cells) + len(result.get("groups", {}))) + "---|",
     ]
     for name in order:
         entry = table[name]
         row = [_fmt(entry["cells"][c]["mean"], entry["cells"][c]["ci95"]) for c in cells]
+        for group in result.get("groups", {}):
+            g = entry["groups"][group]
+            row.append(f"{g['iqm']:.1f} [{g['iqm_ci95'][0]:.1f}, {g['iqm_ci95'][1]:.1f}]")
         low, high = entry["iqm_ci95"]
         lines.append(
             f"| `{name}` | " + " | ".join(row) + f" | {entry['iqm']:.1f} [{low:.1f}, {high:.1f}] |"

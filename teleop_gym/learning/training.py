@@ -284,11 +284,13 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
             self.line = Progress(f"seed {seed}", total, " steps", end=end, start=n)
             self.next_checkpoint = _next(self.model.num_timesteps, c["checkpoint_every"])
             self.next_eval = _next(self.model.num_timesteps, c["eval"]["every"])
+            self.last_eval = ""  # the last evaluation, on the progress line
 
         def _on_step(self) -> bool:
             n = self.model.num_timesteps
             rate = (n - self.steps0) / max(time.perf_counter() - self.t0, 1e-9)
-            self.line.update(n, f"{rate:,.0f} steps/s")
+            note = f"{rate:,.0f} steps/s" + (f", {self.last_eval}" if self.last_eval else "")
+            self.line.update(n, note)
             if n >= self.next_eval:
                 self.next_eval = _next(n, c["eval"]["every"])
                 self._evaluate(n)
@@ -315,9 +317,14 @@ def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float
                 )
             finally:
                 env.close()
-            row = {"timesteps": n, "wall_time_s": time.perf_counter() - self.t0}
+            row = {"timesteps": n, "wall_time_s": wall_before + time.perf_counter() - self.t0}
             row.update(result["summary"])
             append_line(run_dir / "evaluations.jsonl", row)
+            summary = result["summary"]
+            if summary.get("normalised") is not None:
+                self.last_eval = f"eval {summary['normalised']:.1f} normalised"
+            else:
+                self.last_eval = f"eval return {summary['return']:.1f}"
 
         def _checkpoint(self, n):
             save_model_atomically(self.model, run_dir / "checkpoint.zip")
@@ -366,6 +373,7 @@ def train(
     jobs: int = 1,
     backend: str = "local",
     address: str | None = None,
+    force: bool = False,
 ) -> list[Path]:
     """Train every seed of ``config`` into ``out/seed_<s>``; returns the model paths.
     One process at a time trains into a folder (a second is refused while the first
@@ -381,6 +389,15 @@ def train(
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ConfigError(f"jobs = {jobs!r}: expected a whole number >= 1")
     seeds = list(config["seeds"])
+    if not resume and not force:  # a finished run is never overwritten by accident
+        done = [s for s in seeds if finished_run(Path(out) / f"seed_{s}")]
+        if done:
+            raise ConfigError(
+                f"{out}: seed(s) {done} finished before (model.zip and card.json): --resume "
+                "keeps them (and trains the rest), --force trains them again"
+            )
+    if force and resume:
+        raise ConfigError("--force and --resume: choose one (train again, or go on)")
     with FolderLock(out, "train"):
         if backend == "ray":
             return _train_ray(config, out, resume, seeds, address, log)
@@ -396,6 +413,11 @@ def train(
         for seed, path in zip(seeds, paths, strict=True):
             log(f"seed {seed}: {path}")
         return paths
+
+
+def finished_run(run_dir: Path) -> bool:
+    """Whether a seed's folder holds a finished run: its model and card."""
+    return (run_dir / "model.zip").is_file() and (run_dir / "card.json").is_file()
 
 
 def _train_ray(config, out, resume, seeds, address, log) -> list[Path]:
@@ -493,7 +515,7 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             import tensorboard as _  # noqa: F401
         except ImportError:
             raise ConfigError(
-                "tensorboard: true needs the tensorboard package (pip install tensorboard)"
+                "tensorboard: true needs the tensorboard package (pip install -e '.[tensorboard]')"
             ) from None
         tensorboard = str(run_dir / "tensorboard")
     wall_before = 0.0
