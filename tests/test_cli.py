@@ -237,3 +237,45 @@ def test_compile_reports_a_process_that_dies_instead_of_waiting_for_ever():
     with pytest.raises(RuntimeError, match=r"a compile process died.*\['papers'"):
         compile_all(1, parts=("papers",), work=_dies)
     assert compile_all(1, parts=("mif",), work=_dies) >= 0.0  # the others run as before
+
+
+def test_list_prints_what_the_registries_hold(capsys):
+    import teleop_gym
+    from teleop_gym.learning.baselines import BASELINES
+    from teleop_gym.operators import OPERATORS
+    from teleop_gym.world import world_names
+
+    expected = {
+        "ids": teleop_gym.ENV_IDS,
+        "baselines": list(BASELINES),
+        "worlds": world_names(),
+        "operators": list(OPERATORS),
+        "policies": ["assist_goal_v1_station_ensemble", "operator_ppo"],
+        "suites": ["smoke", "operators"],
+    }
+    for kind, names in expected.items():
+        assert main(["list", kind]) == 0
+        out = capsys.readouterr().out
+        for name in names:
+            assert name in out, (kind, name)
+    assert main(["list"]) == 0
+    assert "controllers:" in capsys.readouterr().out
+
+
+def test_every_registered_baseline_is_in_evaluates_help_and_builds(capsys):
+    import gymnasium as gym
+
+    from teleop_gym.learning.baselines import BASELINES
+    from teleop_gym.learning.evaluation import make_policy
+
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    goal = gym.make("TeleopGym/AssistedGoal-v2").unwrapped
+    operator = gym.make("TeleopGym/ContourFollowing-v2").unwrapped
+    for name, baseline in BASELINES.items():
+        assert name in text.replace(" ", ""), name  # (argparse wraps the long usages)
+        env = operator if baseline.role == "operator" else goal
+        spec = {"constant": "constant:0,0,0,0", "human": "human:expert"}.get(name, name)
+        policy = make_policy(spec, env)
+        assert callable(policy.predict)

@@ -113,3 +113,36 @@ def test_a_population_ids_references_run_blocks_of_seeds_until_their_intervals_a
         assert set(cell["ci95_points"]) == {"none", "oracle"}
         summary = evaluate_policy("no_assist", env_id, short, episodes=expected)["summary"]
         assert summary["normalised"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_killed_reference_run_keeps_its_finished_cells(tmp_path, monkeypatch):
+    """Each finished cell is kept in `<id>.partial.jsonl` as it comes back; a run
+    started again takes those cells as they were and runs only the rest; the whole
+    file, once written, replaces the partial one."""
+    import teleop_gym.learning.reference_runs as runs
+
+    cells = {"short": SHORT, "shorter": {**SHORT, "episode_length": 1.0}}
+    calls = []
+    real = runs._cell_returns
+
+    def counted(job, on_episode=None):
+        calls.append(job[1]["episode_length"])
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # killed while the second cell runs
+        return real(job, on_episode)
+
+    monkeypatch.setattr(runs, "_cell_returns", counted)
+    kwargs = dict(episodes=2, root=tmp_path, log=lambda *_: None, cells=cells, selection=(500, 1))
+    with pytest.raises(KeyboardInterrupt):
+        generate_references([INTENT], **kwargs)
+    partial = tmp_path / "AssistedIntent-v1.partial.jsonl"
+    assert len(partial.read_text().splitlines()) == 1  # the first cell, kept
+    calls.clear()
+    monkeypatch.setattr(runs, "_cell_returns", real)
+    lines = []
+    kwargs["log"] = lines.append
+    (path,) = generate_references([INTENT], **kwargs)
+    assert any("done before" in line for line in lines)
+    assert not partial.exists()
+    monkeypatch.setenv("TELEOP_GYM_REFERENCES", str(tmp_path))
+    assert len(load_references(INTENT)) == 2

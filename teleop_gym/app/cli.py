@@ -319,9 +319,70 @@ def _leaderboard(args) -> int:
     if args.baselines is not None:
         baselines = [b.strip() for b in args.baselines.split(",") if b.strip()]
     result = run_leaderboard(args.policies, args.env, args.episodes, args.jobs, baselines)
+    result["command"] = " ".join(["teleop-gym leaderboard", *sys.argv[2:]])
+    result["date"] = time.strftime("%Y-%m-%d")
     for path in write(result, Path(args.out)):
         print(f"wrote {path}")
     return 0
+
+
+def _baselines():
+    from teleop_gym.learning.baselines import describe
+
+    return describe()
+
+
+LIST_KINDS = ("ids", "baselines", "policies", "suites", "worlds", "controllers", "operators")
+
+
+def _list(args) -> int:
+    """``teleop-gym list [KIND]``: the names the commands take, one line each."""
+    import teleop_gym
+
+    kinds = [args.kind] if args.kind else list(LIST_KINDS)
+    for kind in kinds:
+        if len(kinds) > 1:
+            print(f"{kind}:")
+        for line in _list_lines(kind):
+            print(("  " if len(kinds) > 1 else "") + line)
+    del teleop_gym
+    return 0
+
+
+def _list_lines(kind: str) -> list[str]:
+    import teleop_gym
+
+    if kind == "ids":
+        legacy = [f"{e}  (earlier version)" for e in teleop_gym.LEGACY_ENV_IDS]
+        return [*teleop_gym.ENV_IDS, *legacy]
+    if kind == "baselines":
+        from teleop_gym.learning.baselines import describe
+
+        return [f"{usage:<48} {role:<8} {text}" for usage, role, text in describe()]
+    if kind == "policies":
+        from teleop_gym.core.resources import config_dir
+
+        root = config_dir().parent / "agents" / "policies"  # a checkout's shipped policies
+        lines = []
+        for folder in sorted(p for p in root.glob("*") if (p / "card.json").is_file()):
+            card = json.loads((folder / "card.json").read_text())
+            lines.append(f"{folder.name:<36} {card.get('env_id', '?')} ({card.get('algorithm')})")
+        return lines or ["(none: agents/policies/ is in a checkout, not in the wheel)"]
+    if kind == "suites":
+        from teleop_gym.benchmark.suites import suite_names
+
+        return suite_names()
+    if kind == "worlds":
+        from teleop_gym.world import world_names
+
+        return world_names()
+    if kind == "controllers":
+        from teleop_gym.controllers import CONTROLLERS
+
+        return list(CONTROLLERS)
+    from teleop_gym.operators import OPERATORS
+
+    return list(OPERATORS)
 
 
 def _evaluate(args) -> int:
@@ -485,6 +546,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--jobs", type=_positive_int, default=1, help="processes")
     p.add_argument("--out", help="folder of the files (default: configs/references/)")
     p.set_defaults(func=_references)
+    p = sub.add_parser("list", help="the ids, baselines, shipped policies, suites, worlds, ...")
+    p.add_argument("kind", nargs="?", choices=LIST_KINDS, help="one kind (default: all)")
+    p.set_defaults(func=_list)
     p = sub.add_parser(
         "leaderboard",
         help="policies beside the id's baselines on every headline cell, normalised",
@@ -513,9 +577,9 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("evaluate", help="a policy's metrics with 95%% confidence intervals")
     p.add_argument(
         "model",
-        help="a model .zip or a training folder of seeds, or zero, random, constant:a0,..., "
-        "human:PRESET, no_assist, full_assist, scripted_assist, goal_inference_assist, "
-        "oracle_assist",
+        help="a model .zip or a training folder of seeds, module:Class, or a baseline: "
+        + ", ".join(usage for usage, _, _ in _baselines())
+        + " (teleop-gym list baselines)",
     )
     p.add_argument("--env", help="environment id (default: the model card's)")
     p.add_argument("--config", help="an environment config YAML (default: the card's)")

@@ -114,6 +114,7 @@ def _cell_scores(job) -> dict:
         "returns": [r["return"] for r in rows],
         "normalised": [r.get("normalised") for r in rows],
         "failures": sum(1 for r in rows if r["failed"]),
+        "humans": [r.get("human_preset") for r in rows],  # each episode's preset or type
     }
 
 
@@ -184,6 +185,21 @@ def aggregate(scores: dict[str, np.ndarray], cells: list[str], baselines: list[s
     return out
 
 
+def _by_human(scores: np.ndarray, humans: list[list], cells: dict, groups: dict) -> dict:
+    """The mean score of each human (preset or population type) over the cells of each
+    population (or of all cells), with how many episodes it had."""
+    out = {}
+    for group, rows in (groups or {"all": list(range(len(cells)))}).items():
+        pooled: dict[str, list[float]] = {}
+        for c in rows:
+            for value, human in zip(scores[c], humans[c], strict=True):
+                pooled.setdefault(str(human), []).append(float(value))
+        out[group] = {
+            h: {"mean": float(np.mean(v)), "episodes": len(v)} for h, v in sorted(pooled.items())
+        }
+    return out
+
+
 def population_groups(cells: dict[str, dict]) -> dict[str, list[int]]:
     """The cells' indices by the population their humans are drawn from (none where
     the cells do not draw from one)."""
@@ -234,7 +250,7 @@ def run_leaderboard(
             bar.update((k + 1) * episodes)
     bar.close()
     cell_names = list(cells)
-    scores, returns, failures = {}, {}, {}
+    scores, returns, failures, humans = {}, {}, {}, {}
     for name in names:
         per_member = []
         for m in members[name]:
@@ -249,6 +265,7 @@ def run_leaderboard(
         scores[name] = s.mean(0)  # cells x episodes, the members averaged per episode
         returns[name] = np.array([[r["returns"] for r in rows] for rows in per_member]).mean(0)
         failures[name] = int(sum(r["failures"] for rows in per_member for r in rows))
+        humans[name] = [r["humans"] for r in per_member[0]]  # the same seeds: the same humans
     table = aggregate(scores, cell_names, baselines)
     groups = population_groups(cells)
     rng = np.random.default_rng(1)
@@ -266,6 +283,7 @@ def run_leaderboard(
         table[name]["return"] = {
             cell: float(returns[name][c].mean()) for c, cell in enumerate(cell_names)
         }
+        table[name]["by_human"] = _by_human(scores[name], humans[name], cells, groups)
         table[name]["scores"] = {  # each episode's normalised score, seed by seed
             cell: [round(float(v), 3) for v in scores[name][c]] for c, cell in enumerate(cell_names)
         }
@@ -295,8 +313,11 @@ def markdown(result: dict) -> str:
         "",
         f"Normalised score (0 no assist, 100 the oracle), {result['episodes']} reference "
         f"episodes a cell (seeds {result['seeds']}), mean ± 95 % interval; IQM over every "
-        "episode of every cell with its stratified bootstrap interval. Written by "
-        "`teleop-gym leaderboard`.",
+        "episode of every cell (and of each population's cells) with its stratified "
+        "bootstrap interval. Written by "
+        + (f"`{result['command']}`" if result.get("command") else "`teleop-gym leaderboard`")
+        + (f" on {result['date']}" if result.get("date") else "")
+        + "; the statistics are defined in docs/scoring.md.",
         "",
         "| policy | "
         + " | ".join(cells)
@@ -345,6 +366,18 @@ def markdown(result: dict) -> str:
             behind = sum(1 for p in paired[b].values() if p["beyond"] and p["mean"] < 0)
             row.append(f"+{ahead} / -{behind}")
         lines.append(f"| `{name}` | " + " | ".join(row) + " |")
+    for group in result.get("groups", {}) or ["all"]:
+        kinds = sorted({h for n in order for h in table[n].get("by_human", {}).get(group, {})})
+        if not kinds:
+            continue
+        lines += ["", f"Mean score by human ({group} cells; episodes each in the header):", ""]
+        first = table[order[0]]["by_human"][group]
+        header = [f"`{h}` ({first[h]['episodes'] if h in first else 0})" for h in kinds]
+        lines += ["| policy | " + " | ".join(header) + " |", "|---|" + "---|" * len(kinds)]
+        for name in order:
+            by = table[name]["by_human"][group]
+            row = [f"{by[h]['mean']:.1f}" if h in by else "" for h in kinds]
+            lines.append(f"| `{name}` | " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 

@@ -34,8 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
-from teleop_gym.learning.goal_belief import (
-    GoalInferenceAssist,
+from teleop_gym.learning.goal_belief import (  # GoalInferenceAssist: public here too
+    GoalInferenceAssist,  # noqa: F401
     check_follower,
     check_ranges,
     follower_action,
@@ -218,82 +218,16 @@ class OracleAssist:
         )
 
 
-def _spec_arguments(spec: str, names: tuple[str, ...]) -> dict:
-    """``NAME:a:b...`` as keyword arguments ``names[0] = a``, ...; at most ``names``."""
-    usage = ":".join([spec.split(":")[0], *(n.upper() for n in names)])
-    try:
-        values = [float(v) for v in spec.split(":")[1:]]
-    except ValueError:
-        raise ConfigError(
-            f"policy {spec!r}: expected {usage} (each optional, from the end)"
-        ) from None
-    if len(values) > len(names):
-        raise ConfigError(f"policy {spec!r}: expected {usage} (each optional, from the end)")
-    return dict(zip(names, values, strict=False))
-
-
 def make_policy(spec, env):
     """A policy for ``env`` from a spec string (module docstring), a path or a model."""
     if hasattr(spec, "predict"):
         return spec
     spec = str(spec)
-    size = env.action_space.shape[0]
-    if spec == "zero":
-        return ConstantPolicy(np.zeros(size))
-    if spec == "random":
-        return RandomPolicy(env.action_space)
-    if spec in ("no_assist", "full_assist"):
-        if size != 4:
-            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
-        off = np.array([-1.0, 0.0, 0.0, 0.0]) if spec == "no_assist" else np.array([1, 1, 0, 0])
-        return ConstantPolicy(off)
-    if spec == "scripted_assist":
-        if size != 4:
-            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
-        return ScriptedAssist()
-    if spec == "boosted_follower" or spec.startswith("boosted_follower:"):
-        if size != 4:
-            raise ConfigError(f"policy {spec!r} is for the assist ids (4 levers), not {size}")
-        return BoostedFollower(env, **_spec_arguments(spec, ("gain", "dead")))
-    if spec == "goal_inference_assist":
-        return GoalInferenceAssist(env)
-    if spec == "goal_blend_assist" or spec.startswith("goal_blend_assist:"):
-        from teleop_gym.learning.goal_belief import GoalBlendAssist
+    from teleop_gym.learning.baselines import make_baseline
 
-        names = ("low", "high", "follow_gain", "follow_dead")
-        return GoalBlendAssist(env, **_spec_arguments(spec, names))
-    if spec == "station_oracle" or spec.startswith("station_oracle:"):
-        from teleop_gym.learning.goal_belief import StationOracle
-
-        return StationOracle(env, **_spec_arguments(spec, ("wait", "hand", "give", "hold")))
-    if spec == "station_hopper" or spec.startswith("station_hopper:"):
-        from teleop_gym.learning.station_hopper import StationHopper
-
-        names = ("impulse", "leak", "near", "goal_time")
-        return StationHopper(env, **_spec_arguments(spec, names))
-    if spec == "oracle_assist":  # the cell's oracle: the variant its reference chose
-        from teleop_gym.learning.references import oracle_for
-
-        if not hasattr(env, "hidden_intent"):
-            return OracleAssist(env)  # refused there, with the reason
-        return OracleAssist(env, **oracle_for(env.spec.id if env.spec else "", env))
-    if spec.startswith("oracle_assist:"):  # oracle_assist:feedback:pace_gain:lead:pull:via_force
-        names = ("feedback", "pace_gain", "lead", "pull", "via_force")
-        return OracleAssist(env, **_spec_arguments(spec, names))
-    if spec.startswith("constant:"):
-        try:
-            values = [float(v) for v in spec.split(":", 1)[1].split(",")]
-        except ValueError:
-            raise ConfigError(f"policy {spec!r}: expected constant:a0,a1,...") from None
-        if len(values) != size or not all(-1 <= v <= 1 for v in values):
-            raise ConfigError(f"policy {spec!r}: needs {size} values in [-1, 1]")
-        return ConstantPolicy(values)
-    if spec.startswith("human:"):
-        from teleop_gym.operators.drive import OperatorPolicy
-
-        if size != 2:
-            raise ConfigError(f"policy {spec!r} drives an operator id (2 actions), not {size}")
-        return OperatorPolicy(env, "human", preset=spec.split(":", 1)[1])
+    baseline = make_baseline(spec, env)  # a name of the registry (learning/baselines.py)
+    if baseline is not None:
+        return baseline
     if Path(spec).suffix == ".zip" or Path(spec).is_file():
         from teleop_gym.learning.goal_belief import wrap_policy
         from teleop_gym.learning.models import load_card, load_model
@@ -302,11 +236,11 @@ def make_policy(spec, env):
         return wrap_policy(model, env, load_card(spec).get("wrapper", "none"))
     if re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", spec):  # a user's module:Class
         return _user_policy(spec, env)
+    from teleop_gym.learning.baselines import describe
+
+    names = ", ".join(usage for usage, _, _ in describe())
     raise ConfigError(
-        f"policy {spec!r}: expected a model .zip, zero, random, constant:a0,..., "
-        "human:PRESET, no_assist, full_assist, scripted_assist, boosted_follower[:GAIN[:DEAD]], "
-        "goal_inference_assist, goal_blend_assist, station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]], "
-        "station_hopper[:IMPULSE[:LEAK[:NEAR[:GOAL_TIME]]]], oracle_assist "
+        f"policy {spec!r}: expected a model .zip, a training folder's model, {names}, "
         "or module:Class (a class of yours, built as Class(env))"
     )
 

@@ -175,6 +175,14 @@ def generate_references(
         for cfg in (default_cells(e) if cells is None else cells).values()
     ]
     results: dict[str, dict] = {e: {} for e in env_ids}
+    partials = {e: _partial_path(reference_path(e, root)) for e in env_ids}
+    before = {e: _cells_done(partials[e]) for e in env_ids}  # a killed run's finished cells
+    for job in list(work):
+        found = before[job[0]].get(_signature(job))
+        if found is not None:
+            results[job[0]][found[0]] = found[1]
+            log(f"{job[0]} {found[0]}: done before ({partials[job[0]].name})")
+            work.remove(job)
     sizes = [_cell_episodes(job) for job in work]
     bar = Progress("references", sum(sizes), " episodes", enabled=progress)
     done = 0
@@ -186,13 +194,21 @@ def generate_references(
 
     def keep(job, key: str, out: dict) -> None:
         results[job[0]][key] = out
+        _append_cell(partials[job[0]], _signature(job), key, out)
         log(f"{job[0]} {key}: none {out['none']:.1f}, oracle {out['oracle']:.1f}")
 
     if jobs > 1:  # the workers' episodes counted as each cell comes back
+        from concurrent.futures import as_completed
+
         with ProcessPoolExecutor(jobs) as pool:
-            for job, size, cell in zip(work, sizes, pool.map(_cell_returns, work), strict=True):
+            futures = {
+                pool.submit(_cell_returns, job): (job, size)
+                for job, size in zip(work, sizes, strict=True)
+            }
+            for future in as_completed(futures):
+                job, size = futures[future]
                 tick(size)
-                keep(job, *cell)
+                keep(job, *future.result())
     else:
         for job in work:
             keep(job, *_cell_returns(job, tick))
@@ -222,5 +238,49 @@ def generate_references(
         tmp = path.with_suffix(".yaml.tmp")
         tmp.write_text(text)
         os.replace(tmp, path)
+        partials[env_id].unlink(missing_ok=True)  # every cell is in the file now
         paths.append(path)
     return paths
+
+
+# -- a killed run keeps its finished cells ----------------------------------------------
+def _partial_path(path: Path) -> Path:
+    """Where the cells finished so far are kept while a reference file is made."""
+    return path.with_name(path.stem + ".partial.jsonl")
+
+
+def _signature(job) -> str:
+    """What a cell's references depend on: the id, its config, the seeds, the selection,
+    the reference version and the interval's rule."""
+    import json
+
+    env_id, config, episodes, selection = job
+    what = [env_id, config, episodes, list(selection), reference_version(env_id)]
+    if env_id in POPULATION_IDS:
+        what += [TARGET_CI, MAX_REFERENCE_EPISODES]
+    return json.dumps(what, sort_keys=True, default=str)
+
+
+def _append_cell(path: Path, signature: str, key: str, out: dict) -> None:
+    import json
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as f:  # one whole line per cell, flushed to the disk
+        f.write(json.dumps({"job": signature, "key": key, "out": out}) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _cells_done(path: Path) -> dict[str, tuple[str, dict]]:
+    """The finished cells of a killed run (a torn last line is ignored)."""
+    import json
+
+    done = {}
+    if path.is_file():
+        for line in path.read_text().splitlines():
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            done[row["job"]] = (row["key"], row["out"])
+    return done
