@@ -223,6 +223,11 @@ ASSIST_CASES = [
     ("TeleopGym/AssistedContour-v2", {}),
     ("TeleopGym/AssistedGoal-v1", {}),
     ("TeleopGym/AssistedGoal-v1", {"controller": "umif"}),
+    ("TeleopGym/AssistedGoal-v2", {}),  # a human drawn from the population per episode
+    (
+        "TeleopGym/AssistedGoal-v2",
+        {"operator": {"population": "train", "pilot": {"type": "noisy"}}},
+    ),
 ]
 
 
@@ -392,3 +397,13 @@ def test_a_pickled_or_copied_vector_env_is_an_independent_exact_copy(copy_with, 
             assert np.array_equal(x, y)
         ends += int(got[2].sum() + got[3].sum())
     assert ends >= 4
+
+
+@pytest.mark.parametrize("env_id", teleop_gym.ENV_IDS)
+def test_the_vector_envs_copies_are_the_registered_id_with_its_preset(env_id):
+    """TeleopVectorEnv(id) and make_sb3_vec_env build each copy as gym.make(id) does,
+    with the id's preset under the user's config (they once took the class defaults:
+    AssistedGoal-v1's copies had no signal and release)."""
+    single = gym.make(env_id, config={"episode_length": 2.0}).unwrapped.config
+    vector = TeleopVectorEnv(env_id, 2, config={"episode_length": 2.0})
+    assert all(e.config == single for e in vector.envs)

@@ -147,6 +147,7 @@ class TeleopVectorEnv(VectorEnv):
         kwargs.pop("max_episode_steps", None)  # the environments end their own episodes
         spec = gym.spec(env_id)
         creator = gym.envs.registration.load_env_creator(spec.entry_point)
+        kwargs = {**deepcopy(spec.kwargs), **kwargs}  # the id's preset, as gym.make gives it
         self.envs = [creator(**deepcopy(kwargs)) for _ in range(num_envs)]
         first = self.envs[0]
         self.num_envs = num_envs

@@ -348,7 +348,7 @@ def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
     if first.lean_info:  # no copy ends in this step: its lean info is empty
         return {}
     info = info_head(venv, lasts, times)
-    if first.humans:
+    if first.humans or first.population is not None:  # with a population: the types
         presets = np.full(n, fill_value=None, dtype=object)
         presets[:] = [e.human_preset for e in envs]
         info["human_preset"] = presets
