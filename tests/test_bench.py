@@ -373,3 +373,35 @@ def test_every_cell_is_validated_before_the_first_episode(tmp_path, change, mess
     with pytest.raises(ConfigError, match=message):
         run_suite(path, tmp_path / "out", progress=False, plots=False)
     assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+def test_the_summary_ranks_assists_by_the_normalised_score_where_it_exists():
+    """Cells with references come first within their block, the best normalised score
+    first, whatever their generic score (which grades contour following: a weak
+    assist once ranked above the blend by it); the markdown pivots on it too."""
+    from teleop_gym.benchmark.report import pivot_markdown
+
+    def row(assist, score, normalised, seed):
+        return {
+            "suite": "s",
+            "group": "g",
+            "env_id": "E",
+            "controller": "mif",
+            "assist": assist,
+            "operator": "o",
+            "world": "free",
+            "seed": seed,
+            "score": score,
+            "normalised": normalised,
+            "termination_reason": "time_limit",
+        }
+
+    rows = [
+        row(a, s, n, k)
+        for a, s, n in (("none", 5.1, 0.0), ("weak", 11.5, 83.1), ("blend", 9.6, 87.3))
+        for k in range(2)
+    ]
+    rows += [row("other", 20.0, None, 0)]
+    table = summary(rows)
+    assert [t["assist"] for t in table] == ["blend", "weak", "none", "other"]
+    assert "normalised per operator" in pivot_markdown(rows, "normalised")

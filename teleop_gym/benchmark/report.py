@@ -52,7 +52,25 @@ def summary(rows: list[dict]) -> list[dict]:
         failed = [r["termination_reason"] != "time_limit" for r in members]
         entry["failure_rate"] = float(np.mean(failed))
         table.append(entry)
-    return table
+    return ranked(table)
+
+
+def ranked(table: list[dict]) -> list[dict]:
+    """The cells in the order of their suite, group and id; within those, by the
+    normalised score where the cells have references (the assist ids' scale: the
+    generic score grades contour following, not the assist), best first."""
+    blocks = list(dict.fromkeys((e["suite"], e["group"], e["env_id"]) for e in table))
+
+    def key(entry):
+        value = entry.get("normalised")
+        known = value is not None and np.isfinite(value)
+        return (
+            blocks.index((entry["suite"], entry["group"], entry["env_id"])),
+            0 if known else 1,
+            -value if known else 0.0,
+        )
+
+    return sorted(table, key=key)
 
 
 def _number(value, digits: int) -> str:
@@ -132,7 +150,9 @@ def pivot_markdown(rows: list[dict], metric: str = "score", digits: int = 1) -> 
 def write_reports(name: str, rows: list[dict], out: Path, plots: bool = True) -> str:
     table = summary(rows)
     write_atomic(out / "summary.csv", summary_csv(table))
-    text = summary_markdown(name, table) + "\n" + pivot_markdown(rows)
+    normalised = any(r.get("normalised") is not None for r in rows)
+    pivots = pivot_markdown(rows, "normalised") + "\n" if normalised else ""
+    text = summary_markdown(name, table) + "\n" + pivots + pivot_markdown(rows)
     write_atomic(out / "summary.md", text)
     if plots and rows:
         from teleop_gym.benchmark import plots as figures
