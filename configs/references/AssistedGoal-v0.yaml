@@ -1,6 +1,6 @@
 # the reference returns of the normalised score (docs/scoring.md); written by
 # `teleop-gym references`: do not edit
-version: 1
+version: 2
 env_id: TeleopGym/AssistedGoal-v0
 seeds: 0..49
 none: no_assist
@@ -10,8 +10,13 @@ cells:
     oracle_variant: goal time 0.3 s
     none: 378.39584446501425
     none_ci95: 21.857653424193117
-    oracle: 1095.988752915966
-    oracle_ci95: 67.38061101137058
+    oracle: 1093.164002450088
+    oracle_ci95: 67.58133762257025
+    episodes: 50
+    ci95_points:
+      none: 3.06
+      oracle: 9.46
+    none_failures: 0
     selection:
       goal time 0.2 s: 1129.0
       goal time 0.3 s: 1139.6
@@ -21,30 +26,45 @@ cells:
     oracle_variant: goal time 0.2 s
     none: -28.887068825653596
     none_ci95: 173.12935974576092
-    oracle: 1370.4028116817221
-    oracle_ci95: 33.26469028294227
+    oracle: 1383.1043483318665
+    oracle_ci95: 33.19145254910256
+    episodes: 50
+    ci95_points:
+      none: 12.26
+      oracle: 2.35
+    none_failures: 2
     selection:
-      goal time 0.2 s: 1410.3
-      goal time 0.3 s: 1387.5
-      goal time 0.5 s: 1330.8
-      goal time 1 s: 1226.9
+      goal time 0.2 s: 1410.2
+      goal time 0.3 s: 1387.4
+      goal time 0.5 s: 1318.6
+      goal time 1 s: 1230.1
   mif/expert+novice+fatigued/none/free:
     oracle_variant: goal time 0.3 s
     none: 430.32127729754086
     none_ci95: 31.806827016102268
-    oracle: 1644.079373977729
-    oracle_ci95: 48.11949993046204
+    oracle: 1646.2147724756067
+    oracle_ci95: 48.53766114509712
+    episodes: 50
+    ci95_points:
+      none: 2.62
+      oracle: 3.99
+    none_failures: 0
     selection:
-      goal time 0.2 s: 1607.4
-      goal time 0.3 s: 1655.8
-      goal time 0.5 s: 1568.4
-      goal time 1 s: 1589.0
+      goal time 0.2 s: 1606.7
+      goal time 0.3 s: 1654.8
+      goal time 0.5 s: 1568.3
+      goal time 1 s: 1580.3
   mif/expert/none/free:
     oracle_variant: goal time 0.3 s
     none: 482.25420966180866
     none_ci95: 20.745208071363283
     oracle: 1614.9011874860457
     oracle_ci95: 37.938702016245564
+    episodes: 50
+    ci95_points:
+      none: 1.83
+      oracle: 3.35
+    none_failures: 0
     selection:
       goal time 0.2 s: 1582.7
       goal time 0.3 s: 1587.0
@@ -56,6 +76,11 @@ cells:
     none_ci95: 13.46491008241443
     oracle: 1689.545119548413
     oracle_ci95: 34.97535999843492
+    episodes: 50
+    ci95_points:
+      none: 1.07
+      oracle: 2.78
+    none_failures: 0
     selection:
       goal time 0.2 s: 1745.3
       goal time 0.3 s: 1747.0
@@ -65,32 +90,47 @@ cells:
     oracle_variant: goal time 0.2 s
     none: 261.4352409638178
     none_ci95: 181.37307623854798
-    oracle: 1620.695420947769
-    oracle_ci95: 36.52052596361714
+    oracle: 1614.1162763534844
+    oracle_ci95: 36.98936208484566
+    episodes: 50
+    ci95_points:
+      none: 13.41
+      oracle: 2.73
+    none_failures: 2
     selection:
-      goal time 0.2 s: 1642.5
-      goal time 0.3 s: 1619.9
-      goal time 0.5 s: 1624.8
-      goal time 1 s: 1448.4
+      goal time 0.2 s: 1638.7
+      goal time 0.3 s: 1612.2
+      goal time 0.5 s: 1623.9
+      goal time 1 s: 1461.8
   spsd/expert+novice+fatigued/none/free:
     oracle_variant: goal time 0.3 s
     none: 123.1311523911055
     none_ci95: 30.294587848393245
-    oracle: 1462.9381990100408
-    oracle_ci95: 42.92944432147539
+    oracle: 1465.5349740820361
+    oracle_ci95: 42.80516387477957
+    episodes: 50
+    ci95_points:
+      none: 2.26
+      oracle: 3.19
+    none_failures: 0
     selection:
-      goal time 0.2 s: 1394.5
-      goal time 0.3 s: 1464.5
-      goal time 0.5 s: 1410.9
-      goal time 1 s: 1336.1
+      goal time 0.2 s: 1401.0
+      goal time 0.3 s: 1461.6
+      goal time 0.5 s: 1408.4
+      goal time 1 s: 1336.0
   umif/expert+novice+fatigued/none/free:
     oracle_variant: goal time 0.3 s
     none: 421.09485287822844
     none_ci95: 31.886051269254857
-    oracle: 1653.0878013165589
-    oracle_ci95: 39.34140933999294
+    oracle: 1652.3195755529732
+    oracle_ci95: 39.807117515662426
+    episodes: 50
+    ci95_points:
+      none: 2.59
+      oracle: 3.23
+    none_failures: 0
     selection:
-      goal time 0.2 s: 1653.9
+      goal time 0.2 s: 1654.6
       goal time 0.3 s: 1675.1
-      goal time 0.5 s: 1589.2
-      goal time 1 s: 1515.3
+      goal time 0.5 s: 1590.6
+      goal time 1 s: 1515.2

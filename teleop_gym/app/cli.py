@@ -318,7 +318,20 @@ def _leaderboard(args) -> int:
     baselines = None
     if args.baselines is not None:
         baselines = [b.strip() for b in args.baselines.split(",") if b.strip()]
-    result = run_leaderboard(args.policies, args.env, args.episodes, args.jobs, baselines)
+    cells = None
+    if args.population:
+        from teleop_gym.benchmark.leaderboard import headline_cells
+
+        cells = {
+            name: config
+            for name, config in headline_cells(args.env).items()
+            if (config.get("operator") or {}).get("population") == args.population
+        }
+        if not cells:
+            raise ValueError(f"--population {args.population!r}: {args.env} has no such cells")
+    result = run_leaderboard(
+        args.policies, args.env, args.episodes, args.jobs, baselines, cells=cells
+    )
     result["command"] = " ".join(["teleop-gym leaderboard", *sys.argv[2:]])
     result["date"] = time.strftime("%Y-%m-%d")
     for path in write(result, Path(args.out)):
@@ -569,6 +582,11 @@ def main(argv: list[str] | None = None) -> int:
         help="comma-separated baselines (default: the id's: for AssistedGoal no_assist, "
         "boosted_follower, goal_inference_assist, goal_blend_assist, station_hopper, "
         "oracle_assist)",
+    )
+    p.add_argument(
+        "--population",
+        choices=["train", "heldout"],
+        help="only the cells of one population (default: every headline cell)",
     )
     p.add_argument(
         "--out", default="runs/leaderboard", help="folder of leaderboard.json, .md, profile.png"
