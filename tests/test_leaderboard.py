@@ -67,6 +67,29 @@ def test_a_short_leaderboard_run_writes_its_files_and_agrees_with_evaluate(tmp_p
     assert paths[2].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_a_leaderboard_run_again_takes_its_finished_cells_from_its_cache(tmp_path, monkeypatch):
+    """Each (policy, cell) is kept as it comes back; a second run into the same cache
+    (a killed one, or one that waited for references) runs no episode again and
+    gives the same numbers."""
+    import teleop_gym.benchmark.leaderboard as board
+
+    cells = {"mif train": {"operator": {"population": "train"}}}
+    cache = tmp_path / "cells.jsonl"
+    first = run_leaderboard(
+        [], V2, 2, 1, ["no_assist", "station_hopper"], cells=cells, progress=False, cache=cache
+    )
+    assert len(cache.read_text().splitlines()) == 2
+
+    def never(job):
+        raise AssertionError(f"ran {job[0]} again")
+
+    monkeypatch.setattr(board, "_cell_scores", never)
+    again = run_leaderboard(
+        [], V2, 2, 1, ["no_assist", "station_hopper"], cells=cells, progress=False, cache=cache
+    )
+    assert again["table"]["station_hopper"]["cells"] == first["table"]["station_hopper"]["cells"]
+
+
 def test_a_leaderboard_needs_references_and_two_episodes():
     with pytest.raises(ConfigError, match="at least 2"):
         run_leaderboard([], V2, 1, progress=False)

@@ -223,8 +223,7 @@ ASSIST_CASES = [
     ("TeleopGym/AssistedContour-v2", {}),
     ("TeleopGym/AssistedGoal-v1", {}),
     ("TeleopGym/AssistedGoal-v1", {"controller": "umif"}),
-    ("TeleopGym/AssistedGoal-v2", {}),  # a human drawn from the population per episode
-    (
+    (  # a human drawn from a population per episode, through a pilot
         "TeleopGym/AssistedGoal-v2",
         {"operator": {"population": "train", "pilot": {"type": "noisy"}}},
     ),

@@ -329,12 +329,19 @@ def _leaderboard(args) -> int:
         }
         if not cells:
             raise ValueError(f"--population {args.population!r}: {args.env} has no such cells")
+    out = Path(args.out)
     result = run_leaderboard(
-        args.policies, args.env, args.episodes, args.jobs, baselines, cells=cells
+        args.policies,
+        args.env,
+        args.episodes,
+        args.jobs,
+        baselines,
+        cells=cells,
+        cache=out / "cells.jsonl",  # a killed run goes on from its finished cells
     )
     result["command"] = " ".join(["teleop-gym leaderboard", *sys.argv[2:]])
     result["date"] = time.strftime("%Y-%m-%d")
-    for path in write(result, Path(args.out)):
+    for path in write(result, out):
         print(f"wrote {path}")
     return 0
 

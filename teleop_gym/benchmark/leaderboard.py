@@ -61,15 +61,17 @@ def baselines_for(env_id: str) -> tuple[str, ...]:
 
 
 def headline_cells(env_id: str) -> dict[str, dict]:
-    """The cells of ``env_id`` that have references: name -> config."""
-    from teleop_gym.learning.reference_runs import default_cells
-    from teleop_gym.learning.references import load_references
+    """The headline cells of an assist id (those `teleop-gym references` computes):
+    name -> config."""
+    import gymnasium as gym
 
-    known = load_references(env_id)
-    if not known:
+    import teleop_gym  # noqa: F401
+    from teleop_gym.learning.reference_runs import default_cells
+
+    if not hasattr(gym.make(env_id).unwrapped, "hidden_intent"):
         raise ConfigError(
-            f"--env {env_id}: no references (configs/references/); `teleop-gym references "
-            f"--env {env_id}` writes them"
+            f"--env {env_id}: no references (an operator id); the leaderboard is for the "
+            "assist ids, whose normalised score has references"
         )
     return default_cells(env_id)
 
@@ -107,15 +109,61 @@ def _cell_scores(job) -> dict:
         env = make_env(env_id, config)
         try:
             policy = make_policy(member, env.unwrapped)
-            rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env)["episodes"]
+            rows = evaluate_policy(policy, env_id, config, episodes, 0, env=env, normalise=False)[
+                "episodes"
+            ]
         finally:
             env.close()
     return {
         "returns": [r["return"] for r in rows],
-        "normalised": [r.get("normalised") for r in rows],
         "failures": sum(1 for r in rows if r["failed"]),
         "humans": [r.get("human_preset") for r in rows],  # each episode's preset or type
     }
+
+
+def _job_key(job) -> str:
+    member, env_id, config, episodes = job
+    return json.dumps([member, env_id, config, episodes], sort_keys=True, default=str)
+
+
+def _cached(path: Path | None) -> dict[str, dict]:
+    """The (member, cell) results of earlier runs into the same folder (a torn last
+    line is dropped)."""
+    done = {}
+    if path is not None and path.is_file():
+        for line in path.read_text().splitlines():
+            try:
+                row = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            done[row["job"]] = row["result"]
+    return done
+
+
+def _keep(path: Path | None, job, result: dict) -> None:
+    if path is None:
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a") as f:  # one whole line per (member, cell), on the disk at once
+        f.write(json.dumps({"job": _job_key(job), "result": result}) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _cell_references(env_id: str, cells: dict[str, dict]) -> dict[str, dict | None]:
+    import warnings
+
+    from teleop_gym.learning.models import make_env
+    from teleop_gym.learning.references import reference
+
+    out = {}
+    for name, config in cells.items():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            env = make_env(env_id, config)
+        out[name] = reference(env_id, env.unwrapped.config)
+        env.close()
+    return out
 
 
 def _iqm(values: np.ndarray) -> float:
@@ -219,11 +267,17 @@ def run_leaderboard(
     baselines: list[str] | None = None,
     cells: dict[str, dict] | None = None,
     progress: bool = True,
+    cache: Path | None = None,
 ) -> dict:
-    """Every policy and baseline on every headline cell; the result :func:`write`s."""
-    from concurrent.futures import ProcessPoolExecutor
+    """Every policy and baseline on every headline cell; the result :func:`write`s.
+    ``cache``: a JSON-lines file of each (policy, cell)'s episodes, appended as each
+    comes back; a run into it again (killed, or waiting for references) takes those
+    and runs the rest. The episodes keep their returns; the cells' references
+    normalise them at the end."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from teleop_gym.core.progress import Progress
+    from teleop_gym.learning.references import normalised
 
     if episodes < 2:
         raise ConfigError(f"--episodes {episodes}: expected at least 2 (an interval needs two)")
@@ -237,18 +291,44 @@ def run_leaderboard(
         for m in members[name]
         for cell, config in cells.items()
     ]
-    bar = Progress("leaderboard", len(work) * episodes, " episodes", enabled=progress)
-    results = []
-    if jobs > 1:
+    done = _cached(cache)
+    results = {k: done[_job_key(w[3])] for k, w in enumerate(work) if _job_key(w[3]) in done}
+    todo = [k for k in range(len(work)) if k not in results]
+    bar = Progress(
+        "leaderboard",
+        len(work) * episodes,
+        " episodes",
+        enabled=progress,
+        start=len(results) * episodes,
+    )
+    bar.update(len(results) * episodes)
+    if jobs > 1 and todo:
         with ProcessPoolExecutor(jobs) as pool:
-            for k, result in enumerate(pool.map(_cell_scores, [w[3] for w in work])):
-                results.append(result)
-                bar.update((k + 1) * episodes)
+            futures = {pool.submit(_cell_scores, work[k][3]): k for k in todo}
+            for future in as_completed(futures):
+                k = futures[future]
+                results[k] = future.result()
+                _keep(cache, work[k][3], results[k])
+                bar.update(len(results) * episodes)
     else:
-        for k, w in enumerate(work):
-            results.append(_cell_scores(w[3]))
-            bar.update((k + 1) * episodes)
+        for k in todo:
+            results[k] = _cell_scores(work[k][3])
+            _keep(cache, work[k][3], results[k])
+            bar.update(len(results) * episodes)
     bar.close()
+    refs = _cell_references(env_id, cells)
+    missing = [c for c, ref in refs.items() if ref is None]
+    if missing:
+        raise ConfigError(
+            f"{env_id}: no references for the cells {missing} (`teleop-gym references "
+            f"--env {env_id}`); the episodes run so far are kept in {cache}"
+        )
+    for k, w in enumerate(work):
+        results[k] = {
+            **results[k],
+            "normalised": [normalised(r, refs[w[2]]) for r in results[k]["returns"]],
+        }
+    results = [results[k] for k in range(len(work))]
     cell_names = list(cells)
     scores, returns, failures, humans = {}, {}, {}, {}
     for name in names:
@@ -256,11 +336,11 @@ def run_leaderboard(
         for m in members[name]:
             rows = [r for w, r in zip(work, results, strict=True) if w[0] == name and w[1] == m]
             per_member.append(rows)
-        missing = [
+        unscaled = [
             c for c, r in zip(cell_names, per_member[0], strict=True) if None in r["normalised"]
         ]
-        if missing:
-            raise ConfigError(f"{env_id}: no references for the cells {missing}")
+        if unscaled:  # references whose oracle does not beat no assist: no scale
+            raise ConfigError(f"{env_id}: the cells {unscaled} have no scale (has_scale)")
         s = np.array([[r["normalised"] for r in rows] for rows in per_member], np.float64)
         scores[name] = s.mean(0)  # cells x episodes, the members averaged per episode
         returns[name] = np.array([[r["returns"] for r in rows] for rows in per_member]).mean(0)
