@@ -69,17 +69,13 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # drawn per episode in [0, 0.2] s: it sees the slave late (docs/delay.md)
     "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
     "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
-    # which station is the human after? goals hidden per trip, inferred over time from
-    # the force and the motion, on the heavy device; the human signals for 0.5 s and
-    # then lets go (the assist benchmark's headline, docs/envs/AssistedGoal.md)
-    "TeleopGym/AssistedGoal-v1": (_GOAL, _SIGNAL_AND_RELEASE),
     # the benchmark on humans it never trained with: a population per episode, the
     # held-out one by default, `operator.population: train` for training
     "TeleopGym/AssistedGoal-v2": (_GOAL, _POPULATION),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
-# v1 (the start drawn from the seed), both with the first release's task, and
-# AssistedIntent-v0 (the current task on the light device)
+# v1 (the start drawn from the seed), both with the first release's task,
+# AssistedIntent-v0 (the current task on the light device), AssistedGoal-v0 and -v1
 LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowing-v0": (_CONTOUR_V1, _FIXED_START),
     "TeleopGym/ContourFollowingAssisted-v0": (
@@ -100,6 +96,9 @@ LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/AssistedIntent-v0": (_INTENT, {}),
     # the goal task with a human that steers all the way (its motion shows the goal)
     "TeleopGym/AssistedGoal-v0": (_GOAL, {}),
+    # which station is the human after? one scripted human (a preset per episode) that
+    # signals for 0.5 s and then lets go (v2 draws its humans from a population)
+    "TeleopGym/AssistedGoal-v1": (_GOAL, _SIGNAL_AND_RELEASE),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)  # the current versions
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)

@@ -95,7 +95,7 @@ def describe() -> list[tuple[str, str, str]]:
 # -- the registry ------------------------------------------------------------------------
 @register_baseline("zero", role="any", description="the zero action")
 def _zero(env):
-    from teleop_gym.learning.evaluation import ConstantPolicy
+    from teleop_gym.learning.policies import ConstantPolicy
 
     return ConstantPolicy(np.zeros(env.action_space.shape[0]))
 
@@ -104,7 +104,7 @@ def _zero(env):
     "random", role="any", description="uniform actions in the box (seeded per episode)"
 )
 def _random(env):
-    from teleop_gym.learning.evaluation import RandomPolicy
+    from teleop_gym.learning.policies import RandomPolicy
 
     return RandomPolicy(env.action_space)
 
@@ -116,7 +116,7 @@ def _random(env):
     syntax="constant:A0,A1,...",
 )
 def _constant(env, spec):
-    from teleop_gym.learning.evaluation import ConstantPolicy
+    from teleop_gym.learning.policies import ConstantPolicy
 
     size = env.action_space.shape[0]
     try:
@@ -144,14 +144,14 @@ def _human(env, spec):
     "no_assist", role="assist", description="the levers at zero: the 0 of the normalised score"
 )
 def _no_assist(env):
-    from teleop_gym.learning.evaluation import ConstantPolicy
+    from teleop_gym.learning.policies import ConstantPolicy
 
     return ConstantPolicy(np.array([-1.0, 0.0, 0.0, 0.0]))
 
 
 @register_baseline("full_assist", role="assist", description="the whole velocity field on")
 def _full_assist(env):
-    from teleop_gym.learning.evaluation import ConstantPolicy
+    from teleop_gym.learning.policies import ConstantPolicy
 
     return ConstantPolicy(np.array([1.0, 1.0, 0.0, 0.0]))
 
@@ -160,7 +160,7 @@ def _full_assist(env):
     "scripted_assist", role="assist", description="the field's pull, its drive following the slave"
 )
 def _scripted(env):
-    from teleop_gym.learning.evaluation import ScriptedAssist
+    from teleop_gym.learning.policies import ScriptedAssist
 
     return ScriptedAssist()
 
@@ -172,7 +172,7 @@ def _scripted(env):
     description="a power assist: the slave's own speed times GAIN, none below DEAD paces",
 )
 def _boosted(env, **kwargs):
-    from teleop_gym.learning.evaluation import BoostedFollower
+    from teleop_gym.learning.policies import BoostedFollower
 
     return BoostedFollower(env, **kwargs)
 
@@ -232,7 +232,7 @@ def _station_oracle(env, **kwargs):
     "variant (the 100 of the normalised score)",
 )
 def _oracle(env, **kwargs):
-    from teleop_gym.learning.evaluation import OracleAssist
+    from teleop_gym.learning.policies import OracleAssist
     from teleop_gym.learning.references import oracle_for
 
     if kwargs or not hasattr(env, "hidden_intent"):

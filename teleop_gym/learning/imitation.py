@@ -303,18 +303,18 @@ def check_dagger_config(config: dict) -> None:
 
 def train_dagger_seed(config: dict, run_dir: Path, seed: int, resume: bool, log) -> Path:
     """One seed of DAgger into ``run_dir`` (module docstring); the final model's path."""
+    from teleop_gym.core.config import load_json
     from teleop_gym.core.progress import Progress
-    from teleop_gym.learning.evaluation import mean_ci
-    from teleop_gym.learning.models import make_env
-    from teleop_gym.learning.references import normalised, reference
-    from teleop_gym.learning.training import (
+    from teleop_gym.learning.artifacts import (
         append_line,
-        load_json,
         save_model_atomically,
         whole_model_zip,
         write_atomically,
         write_json_atomically,
     )
+    from teleop_gym.learning.evaluation import mean_ci
+    from teleop_gym.learning.models import make_env
+    from teleop_gym.learning.references import normalised, reference
 
     o = dagger_options(config)
     env_id = config["env"]["id"]

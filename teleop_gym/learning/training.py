@@ -18,14 +18,18 @@ Torch and SB3 are imported here only, never by ``import teleop_gym``; torch runs
 
 from __future__ import annotations
 
-import json
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
 from teleop_gym.core.config import ConfigError, load_json, load_yaml, merge
+from teleop_gym.learning.artifacts import (  # noqa: F401 (public here too)
+    append_line,
+    save_model_atomically,
+    whole_model_zip,
+    write_atomically,
+    write_json_atomically,
+)
 from teleop_gym.learning.models import load_card, load_model, make_env  # noqa: F401 (public here)
 
 ALGORITHMS = ("PPO", "SAC", "DAgger")  # DAgger: AssistedGoal imitation (learning/imitation.py)
@@ -212,58 +216,6 @@ HYPERPARAMETER_RULES = {
 }  # fmt: skip
 
 
-# -- atomic files -------------------------------------------------------------------------
-def write_atomically(path: Path, write) -> None:
-    """``write(tmp_path)`` then rename onto ``path``: a reader sees the old or the new file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(handle)
-    try:
-        write(tmp)
-        with open(tmp, "rb") as f:
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def write_json_atomically(path: Path, data: dict) -> None:
-    def write(tmp):
-        with open(tmp, "w") as f:
-            json.dump(data, f, indent=1, default=_jsonable)
-
-    write_atomically(path, write)
-
-
-def save_model_atomically(model, path: Path) -> None:
-    def write(tmp):
-        model.save(tmp)
-        if os.path.exists(tmp + ".zip"):  # SB3 appends .zip to a name without it
-            os.replace(tmp + ".zip", tmp)
-
-    write_atomically(path, write)
-
-
-def append_line(path: Path, data: dict) -> None:
-    """One JSON line appended and flushed to disk."""
-    with open(path, "a") as f:
-        f.write(json.dumps(data, default=_jsonable) + "\n")
-        f.flush()
-        os.fsync(f.fileno())
-
-
-def _jsonable(value):
-    import numpy as np
-
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
-
-
 # -- training -----------------------------------------------------------------------------
 def _callbacks(run_dir: Path, c: dict, seed: int, total: int, wall_before: float):
     from stable_baselines3.common.callbacks import BaseCallback
@@ -345,20 +297,6 @@ def rollout_config(config: dict) -> dict:
     full one's entries; docs/configuration.md), unless the file sets ``info_level``.
     The periodic evaluation and the card keep the file's own config."""
     return {"info_level": "lean", **config["env"]["config"]}
-
-
-def whole_model_zip(path: Path) -> bool:
-    """Whether ``path`` is a whole stable-baselines3 zip: SB3's members there and every
-    CRC right. (A model cut short can still open as a zip: the policy's own torch zip is
-    stored inside it, and a cut past it finds that one's directory.)"""
-    import zipfile
-
-    try:
-        with zipfile.ZipFile(path) as archive:
-            members = set(archive.namelist())
-            return {"data", "policy.pth"} <= members and archive.testzip() is None
-    except (zipfile.BadZipFile, OSError, EOFError):
-        return False
 
 
 def _next(n: int, every: int) -> int:
