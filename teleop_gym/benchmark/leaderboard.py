@@ -28,12 +28,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
+from teleop_gym.learning.artifacts import write_atomically
 
 # the baselines every leaderboard of an id shows beside the given policies
 GOAL_BASELINES = (
@@ -479,20 +479,8 @@ def plot_profile(result: dict, path: Path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    _atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
+    write_atomically(path, lambda tmp: fig.savefig(tmp, format="png"))
     plt.close(fig)
-
-
-def _atomic(path: Path, write) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(handle)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
 
 
 def write(result: dict, out: Path) -> list[Path]:
@@ -505,8 +493,8 @@ def write(result: dict, out: Path) -> list[Path]:
         with open(tmp, "w") as f:
             json.dump(result, f, indent=1)
 
-    _atomic(paths[0], dump)
+    write_atomically(paths[0], dump)
     text = markdown(result)
-    _atomic(paths[1], lambda tmp: Path(tmp).write_text(text))
+    write_atomically(paths[1], lambda tmp: Path(tmp).write_text(text))
     plot_profile(result, paths[2])
     return paths
