@@ -89,18 +89,10 @@ def deep_merge(base: dict, extra: dict) -> dict:
 
 
 def _network(state=None, inputs: str = "belief", action: str = "levers"):
-    import torch
+    """The student for ``inputs`` and ``action`` (the package's MLP)."""
+    from teleop_gym.learning.imitation import student_network
 
-    sizes = _sizes(inputs, action)
-    layers = []
-    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
-        layers.append(torch.nn.Linear(a, b))
-        if i < len(sizes) - 2:
-            layers.append(torch.nn.Tanh())
-    net = torch.nn.Sequential(*layers)
-    if state is not None:
-        net.load_state_dict(state)
-    return net
+    return student_network(_sizes(inputs, action), state)
 
 
 def _episodes(job):
@@ -169,32 +161,12 @@ def _episodes(job):
 
 
 def _fit(features, labels, seed: int, epochs=15, inputs="belief", action="levers"):
-    """The student refit on all the data: mean squared error on the levers, or cross
-    entropy on the station chosen."""
-    import torch
+    """The student refit on all the data (the package's fit): mean squared error on the
+    levers, or cross entropy on the station chosen."""
+    from teleop_gym.learning.imitation import fit
 
-    torch.manual_seed(seed)
-    net = _network(None, inputs, action)
-    optimizer = torch.optim.Adam(net.parameters(), 1e-3)
-    x = torch.as_tensor(features, dtype=torch.float32)
-    if action == "station":
-        y = torch.as_tensor(labels, dtype=torch.long)
-        criterion = torch.nn.CrossEntropyLoss()
-    else:
-        y = torch.as_tensor(labels, dtype=torch.float32)
-
-        def criterion(out, target):
-            return ((out - target) ** 2).mean()
-
-    for _ in range(epochs):
-        order = torch.randperm(len(x))
-        for i in range(0, len(x), 512):
-            batch = order[i : i + 512]
-            loss = criterion(net(x[batch]), y[batch])
-            optimizer.zero_grad()
-            loss.backward()
-            optimizer.step()
-    return {k: v.clone() for k, v in net.state_dict().items()}, float(loss.item())
+    options = {"action": action, "epochs": epochs, "batch_size": 512, "learning_rate": 1e-3}
+    return fit(features, labels, _sizes(inputs, action), options, seed)
 
 
 def student_model(state, env, inputs: str = "belief", base: str = "none", action="levers"):

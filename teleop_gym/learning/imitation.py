@@ -102,7 +102,9 @@ def teacher_spec(text: str) -> tuple[float, int] | None:
     return wait_s, HAND_RULES[hand]
 
 
-def _network(sizes, state=None):
+def student_network(sizes, state=None):
+    """An MLP of ``sizes`` with tanh between its layers (the student), with ``state``
+    loaded where given."""
     import torch
 
     layers = []
@@ -152,7 +154,7 @@ def collect(job) -> tuple[np.ndarray, np.ndarray, list[float]]:
     plain = env.unwrapped
     sizes = _sizes(plain, o)
     station = teacher_spec(o["teacher"])
-    student = _network(sizes, state) if state is not None else None
+    student = student_network(sizes, state) if state is not None else None
     choose = o["action"] == "station"
     features, labels, returns = [], [], []
     for seed in seeds:
@@ -199,7 +201,7 @@ def fit(features, labels, sizes, o: dict, seed: int) -> tuple[dict, float]:
     import torch
 
     torch.manual_seed(seed)
-    net = _network(sizes)
+    net = student_network(sizes)
     optimizer = torch.optim.Adam(net.parameters(), o["learning_rate"])
     x = torch.as_tensor(features, dtype=torch.float32)
     if o["action"] == "station":
@@ -242,7 +244,7 @@ def student_model(state, env, o: dict):
         device="cpu",
         seed=0,
     )
-    net = _network(sizes, state)
+    net = student_network(sizes, state)
     linears = [m for m in net if isinstance(m, torch.nn.Linear)]
     theirs = [m for m in model.policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)]
     with torch.no_grad():
