@@ -357,15 +357,12 @@ LIST_KINDS = ("ids", "baselines", "policies", "suites", "worlds", "controllers",
 
 def _list(args) -> int:
     """``teleop-gym list [KIND]``: the names the commands take, one line each."""
-    import teleop_gym
-
     kinds = [args.kind] if args.kind else list(LIST_KINDS)
     for kind in kinds:
         if len(kinds) > 1:
             print(f"{kind}:")
         for line in _list_lines(kind):
             print(("  " if len(kinds) > 1 else "") + line)
-    del teleop_gym
     return 0
 
 

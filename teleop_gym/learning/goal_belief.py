@@ -23,6 +23,17 @@ from teleop_gym.core.config import ConfigError
 from teleop_gym.envs.task import FORCE_SCALE
 
 
+def goal_stations(env, policy: str, needs: str = "goal_arc") -> int:
+    """The goal stations of an AssistedGoal env (``operator.human.goals``), for
+    ``policy``; ConfigError naming the id where it has none (or lacks ``needs``: the
+    privileged ``hidden_intent`` for an oracle)."""
+    goals = env.config["operator"].get("human", {}).get("goals", 0)
+    if not goals or not hasattr(env, needs):
+        name = env.spec.id if env.spec else type(env).__name__
+        raise ConfigError(f"policy {policy!r} needs an id with goal stations; {name} has none")
+    return int(goals)
+
+
 class GoalInferenceAssist:
     """The field's standard opponent on AssistedGoal (docs/scoring.md): Bayesian goal
     inference over the stations (Dragan and Srinivasa 2013; Javdani et al. 2015), from
@@ -54,12 +65,7 @@ class GoalInferenceAssist:
         smooth=0.0,
     ):
         config = env.config
-        goals = config["operator"].get("human", {}).get("goals", 0)
-        if not goals or not hasattr(env, "goal_arc"):
-            name = env.spec.id if env.spec else type(env).__name__
-            raise ConfigError(
-                f"policy 'goal_inference_assist' needs an id with goal stations; {name} has none"
-            )
+        goals = goal_stations(env, "goal_inference_assist")
         if point not in ("median", "map"):
             raise ConfigError(f"goal_inference_assist point = {point!r}; allowed: median, map")
         ranges = {
@@ -161,12 +167,7 @@ class StationOracle:
     def __init__(
         self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0, give=0.0, hold=0.5
     ):
-        goals = env.config["operator"].get("human", {}).get("goals", 0)
-        if not goals or not hasattr(env, "hidden_intent"):
-            name = env.spec.id if env.spec else type(env).__name__
-            raise ConfigError(
-                f"policy 'station_oracle' needs an id with goal stations; {name} has none"
-            )
+        goal_stations(env, "station_oracle", needs="hidden_intent")
         check_ranges(
             "station_oracle",
             {

@@ -9,11 +9,7 @@ import math
 
 import numpy as np
 
-from teleop_gym.core.config import ConfigError
-from teleop_gym.learning.goal_belief import check_ranges, goal_action, hand_along
-
-# tuned on the training population's selection seeds (docs/reports/2026-12-23-population.md)
-HOPPER_DEFAULTS = {"impulse": 0.7, "leak": 0.2, "near": 0.03, "goal_time": 0.3}
+from teleop_gym.learning.goal_belief import check_ranges, goal_action, goal_stations, hand_along
 
 
 class StationHopper:
@@ -33,18 +29,9 @@ class StationHopper:
         goal_time: the goal law's time constant [s].
     """
 
-    def __init__(self, env, impulse=None, leak=None, near=None, goal_time=None):
-        d = HOPPER_DEFAULTS
-        impulse = d["impulse"] if impulse is None else impulse
-        leak = d["leak"] if leak is None else leak
-        near = d["near"] if near is None else near
-        goal_time = d["goal_time"] if goal_time is None else goal_time
-        goals = env.config["operator"].get("human", {}).get("goals", 0)
-        if not goals or not hasattr(env, "goal_arc"):
-            name = env.spec.id if env.spec else type(env).__name__
-            raise ConfigError(
-                f"policy 'station_hopper' needs an id with goal stations; {name} has none"
-            )
+    # the defaults: tuned on the training population's selection seeds (docs/scoring.md)
+    def __init__(self, env, impulse=0.7, leak=0.2, near=0.03, goal_time=0.3):
+        goals = goal_stations(env, "station_hopper")
         check_ranges(
             "station_hopper",
             {

@@ -79,16 +79,22 @@ def _check_fixed(where: str, human, known: set) -> dict:
     return dict(human)
 
 
+@lru_cache(maxsize=4)
+def _population_file(file: str) -> dict:
+    """configs/populations/<file>.yaml, read once a process."""
+    from teleop_gym.core.config import load_yaml
+    from teleop_gym.core.resources import config_dir
+
+    return load_yaml(config_dir() / "populations" / f"{file}.yaml")
+
+
 @lru_cache(maxsize=8)
 def load_population(name: str, file: str = POPULATION_FILE) -> Population:
     """Population ``name`` of configs/populations/<file>.yaml; ConfigError naming the
     known ones where there is none."""
-    from teleop_gym.core.config import load_yaml
-    from teleop_gym.core.resources import config_dir
     from teleop_gym.operators.human import HUMAN_DEFAULTS
 
-    path = config_dir() / "populations" / f"{file}.yaml"
-    data = load_yaml(path)
+    data = _population_file(file)
     populations = data.get("populations") or {}
     if name not in populations:
         raise ConfigError(
@@ -142,7 +148,4 @@ def draw_human(population: Population, rng: np.random.Generator) -> tuple[str, d
 
 def population_names(file: str = POPULATION_FILE) -> list[str]:
     """The populations of configs/populations/<file>.yaml."""
-    from teleop_gym.core.config import load_yaml
-    from teleop_gym.core.resources import config_dir
-
-    return sorted(load_yaml(config_dir() / "populations" / f"{file}.yaml").get("populations") or {})
+    return sorted(_population_file(file).get("populations") or {})
