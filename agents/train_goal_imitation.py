@@ -30,7 +30,7 @@ blend's (within the action box), its action the blend's plus its output, and rou
 visits the states of the blend acting; a student that puts out zeros is the blend.
 
 ``--inputs station`` adds the station memory to what the student sees
-(:class:`teleop_gym.learning.goal_belief.StationMemory`, 55 entries: the trip's way,
+(:class:`teleop_gym.learning.station_memory.StationMemory`, 55 entries: the trip's way,
 the dwell and the pushes at the station, the stations pushed on from), and ``--action
 station`` makes it choose which station to drive to instead of the levers (``wrapper:
 goal_station_choice``, an MLP 55-256-256-6, cross entropy on the station the teacher
@@ -105,12 +105,12 @@ def _episodes(job):
     from teleop_gym.learning.evaluation import OracleAssist
     from teleop_gym.learning.goal_belief import (
         GoalBelief,
-        StationOracle,
         base_levers,
         residual_action,
         station_choice,
         station_levers,
     )
+    from teleop_gym.learning.goal_inference import StationOracle
     from teleop_gym.learning.references import oracle_for
 
     torch.set_num_threads(1)

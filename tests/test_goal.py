@@ -40,6 +40,26 @@ def test_the_stations_are_observed_from_station_0_and_the_goal_never():
     assert "goal_progress" in env.reward_weights and "alive" not in env.reward_weights
 
 
+@pytest.mark.parametrize("version", [0, 1, 2])
+def test_the_lever_laws_read_the_goal_observation_by_its_names(version):
+    """learning/levers.py names the entries it reads (GOAL_OBSERVATION): they are the
+    goal ids' own observation_names(), and the named entries hold what they say."""
+    from teleop_gym.learning import levers
+
+    env = gym.make(f"TeleopGym/AssistedGoal-v{version}").unwrapped
+    assert tuple(env.observation_names()) == levers.GOAL_OBSERVATION
+    observation, _ = env.reset(seed=4)
+    assert observation[levers.TIME_LEFT] == pytest.approx(1.0) and levers.new_episode(observation)
+    for _ in range(20):
+        observation, *_ = env.step(np.array([1.0, 0.5, 0.0, 0.0], np.float32))
+    assert not levers.new_episode(observation) and levers.new_episode(observation, [True])
+    tangent = observation[levers.TANGENT]
+    assert np.linalg.norm(tangent) == pytest.approx(1.0, abs=1e-6)
+    phase = math.atan2(observation[levers.STATION_SIN], observation[levers.STATION_COS])
+    assert -math.pi <= phase <= math.pi and phase != 0.0  # the slave moved off station 0
+    assert levers.tangential_speed(observation) != 0.0
+
+
 def test_the_goal_id_needs_a_human_with_stations():
     with pytest.raises(ConfigError, match="operator.human.goals"):
         gym.make(GOAL, config={"operator": {"human": {"goals": 0}}})
@@ -179,7 +199,7 @@ def test_goal_blending_arbitrates_by_the_filters_confidence():
     """goal_blend_assist: the goal levers of the same filter and the power assist's,
     mixed by the belief of the most likely station (the follower's alone at the start,
     when five stations are equally likely); a bad arbitration range is refused."""
-    from teleop_gym.learning.goal_belief import GoalBlendAssist
+    from teleop_gym.learning.goal_inference import GoalBlendAssist
 
     env = gym.make(GOAL, config=CLEAN).unwrapped
     blend = make_policy("goal_blend_assist:0.3:0.6", env)
@@ -268,7 +288,7 @@ def test_the_station_memory_keeps_the_way_and_the_stations_pushed_on_from():
     slave is at, or has just left, as passed; a lone spike is no push; a push the other
     way, or one after a long dwell (a new trip from a goal), clears the passed; the
     time the hand pushes against a moving slave counts while it lasts."""
-    from teleop_gym.learning.goal_belief import StationMemory
+    from teleop_gym.learning.station_memory import StationMemory
 
     memory = StationMemory(6, 0.02)
     arcs = np.arange(6) * 1.0  # the stations' arcs along the task's direction [m]
@@ -317,7 +337,8 @@ def test_the_station_memory_on_the_v1_human_marks_the_stations_it_leaves():
     marked."""
     import gymnasium as gym
 
-    from teleop_gym.learning.goal_belief import GoalBelief, GoalBlendAssist
+    from teleop_gym.learning.goal_belief import GoalBelief
+    from teleop_gym.learning.goal_inference import GoalBlendAssist
 
     env = gym.make("TeleopGym/AssistedGoal-v1", config={"episode_length": 12.0}).unwrapped
     for seed in (50000, 50001):
@@ -346,7 +367,7 @@ def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on(rule
     station_oracle:WAIT:2: as soon as the hand's leaky impulse (beyond 1 N, 0.5 s) along
     the trip's way passes 0.4 N s, StationMemory's push; a hand that has not pushed
     leaves it to the wait."""
-    from teleop_gym.learning.goal_belief import hand_along
+    from teleop_gym.learning.levers import hand_along
 
     env = gym.make("TeleopGym/AssistedGoal-v1", config=CLEAN).unwrapped
     dt = env.config["dt_agent"]
@@ -380,7 +401,7 @@ def test_the_station_oracle_gives_way_to_a_hand_that_pushes_against_it():
     """station_oracle:WAIT:HAND:GIVE: where the hand pushes beyond GIVE [N] against the
     way it drives, it follows the hand (the power assist's levers) for 0.5 s, its label
     ``arc`` None; never otherwise, and never with GIVE 0."""
-    from teleop_gym.learning.goal_belief import BLEND_DEFAULTS, follower_action, hand_along
+    from teleop_gym.learning.levers import BLEND_DEFAULTS, follower_action, hand_along
     from teleop_gym.learning.reference_runs import NOISY_GOAL
 
     env = gym.make("TeleopGym/AssistedGoal-v1", config=NOISY_GOAL).unwrapped

@@ -113,3 +113,46 @@ def test_dagger_needs_a_goal_id(tmp_path):
     config = _config(tmp_path, env={"id": "TeleopGym/AssistedIntent-v1", "config": {}})
     with pytest.raises(ConfigError, match="goal stations"):
         train(config, tmp_path / "run", log=lambda *_: None)
+
+
+def test_an_ensemble_run_writes_the_seeds_as_one_policy_with_their_mean_logits(tmp_path):
+    """``ensemble: true``: once every seed is done, ``<out>/ensemble`` holds one model
+    whose logits are the mean of the seeds' students' (teleop_gym/learning/ensemble.py),
+    with a card listing its members."""
+    import torch
+
+    from teleop_gym.learning.models import load_card, load_model
+
+    hyper = {**TINY["hyperparameters"], "hidden": [8, 8]}
+    config = _config(tmp_path, seeds=[0, 1], ensemble=True, hyperparameters=hyper)
+    paths = train(config, tmp_path / "run", log=lambda *_: None)
+    one = load_model(tmp_path / "run" / "ensemble" / "model.zip").policy
+    members = [load_model(p).policy for p in paths]
+    x = torch.as_tensor(np.random.default_rng(3).uniform(-1, 1, (100, 55)), dtype=torch.float32)
+    with torch.no_grad():
+        ours = one.action_net(one.mlp_extractor.forward_actor(x))
+        logits = [m.action_net(m.mlp_extractor.forward_actor(x)) for m in members]
+    torch.testing.assert_close(ours, (logits[0] + logits[1]) / 2, atol=1e-5, rtol=0)
+    assert not torch.allclose(logits[0], logits[1], atol=1e-3)  # two students, not one
+    card = load_card(tmp_path / "run" / "ensemble" / "model.zip")
+    assert card["seed"] == [0, 1] and card["hyperparameters"]["net"] == [55, 16, 16, 6]
+    assert card["timesteps"] == sum(load_card(p)["timesteps"] for p in paths)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"ensemble": True}, "2 or more seeds"),  # one seed
+        ({"ensemble": True, "seeds": [0, 1], "algorithm": "PPO", "hyperparameters": {}}, "DAgger"),
+        (
+            {"ensemble": True, "seeds": [0, 1], "hyperparameters": {"action": "levers"}},
+            "needs station students",
+        ),
+        ({"ensemble": "yes"}, "ensemble.*expected a bool"),
+    ],
+)
+def test_an_ensemble_that_cannot_be_made_is_refused_before_any_folder(tmp_path, changes, message):
+    with pytest.raises(ConfigError, match=message):
+        config = _config(tmp_path, **changes)
+        train(config, tmp_path / "run", log=lambda *_: None)
+    assert not (tmp_path / "run").exists()

@@ -535,7 +535,7 @@ def _station_student(monkeypatch, folder, seed):
 
 
 def test_an_ensemble_of_station_students_is_one_model_with_their_mean_logits(tmp_path, monkeypatch):
-    """agents/ensemble_students.py: the members' MLPs side by side, the logits the
+    """teleop-gym ensemble (agents/ensemble_students.py): the members side by side, the logits the
     mean of theirs; it loads as a GoalStationPolicy whose choice is their mean's
     argmax; a single member or a member that is not a station student is refused."""
     import gymnasium as gym

@@ -245,6 +245,15 @@ def _train(args) -> int:
     return 0
 
 
+def _ensemble(args) -> int:
+    from teleop_gym.learning.ensemble import ensemble_runs
+
+    out = _writable_folder(args.out)
+    path = ensemble_runs(args.members, out)
+    print(f"written {path}: {len(args.members)} members (the mean of their logits)")
+    return 0
+
+
 def _evaluate_seeds(args) -> int:
     """``teleop-gym evaluate FOLDER``: every ``seed_*/model.zip`` of a training folder,
     each seed's mean, and over the seeds the IQM with its bootstrap interval."""
@@ -555,6 +564,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--backend", choices=["local", "ray"], default="local")
     p.add_argument("--address", help="a Ray cluster's address (--backend ray)")
     p.set_defaults(func=_train)
+    p = sub.add_parser(
+        "ensemble",
+        help="DAgger station students as one policy (the mean of their logits)",
+    )
+    p.add_argument("members", nargs="+", help="run folders of model.zip and card.json (2 or more)")
+    p.add_argument("--out", required=True, help="folder of the ensemble's model.zip and card.json")
+    p.set_defaults(func=_ensemble)
     p = sub.add_parser(
         "references", help="the assist ids' reference returns of the normalised score"
     )

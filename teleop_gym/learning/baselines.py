@@ -183,7 +183,7 @@ def _boosted(env, **kwargs):
     description="Bayesian goal inference over the stations from the observation alone",
 )
 def _goal_inference(env):
-    from teleop_gym.learning.goal_belief import GoalInferenceAssist
+    from teleop_gym.learning.goal_inference import GoalInferenceAssist
 
     return GoalInferenceAssist(env)
 
@@ -195,7 +195,7 @@ def _goal_inference(env):
     description="goal inference blended with the power assist by its confidence",
 )
 def _goal_blend(env, **kwargs):
-    from teleop_gym.learning.goal_belief import GoalBlendAssist
+    from teleop_gym.learning.goal_inference import GoalBlendAssist
 
     return GoalBlendAssist(env, **kwargs)
 
@@ -219,7 +219,7 @@ def _hopper(env, **kwargs):
     description="privileged: told at each station reached whether it is the goal",
 )
 def _station_oracle(env, **kwargs):
-    from teleop_gym.learning.goal_belief import StationOracle
+    from teleop_gym.learning.goal_inference import StationOracle
 
     return StationOracle(env, **kwargs)
 

@@ -12,7 +12,7 @@ A *policy* is an SB3 model (a zip, or an object with ``predict``) or a baseline:
   ``boosted_follower[:GAIN[:DEAD]]``: the same at GAIN times the slave's speed, beyond
   the task pace through the target force;
   ``goal_inference_assist`` (AssistedGoal): a Bayesian filter over the goal stations
-  (:mod:`teleop_gym.learning.goal_belief`); ``goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]``:
+  (:mod:`teleop_gym.learning.goal_inference`); ``goal_blend_assist[:LOW:HIGH[:GAIN[:DEAD]]]``:
   that filter's levers blended with the boosted follower's by the filter's confidence
   (policy blending); ``oracle_assist``: the cell's oracle,
   which reads the hidden intent (docs/scoring.md); ``station_oracle[:WAIT[:HAND[:GIVE[:HOLD]]]]``
@@ -35,7 +35,7 @@ import numpy as np
 
 from teleop_gym.core.config import ConfigError
 from teleop_gym.learning.baselines import describe, make_baseline
-from teleop_gym.learning.goal_belief import GoalInferenceAssist  # noqa: F401 (public here too)
+from teleop_gym.learning.goal_inference import GoalInferenceAssist  # noqa: F401 (public here too)
 from teleop_gym.learning.policies import (  # noqa: F401 (public here too)
     BoostedFollower,
     ConstantPolicy,

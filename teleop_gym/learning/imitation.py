@@ -137,12 +137,8 @@ def collect(job) -> tuple[np.ndarray, np.ndarray, list[float]]:
     import torch
 
     from teleop_gym.learning.evaluation import OracleAssist
-    from teleop_gym.learning.goal_belief import (
-        GoalBelief,
-        StationOracle,
-        station_choice,
-        station_levers,
-    )
+    from teleop_gym.learning.goal_belief import GoalBelief, station_choice, station_levers
+    from teleop_gym.learning.goal_inference import StationOracle
     from teleop_gym.learning.models import make_env
     from teleop_gym.learning.references import oracle_for
 
@@ -285,6 +281,11 @@ def check_dagger_config(config: dict) -> None:
     from teleop_gym.learning.models import make_env
 
     o = dagger_options(config)
+    if config.get("ensemble") and o["action"] != "station":
+        raise ConfigError(
+            f"ensemble: true needs station students (hyperparameters.action = station); "
+            f"this file trains {o['action']!r}"
+        )
     if config["wrapper"] not in ("none", wrapper_name(o)):
         raise ConfigError(
             f"wrapper = {config['wrapper']!r}: DAgger with action {o['action']} trains the "

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
-from teleop_gym.learning.goal_belief import (
+from teleop_gym.learning.levers import (
     check_follower,
     check_ranges,
     follower_action,
@@ -50,7 +50,7 @@ class BoostedFollower:
     none below ``dead`` task paces), the field's drive up to the task pace and the
     target force (the target system's damping times the speed beyond it) along the
     tangent, to the levers' limits, as the goal law does
-    (:func:`teleop_gym.learning.goal_belief.goal_action`), and the field's pull in full.
+    (:func:`teleop_gym.learning.levers.goal_action`), and the field's pull in full.
     A gain above 1 amplifies the human's motion: the simplest assist that speeds a slow
     human up. The default gain and dead band are the best of a sweep on AssistedGoal
     (docs/scoring.md, "AssistedGoal")."""

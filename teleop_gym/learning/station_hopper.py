@@ -9,7 +9,8 @@ import math
 
 import numpy as np
 
-from teleop_gym.learning.goal_belief import check_ranges, goal_action, goal_stations, hand_along
+from teleop_gym.learning.goal_inference import goal_stations
+from teleop_gym.learning.levers import check_ranges, goal_action, hand_along
 
 
 class StationHopper:

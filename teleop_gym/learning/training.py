@@ -49,6 +49,7 @@ TRAIN_DEFAULTS = {
     "checkpoint_every": 20_000,
     "tensorboard": False,
     "threads": 1,
+    "ensemble": False,  # DAgger station students: also the seeds as one (<out>/ensemble)
     "description": "",
 }
 
@@ -108,6 +109,12 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(c["vec_env"] in ("dummy", "subproc", "native"), "vec_env", "dummy, subproc or native")
     need(isinstance(c["normalize_reward"], bool), "normalize_reward", "true or false")
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
+    need(isinstance(c["ensemble"], bool), "ensemble", "true or false")
+    need(
+        not c["ensemble"] or (c["algorithm"] == "DAgger" and len(c["seeds"]) >= 2),
+        "ensemble",
+        "false, or true for DAgger station students over 2 or more seeds",
+    )
     from teleop_gym.learning.goal_belief import WRAPPERS
 
     need(c["wrapper"] in WRAPPERS, "wrapper", f"one of {list(WRAPPERS)}")
@@ -337,20 +344,30 @@ def train(
     if force and resume:
         raise ConfigError("--force and --resume: choose one (train again, or go on)")
     with FolderLock(out, "train"):
-        if backend == "ray":
-            return _train_ray(config, out, resume, seeds, address, log)
-        if jobs == 1 or len(seeds) == 1:
-            return [train_seed(config, out, s, resume, log) for s in seeds]
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+        paths = _train_seeds(config, out, resume, log, jobs, backend, address, seeds)
+        if config["ensemble"]:
+            from teleop_gym.learning.ensemble import ensemble_runs
 
-        context = multiprocessing.get_context("spawn")  # torch in a forked child can hang
-        with ProcessPoolExecutor(min(jobs, len(seeds)), mp_context=context) as pool:
-            futures = [pool.submit(train_seed, config, out, s, resume, None) for s in seeds]
-            paths = [f.result() for f in futures]
-        for seed, path in zip(seeds, paths, strict=True):
-            log(f"seed {seed}: {path}")
+            path = ensemble_runs([p.parent for p in paths], Path(out) / "ensemble")
+            log(f"seeds {seeds} as one: {path} (the mean of their logits)")
         return paths
+
+
+def _train_seeds(config, out, resume, log, jobs, backend, address, seeds) -> list[Path]:
+    if backend == "ray":
+        return _train_ray(config, out, resume, seeds, address, log)
+    if jobs == 1 or len(seeds) == 1:
+        return [train_seed(config, out, s, resume, log) for s in seeds]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    context = multiprocessing.get_context("spawn")  # torch in a forked child can hang
+    with ProcessPoolExecutor(min(jobs, len(seeds)), mp_context=context) as pool:
+        futures = [pool.submit(train_seed, config, out, s, resume, None) for s in seeds]
+        paths = [Path(f.result()) for f in futures]
+    for seed, path in zip(seeds, paths, strict=True):
+        log(f"seed {seed}: {path}")
+    return paths
 
 
 def finished_run(run_dir: Path) -> bool:
