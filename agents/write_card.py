@@ -73,12 +73,68 @@ def curve_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def leaderboard_table(result: dict, policy: str) -> str:
+    """A leaderboard run (``teleop-gym leaderboard``'s JSON) as the card's table: every
+    policy's normalised score per cell, then ``policy`` minus each baseline, paired."""
+    cells, table = list(result["cells"]), result["table"]
+    order = sorted(result["policies"], key=lambda n: -table[n]["iqm"])
+    lines = [
+        f"**{result['env_id']}, {', '.join(result.get('groups') or ['all'])} cells** "
+        f"({result['episodes']} episodes a cell, seeds {result['seeds']}; "
+        f"`{result.get('command', 'teleop-gym leaderboard')}`), normalised:",
+        "",
+        "| policy | " + " | ".join(cells) + " | IQM [95 % CI] |",
+        "|---|" + "---|" * (len(cells) + 1),
+    ]
+    for name in order:
+        entry = table[name]
+        row = [f"{entry['cells'][c]['mean']:.1f} ± {entry['cells'][c]['ci95']:.1f}" for c in cells]
+        low, high = entry["iqm_ci95"]
+        shown = "**learned**" if name == policy else f"`{name}`"
+        lines.append(
+            f"| {shown} | " + " | ".join(row) + f" | {entry['iqm']:.1f} [{low:.1f}, {high:.1f}] |"
+        )
+    lines += [
+        "",
+        "The learned policy minus each baseline, paired seed by seed (normalised points; "
+        "bold: beyond the 95 % interval):",
+        "",
+        "| baseline | " + " | ".join(cells) + " |",
+        "|---|" + "---|" * len(cells),
+    ]
+    for base, by_cell in table[policy]["paired"].items():
+        row = []
+        for c in cells:
+            d = by_cell[c]
+            text = f"{d['mean']:+.1f} ± {d['ci95']:.1f}"
+            row.append(f"**{text}**" if d["beyond"] else text)
+        lines.append(f"| `{base}` | " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def slim_leaderboard(result: dict) -> dict:
+    """A leaderboard result without its per-episode scores (kept in the run's folder)."""
+    table = {
+        name: {k: v for k, v in entry.items() if k not in ("scores", "profile")}
+        for name, entry in result["table"].items()
+    }
+    return {**result, "table": table}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("run", type=Path, help="a run folder (runs/<name>/seed_<s>)")
     parser.add_argument("name", help="the policy's folder under agents/policies/")
     parser.add_argument("--config", type=Path, required=True, help="its training YAML")
-    parser.add_argument("--evaluation", type=Path, required=True)
+    parser.add_argument("--evaluation", type=Path, help="agents/evaluate_policies.py's report")
+    parser.add_argument(
+        "--leaderboard",
+        type=Path,
+        nargs="+",
+        help="instead of --evaluation: leaderboard.json files of teleop-gym leaderboard runs "
+        "with this policy (the held-out population's first)",
+    )
+    parser.add_argument("--policy", help="with --leaderboard: the policy's name in them")
     parser.add_argument("--title", default="")
     parser.add_argument("--limits", default="", help="known limits (markdown)")
     parser.add_argument(
@@ -92,9 +148,23 @@ def main() -> None:
         help="what else ran on the machine during training",
     )
     args = parser.parse_args()
+    if (args.evaluation is None) == (args.leaderboard is None):
+        parser.error("give --evaluation or --leaderboard (one of them)")
+    if args.leaderboard and not args.policy:
+        parser.error("--leaderboard needs --policy (the policy's name in the leaderboard)")
     out = ROOT / "policies" / args.name
     card = json.loads((args.run / "card.json").read_text())
-    report = json.loads(args.evaluation.read_text())
+    if args.leaderboard:
+        boards = [json.loads(p.read_text()) for p in args.leaderboard]
+        for path, board in zip(args.leaderboard, boards, strict=True):
+            if args.policy not in board["table"]:
+                parser.error(f"{path}: no policy {args.policy!r}; it has {board['policies']}")
+        report = {
+            "episodes": min(b["episodes"] for b in boards),
+            "leaderboards": [slim_leaderboard(b) for b in boards],
+        }
+    else:
+        report = json.loads(args.evaluation.read_text())
     curve_path = args.run / "evaluations.jsonl"  # none for an ensemble: its members' cards
     curve = (
         [json.loads(line) for line in curve_path.read_text().splitlines()]
@@ -105,18 +175,34 @@ def main() -> None:
     write_json_atomically(out / "card.json", {**card, "training_config": str(args.config)})
     if curve is not None:
         write_atomically(out / "evaluations.jsonl", lambda tmp: shutil.copyfile(curve_path, tmp))
-    slim = {
-        **report,
-        "sets": {
-            k: {p: v for p, v in e.items() if p != "episodes"} for k, e in report["sets"].items()
-        },
-    }
+    if args.leaderboard:
+        slim = report
+        tables = "\n".join(leaderboard_table(b, args.policy) for b in report["leaderboards"])
+        best_constant = ""
+        how = f"the tables below: `{report['leaderboards'][0].get('command')}`"
+    else:
+        slim = {
+            **report,
+            "sets": {
+                k: {p: v for p, v in e.items() if p != "episodes"}
+                for k, e in report["sets"].items()
+            },
+        }
+        tables = evaluation_table(report)
+        best_constant = (
+            f"| best constant action of the sweep | `{report['best_constant']['action']}` |\n"
+        )
+        how = (
+            "the tables below: `python agents/evaluate_policies.py ... --model "
+            f"agents/policies/{args.name}/model.zip`"
+        )
     write_json_atomically(out / "evaluation.json", slim)
-    algorithm = (
-        "DAgger (agents/train_goal_imitation.py), stored as a stable-baselines3 PPO zip"
-        if card["algorithm"] == "DAgger"
-        else f"stable-baselines3 {card['algorithm']}"
-    )
+    if card["algorithm"] != "DAgger":
+        algorithm = f"stable-baselines3 {card['algorithm']}"
+    elif "rounds" in card or all("rounds" in m for m in card.get("members", [{}])):
+        algorithm = "DAgger (`teleop-gym train`), stored as a stable-baselines3 PPO zip"
+    else:
+        algorithm = "DAgger (agents/train_goal_imitation.py), stored as a stable-baselines3 PPO zip"
     if card.get("wrapper", "none") != "none":
         algorithm += f", wrapper `{card['wrapper']}`"
     curve_section = (
@@ -136,15 +222,14 @@ def main() -> None:
 | seed | {card["seed"]} |
 | steps | {card["timesteps"]:,} at the default rate (dt_control 1 ms, dt_agent 20 ms) |
 | wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, {args.load}) |
-| best constant action of the sweep | `{report["best_constant"]["action"]}` |
-
+{best_constant}
 Load: `teleop_gym.learning.training.load_model("agents/policies/{args.name}/model.zip")`;
 evaluate: `teleop-gym evaluate agents/policies/{args.name}/model.zip --episodes 50`;
-the tables below: `python agents/evaluate_policies.py ... --model agents/policies/{args.name}/model.zip`.
+{how}.
 
-## Evaluation (mean ± 95% confidence half-width; the paired column: the learned policy's return minus the baseline's, seed by seed)
+## Evaluation (mean ± 95% confidence half-width; the paired differences seed by seed)
 
-{evaluation_table(report)}
+{tables}
 {curve_section}
 
 ## Known limits

@@ -279,3 +279,29 @@ def test_every_registered_baseline_is_in_evaluates_help_and_builds(capsys):
         spec = {"constant": "constant:0,0,0,0", "human": "human:expert"}.get(name, name)
         policy = make_policy(spec, env)
         assert callable(policy.predict)
+
+
+def test_every_option_of_every_command_has_help_and_shows_its_default():
+    """Issue 39's small truth: help matches the code. Each subcommand's option that has
+    a value default says it in its --help (the formatter adds "(default: X)" where the
+    text does not say it), and no option goes without a help text."""
+    import argparse
+
+    from teleop_gym.app.cli import build_parser
+
+    parser = build_parser()
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    for name, command in sub.choices.items():
+        text = " ".join(command.format_help().split())
+        for action in command._actions:
+            if not action.option_strings or action.help == argparse.SUPPRESS:
+                continue
+            assert action.help, f"{name} {action.option_strings[0]}: no help"
+            if action.default is None or action.default is False:
+                continue
+            if action.default == argparse.SUPPRESS:  # --help, --version
+                continue
+            assert "default" in action.help or f"(default: {action.default})" in text, (
+                name,
+                action.option_strings[0],
+            )

@@ -455,7 +455,25 @@ def _evaluate(args) -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
+class _DefaultsFormatter(argparse.HelpFormatter):
+    """Help that shows every option's default: "(default: X)" where the help text does
+    not say it already and the default is a value (not None, not a flag left off)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if (
+            "default" not in text
+            and action.default is not None
+            and action.default is not False  # a flag left off (0 is a default shown)
+            and action.default != argparse.SUPPRESS
+            and action.option_strings
+        ):
+            text += " (default: %(default)s)"
+        return text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line: every subcommand, its options and their defaults."""
     from teleop_gym import __version__
 
     parser = argparse.ArgumentParser(prog="teleop-gym", description=__doc__)
@@ -510,7 +528,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("suite", help="smoke, paper, operators, policies, or a suite YAML path")
     p.add_argument("--out", required=True, help="results folder (a rerun resumes it)")
     p.add_argument("--jobs", type=_positive_int, default=1, help="parallel episodes")
-    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument(
+        "--backend", choices=["local", "ray"], default="local", help="where the episodes run"
+    )
     p.add_argument("--address", help="a Ray cluster's address (default: a local instance)")
     p.add_argument("--no-plots", action="store_true", help="skip the matplotlib figures")
     p.set_defaults(func=_bench)
@@ -519,7 +539,7 @@ def main(argv: list[str] | None = None) -> int:
         help="drive the master with the mouse in a pygame window (hold the left button "
         "over the master panel to grab the handle)",
     )
-    p.add_argument("--controller", default="mif")
+    p.add_argument("--controller", default="mif", help="mif, umif or spsd (see: list controllers)")
     p.add_argument("--world", default="free", help="free, paper_spring or a scene")
     p.add_argument("--shape", default="circle", help="circle, ellipse or superellipse")
     p.add_argument("--assist", default="0", help="a gamma in [0, 1] or an assistant policy zip")
@@ -532,7 +552,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.set_defaults(func=_play)
     p = sub.add_parser("conditions", help="a controller's sufficient conditions")
-    p.add_argument("--controller", default="mif")
+    p.add_argument("--controller", default="mif", help="mif, umif or spsd (see: list controllers)")
     p.add_argument("--config", help="a simulation config YAML")
     p.set_defaults(func=_conditions)
     p = sub.add_parser(
@@ -561,7 +581,9 @@ def main(argv: list[str] | None = None) -> int:
         help="train a seed again whose run is finished (model.zip and card.json); without "
         "it such a seed is refused (--resume skips it)",
     )
-    p.add_argument("--backend", choices=["local", "ray"], default="local")
+    p.add_argument(
+        "--backend", choices=["local", "ray"], default="local", help="where the seeds train"
+    )
     p.add_argument("--address", help="a Ray cluster's address (--backend ray)")
     p.set_defaults(func=_train)
     p = sub.add_parser(
@@ -585,7 +607,6 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser(
         "leaderboard",
         help="policies beside the id's baselines on every headline cell, normalised",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
         "policies",
@@ -621,10 +642,17 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--env", help="environment id (default: the model card's)")
     p.add_argument("--config", help="an environment config YAML (default: the card's)")
-    p.add_argument("--episodes", type=_positive_int, default=50)
+    p.add_argument("--episodes", type=_positive_int, default=50, help="episodes to run")
     p.add_argument("--seed", type=int, default=0, help="episode k resets with seed + k")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_evaluate)
+    for command in sub.choices.values():
+        command.formatter_class = _DefaultsFormatter
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
     args = parser.parse_args(argv)
     _MADE.clear()
     try:
