@@ -3,7 +3,7 @@ learner with the station memory"): imitation gives a start, reinforcement learni
 the task's own reward goes past the teacher where the student cannot see what the
 teacher sees (the teacher reads the goal at each station; the student only the hand).
 
-    python agents/finetune_goal_ppo.py --init agents/policies/assist_goal_v1_stations \\
+    python agents/finetune_goal_ppo.py --init agents/policies/legacy/assist_goal_v1_stations \\
         --seed 0 --out runs/goal_stations_ppo/seed_0
 
 The student (``wrapper: goal_station_choice``: 55 entries, ``Discrete(6)``, the goal

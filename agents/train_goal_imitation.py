@@ -1,6 +1,6 @@
 """The learned assist of AssistedGoal: imitation of the oracle from the goal
 filter's belief (DAgger, Ross, Gordon and Bagnell 2011, with a privileged teacher as in
-"learning by cheating", Chen et al. 2020). Shipped as agents/policies/assist_goal_dagger.
+"learning by cheating", Chen et al. 2020). Shipped as agents/policies/legacy/assist_goal_dagger.
 
     python agents/train_goal_imitation.py --seed 0 --out runs/goal_dagger/seed_0
 

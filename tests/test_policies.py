@@ -12,20 +12,27 @@ import pytest
 import teleop_gym
 
 POLICIES = Path(__file__).resolve().parents[1] / "agents" / "policies"
-SHIPPED = sorted(p for p in POLICIES.iterdir() if p.is_dir()) if POLICIES.is_dir() else []
+# the shipped policies: one per id at the top (the best), earlier ones under legacy/
+CURRENT = sorted(p for p in POLICIES.glob("*") if (p / "card.json").is_file())
+SHIPPED = CURRENT + sorted(p for p in POLICIES.glob("legacy/*") if (p / "card.json").is_file())
 
 
-def test_the_operator_and_assist_policies_are_shipped():
-    names = [p.name for p in SHIPPED]
+def test_the_operator_and_assist_policies_are_shipped_one_per_id():
+    names = [str(p.relative_to(POLICIES)) for p in SHIPPED]
     shipped = {
         "operator_ppo",
         "assist_intent_ppo",
-        "assist_goal_dagger",
-        "assist_goal_v1_dagger",
-        "assist_goal_v1_stations",
         "assist_goal_v1_station_ensemble",
+        "legacy/assist_goal_dagger",
+        "legacy/assist_goal_v1_dagger",
+        "legacy/assist_goal_v1_stations",
     }
     assert shipped <= set(names), names
+    ids = [json.loads((p / "card.json").read_text())["env_id"] for p in CURRENT]
+    assert len(ids) == len(set(ids)), ids  # at most one current policy per id
+    known = [*CURRENT, POLICIES / "legacy"]
+    others = [p for p in POLICIES.iterdir() if p.is_dir() and p not in known]
+    assert not others, others  # every folder a policy or legacy/
 
 
 @pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
@@ -96,7 +103,7 @@ def test_the_goal_assist_beats_goal_inference_on_every_headline_controller():
     strongest baseline, and below the oracle's only by a margin."""
     from teleop_gym.learning.evaluation import evaluate_policy
 
-    model = str(POLICIES / "assist_goal_dagger" / "model.zip")
+    model = str(POLICIES / "legacy" / "assist_goal_dagger" / "model.zip")
     env_id = "TeleopGym/AssistedGoal-v0"
     for controller in ("mif", "umif", "spsd"):
         config = {"controller": controller}

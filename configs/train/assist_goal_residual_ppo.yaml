@@ -1,4 +1,4 @@
-# A learned assist of AssistedGoal-v0, not shipped (v0 ships agents/policies/assist_goal_dagger/):
+# A learned assist of AssistedGoal-v0, not shipped (v0 ships agents/policies/legacy/assist_goal_dagger/):
 # PPO on the goal filter's belief, a residual on the filter's own levers (wrapper
 # goal_belief, docs/training.md). Three seeds; evaluated against every baseline in
 # docs/scoring.md.

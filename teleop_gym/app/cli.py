@@ -390,9 +390,11 @@ def _list_lines(kind: str) -> list[str]:
 
         root = config_dir().parent / "agents" / "policies"  # a checkout's shipped policies
         lines = []
-        for folder in sorted(p for p in root.glob("*") if (p / "card.json").is_file()):
+        found = [*sorted(root.glob("*")), *sorted(root.glob("legacy/*"))]  # current, then earlier
+        for folder in (p for p in found if (p / "card.json").is_file()):
             card = json.loads((folder / "card.json").read_text())
-            lines.append(f"{folder.name:<36} {card.get('env_id', '?')} ({card.get('algorithm')})")
+            name = str(folder.relative_to(root))
+            lines.append(f"{name:<36} {card.get('env_id', '?')} ({card.get('algorithm')})")
         return lines or ["(none: agents/policies/ is in a checkout, not in the wheel)"]
     if kind == "suites":
         from teleop_gym.benchmark.suites import suite_names
