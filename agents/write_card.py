@@ -160,7 +160,7 @@ def main() -> None:
             if args.policy not in board["table"]:
                 parser.error(f"{path}: no policy {args.policy!r}; it has {board['policies']}")
         report = {
-            "episodes": min(b["episodes"] for b in boards),
+            "episodes": boards[0]["episodes"],  # the first run's: the benchmark's cells
             "leaderboards": [slim_leaderboard(b) for b in boards],
         }
     else:

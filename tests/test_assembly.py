@@ -55,6 +55,7 @@ def toy():
     CONTROLLERS.pop("toy_pd")
 
 
+@pytest.mark.slow
 def test_a_controller_added_from_a_test_file_runs_an_episode(toy):
     env = gym.make("TeleopGym/ContourFollowing-v1", config={"controller": "toy_pd"})
     obs, info = env.reset(seed=0)

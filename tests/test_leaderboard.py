@@ -90,6 +90,21 @@ def test_a_leaderboard_run_again_takes_its_finished_cells_from_its_cache(tmp_pat
     assert again["table"]["station_hopper"]["cells"] == first["table"]["station_hopper"]["cells"]
 
 
+@pytest.mark.slow
+def test_the_ray_backend_gives_the_local_runs_numbers(tmp_path):
+    """--backend ray: each (policy, cell) a Ray task on a local instance; the same
+    episodes, so the same table, as the worker processes."""
+    pytest.importorskip("ray")
+    cells = {"umif train": {"controller": "umif", "operator": {"population": "train"}}}
+    args = ([], V2, 2, 2, ["no_assist", "station_hopper"])
+    local = run_leaderboard(*args, cells=cells, progress=False)
+    remote = run_leaderboard(*args, cells=cells, progress=False, backend="ray")
+    for name in ("no_assist", "station_hopper"):
+        assert remote["table"][name]["cells"] == local["table"][name]["cells"]
+    with pytest.raises(ConfigError, match="backend 'slurm'"):
+        run_leaderboard(*args, cells=cells, progress=False, backend="slurm")
+
+
 def test_a_leaderboard_needs_references_and_two_episodes():
     with pytest.raises(ConfigError, match="at least 2"):
         run_leaderboard([], V2, 1, progress=False)

@@ -466,6 +466,7 @@ def test_the_goal_imitation_trainer_mixture_roll_in_lets_the_teacher_act(monkeyp
     assert len({round(r, 6) for r in returns.values()}) == 3, returns
 
 
+@pytest.mark.slow
 def test_the_ppo_fine_tune_trains_the_value_net_alone_first_then_the_policy(tmp_path):
     """agents/finetune_goal_ppo.py from a tiny DAgger station student (2 s episodes):
     during --warmup only the value network learns (the policy's weights as loaded),
@@ -534,6 +535,7 @@ def _station_student(monkeypatch, folder, seed):
     return net
 
 
+@pytest.mark.slow
 def test_an_ensemble_of_station_students_is_one_model_with_their_mean_logits(tmp_path, monkeypatch):
     """teleop-gym ensemble (agents/ensemble_students.py): the members side by side, the logits the
     mean of theirs; it loads as a GoalStationPolicy whose choice is their mean's

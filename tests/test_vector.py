@@ -230,8 +230,12 @@ ASSIST_CASES = [
 ]
 
 
-@pytest.mark.kernels
-@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+# the kernels' pass without the compiler (NUMBA_DISABLE_JIT=1) takes one autoreset mode:
+# the kernels stepped are the same in both, the modes differ in the vector env's Python
+@pytest.mark.parametrize(
+    "mode",
+    [AutoresetMode.NEXT_STEP, pytest.param(AutoresetMode.SAME_STEP, marks=pytest.mark.kernels)],
+)
 @pytest.mark.parametrize("env_id, extra", ASSIST_CASES)
 def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
     """The assist ids' batched step (levers, humans, ticks, task, terms, reward,

@@ -347,6 +347,8 @@ def _leaderboard(args) -> int:
         baselines,
         cells=cells,
         cache=out / "cells.jsonl",  # a killed run goes on from its finished cells
+        backend=args.backend,
+        address=args.address,
     )
     result["command"] = " ".join(["teleop-gym leaderboard", *sys.argv[2:]])
     result["date"] = time.strftime("%Y-%m-%d")
@@ -631,6 +633,10 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["train", "heldout"],
         help="only the cells of one population (default: every headline cell)",
     )
+    p.add_argument(
+        "--backend", choices=["local", "ray"], default="local", help="where the cells run"
+    )
+    p.add_argument("--address", help="a Ray cluster's address (default: a local instance)")
     p.add_argument(
         "--out", default="runs/leaderboard", help="folder of leaderboard.json, .md, profile.png"
     )

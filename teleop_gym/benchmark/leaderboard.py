@@ -121,6 +121,19 @@ def _cell_scores(job) -> dict:
     }
 
 
+def _ray_cells(work, todo, jobs: int, address: str | None):
+    """(k, result) for each job ``work[k]`` of ``todo`` as Ray tasks, as each finishes."""
+    from teleop_gym.benchmark.runner import ray_session
+
+    with ray_session(jobs, address) as ray:
+        task = ray.remote(num_cpus=1)(_cell_scores)
+        pending = {task.remote(work[k][3]): k for k in todo}
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                yield pending.pop(ref), ray.get(ref)
+
+
 def _job_key(job) -> str:
     member, env_id, config, episodes = job
     return json.dumps([member, env_id, config, episodes], sort_keys=True, default=str)
@@ -268,12 +281,16 @@ def run_leaderboard(
     cells: dict[str, dict] | None = None,
     progress: bool = True,
     cache: Path | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict:
     """Every policy and baseline on every headline cell; the result :func:`write`s.
     ``cache``: a JSON-lines file of each (policy, cell)'s episodes, appended as each
     comes back; a run into it again (killed, or waiting for references) takes those
     and runs the rest. The episodes keep their returns; the cells' references
-    normalise them at the end."""
+    normalise them at the end. ``backend``: ``local`` (``jobs`` worker processes) or
+    ``ray`` (each (policy, cell) a Ray task, on the cluster at ``address`` or a local
+    instance of ``jobs`` CPUs)."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from teleop_gym.core.progress import Progress
@@ -281,6 +298,8 @@ def run_leaderboard(
 
     if episodes < 2:
         raise ConfigError(f"--episodes {episodes}: expected at least 2 (an interval needs two)")
+    if backend not in ("local", "ray"):
+        raise ConfigError(f"backend {backend!r}; allowed: ['local', 'ray']")
     cells = headline_cells(env_id) if cells is None else cells
     baselines = list(baselines_for(env_id) if baselines is None else baselines)
     names = list(dict.fromkeys([*policies, *baselines]))
@@ -302,7 +321,12 @@ def run_leaderboard(
         start=len(results) * episodes,
     )
     bar.update(len(results) * episodes)
-    if jobs > 1 and todo:
+    if backend == "ray" and todo:
+        for k, result in _ray_cells(work, todo, jobs, address):
+            results[k] = result
+            _keep(cache, work[k][3], result)
+            bar.update(len(results) * episodes)
+    elif jobs > 1 and todo:
         with ProcessPoolExecutor(jobs) as pool:
             futures = {pool.submit(_cell_scores, work[k][3]): k for k in todo}
             for future in as_completed(futures):

@@ -13,6 +13,7 @@ confidence interval per cell) and the plots (docs/benchmarks.md).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
@@ -275,7 +276,10 @@ def _local(todo: list[Episode], jobs: int):
             raise
 
 
-def _ray(todo: list[Episode], jobs: int, address: str | None):
+@contextlib.contextmanager
+def ray_session(jobs: int, address: str | None):
+    """Ray, started for the block (on the cluster at ``address``, or a local instance of
+    ``jobs`` CPUs) unless it runs already, and shut down after it if it was started here."""
     try:
         import ray
     except ImportError:
@@ -289,13 +293,18 @@ def _ray(todo: list[Episode], jobs: int, address: str | None):
         else:
             ray.init(num_cpus=jobs, include_dashboard=False, log_to_driver=False)
     try:
+        yield ray
+    finally:
+        if started:
+            ray.shutdown()
+
+
+def _ray(todo: list[Episode], jobs: int, address: str | None):
+    with ray_session(jobs, address) as ray:
         task = ray.remote(num_cpus=1)(run_episode)
         refs = [task.remote(e) for e in todo]
         for ref in refs:  # in the suite's order
             yield ray.get(ref)
-    finally:
-        if started:
-            ray.shutdown()
 
 
 def run_suite(
