@@ -10,8 +10,8 @@ calls a changed kernel in another file would load stale machine code.  The cache
 therefore lives in a folder named by a hash of the source of every kernel module
 (unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 
-Compiling is the one long silent wait of a first run (a minute or two for the six
-environment ids on 2 cores, once per machine and release).  A listener on numba's
+Compiling is the one long silent wait of a first run (about 5 min for every kernel
+on 2 cores, once per machine and release).  A listener on numba's
 compile events says so on stderr when the first kernel of a process compiles (the
 cache's location included), and every ``PROGRESS_EVERY`` seconds while compiling
 goes on (from a daemon thread: one kernel can take half a minute);
@@ -123,8 +123,8 @@ class _CompileNotice:
             self.started = self.last_notice = now
             where = _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or "numba's default"
             self._say(
-                "compiling the numba kernels (once per machine and release: about 1-2 min "
-                f"for all six environment ids on 2 cores, `teleop-gym compile` does it on "
+                "compiling the numba kernels (once per machine and release: about 5 min "
+                f"for every kernel on 2 cores, `teleop-gym compile` does it on "
                 f"every core); cache: {where}"
             )
             if self.watch:
