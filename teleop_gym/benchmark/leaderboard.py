@@ -121,8 +121,25 @@ def _cell_scores(job) -> dict:
     }
 
 
+def _local_cells(work, todo, jobs: int):
+    """(k, result) for each job ``work[k]`` of ``todo``: in this process, or in ``jobs``
+    worker processes as each finishes."""
+    if jobs <= 1 or not todo:
+        for k in todo:
+            yield k, _cell_scores(work[k][3])
+        return
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(jobs) as pool:
+        futures = {pool.submit(_cell_scores, work[k][3]): k for k in todo}
+        for future in as_completed(futures):
+            yield futures[future], future.result()
+
+
 def _ray_cells(work, todo, jobs: int, address: str | None):
     """(k, result) for each job ``work[k]`` of ``todo`` as Ray tasks, as each finishes."""
+    if not todo:
+        return
     from teleop_gym.benchmark.runner import ray_session
 
     with ray_session(jobs, address) as ray:
@@ -291,8 +308,6 @@ def run_leaderboard(
     normalise them at the end. ``backend``: ``local`` (``jobs`` worker processes) or
     ``ray`` (each (policy, cell) a Ray task, on the cluster at ``address`` or a local
     instance of ``jobs`` CPUs)."""
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     from teleop_gym.core.progress import Progress
     from teleop_gym.learning.references import normalised
 
@@ -321,24 +336,14 @@ def run_leaderboard(
         start=len(results) * episodes,
     )
     bar.update(len(results) * episodes)
-    if backend == "ray" and todo:
-        for k, result in _ray_cells(work, todo, jobs, address):
-            results[k] = result
-            _keep(cache, work[k][3], result)
-            bar.update(len(results) * episodes)
-    elif jobs > 1 and todo:
-        with ProcessPoolExecutor(jobs) as pool:
-            futures = {pool.submit(_cell_scores, work[k][3]): k for k in todo}
-            for future in as_completed(futures):
-                k = futures[future]
-                results[k] = future.result()
-                _keep(cache, work[k][3], results[k])
-                bar.update(len(results) * episodes)
+    if backend == "ray":
+        finished = _ray_cells(work, todo, jobs, address)
     else:
-        for k in todo:
-            results[k] = _cell_scores(work[k][3])
-            _keep(cache, work[k][3], results[k])
-            bar.update(len(results) * episodes)
+        finished = _local_cells(work, todo, jobs)
+    for k, result in finished:
+        results[k] = result
+        _keep(cache, work[k][3], result)
+        bar.update(len(results) * episodes)
     bar.close()
     refs = _cell_references(env_id, cells)
     missing = [c for c, ref in refs.items() if ref is None]

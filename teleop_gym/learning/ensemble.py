@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from teleop_gym.core.config import ConfigError
+from teleop_gym.core.config import ConfigError, load_json
 
 WRAPPER = "goal_station_choice"
 
@@ -102,7 +102,7 @@ def member_cards(folders: list[Path]) -> list[dict]:
         path = Path(folder) / "card.json"
         if not path.is_file() or not (Path(folder) / "model.zip").is_file():
             raise ConfigError(f"ensemble member {folder}: no model.zip and card.json there")
-        card = json.loads(path.read_text())
+        card = load_json(path, "ensemble member's card")
         if card.get("wrapper") != WRAPPER:
             raise ConfigError(
                 f"ensemble member {folder}: its wrapper is {card.get('wrapper')!r}; "
