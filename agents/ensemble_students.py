@@ -3,7 +3,7 @@ logits (docs/scoring.md, "An ensemble of students"). The package does the work
 (:mod:`teleop_gym.learning.ensemble`); this script is ``teleop-gym ensemble``.
 
     python agents/ensemble_students.py runs/stations/seed_0 runs/stations/seed_1 \\
-        runs/stations/seed_2 --out agents/policies/assist_goal_v1_station_ensemble
+        runs/stations/seed_2 --out agents/policies/legacy/assist_goal_v1_station_ensemble
 """
 
 from __future__ import annotations

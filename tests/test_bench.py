@@ -122,14 +122,15 @@ def test_every_row_names_its_cell_and_carries_metrics_and_score(tmp_path):
     [
         ("legacy/assist_goal_dagger", "TeleopGym/AssistedGoal-v0"),
         ("legacy/assist_goal_v1_dagger", "TeleopGym/AssistedGoal-v1"),
-        ("assist_goal_v1_station_ensemble", "TeleopGym/AssistedGoal-v1"),
+        ("legacy/assist_goal_v1_station_ensemble", "TeleopGym/AssistedGoal-v1"),
     ],
 )
 def test_a_shipped_model_runs_behind_the_wrapper_its_card_names(tmp_path, name, env_id):
     """policy:legacy/assist_goal_dagger (card: wrapper goal_direct),
     policy:legacy/assist_goal_v1_dagger (goal_blend_residual) and
-    policy:assist_goal_v1_station_ensemble (goal_station_choice) see the goal filter's belief in
-    the suite as in `teleop-gym evaluate`: the same return, seed for seed."""
+    policy:legacy/assist_goal_v1_station_ensemble (goal_station_choice) see the goal
+    filter's belief in the suite as in `teleop-gym evaluate`: the same return, seed for
+    seed."""
     from teleop_gym.learning.evaluation import evaluate_policy
 
     suite = write(

@@ -250,7 +250,7 @@ def test_list_prints_what_the_registries_hold(capsys):
         "baselines": list(BASELINES),
         "worlds": world_names(),
         "operators": list(OPERATORS),
-        "policies": ["assist_goal_v1_station_ensemble", "operator_ppo"],
+        "policies": ["legacy/assist_goal_v1_station_ensemble", "operator_ppo"],
         "suites": ["smoke", "operators"],
     }
     for kind, names in expected.items():

@@ -22,7 +22,7 @@ def test_the_operator_and_assist_policies_are_shipped_one_per_id():
     shipped = {
         "operator_ppo",
         "assist_intent_ppo",
-        "assist_goal_v1_station_ensemble",
+        "legacy/assist_goal_v1_station_ensemble",
         "legacy/assist_goal_dagger",
         "legacy/assist_goal_v1_dagger",
         "legacy/assist_goal_v1_stations",
@@ -111,3 +111,23 @@ def test_the_goal_assist_beats_goal_inference_on_every_headline_controller():
         other = evaluate_policy("goal_inference_assist", env_id, config, 2, 0)["summary"]
         assert learned["return"] > other["return"], (controller, learned, other)
         assert learned["normalised"] > 70, (controller, learned["normalised"])
+
+
+@pytest.mark.parametrize("folder", CURRENT, ids=lambda p: p.name)
+def test_a_current_policy_names_the_train_config_and_seeds_that_make_it(folder):
+    """Every policy at the top of agents/policies/ is made by `teleop-gym train <its
+    card's training_config> --seeds <its card's seeds>`: the config exists under
+    configs/train/, trains the card's id with the card's env config and algorithm, and
+    holds the card's seeds (a policy made by a script lives under legacy/)."""
+    import yaml
+
+    card = json.loads((folder / "card.json").read_text())
+    config_path = POLICIES.parents[1] / card["training_config"]
+    assert card["training_config"].startswith("configs/train/"), card["training_config"]
+    assert config_path.is_file(), card["training_config"]
+    config = yaml.safe_load(config_path.read_text())
+    assert config["env"]["id"] == card["env_id"]
+    assert (config["env"].get("config") or {}) == card["env_config"]
+    assert config["algorithm"] == card["algorithm"]
+    seeds = card["seed"] if isinstance(card["seed"], list) else [card["seed"]]
+    assert set(seeds) <= set(config["seeds"]), (seeds, config["seeds"])

@@ -373,36 +373,49 @@ def test_seeds_train_as_ray_tasks(tmp_path):
     assert "seed 4:" in done.stdout
 
 
-@pytest.mark.parametrize("teacher", ["magic", "station:soon", "station:-1", "station:0.4:slow"])
-def test_the_goal_imitation_trainer_refuses_a_bad_teacher_by_name(tmp_path, teacher):
-    """agents/train_goal_imitation.py --teacher: oracle or station:WAIT (WAIT >= 0)."""
+def run_goal_imitation_script(monkeypatch, capsys, *args) -> tuple[int, str]:
+    """agents/train_goal_imitation.py's main() in this process (its refusals come
+    before any work, so a subprocess would time only the imports): (exit code, stderr)."""
+    import importlib.util
+
     script = ROOT / "agents" / "train_goal_imitation.py"
-    done = subprocess.run(
-        [sys.executable, str(script), "--teacher", teacher, "--out", str(tmp_path / "o")],
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
+    monkeypatch.syspath_prepend(str(script.parent))  # as `python agents/...py` has it
+    spec = importlib.util.spec_from_file_location("train_goal_imitation", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setattr(sys, "argv", [str(script), *args])
+    with pytest.raises(SystemExit) as stopped:
+        module.main()
+    return stopped.value.code, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("teacher", ["magic", "station:soon", "station:-1", "station:0.4:slow"])
+def test_the_goal_imitation_trainer_refuses_a_bad_teacher_by_name(
+    tmp_path, monkeypatch, capsys, teacher
+):
+    """agents/train_goal_imitation.py --teacher: oracle or station:WAIT (WAIT >= 0)."""
+    monkeypatch.chdir(tmp_path)
+    code, err = run_goal_imitation_script(
+        monkeypatch, capsys, "--teacher", teacher, "--out", str(tmp_path / "o")
     )
-    assert done.returncode == 2
-    assert f"--teacher {teacher!r}: expected oracle or station:WAIT" in done.stderr
+    assert code == 2
+    assert f"--teacher {teacher!r}: expected oracle or station:WAIT" in err
     assert not (tmp_path / "o").exists()
 
 
 def test_the_goal_imitation_trainer_refuses_a_station_choice_without_a_station_teacher(
-    tmp_path,
+    tmp_path, monkeypatch, capsys
 ):
     """--action station learns the station the teacher drives to: the station oracle's,
     from the memory's inputs; anything else is refused before a run starts."""
-    script = ROOT / "agents" / "train_goal_imitation.py"
+    monkeypatch.chdir(tmp_path)
     for extra in (["--inputs", "station"], ["--teacher", "station:0.4"]):
-        done = subprocess.run(
-            [sys.executable, str(script), "--action", "station", *extra, "--out", str(tmp_path)],
-            capture_output=True,
-            text=True,
-            cwd=tmp_path,
+        code, err = run_goal_imitation_script(
+            monkeypatch, capsys, "--action", "station", *extra, "--out", str(tmp_path / "o")
         )
-        assert done.returncode == 2, extra
-        assert "--action station needs --teacher station:WAIT" in done.stderr
+        assert code == 2, extra
+        assert "--action station needs --teacher station:WAIT" in err
+        assert not (tmp_path / "o").exists()
 
 
 # one tiny DAgger round of a station choice (the trainer's arguments)

@@ -230,13 +230,29 @@ ASSIST_CASES = [
 ]
 
 
-# the kernels' pass without the compiler (NUMBA_DISABLE_JIT=1) takes one autoreset mode:
-# the kernels stepped are the same in both, the modes differ in the vector env's Python
-@pytest.mark.parametrize(
-    "mode",
-    [AutoresetMode.NEXT_STEP, pytest.param(AutoresetMode.SAME_STEP, marks=pytest.mark.kernels)],
-)
-@pytest.mark.parametrize("env_id, extra", ASSIST_CASES)
+# The kernels' pass without the compiler (NUMBA_DISABLE_JIT=1) takes one autoreset mode:
+# the kernels stepped are the same in both, the modes differ in the vector env's Python.
+# As plain Python each case costs 12-18 s, so the README's pass takes one case of each
+# task (the intent id's preset mix, the contour, UMIF's goals, a population through a
+# pilot); the others (UMIF's and SP-SD+'s intent, changes of mind, the pilots and
+# presets on the intent id, MIF's goals) run as plain Python after the README's command
+# (.ci/run: -m "kernels and slow") and compiled in the slow tier. Every case runs
+# compiled in NEXT_STEP mode in the README's first pass.
+PLAIN_PYTHON_IN_README_PASS = {0, 7, 9, 10}  # indices into ASSIST_CASES
+
+
+def _assist_params():
+    for mode in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+        for index, (env_id, extra) in enumerate(ASSIST_CASES):
+            marks = []
+            if mode is AutoresetMode.SAME_STEP:
+                marks = [pytest.mark.kernels]
+                if index not in PLAIN_PYTHON_IN_README_PASS:
+                    marks.append(pytest.mark.slow)
+            yield pytest.param(env_id, extra, mode, marks=marks, id=f"{env_id}-extra{index}-{mode}")
+
+
+@pytest.mark.parametrize("env_id, extra, mode", list(_assist_params()))
 def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
     """The assist ids' batched step (levers, humans, ticks, task, terms, reward,
     observation, info over all copies at once) returns exactly what stepping each copy

@@ -81,7 +81,7 @@ groups:
         goal_inference: {policy: goal_inference_assist}
         blend: {policy: goal_blend_assist}
         policy: {policy: "policy:legacy/assist_goal_v1_dagger"}
-        ensemble: {policy: "policy:assist_goal_v1_station_ensemble"}  # six station students
+        ensemble: {policy: "policy:legacy/assist_goal_v1_station_ensemble"}  # six station students
       operator:
         expert: expert
         novice: novice

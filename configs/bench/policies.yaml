@@ -43,7 +43,7 @@ groups:
         goal_inference: {policy: goal_inference_assist}
         blend: {policy: goal_blend_assist}  # goal inference blended with the power assist
         policy: {policy: "policy:legacy/assist_goal_v1_dagger"}  # the learned assist (DAgger, a residual on the blend)
-        ensemble: {policy: "policy:assist_goal_v1_station_ensemble"}  # six station students as one (DAgger)
+        ensemble: {policy: "policy:legacy/assist_goal_v1_station_ensemble"}  # six station students as one (DAgger)
         oracle: {policy: oracle_assist}  # reads the hidden goal: the 100 of the scale
       operator:
         mix: {config: {}}
