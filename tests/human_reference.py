@@ -11,7 +11,15 @@ from collections import deque
 import numpy as np
 
 from teleop_gym.model.contours import contour_features
-from teleop_gym.model.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS, HAND_SIZE
+from teleop_gym.model.plant import (
+    H_AIM,
+    H_AIM_VELOCITY,
+    H_ANISOTROPY,
+    H_DAMPING,
+    H_LIMIT,
+    H_STIFFNESS,
+    HAND_SIZE,
+)
 from teleop_gym.operators.base import Operator, OperatorView
 from teleop_gym.operators.human import HumanOperator, point_on
 
@@ -188,7 +196,15 @@ class ReferenceHuman(Operator):
             return
         step = 1e-3
         speed = float(np.hypot(*(point_on(contour, self.phase + step) - ahead))) / step
-        self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
+        if goals and self.options["goal_approach"] > 0 and self.goal_phase is not None:
+            left = (self.goal_phase - self.phase) * self.direction  # iterative corrections
+            if left * speed > 1e-3:
+                share = 1.0 - math.exp(-dt / self.options["goal_approach"])
+                self.phase += self.direction * left * share
+                return
+            self.phase = self.goal_phase
+        else:
+            self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
         if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:
             self._arrive(t)
 
@@ -280,6 +296,12 @@ class ReferenceHuman(Operator):
         vector[4:6] = amplitude * (u1 * math.sin(p1) + u2 * math.sin(p2)) / math.sqrt(2)
         vector[6] = 2.0 * math.pi * self.frequency
         vector[H_STIFFNESS], vector[H_DAMPING] = stiffness, damping
+        if o["stiffness_ratio"] != 1.0:  # the ellipse: K = k_h I + [[a0, a1], [a1, -a0]]
+            root = math.sqrt(o["stiffness_ratio"])
+            half = 0.5 * stiffness * (root - 1.0 / root)
+            twice = 2.0 * math.radians(o["stiffness_angle"])
+            vector[H_STIFFNESS] = 0.5 * stiffness * (root + 1.0 / root)
+            vector[H_ANISOTROPY : H_ANISOTROPY + 2] = half * math.cos(twice), half * math.sin(twice)
         vector[H_AIM : H_AIM + 2] = self.aim
         vector[H_AIM_VELOCITY : H_AIM_VELOCITY + 2] = self.aim_velocity
         vector[H_LIMIT] = o["max_force"] * strength

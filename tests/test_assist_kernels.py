@@ -86,6 +86,9 @@ CASES = [
                     "goal_release": 0.6,
                     "release_gain": 0.2,
                     "takeover_gain": 2.0,
+                    "stiffness_ratio": 3.0,  # an elongated arm
+                    "stiffness_angle": 60.0,
+                    "goal_approach": 0.3,  # trips by iterative corrections
                 }
             },
         },

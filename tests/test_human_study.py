@@ -46,6 +46,15 @@ def test_the_crossover_model_is_recovered_from_its_own_open_loop():
     assert figures["tau_s"] == pytest.approx(tau, rel=1e-6)
     assert figures["crossover_rad_s"] == pytest.approx(wc, rel=0.05)
     assert figures["phase_margin_deg"] == pytest.approx(90 - math.degrees(wc * tau), abs=3)
+    # a lowest frequency whose phase came out on the other side of -180 deg (as a
+    # measured one can, where the loop's gain is high and the error small): the branch
+    # is the crossover's, so the margin and the delay are still the model's
+    shifted = measured.copy()
+    shifted[0] = abs(shifted[0]) * np.exp(1j * math.radians(142.0))
+    again = analysis.crossover(frequencies, shifted)
+    assert again["phase_margin_deg"] == pytest.approx(figures["phase_margin_deg"])
+    assert again["tau_s"] == pytest.approx(tau, rel=0.02)
+    assert -360.0 < again["phase_deg"][-1] <= 0.0
 
 
 def test_tremor_finds_the_peak_its_band_rms_and_the_slow_share():
@@ -111,11 +120,18 @@ def test_reproduce_human_on_a_short_config_reports_every_figure(tmp_path):
     presets = result["presets"]
     moving = {p: presets[p]["hold"]["moving"]["force_tremor_rms_N"] for p in presets}
     assert moving["expert"] < moving["default"]
-    # the fix of the reaction time: the variant with goal_reaction reacts as people do,
-    # the current human at once
+    # the fixes: the variant with goal_reaction reacts as people do, the current human
+    # at once; its arm's ellipse is the option's (3 to 1, toward +y, the same size)
     low, high = e["published"]["reaction_time_s"]["range"]
     assert presets["default"]["reaches"]["reaction_time_s"] < 0.1
-    assert low <= presets["default+reaction"]["reaches"]["reaction_time_s"] <= high
+    fixed = presets["default+fixes"]
+    assert low <= fixed["reaches"]["reaction_time_s"] <= high
+    assert presets["default"]["stiffness"]["ratio"] < 1.1
+    assert fixed["stiffness"]["ratio"] == pytest.approx(3.0, rel=0.03)
+    assert fixed["stiffness"]["orientation_deg"] == pytest.approx(90.0, abs=2.0)
+    assert fixed["stiffness"]["magnitude_N_m"] == pytest.approx(300.0, rel=0.02)
+    low, high = e["published"]["stiffness_ratio"]["range"]
+    assert low <= fixed["stiffness"]["ratio"] <= high
 
 
 @pytest.mark.slow
@@ -125,10 +141,15 @@ def test_docs_human_table_is_what_reproduce_human_writes(tmp_path):
 
     from teleop_gym.papers.reproduce import reproduce
 
-    reproduce("human", tmp_path)
+    metrics = reproduce("human", tmp_path)
     written = (tmp_path / "human" / "table.md").read_text()
     page = (Path(__file__).parent.parent / "docs" / "human.md").read_text()
     assert written in page
+    # the fixed human (the variants) is within every published range but Fitts' law on
+    # the effective width, which needs an aim that knows the width (docs/human.md)
+    for variant in ("default+fixes", "novice+fixes"):
+        out = [r["figure"] for r in metrics["presets"][variant]["judged"] if not r["in_range"]]
+        assert out == ["throughput_bits_s", "fitts_r2"], (variant, out)
 
 
 def test_a_wrong_key_in_the_study_config_is_refused_by_name(tmp_path):
@@ -168,3 +189,30 @@ def test_the_reaction_time_comes_first_and_the_signal_keeps_its_length(signal_de
     assert kind.startswith("goal ")
     assert op.state[S_PAUSE_UNTIL] == pytest.approx(drawn + 0.2 + signal_delay)
     assert op.state[S_SIGNAL_UNTIL] - op.state[S_PAUSE_UNTIL] == pytest.approx(0.6)
+
+
+def test_a_moving_target_is_seen_through_the_perception_delay():
+    """show_contour: the human acts on the contour it was shown its perception delay
+    ago (the tracking experiment's display), not on the one shown now."""
+    import gymnasium as gym
+
+    from teleop_gym.operators.base import intent_holder
+
+    env = gym.make(
+        "TeleopGym/AssistedIntent-v1",
+        config={"human_presets": [], "operator": {"human": {"delay": 0.1}}},
+    ).unwrapped
+    env.reset(seed=2)
+    human = intent_holder(env.sim.operator)
+    before = human._contour.copy()
+    moved = before.copy()
+    moved[2:4] += 0.05  # the radius
+    human.show_contour(moved, env.sim.t)
+    shown_at, seen = env.sim.t, []
+    for _ in range(8):  # 20 ms steps
+        env.step(np.zeros(4, np.float32))
+        seen.append((env.sim.t - shown_at, np.array_equal(human._contour, moved)))
+    assert all(now == (age > 0.1 + 0.02 - 1e-9) for age, now in seen[:-1]), seen
+    assert seen[-1][1] and not np.array_equal(human._contour, before)
+    with pytest.raises(ValueError, match="shape"):
+        human.show_contour(moved[:3], env.sim.t)

@@ -85,3 +85,39 @@ def test_paper_force_scaling_gives_the_arms_m1_fh_fe_and_m2_fh_2fe():
     assert np.allclose(fs, task_inertia(arm, y[4:6]) @ (fh + 2 * fe))
     mbar, _, _ = coupled_model(arm, arm, y[0:2], y[2:4], y[4:6], y[6:8])
     assert np.allclose(coordinated_forces(fm, fs), mbar @ coordinated_forces(fh, fe))  # (190)
+
+
+def test_the_hands_stiffness_matrix_is_its_isotropic_part_plus_its_ellipse():
+    """F_H = K (aim - xm) + b_h (aim' - xm') with K = k_h I + [[a0, a1], [a1, -a0]]
+    (the hand vector's k_a): the plant's force equals the matrix law at the master's
+    state, and the same hand with k_a = 0 is the scalar law, bit for bit."""
+    from teleop_gym.model.plant import (
+        H_AIM,
+        H_AIM_VELOCITY,
+        H_ANISOTROPY,
+        H_DAMPING,
+        H_STIFFNESS,
+        received_forces,
+    )
+    from teleop_gym.operators.drive import held_force
+
+    arm = paper_arm().vector
+    y = np.array([1.0, 1.5, 0.2, -0.1, 0.7, 1.4, -0.3, 0.4])
+    hand = np.zeros(HAND_SIZE)
+    hand[H_STIFFNESS], hand[H_DAMPING] = 300.0, 20.0
+    hand[H_AIM : H_AIM + 2] = forward_kinematics(arm, y[0:2]) + [0.01, -0.02]
+    hand[H_AIM_VELOCITY : H_AIM_VELOCITY + 2] = [0.1, 0.05]
+    isotropic = received_forces(y, 0.0, arm, arm, hand, FREE, 0.0)[0].copy()
+    hand[H_ANISOTROPY : H_ANISOTROPY + 2] = [150.0, -80.0]
+    fh = received_forces(y, 0.0, arm, arm, hand, FREE, 0.0)[0]
+    xm = forward_kinematics(arm, y[0:2])
+    xm_dot = jacobian(arm, y[0:2]) @ y[2:4]
+    k = np.array([[300.0 + 150.0, -80.0], [-80.0, 300.0 - 150.0]])
+    expected = k @ (hand[H_AIM : H_AIM + 2] - xm) + 20.0 * (
+        hand[H_AIM_VELOCITY : H_AIM_VELOCITY + 2] - xm_dot
+    )
+    assert np.allclose(fh, expected, rtol=1e-12, atol=1e-12)
+    assert not np.allclose(fh, isotropic)  # the ellipse changes the force
+    assert np.allclose(held_force(hand, 0.0, xm, xm_dot), fh, rtol=1e-12, atol=1e-12)
+    hand[H_ANISOTROPY : H_ANISOTROPY + 2] = 0.0
+    assert np.array_equal(received_forces(y, 0.0, arm, arm, hand, FREE, 0.0)[0], isotropic)

@@ -9,8 +9,17 @@ experiments:
   # a preset with human options over it, measured beside the presets: the fixes that
   # the next version of the human carries (docs/human.md, "The fixes")
   variants:
-    default+reaction: {preset: default, human: {goal_reaction: 0.15}}  # its own delay
-    novice+reaction: {preset: novice, human: {goal_reaction: 0.22}}
+    # a reaction time of its own perception delay, an arm's ellipse 3 to 1 with the
+    # major axis toward a shoulder across the device (+y), and trips by iterative
+    # corrections whose time constant is a Fitts slope of 0.15 s/bit (0.15 / ln 2),
+    # aiming at the goal itself (max_lead 1 m: its intended point does not wait at
+    # 10 cm ahead of the slave)
+    default+fixes:
+      preset: default
+      human: {goal_reaction: 0.15, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
+    novice+fixes:
+      preset: novice
+      human: {goal_reaction: 0.22, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
   # the device: UMIF, not MIF. MIF feeds the measured hand force to its target system,
   # and with a 300 N/m arm on the handle it holds in a sustained oscillation (7 Hz,
   # 0.26 mm RMS with the controller's default B_T; 3.5 Hz, about 1 cm with B_T = 0)
@@ -61,6 +70,9 @@ experiments:
     fitts_r2:
       range: [0.8, 1.0]
       source: "Soukoreff and MacKenzie 2004: Fitts' law fits of pointing studies have r^2 above 0.8, typically above 0.9"
+    fitts_nominal_r2:
+      range: [0.8, 1.0]
+      source: "Fitts 1954; MacKenzie 1992: movement time against the nominal index log2(D/W + 1), r^2 above 0.8 in pointing studies"
     reaction_time_s:
       range: [0.15, 0.3]
       source: "Welford 1980; Kosinski 2013: simple visual reaction time 0.18-0.25 s; the movement's onset adds tens of milliseconds"

@@ -11,8 +11,11 @@ receives ``tau + J^T f_ext`` (docs/model.md 1).  With ``S = [[I, 0], [I, -I]]`` 
 
 Forces act continuously inside the RK4 step (docs/model.md 7):
 
-- hand vector ``[h0 (2), hs (2), hc (2), omega, k_h, b_h, aim (2), aim' (2), limit]``:
-  ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t) + k_h (aim - xm) + b_h (aim' - xm')``,
+- hand vector ``[h0 (2), hs (2), hc (2), omega, k_h, b_h, aim (2), aim' (2), limit,
+  k_a (2)]``:
+  ``F_H(t) = h0 + hs sin(omega t) + hc cos(omega t) + K (aim - xm) + b_h (aim' - xm')``
+  with the stiffness matrix ``K = k_h I + [[k_a0, k_a1], [k_a1, -k_a0]]`` (an arm's
+  elongated ellipse: its traceless part ``k_a`` is 0 for an isotropic hand),
   limited in norm to ``limit`` where it is > 0. The paper's (185) is
   ``hs = (-1, 0), hc = (0, -1), omega = 1``; an agent holds ``h0``; a human arm (or
   a mouse spring) is the impedance ``k_h, b_h`` about an aim point, acting on the
@@ -41,8 +44,8 @@ from teleop_gym.model.arms import (
 )
 from teleop_gym.model.linalg import matvec
 
-HAND_SIZE = 14
-H_STIFFNESS, H_DAMPING, H_AIM, H_AIM_VELOCITY, H_LIMIT = 7, 8, 9, 11, 13
+HAND_SIZE = 16
+H_STIFFNESS, H_DAMPING, H_AIM, H_AIM_VELOCITY, H_LIMIT, H_ANISOTROPY = 7, 8, 9, 11, 13, 14
 FORCE_LAW_SIZE = 4
 
 
@@ -88,6 +91,10 @@ def forces_trig(y, t, arm_master, arm_slave, hand, force_law, force_scaling, tm,
         fh0 += hand[H_DAMPING] * (hand[H_AIM_VELOCITY] - vm0)
         fh1 += hand[H_STIFFNESS] * (hand[H_AIM + 1] - xm1)
         fh1 += hand[H_DAMPING] * (hand[H_AIM_VELOCITY + 1] - vm1)
+        if hand[H_ANISOTROPY] != 0.0 or hand[H_ANISOTROPY + 1] != 0.0:  # K's ellipse
+            e0, e1 = hand[H_AIM] - xm0, hand[H_AIM + 1] - xm1
+            fh0 += hand[H_ANISOTROPY] * e0 + hand[H_ANISOTROPY + 1] * e1
+            fh1 += hand[H_ANISOTROPY + 1] * e0 - hand[H_ANISOTROPY] * e1
     if hand[H_LIMIT] > 0.0:
         norm = np.sqrt(fh0 * fh0 + fh1 * fh1)
         if norm > hand[H_LIMIT]:

@@ -13,6 +13,7 @@ import numpy as np
 from teleop_gym.model.plant import (
     H_AIM,
     H_AIM_VELOCITY,
+    H_ANISOTROPY,
     H_DAMPING,
     H_LIMIT,
     H_STIFFNESS,
@@ -26,6 +27,10 @@ def held_force(vector: np.ndarray, t: float, xm: np.ndarray, xm_dot: np.ndarray)
     force = hand_force(vector, t)
     force += vector[H_STIFFNESS] * (vector[H_AIM : H_AIM + 2] - xm)
     force += vector[H_DAMPING] * (vector[H_AIM_VELOCITY : H_AIM_VELOCITY + 2] - xm_dot)
+    a0, a1 = vector[H_ANISOTROPY], vector[H_ANISOTROPY + 1]
+    if a0 != 0.0 or a1 != 0.0:  # the stiffness ellipse's traceless part (model.plant)
+        e0, e1 = vector[H_AIM] - xm[0], vector[H_AIM + 1] - xm[1]
+        force += np.array([a0 * e0 + a1 * e1, a1 * e0 - a0 * e1])
     limit = vector[H_LIMIT]
     norm = float(np.linalg.norm(force))
     if limit > 0 and norm > limit:

@@ -32,6 +32,7 @@ files in configs/operators/, each citing where its numbers come from.
 from __future__ import annotations
 
 import math
+from collections import deque
 
 import numpy as np
 
@@ -119,6 +120,17 @@ HUMAN_DEFAULTS = {
     # a new goal reaches the hand this late [s]: it holds still for a reaction time first
     # (0: at once, as every current id's human; docs/human.md)
     "goal_reaction": 0.0,
+    # the arm's stiffness ellipse (docs/human.md): the ratio of its axes (1: isotropic,
+    # as every current id's human) and its major axis' direction [deg] from the
+    # master's +x, for a person across the device whose shoulder lies along +y
+    # (Mussa-Ivaldi, Hogan and Bizzi 1985: the major axis points at the shoulder); its
+    # size, the square root of the determinant, stays ``stiffness``
+    "stiffness_ratio": 1.0,
+    "stiffness_angle": 90.0,  # [deg]
+    # a trip's pace (goals mode): 0 at the preferred pace (every current id's human);
+    # T > 0 [s] approaches the goal by iterative corrections, covering 1 - exp(-dt/T)
+    # of what is left each step, so that its reaches follow Fitts' law (docs/human.md)
+    "goal_approach": 0.0,  # [s]
 }
 INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time", "goal_dwell")
 
@@ -198,6 +210,9 @@ class HumanOperator(Operator):
         need(0 <= o["signal_pulse"] <= 5, "signal_pulse", "in [0, 5] [s] (0: one push)")
         need(1 <= o["takeover_gain"] <= 5, "takeover_gain", "in [1, 5]")
         need(0 <= o["goal_reaction"] <= 1, "goal_reaction", "in [0, 1] [s] (0: at once)")
+        need(1 <= o["stiffness_ratio"] <= 10, "stiffness_ratio", "in [1, 10] (1: isotropic)")
+        need(-180 <= o["stiffness_angle"] <= 180, "stiffness_angle", "in [-180, 180] [deg]")
+        need(0 <= o["goal_approach"] <= 5, "goal_approach", "in [0, 5] [s] (0: the pace)")
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")
@@ -231,6 +246,7 @@ class HumanOperator(Operator):
         self._events = np.zeros((EVENTS_PER_STEP, 3))
         self._pointers = None  # the generator's pointers (core/rng.py), at the first step
         self.events: list[tuple[float, str]] = []  # (t, kind) of every intent change
+        self._shown: deque = deque()  # (t, contour) of a moving target (show_contour)
 
     def __getstate__(self):
         # a copy (pickle, deepcopy) has a generator of its own: never the pointers into
@@ -263,6 +279,29 @@ class HumanOperator(Operator):
         """Station k's polar angle: ``goals`` evenly spaced from the start phase (the
         kernel's own formula)."""
         return float(station_phase(self.state, self._options, k))
+
+    def show_contour(self, vector, t: float) -> None:
+        """A moving target: from time ``t`` [s] on, the display shows the contour
+        ``vector`` (the task's contour vector). The human acts on what it saw its
+        perception delay (``delay``) ago, as it sees the slave; the task's own contour,
+        which never moves in an id, is what it sees until the first one shown is that
+        old (docs/human.md, "Tracking")."""
+        vector = np.ascontiguousarray(vector, dtype=np.float64)
+        if vector.shape != self._contour.shape:
+            raise ValueError(
+                f"show_contour: a contour vector of shape {vector.shape}; "
+                f"expected the task's {self._contour.shape}"
+            )
+        self._shown.append((float(t), vector.copy()))
+
+    def _seen_contour(self, t: float) -> None:
+        """The newest contour shown at least the perception delay before ``t``."""
+        seen_at = t - self.options["delay"] + 1e-12
+        shown = self._shown
+        while len(shown) > 1 and shown[1][0] <= seen_at:
+            shown.popleft()
+        if shown[0][0] <= seen_at:
+            self._contour = shown[0][1]
 
     # -- a step -------------------------------------------------------------------------
     def _ring(self, dt: float) -> np.ndarray:
@@ -298,6 +337,8 @@ class HumanOperator(Operator):
     def _step(self, t: float, dt: float) -> np.ndarray:
         """The kernel's step on the view in ``self._view``; the hand vector."""
         row = self._view
+        if self._shown:  # a moving target, seen late
+            self._seen_contour(t)
         if self._pointers is None:  # self.rng keeps the generator they point into alive
             self._pointers = generator_pointers(self.rng) if POINTERS else self.rng
         vector = np.zeros(HAND_SIZE)

@@ -25,7 +25,14 @@ import numpy as np
 from teleop_gym.core.jit import kernel
 from teleop_gym.core.rng import generator_from
 from teleop_gym.model.contours import contour_features, polar_point
-from teleop_gym.model.plant import H_AIM, H_AIM_VELOCITY, H_DAMPING, H_LIMIT, H_STIFFNESS
+from teleop_gym.model.plant import (
+    H_AIM,
+    H_AIM_VELOCITY,
+    H_ANISOTROPY,
+    H_DAMPING,
+    H_LIMIT,
+    H_STIFFNESS,
+)
 
 # -- the state vector -----------------------------------------------------------------
 S_DIRECTION = 0  # the intended direction (+1 along the contour's positive sense)
@@ -87,6 +94,9 @@ OPTION_KEYS = (
     "signal_pulse",
     "takeover_gain",
     "goal_reaction",
+    "stiffness_ratio",
+    "stiffness_angle",
+    "goal_approach",
 )
 (
     O_DELAY,
@@ -123,8 +133,12 @@ OPTION_KEYS = (
     O_SIGNAL_PULSE,
     O_TAKEOVER_GAIN,
     O_GOAL_REACTION,
-) = range(34)
-OPTIONS_SIZE = 34
+    O_STIFFNESS_RATIO,
+    O_STIFFNESS_ANGLE,
+    O_GOAL_APPROACH,
+) = range(37)
+OPTIONS_SIZE = 37
+ARRIVED = 1e-3  # [m] a trip that approaches its goal (goal_approach) is there this close
 
 EVENT_KINDS = ("goal", "at", "lapse", "reversal", "pause", "detour", "takes over", "lets go")
 E_GOAL, E_AT, E_LAPSE, E_REVERSAL, E_PAUSE, E_DETOUR, E_TAKES_OVER, E_LETS_GO = range(8)
@@ -306,8 +320,9 @@ def _release(state, o, rng, contour, seen, t, gap, events, count):
 
 @kernel(inline=True)
 def _advance_intent(state, o, rng, contour, seen, t, dt, events, count):
-    """Move the intended point along the contour at the preferred pace, unless paused
-    or too far ahead of the (perceived) slave."""
+    """Move the intended point along the contour at the preferred pace (or, on a trip
+    with ``goal_approach``, by a share of what is left), unless paused or too far
+    ahead of the (perceived) slave."""
     xs0, xs1 = seen[4], seen[5]
     c0, c1 = contour[0], contour[1]
     slave_phase = math.atan2(xs1 - c1, xs0 - c0)
@@ -349,7 +364,18 @@ def _advance_intent(state, o, rng, contour, seen, t, dt, events, count):
     step = 1e-3
     further = polar_point(contour, state[S_PHASE] + step)
     speed = np.hypot(further[0] - ahead[0], further[1] - ahead[1]) / step
-    state[S_PHASE] += state[S_DIRECTION] * state[S_PACE] * dt / max(speed, 1e-9)
+    if goals and o[O_GOAL_APPROACH] > 0 and not np.isnan(state[S_GOAL_PHASE]):
+        # iterative corrections (Crossman and Goodeve 1963): each moment it covers a
+        # share of what is left, so the time to come within W / 2 of the goal is
+        # T ln(2 D / W), Fitts' law with b = T ln 2
+        left = (state[S_GOAL_PHASE] - state[S_PHASE]) * state[S_DIRECTION]
+        if left * speed > ARRIVED:
+            share = 1.0 - math.exp(-dt / o[O_GOAL_APPROACH])
+            state[S_PHASE] += state[S_DIRECTION] * left * share
+            return count
+        state[S_PHASE] = state[S_GOAL_PHASE]
+    else:
+        state[S_PHASE] += state[S_DIRECTION] * state[S_PACE] * dt / max(speed, 1e-9)
     if goals and (state[S_PHASE] - state[S_GOAL_PHASE]) * state[S_DIRECTION] >= 0.0:
         count = _arrive(state, o, rng, t, events, count)
     return count
@@ -446,6 +472,16 @@ def human_step_body(state, o, rng, contour, t, dt, view, memory, events, vector)
         vector[4 + i] = amplitude * (u[i] * s1 + u[2 + i] * s2) / math.sqrt(2)
     vector[6] = 2.0 * math.pi * state[S_FREQUENCY]
     vector[H_STIFFNESS], vector[H_DAMPING] = stiffness, damping
+    vector[H_ANISOTROPY], vector[H_ANISOTROPY + 1] = 0.0, 0.0
+    if o[O_STIFFNESS_RATIO] != 1.0:  # an elongated ellipse of the same size (sqrt det)
+        root = math.sqrt(o[O_STIFFNESS_RATIO])
+        half = 0.5 * stiffness * (root - 1.0 / root)
+        twice = 2.0 * math.radians(o[O_STIFFNESS_ANGLE])
+        vector[H_STIFFNESS] = 0.5 * stiffness * (root + 1.0 / root)
+        vector[H_ANISOTROPY], vector[H_ANISOTROPY + 1] = (
+            half * math.cos(twice),
+            half * math.sin(twice),
+        )
     vector[H_AIM], vector[H_AIM + 1] = state[S_AIM], state[S_AIM + 1]
     vector[H_AIM_VELOCITY] = state[S_AIM_VELOCITY]
     vector[H_AIM_VELOCITY + 1] = state[S_AIM_VELOCITY + 1]

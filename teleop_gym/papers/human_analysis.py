@@ -78,18 +78,22 @@ def crossover(frequencies, loop) -> dict:
     """The crossover model's figures from the open loop at the input frequencies [Hz]:
     ``crossover_rad_s`` where ``|loop|`` falls through 1 (log-log interpolation), the
     ``phase_margin_deg`` there, and ``tau_s``, the effective delay of the fit
-    ``phase = -90 deg - w tau`` over the frequencies (least squares through the origin,
-    the phase unwrapped from the lowest frequency)."""
+    ``phase = -90 deg - w tau`` over the frequencies (least squares through the origin).
+
+    The phase is unwrapped along the frequencies and its branch is chosen at crossover,
+    where the phase is in (-360, 0] deg (so the margin is in (-180, 180]). The lowest
+    frequency's phase is the least sure (the loop's gain is highest there and the error
+    smallest), so anchoring the branch there (as before 2026-12-24) could put the whole
+    curve a turn off: a 393 deg margin and a negative delay. Where the gain never falls
+    through 1, the lowest frequency's phase is taken in (-180, 180]."""
     f = np.asarray(frequencies, dtype=float)
     loop = np.asarray(loop, dtype=complex)
     w = 2 * math.pi * f
     gain = np.abs(loop)
     phase = np.unwrap(np.angle(loop))
-    phase -= 2 * math.pi * round(phase[0] / (2 * math.pi))  # the lowest in (-pi, pi]
-    lag = -(phase + math.pi / 2)  # = w tau for the model
-    tau = float(np.sum(w * lag) / np.sum(w * w))
     below = np.nonzero((gain[:-1] >= 1.0) & (gain[1:] < 1.0))[0]
     if below.size == 0:
+        phase -= 2 * math.pi * round(phase[0] / (2 * math.pi))  # the lowest in (-pi, pi]
         wc, margin = float("nan"), float("nan")
     else:
         i = int(below[0])
@@ -98,7 +102,11 @@ def crossover(frequencies, loop) -> dict:
         s = g0 / (g0 - g1)
         wc = math.exp(x0 + s * (x1 - x0))
         phase_c = phase[i] + s * (phase[i + 1] - phase[i])
-        margin = math.degrees(math.pi + phase_c)
+        turns = math.ceil(phase_c / (2 * math.pi))  # phase_c - 2 pi turns in (-2 pi, 0]
+        phase -= 2 * math.pi * turns
+        margin = math.degrees(math.pi + phase_c - 2 * math.pi * turns)
+    lag = -(phase + math.pi / 2)  # = w tau for the model
+    tau = float(np.sum(w * lag) / np.sum(w * w))
     return {
         "crossover_rad_s": wc,
         "phase_margin_deg": margin,

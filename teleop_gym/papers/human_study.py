@@ -305,14 +305,15 @@ def tracking(e: dict, preset: str) -> dict:
     )
     phases = np.random.default_rng(c["phase_seed"]).uniform(0, 2 * math.pi, len(frequencies))
     op = sim.operator
-    holder = op if hasattr(op, "_contour") else op.inner
-    holder._contour = holder._contour.copy()  # the human's contour moves, not the task's
-    base = float(holder._contour[2])  # a circle's: both half-axes
+    holder = op if hasattr(op, "show_contour") else op.inner
+    shown = np.array(sim.task.vector, dtype=float)  # the display's contour, not the task's
+    base = float(shown[2])  # a circle's: both half-axes
 
-    def move():  # the displayed target: the contour's radius at the next step
-        holder._contour[2:4] = base + float(
+    def move():  # the displayed target: the contour's radius from now on, seen late
+        shown[2:4] = base + float(
             analysis.sum_of_sines([sim.t], frequencies, amplitudes, phases)[0]
         )
+        holder.show_contour(shown, sim.t)
 
     move()
     result = sim.run(c["run_in"] + period * c["periods"], each_period=move)
@@ -365,6 +366,7 @@ JUDGED = (
     (("hold", "moving", "tremor_rms_um"), "tremor_rms_moving_um"),
     (("reaches", "throughput_bits_s"), "throughput_bits_s"),
     (("reaches", "r2"), "fitts_r2"),
+    (("reaches", "nominal_r2"), "fitts_nominal_r2"),
     (("reaches", "reaction_time_s"), "reaction_time_s"),
     (("tracking", "crossover_rad_s"), "crossover_rad_s"),
     (("tracking", "phase_margin_deg"), "phase_margin_deg"),
