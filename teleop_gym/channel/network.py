@@ -8,6 +8,7 @@ passivity tools dissipated (:meth:`Channel.metrics`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -98,6 +99,16 @@ def _number(key: str, value, low: float, high: float, allowed: str, closed=True)
     if not ok:
         raise ConfigError(f"channel.{key} = {value!r} is not allowed: expected {allowed}")
     return value
+
+
+@functools.lru_cache(maxsize=64)
+def _held_block_start(channel: Channel, dt: float, direction: str) -> int:
+    """Where a direction's block starts in the state (a channel is frozen: its ring's
+    size is fixed)."""
+    if direction not in ("forward", "back"):
+        raise ValueError(f"direction = {direction!r}: expected 'forward' or 'back'")
+    size = block_size(channel.capacity(dt))
+    return 2 * STATE_SIZE + CS_HEADER + (0 if direction == "forward" else size)
 
 
 @dataclass(frozen=True)
@@ -299,17 +310,21 @@ class Channel:
             slots[0::2] = -1.0  # no packet due
         return state
 
+    def held_packet(self, state: np.ndarray, dt: float, direction: str):
+        """(the tick the held packet was sent at, the packet itself: a view into
+        ``state`` of ``PACKET_SIZE`` entries in the ``K_`` layout): :meth:`held` without
+        its copies, for the master site's observation at every step."""
+        start = _held_block_start(self, dt, direction)
+        packet = state[start + B_HELD : start + B_HELD + PACKET_SIZE]
+        return int(state[start + B_LATEST]), packet
+
     def held(self, state: np.ndarray, dt: float, direction: str) -> dict:
         """The packet a site holds now: ``direction`` ``forward`` (what the slave site has
         of the master) or ``back`` (what the master site has of the slave); ``sent`` is
         the tick it was sent at (-1: only the start's handshake so far)."""
-        if direction not in ("forward", "back"):
-            raise ValueError(f"direction = {direction!r}: expected 'forward' or 'back'")
-        size = block_size(self.capacity(dt))
-        block = state[2 * STATE_SIZE + CS_HEADER + (0 if direction == "forward" else size) :]
-        packet = block[B_HELD : B_HELD + PACKET_SIZE]
+        sent, packet = self.held_packet(state, dt, direction)
         return {
-            "sent": int(block[B_LATEST]),
+            "sent": sent,
             "q": packet[K_Q : K_Q + 2].copy(),
             "q_dot": packet[K_QD : K_QD + 2].copy(),
             "x": packet[K_X : K_X + 2].copy(),

@@ -111,14 +111,15 @@ class MasterSite:
             k = max(0, bisect.bisect_right(self._nominal_ticks, sent) - 1)
             late = sim.ticks - 1 - sent  # ticks since the packet (0 without a delay)
             state[K_NOMINAL] = self._nominals[k] + self.task.pace * late * sim.dt
-        try:
-            task_part = task.observation(view, task.features(view), sim.t)
+        try:  # (the task's observation finds the slave's features in the view itself)
+            task_part = task.observation(view, None, sim.t)
         finally:
             state[K_NOMINAL] = nominal
         high = self.config["delay_range"][1]
         parts = [task_part, *self.role.observation(self, view), [self.delay / max(high, 1e-9)]]
         observation = np.concatenate(parts, dtype=np.float64)
-        np.clip(observation, -1.0, 1.0, out=observation)
+        np.minimum(observation, 1.0, out=observation)  # clip to [-1, 1] (NaN stays NaN)
+        np.maximum(observation, -1.0, out=observation)
         return observation.astype(np.float32)
 
 

@@ -219,13 +219,23 @@ class Simulation:
             return row, self.ticks - 1
         if self.ticks == 0:  # before the first tick: the start, which both sites know
             return row, -1
-        held = self.channel.held(self.cstate, self.dt, "back")
+        sent, packet = self.channel.held_packet(self.cstate, self.dt, "back")
         view = row.copy()
-        c = self.column
-        view[[c["xs_x"], c["xs_y"]]] = held["x"]
-        view[[c["xs_dot_x"], c["xs_dot_y"]]] = held["x_dot"]
-        view[[c["FE_x"], c["FE_y"]]] = held["force"]
-        return view, held["sent"]
+        columns, entries = self._held_columns()
+        view[columns] = packet[entries]
+        return view, sent
+
+    def _held_columns(self) -> tuple[np.ndarray, np.ndarray]:
+        """The log's columns of the slave's position, velocity and F_E, and the packet's
+        entries that the master site holds of them (made once)."""
+        if getattr(self, "_held_map", None) is None:
+            from teleop_gym.channel.indices import K_F, K_X, K_XD
+
+            c = self.column
+            names = ("xs_x", "xs_y", "xs_dot_x", "xs_dot_y", "FE_x", "FE_y")
+            entries = (K_X, K_X + 1, K_XD, K_XD + 1, K_F, K_F + 1)
+            self._held_map = (np.array([c[n] for n in names]), np.array(entries))
+        return self._held_map
 
     def channel_metrics(self) -> dict:
         """What the channel did in this episode (:meth:`teleop_gym.channel.Channel.metrics`);
