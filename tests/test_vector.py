@@ -227,6 +227,8 @@ ASSIST_CASES = [
         "TeleopGym/AssistedGoal-v2",
         {"operator": {"population": "train", "pilot": {"type": "noisy"}}},
     ),
+    ("TeleopGym/AssistedIntentDelay-v0", {}),  # at the master site, the slave seen late
+    ("TeleopGym/AssistedIntentDelay-v0", {"info_level": "lean", "controller": "umif"}),
 ]
 
 
@@ -295,7 +297,7 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
             _same(a[4], b[4], f"step {step}")
             ends += int(a[2].sum() + a[3].sum())
             failures += int(a[2].sum())
-            clipped = max(clipped, int(a[4]["clipped_actions"].max()))
+            clipped = max(clipped, *(e.clipped_actions for e in fast.envs))  # (lean: no info)
     finally:
         vector_module.step_assistants = step_assistants
     assert ends >= 3 and failures >= 1 and clipped >= 1

@@ -29,6 +29,7 @@ from teleop_gym.envs.roles import (
 from teleop_gym.envs.task import (
     FORCE_SCALE,
     K_DIRECTION,
+    K_NOMINAL,
     K_PACE,
     K_PACE_STEP,
     M_RETURN,
@@ -52,26 +53,31 @@ ROLE_ARRAYS = ("levers", "change", "field")  # each role's, stacked across steps
 
 def assist_copies(envs) -> bool:
     """Whether every copy is an assist (the levers of AssistedContour) on the contour
-    or the goal task with one config, no channel and no rendering: what
-    :func:`step_assistants` computes for all copies at once."""
+    or the goal task with one config and no rendering, either all without a channel or
+    all at the master site of one (AssistedIntentDelay): what :func:`step_assistants`
+    computes for all copies at once."""
     from teleop_gym.envs.base import TeleopEnv
     from teleop_gym.envs.goal import AssistedGoalEnv, GoalRole, GoalTask
+    from teleop_gym.envs.remote import MasterSite
 
     first = envs[0]
+    remote = isinstance(first, MasterSite)
     pairs = {
         (AssistantRole, EpisodeTask, TeleopEnv._info),
         (GoalRole, GoalTask, AssistedGoalEnv._info),
     }
+    site = MasterSite if remote else TeleopEnv  # whose end of a step and observation
     return all(
         (type(e.role), type(e.episode_task), type(e)._info) in pairs
         and type(e)._check_action is TeleopEnv._check_action
         and type(e)._begin_step is TeleopEnv._begin_step
         and type(e)._end_step is TeleopEnv._end_step
-        and type(e)._end_step_after_task is TeleopEnv._end_step_after_task
+        and type(e)._end_step_after_task is site._end_step_after_task
         and type(e)._finish_step is TeleopEnv._finish_step
-        and type(e)._observation_from is TeleopEnv._observation_from
+        and type(e)._observation_from is site._observation_from
+        and isinstance(e, MasterSite) == remote
         and e.render_mode is None
-        and e.sim.channel is None
+        and (e.sim.channel is not None) == remote
         and e.world.static
         and e.config == first.config
         for e in envs
@@ -243,17 +249,29 @@ def step_assistants(venv, actions: np.ndarray):
         reward = reward + weights[key] * value
 
     # -- the observation ---------------------------------------------------------------
-    hand = controller.observed_hand_rows(lasts, first.sim.column) / FORCE_SCALE
-    scale = np.array([1.0, 1.0, force, force])
-    parts = [result[:, R_OBSERVATION:], np.stack([np.tanh(h) for h in hand]), levers / scale]
-    if goal:
-        entries = [e.role.station_entries(e, row) for e, row in zip(envs, lasts, strict=True)]
-        parts.append(np.array(entries))
-    observations = np.concatenate(parts, axis=1)
-    np.minimum(observations, 1.0, out=observations)
-    np.maximum(observations, -1.0, out=observations)
-    observations = observations.astype(np.float32)
+    remote = first.sim.channel is not None
+    if remote:  # at the master site (MasterSite): what it knows of the slave, copy by copy
+        for env in envs:  # its _end_step_after_task: the slave's progress after the step
+            env._nominal_ticks.append(env.sim.ticks - 1)
+            env._nominals.append(float(env.episode_task.state[K_NOMINAL]))
+        observations = np.stack(
+            [e._observation_from(result[i, R_OBSERVATION:], lasts[i]) for i, e in enumerate(envs)]
+        )
+    else:
+        hand = controller.observed_hand_rows(lasts, first.sim.column) / FORCE_SCALE
+        scale = np.array([1.0, 1.0, force, force])
+        parts = [result[:, R_OBSERVATION:], np.stack([np.tanh(h) for h in hand]), levers / scale]
+        if goal:
+            entries = [e.role.station_entries(e, row) for e, row in zip(envs, lasts, strict=True)]
+            parts.append(np.array(entries))
+        observations = np.concatenate(parts, axis=1)
+        np.minimum(observations, 1.0, out=observations)
+        np.maximum(observations, -1.0, out=observations)
+        observations = observations.astype(np.float32)
     if not (np.isfinite(observations).all() and np.isfinite(reward).all()):
+        if remote:  # each copy's own end of the step appends its progress again
+            for env in envs:
+                env._nominal_ticks.pop(), env._nominals.pop()
         return venv._finish_each(clipped, was_clipped, done)  # the safety net, copy by copy
 
     # -- every copy's state as its own step leaves it --------------------------------
@@ -352,6 +370,10 @@ def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
         presets = np.full(n, fill_value=None, dtype=object)
         presets[:] = [e.human_preset for e in envs]
         info["human_preset"] = presets
+    if first.sim.channel is not None:  # the episode's packets and energies so far
+        from teleop_gym.envs.vector import stack_infos
+
+        info["channel"] = stack_infos([e.sim.channel_metrics() for e in envs], n)
     info["levers"] = masked(
         {
             "normal": levers[:, 0].copy(),
