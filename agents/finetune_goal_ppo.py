@@ -1,7 +1,8 @@
-"""PPO fine-tuning of a DAgger station student on AssistedGoal (docs/scoring.md, "A
-learner with the station memory"): imitation gives a start, reinforcement learning on
-the task's own reward goes past the teacher where the student cannot see what the
-teacher sees (the teacher reads the goal at each station; the student only the hand).
+"""PPO fine-tuning of a DAgger station student on AssistedGoal
+(docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station memory"): imitation
+gives a start, reinforcement learning on the task's own reward goes past the teacher where the
+student cannot see what the teacher sees (the teacher reads the goal at each station; the student
+only the hand).
 
     python agents/finetune_goal_ppo.py --init agents/policies/legacy/assist_goal_v1_stations \\
         --seed 0 --out runs/goal_stations_ppo/seed_0

@@ -35,9 +35,9 @@ the dwell and the pushes at the station, the stations pushed on from), and ``--a
 station`` makes it choose which station to drive to instead of the levers (``wrapper:
 goal_station_choice``, an MLP 55-256-256-6, cross entropy on the station the teacher
 drives to, which needs ``--teacher station:WAIT[:hand|:impulse]``; round 0 visits the
-blend's states). docs/scoring.md, "A learner with the station memory", has what they scored.
-``--mixture BETA`` is DAgger's mixture roll-in: in round i >= 1 the teacher acts at
-each step with probability BETA**i (drawn from the episode's seed), the student
+blend's states). docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station
+memory", has what they scored. ``--mixture BETA`` is DAgger's mixture roll-in: in round i >= 1 the
+teacher acts at each step with probability BETA**i (drawn from the episode's seed), the student
 otherwise; the labels are the teacher's at every step as before.
 
 Written into ``--out``, each file atomically: ``model.zip`` (a stable-baselines3 PPO

@@ -283,9 +283,9 @@ def test_the_station_oracle_rules_out_only_stations_that_are_not_the_goal():
 
 
 def test_the_station_memory_keeps_the_way_and_the_stations_pushed_on_from():
-    """StationMemory (docs/scoring.md, "A learner with the station memory"): a push (the
-    hand's leaky impulse past 0.4 N s) sets the trip's way and marks the station the
-    slave is at, or has just left, as passed; a lone spike is no push; a push the other
+    """StationMemory (docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station
+    memory"): a push (the hand's leaky impulse past 0.4 N s) sets the trip's way and marks the
+    station the slave is at, or has just left, as passed; a lone spike is no push; a push the other
     way, or one after a long dwell (a new trip from a goal), clears the passed; the
     time the hand pushes against a moving slave counts while it lasts."""
     from teleop_gym.learning.station_memory import StationMemory

@@ -1,5 +1,6 @@
-"""DAgger station students as one policy (docs/training.md, "Imitation"; docs/scoring.md,
-"An ensemble of students"): the mean of the members' logits.
+"""DAgger station students as one policy (docs/training.md, "Imitation";
+docs/reports/2026-12-24-assistedgoal-learners.md, "An ensemble of students"): the mean of the
+members' logits.
 
 Each student collapses on episodes of its own (a fight it read wrong); the mean of
 their logits keeps the choice most of them make (bagging, Breiman 1996; ensembles of

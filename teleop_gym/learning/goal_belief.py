@@ -1,5 +1,6 @@
-"""What a learned assist of AssistedGoal sees and how it acts (docs/scoring.md, "A
-learner with the station memory"; docs/training.md, "Imitation").
+"""What a learned assist of AssistedGoal sees and how it acts
+(docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station memory";
+docs/training.md, "Imitation").
 
 The learner acts on the goal filter's belief (:class:`GoalBelief`, the filter of
 :class:`teleop_gym.learning.goal_inference.GoalInferenceAssist` run on each observation)

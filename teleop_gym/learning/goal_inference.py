@@ -179,8 +179,8 @@ class StationOracle:
     ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
     assist's levers with goal_blend_assist's gain and dead band, :func:`blend_follower`;
     :attr:`arc` is None then): the label a choice of "follow" beside the stations
-    would learn (docs/scoring.md, "A learner with the station memory": tried, not
-    kept, since the noisy pilot's random forces look like such pushes).
+    would learn (docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station
+    memory": tried, not kept, since the noisy pilot's random forces look like such pushes).
 
     :param env: an AssistedGoal environment with ``hidden_intent``
     :param wait: [s] the wait at a station that is not the goal before it is ruled out

@@ -1,6 +1,7 @@
 """What the hand has said at AssistedGoal's stations, kept from the observation alone
-(docs/scoring.md, "A learner with the station memory"): the station oracle's hand rule
-and a learned assist's memory (:class:`teleop_gym.learning.goal_belief.GoalBelief`)."""
+(docs/reports/2026-12-24-assistedgoal-learners.md, "A learner with the station memory"): the station
+oracle's hand rule and a learned assist's memory
+(:class:`teleop_gym.learning.goal_belief.GoalBelief`)."""
 
 from __future__ import annotations
 
