@@ -46,6 +46,7 @@ from teleop_gym.envs.task import (
     result_features,
     step_batch,
 )
+from teleop_gym.envs.vector_info import stack_infos
 from teleop_gym.simulation.sim import Stacked, advance_batch
 
 ROLE_ARRAYS = ("levers", "change", "field")  # each role's, stacked across steps
@@ -359,7 +360,7 @@ def add_step_info(info: dict, terms: dict, weights: dict, done: np.ndarray) -> N
 
 
 def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
-    """The vector info that :func:`teleop_gym.envs.vector.stack_infos` builds from the
+    """The vector info that :func:`teleop_gym.envs.vector_info.stack_infos` builds from the
     copies' ``_info`` dicts (no copy ends in this step: every key in every copy)."""
     envs, n = venv.envs, venv.num_envs
     first = envs[0]
@@ -371,8 +372,6 @@ def _stacked_info(venv, lasts, times, terms, weights, done, levers) -> dict:
         presets[:] = [e.human_preset for e in envs]
         info["human_preset"] = presets
     if first.sim.channel is not None:  # the episode's packets and energies so far
-        from teleop_gym.envs.vector import stack_infos
-
         info["channel"] = stack_infos([e.sim.channel_metrics() for e in envs], n)
     info["levers"] = masked(
         {
