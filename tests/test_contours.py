@@ -17,14 +17,19 @@ SHAPES = [
 ]
 
 
-def dense_distance(contour, p, count=400_000):
-    """|p - nearest of ``count`` contour points|, the points by polar angle."""
+def dense_points(contour, count=400_000) -> np.ndarray:
+    """``count`` points of the contour, evenly by polar angle, as (count, 2)."""
     theta = np.linspace(0.0, 2.0 * np.pi, count, endpoint=False)
     c, s = np.cos(theta), np.sin(theta)
     n = contour.exponent
     rho = (np.abs(c / contour.a) ** n + np.abs(s / contour.b) ** n) ** (-1.0 / n)
-    points = np.stack([contour.center[0] + rho * c, contour.center[1] + rho * s], axis=1)
-    return float(np.min(np.linalg.norm(points - p, axis=1)))
+    return np.stack([contour.center[0] + rho * c, contour.center[1] + rho * s], axis=1)
+
+
+def dense_distance(points: np.ndarray, p) -> float:
+    """|p - nearest of the dense ``points``|."""
+    d = points - p
+    return float(np.sqrt(np.min(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
 
 
 @pytest.mark.parametrize("shape, options", SHAPES)
@@ -33,12 +38,13 @@ def test_distance_matches_a_dense_sampling_inside_and_outside(shape, options):
     rng = np.random.default_rng(0)
     points = rng.uniform(-1.6, 1.6, (40, 2)) + np.array([0.2, -0.1])
     points[0] = (0.2 + 0.01, -0.1)  # 1 cm from the centre
+    dense = dense_points(contour)  # (made once: the sampling, not the kernel, costs here)
     for p in points:
         distance, tangent, _ = contour_features(contour.vector, p, 1.0)
         inside = contour.value(p) < 0
         assert (distance < 0) == inside
         # the dense sampling is an upper bound within its spacing (about 1.6e-5 m here)
-        assert abs(abs(distance) - dense_distance(contour, p)) < 5e-5, (shape, p)
+        assert abs(abs(distance) - dense_distance(dense, p)) < 5e-5, (shape, p)
         assert abs(np.linalg.norm(tangent) - 1.0) < 1e-9
 
 

@@ -167,9 +167,20 @@ def _same(a, b, where="info"):
             assert np.array_equal(x, y), f"{where}[{key}]"
 
 
-@pytest.mark.kernels
-@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
-@pytest.mark.parametrize("controller", ["mif", "umif"])
+# compiled, both modes in the README's first pass; as plain Python (the kernels' pass)
+# one mode, the kernels being the same in both: MIF's in the README's pass, UMIF's after
+# it (.ci/run: -m "kernels and slow")
+@pytest.mark.parametrize(
+    "mode, controller",
+    [
+        (AutoresetMode.NEXT_STEP, "mif"),
+        (AutoresetMode.NEXT_STEP, "umif"),
+        pytest.param(AutoresetMode.SAME_STEP, "mif", marks=pytest.mark.kernels),
+        pytest.param(
+            AutoresetMode.SAME_STEP, "umif", marks=[pytest.mark.kernels, pytest.mark.slow]
+        ),
+    ],
+)
 def test_the_batched_operator_step_equals_the_copy_by_copy_step(mode, controller):
     """The operator ids' batched step (task, reward, observation, info over all copies
     at once) returns exactly what finishing each copy's step does, through clipped
@@ -234,13 +245,12 @@ ASSIST_CASES = [
 
 # The kernels' pass without the compiler (NUMBA_DISABLE_JIT=1) takes one autoreset mode:
 # the kernels stepped are the same in both, the modes differ in the vector env's Python.
-# As plain Python each case costs 12-18 s, so the README's pass takes one case of each
-# task (the intent id's preset mix, the contour, UMIF's goals, a population through a
-# pilot); the others (UMIF's and SP-SD+'s intent, changes of mind, the pilots and
-# presets on the intent id, MIF's goals) run as plain Python after the README's command
+# As plain Python each case costs 12-18 s, so the README's pass takes two: the intent
+# id's preset mix (the contour task's levers and terms) and a population through a pilot
+# (the goal task's); the others run as plain Python after the README's command
 # (.ci/run: -m "kernels and slow") and compiled in the slow tier. Every case runs
 # compiled in NEXT_STEP mode in the README's first pass.
-PLAIN_PYTHON_IN_README_PASS = {0, 7, 9, 10}  # indices into ASSIST_CASES
+PLAIN_PYTHON_IN_README_PASS = {0, 10}  # indices into ASSIST_CASES
 
 
 def _assist_params():
