@@ -96,10 +96,20 @@ class MasterSite:
         info["delay"] = self.delay
         return self._observation(self.last_row, self.last_features), info
 
-    def _end_step_after_task(self, a, done, result):
-        # the slave's progress after each step, for the lead as the master site knows it
+    def keep_progress(self) -> None:
+        """Keep the slave's progress after this step (the task's step has run), for the
+        lead as the master site knows it (:meth:`_observation_from`); the vector env's
+        batched step calls it for each copy, as this env's own step does."""
         self._nominal_ticks.append(self.sim.ticks - 1)
         self._nominals.append(float(self.episode_task.state[K_NOMINAL]))
+
+    def forget_progress(self) -> None:
+        """Undo :meth:`keep_progress` (a batched step that falls back to copy by copy)."""
+        self._nominal_ticks.pop()
+        self._nominals.pop()
+
+    def _end_step_after_task(self, a, done, result):
+        self.keep_progress()
         return super()._end_step_after_task(a, done, result)
 
     def _observation_from(self, task_part: np.ndarray, row) -> np.ndarray:

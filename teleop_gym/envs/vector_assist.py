@@ -29,7 +29,6 @@ from teleop_gym.envs.roles import (
 from teleop_gym.envs.task import (
     FORCE_SCALE,
     K_DIRECTION,
-    K_NOMINAL,
     K_PACE,
     K_PACE_STEP,
     M_RETURN,
@@ -252,9 +251,8 @@ def step_assistants(venv, actions: np.ndarray):
     # -- the observation ---------------------------------------------------------------
     remote = first.sim.channel is not None
     if remote:  # at the master site (MasterSite): what it knows of the slave, copy by copy
-        for env in envs:  # its _end_step_after_task: the slave's progress after the step
-            env._nominal_ticks.append(env.sim.ticks - 1)
-            env._nominals.append(float(env.episode_task.state[K_NOMINAL]))
+        for env in envs:  # as its _end_step_after_task does
+            env.keep_progress()
         observations = np.stack(
             [e._observation_from(result[i, R_OBSERVATION:], lasts[i]) for i, e in enumerate(envs)]
         )
@@ -270,9 +268,9 @@ def step_assistants(venv, actions: np.ndarray):
         np.maximum(observations, -1.0, out=observations)
         observations = observations.astype(np.float32)
     if not (np.isfinite(observations).all() and np.isfinite(reward).all()):
-        if remote:  # each copy's own end of the step appends its progress again
+        if remote:  # each copy's own end of the step keeps its progress again
             for env in envs:
-                env._nominal_ticks.pop(), env._nominals.pop()
+                env.forget_progress()
         return venv._finish_each(clipped, was_clipped, done)  # the safety net, copy by copy
 
     # -- every copy's state as its own step leaves it --------------------------------

@@ -121,6 +121,7 @@ class Simulation:
         self.force_scaling = controller.force_scaling
         self.columns = log_columns(controller.log_signals)
         self.column = {name: i for i, name in enumerate(self.columns)}
+        self._held_map = self._held_columns() if self.channel is not None else None
         self._signal_first: dict[str, int] = {}  # a signal's first column (signal())
         self.log_width = len(self.columns)
         self._meas, self._out = np.zeros(MEAS_SIZE), np.zeros(OUTPUT_SIZE)  # the loop's work
@@ -221,21 +222,19 @@ class Simulation:
             return row, -1
         sent, packet = self.channel.held_packet(self.cstate, self.dt, "back")
         view = row.copy()
-        columns, entries = self._held_columns()
+        columns, entries = self._held_map
         view[columns] = packet[entries]
         return view, sent
 
     def _held_columns(self) -> tuple[np.ndarray, np.ndarray]:
         """The log's columns of the slave's position, velocity and F_E, and the packet's
-        entries that the master site holds of them (made once)."""
-        if getattr(self, "_held_map", None) is None:
-            from teleop_gym.channel.indices import K_F, K_X, K_XD
+        entries that the master site holds of them (made with the columns)."""
+        from teleop_gym.channel.indices import K_F, K_X, K_XD
 
-            c = self.column
-            names = ("xs_x", "xs_y", "xs_dot_x", "xs_dot_y", "FE_x", "FE_y")
-            entries = (K_X, K_X + 1, K_XD, K_XD + 1, K_F, K_F + 1)
-            self._held_map = (np.array([c[n] for n in names]), np.array(entries))
-        return self._held_map
+        c = self.column
+        names = ("xs_x", "xs_y", "xs_dot_x", "xs_dot_y", "FE_x", "FE_y")
+        entries = (K_X, K_X + 1, K_XD, K_XD + 1, K_F, K_F + 1)
+        return np.array([c[n] for n in names]), np.array(entries)
 
     def channel_metrics(self) -> dict:
         """What the channel did in this episode (:meth:`teleop_gym.channel.Channel.metrics`);
