@@ -182,7 +182,7 @@ def test_the_compile_pool_hides_scipy():
         [
             sys.executable,
             "-c",
-            "from teleop_gym.app.warmup import _hide_scipy\n_hide_scipy()\n"
+            "from teleop_gym.app.warmup import _prepare_process\n_prepare_process()\n"
             "try:\n    import scipy\nexcept ImportError:\n    print('hidden')\n",
         ],
         capture_output=True,
@@ -201,3 +201,73 @@ def test_kernels_compile_and_run_without_scipy(tmp_path):
     out = subprocess.run([sys.executable, "-c", NO_SCIPY], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.split() == ["ok", "20"]
+
+
+INLINED = """
+import hashlib, re, sys
+import numpy as np
+from numba import njit
+if sys.argv[1] == "shared":
+    from teleop_gym.core.jit import share_scope_copies
+    assert share_scope_copies()
+from numba.core import ir
+copies = [0]
+original = ir.Var.__deepcopy__
+def counted(var, memo):
+    copies[0] += 1
+    return original(var, memo)
+ir.Var.__deepcopy__ = counted
+
+@njit(inline="always")
+def leaf(a, level):
+    s = 0.0
+    for j in range(a.shape[0]):
+        if a[j] > level:
+            s += a[j] * 2.0
+        else:
+            s -= a[j]
+    return s
+
+@njit(inline="always")
+def middle(a, b):
+    x = leaf(a, 0.1) + leaf(b, 0.2)
+    if x > 0:
+        x += leaf(a[0:2], 0.3)
+    return x
+
+@njit(cache=False)
+def top(a, b):
+    t = 0.0
+    for k in range(3):
+        t += middle(a, b) - middle(b, a)
+    return t
+
+value = top(np.linspace(-1, 1, 5), np.linspace(0, 2, 5))
+text = re.sub(r"0x[0-9a-f]+", "ADDRESS", top.inspect_llvm(top.signatures[0]))
+print(value, hashlib.sha1(text.encode()).hexdigest(), copies[0])
+"""
+
+
+def test_the_compile_pools_inliner_makes_the_same_machine_code():
+    """share_scope_copies (the compile pool's inliner) on the numba this suite runs
+    on: installed, far fewer variables copied, and the same LLVM IR as numba's own
+    inliner (up to the addresses of runtime objects) for a kernel with nested inlined
+    callees, loops and branches."""
+    import numba
+
+    if numba.config.DISABLE_JIT:
+        pytest.skip("compiles kernels")
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_DISABLE_JIT"}
+    env["TELEOP_GYM_QUIET"] = "1"
+    runs = {}
+    for mode in ("numba", "shared"):
+        out = subprocess.run(
+            [sys.executable, "-c", INLINED, mode], env=env, capture_output=True, text=True
+        )
+        assert out.returncode == 0, out.stderr[-2000:]
+        runs[mode] = out.stdout.split()
+    assert runs["shared"][:2] == runs["numba"][:2]
+    assert float(runs["numba"][0]) == 1.5
+    # the variables copied while inlining: each copy of a callee's blocks copies its
+    # scope once, not once a block (16,032 -> 2,196 on numba 0.68)
+    assert 4 * int(runs["shared"][2]) < int(runs["numba"][2])

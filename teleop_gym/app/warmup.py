@@ -14,7 +14,11 @@ which every later process loads. The test suite calls it before its workers star
 The pool's processes run with SciPy hidden (as on a machine without it): numba
 would send a kernel's 2-D ``@`` or ``np.linalg`` to SciPy's BLAS, a dependency
 nobody declared, and such a kernel fails to compile here instead of on a user's
-machine.
+machine.  They also run numba's inliner without its quadratic copies of a scope
+(:func:`teleop_gym.core.jit.share_scope_copies`: the same machine code, a cold
+compile of every part 332 -> 186 s on 2 cores), and a scene's loop calls its
+controller's loop with a typed count, not a literal 1 that would compile that loop
+a second time (186 -> 156 s).
 """
 
 from __future__ import annotations
@@ -26,20 +30,21 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
 HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
-# every part, the longest first (seconds to compile, measured cold on 2 cores)
+# every part, the longest first (seconds to compile, measured cold on 2 cores with the
+# pool's inliner, 2026-12-24)
 PARTS = (
-    "mif_channel",  # the two sites over the channel (teleop_gym.channel): free and a scene
-    "umif_channel",
-    "spsd_channel",
-    "mif_scene",  # ~70 s: MIF's tick is inlined into each of its loops
-    "umif",  # ~70 s
-    "mif",  # ~55 s
-    "spsd",  # ~55 s
-    "spsd_scene",  # ~45 s
-    "umif_scene",  # ~40 s
-    "mif_batch",  # ~10 s each
+    "mif_channel",  # ~70 s: the two sites over the channel (teleop_gym.channel), free
+    "umif_channel",  # and in a scene, and their batched loop
+    "spsd_channel",  # ~50 s
+    "mif",  # ~30 s: a controller's tick is inlined into each of its loops
+    "umif",  # ~20 s
+    "spsd",  # ~20 s
+    "mif_batch",  # ~10 s each: the native vector env's loop calls the field loop above
     "umif_batch",
     "spsd_batch",
+    "mif_scene",  # ~5 s each (a pymunk scene's loop calls the field loop too)
+    "umif_scene",
+    "spsd_scene",
     "papers",  # ~5 s: the [ZAS] tracking experiment
 )
 FIELD_IDS = (
@@ -103,9 +108,14 @@ def warm_part(part: str) -> None:
             _steps(gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config))
 
 
-def _hide_scipy() -> None:
+def _prepare_process() -> None:
+    """A pool process: SciPy hidden, quiet, numba's inliner without its quadratic
+    copies (:func:`teleop_gym.core.jit.share_scope_copies`)."""
     sys.modules["scipy"] = None  # as on a machine without SciPy
     os.environ["TELEOP_GYM_QUIET"] = "1"  # the pool reports for its processes
+    from teleop_gym.core.jit import share_scope_copies
+
+    share_scope_copies()
 
 
 def _timed(part: str) -> tuple[str, float]:
@@ -137,7 +147,7 @@ def compile_all(jobs: int | None = None, parts=PARTS, log=None, work=None) -> fl
         )
     context = multiprocessing.get_context("spawn")  # no numba state inherited
     workers = min(jobs, len(parts))
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=_hide_scipy) as pool:
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=_prepare_process) as pool:
         pending = {pool.submit(work or _timed, part): part for part in parts}
         done, last = 0, time.perf_counter()
         while pending:
@@ -173,6 +183,6 @@ def compile_all(jobs: int | None = None, parts=PARTS, log=None, work=None) -> fl
 
 
 if __name__ == "__main__":  # python -m teleop_gym.app.warmup [PART ...]: one process
-    _hide_scipy()
+    _prepare_process()
     for name in sys.argv[1:] or PARTS:
         warm_part(name)

@@ -10,8 +10,9 @@ calls a changed kernel in another file would load stale machine code.  The cache
 therefore lives in a folder named by a hash of the source of every kernel module
 (unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 
-Compiling is the one long silent wait of a first run (about 5 min for every kernel
-on 2 cores, once per machine and release).  A listener on numba's
+Compiling is the one long silent wait of a first run (every kernel: about 5 min in
+one process, about 3 min on 2 cores through ``teleop-gym compile``; once per machine
+and release).  A listener on numba's
 compile events says so on stderr when the first kernel of a process compiles (the
 cache's location included), and every ``PROGRESS_EVERY`` seconds while compiling
 goes on (from a daemon thread: one kernel can take half a minute);
@@ -20,6 +21,7 @@ a run that finds every kernel cached prints nothing.  ``TELEOP_GYM_QUIET=1`` sil
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import os
 import sys
@@ -124,8 +126,8 @@ class _CompileNotice:
             where = _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or "numba's default"
             self._say(
                 "compiling the numba kernels (once per machine and release: about 5 min "
-                f"for every kernel on 2 cores, `teleop-gym compile` does it on "
-                f"every core); cache: {where}"
+                f"for every kernel in one process, `teleop-gym compile` does it on "
+                f"every core in about 3 min on 2); cache: {where}"
             )
             if self.watch:
                 threading.Thread(target=self._watch, name="compile-notice", daemon=True).start()
@@ -198,3 +200,65 @@ def kernel(function=None, *, cache: bool = True, inline: bool = False):
         return njit(cache=cache, inline="always" if inline else "never", error_model="numpy")(
             function
         )
+
+
+# -- a faster inliner for the compile pool -------------------------------------------
+#
+# numba inlines a kernel marked ``inline="always"`` by copying the callee's IR block by
+# block (``InlineWorker.inline_ir``), and each block's ``copy.deepcopy`` copies the
+# function's whole scope, every variable of the callee and of everything inlined into
+# it: blocks x variables per call site.  Deep in the tick (an RK4 step inlined into a
+# loop, the plant's forces inlined into each stage) that is most of a loop's compile:
+# for MIF's field loop, numba's inline pass took 21 s of its 41 s, 51 % of the calls
+# profiled were ``deepcopy``.  :func:`share_scope_copies` makes the blocks of one
+# copy share one copy of the scope, as a single ``deepcopy`` of all the blocks would.
+# The IR that reaches typing is the same (each block still gets its own statements and
+# variables; the copied scope is the caller's again once the blocks are merged), and
+# so is the machine code: every kernel of the suite is checked bit for bit by the
+# seeded-episode hashes, compiled this way in the test suite's pool.
+
+_SHARED_SCOPES = threading.local()
+
+
+def _scope_deepcopy(scope, memo):
+    shared = getattr(_SHARED_SCOPES, "copies", None)
+    if shared is not None and id(scope) in shared:
+        result = shared[id(scope)][1]
+        memo[id(scope)] = result
+        return result
+    result = type(scope).__new__(type(scope))
+    memo[id(scope)] = result
+    if shared is not None:
+        shared[id(scope)] = (scope, result)  # (the original kept alive: its id is the key)
+    for key, value in scope.__dict__.items():
+        setattr(result, key, copy.deepcopy(value, memo))
+    return result
+
+
+def share_scope_copies() -> bool:
+    """Install the inliner's shared scope copy (see above) in this process; returns
+    whether it is installed.  Called by ``teleop-gym compile``'s pool processes only,
+    which compile nothing but this suite's kernels; a process that compiles lazily
+    keeps numba as it is.  A numba whose inliner or scope differ from what this was
+    written against (0.60-0.68) is left alone."""
+    from numba.core import inline_closurecall, ir
+
+    worker = inline_closurecall.InlineWorker
+    if getattr(worker.inline_ir, "_teleop_gym_shared_scopes", False):
+        return True
+    if "__deepcopy__" in vars(ir.Scope) or not hasattr(worker, "inline_ir"):
+        return False
+    original = worker.inline_ir
+
+    def inline_ir(self, *args, **kwargs):
+        outer = getattr(_SHARED_SCOPES, "copies", None)
+        _SHARED_SCOPES.copies = {}  # one inlining's copies share their scope copies
+        try:
+            return original(self, *args, **kwargs)
+        finally:
+            _SHARED_SCOPES.copies = outer
+
+    inline_ir._teleop_gym_shared_scopes = True
+    ir.Scope.__deepcopy__ = _scope_deepcopy
+    worker.inline_ir = inline_ir
+    return True

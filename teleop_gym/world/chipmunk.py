@@ -239,6 +239,8 @@ def _scene_loop(
     tick of the controller's loop, the slave's state into ``history[k]`` and the
     scene's half (:func:`scene_react`); (ticks done, status).  Tick k runs at
     ``(ticks + k) dt``, as the Python tick's clock does."""
+    one = np.int64(1)  # one tick a call, typed int64: a literal 1 would make numba
+    # compile the controller's whole loop again for Literal[int](1) (~20-35 s cold)
     for k in range(count):
         scene_force_law(scene, addresses, force_law)
         done, status = loop(  # noqa: F821 (bound by make_scene_loop)
@@ -256,7 +258,7 @@ def _scene_loop(
             singularity_margin,
             max_joint_speed,
             passivity,
-            1,
+            one,
             log[k : k + 1],
             meas,
             out,
