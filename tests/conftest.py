@@ -10,7 +10,7 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 def pytest_configure(config):
     """With xdist's workers (the README's ``-n auto``): compile every kernel first, in
     one process per core, so that no two workers compile the same kernel (a cold
-    cache costs about 285 s on 2 cores, measured by .ci/run on 2026-12-23). A plain run compiles
+    cache costs about 145 s on 2 cores, measured by .ci/run on 2026-12-24). A plain run compiles
     lazily as before; TELEOP_GYM_WARMUP=1 / 0 forces it on / off."""
     import numba
 

@@ -63,6 +63,7 @@ class ReferenceHuman(Operator):
         self.station, self.start_phase = 0, None  # it starts on station 0: where the slave is
         self.released, self.signal_until = False, -1.0  # signal and release
         self.taking_over = False  # from a "takes over" until it lets go or draws a goal
+        self.endpoint_error = 0.0  # [m] where the trip's aim falls from its goal (goal_width)
 
     # -- goals ----------------------------------------------------------------------------
     def station_phase(self, k: int) -> float:
@@ -84,6 +85,8 @@ class ReferenceHuman(Operator):
         self.goal_phase = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
         self.events.append((t, f"goal {self.goal}"))
         self.taking_over = False
+        if o["goal_approach"] > 0 and o["goal_width"] > 0:  # it aims within the width
+            self.endpoint_error = self.rng.normal(0.0, o["goal_width"] / 4.133)
         if o["goal_release"] > 0:  # a new trip: it signals first
             self.released, self.signal_until = False, t + o["goal_release"]
             if o["signal_delay"] > 0:  # late: it holds still, then signals
@@ -197,12 +200,16 @@ class ReferenceHuman(Operator):
         step = 1e-3
         speed = float(np.hypot(*(point_on(contour, self.phase + step) - ahead))) / step
         if goals and self.options["goal_approach"] > 0 and self.goal_phase is not None:
-            left = (self.goal_phase - self.phase) * self.direction  # iterative corrections
-            if left * speed > 1e-3:
+            # iterative corrections toward its aim, done within half the width of it
+            aim = self.goal_phase + self.direction * self.endpoint_error / max(speed, 1e-9)
+            left = (aim - self.phase) * self.direction
+            if left * speed > max(1e-3, 0.5 * self.options["goal_width"]):
                 share = 1.0 - math.exp(-dt / self.options["goal_approach"])
                 self.phase += self.direction * left * share
                 return
-            self.phase = self.goal_phase
+            self._arrive(t)
+            self.phase = aim  # it dwells at its endpoint
+            return
         else:
             self.phase += self.direction * self.pace * dt / max(speed, 1e-9)
         if goals and (self.phase - self.goal_phase) * self.direction >= 0.0:

@@ -89,6 +89,7 @@ CASES = [
                     "stiffness_ratio": 3.0,  # an elongated arm
                     "stiffness_angle": 60.0,
                     "goal_approach": 0.3,  # trips by iterative corrections
+                    "goal_width": 0.05,  # aimed within a target's width
                 }
             },
         },

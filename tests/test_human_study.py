@@ -132,6 +132,16 @@ def test_reproduce_human_on_a_short_config_reports_every_figure(tmp_path):
     assert fixed["stiffness"]["magnitude_N_m"] == pytest.approx(300.0, rel=0.02)
     low, high = e["published"]["stiffness_ratio"]["range"]
     assert low <= fixed["stiffness"]["ratio"] <= high
+    # shown each width (goal_width, a block of trips each), the fixed human's endpoints
+    # spread with the width, as people's do; a preset's, aiming at a point, do not
+    assert fixed["reaches"]["widths_shown"] and not presets["default"]["reaches"]["widths_shown"]
+
+    def spread(name, width):
+        rows = presets[name]["reaches"]["conditions"]
+        return np.mean([c["effective_width_m"] for c in rows if c["width_m"] == width])
+
+    assert spread("default+fixes", 0.1) > 4 * spread("default+fixes", 0.01)
+    assert spread("default", 0.1) < 2 * spread("default", 0.01)
 
 
 @pytest.mark.slow
@@ -145,11 +155,13 @@ def test_docs_human_table_is_what_reproduce_human_writes(tmp_path):
     written = (tmp_path / "human" / "table.md").read_text()
     page = (Path(__file__).parent.parent / "docs" / "human.md").read_text()
     assert written in page
-    # the fixed human (the variants) is within every published range but Fitts' law on
-    # the effective width, which needs an aim that knows the width (docs/human.md)
-    for variant in ("default+fixes", "novice+fixes"):
+    # the fixed human (the variants): the default within every published range; the
+    # novice out on Fitts' law on the effective width only, by its own motor noise
+    # (docs/human.md, "What is out of range")
+    expected = {"default+fixes": [], "novice+fixes": ["throughput_bits_s", "fitts_r2"]}
+    for variant, figures in expected.items():
         out = [r["figure"] for r in metrics["presets"][variant]["judged"] if not r["in_range"]]
-        assert out == ["throughput_bits_s", "fitts_r2"], (variant, out)
+        assert out == figures, (variant, out)
 
 
 def test_a_wrong_key_in_the_study_config_is_refused_by_name(tmp_path):

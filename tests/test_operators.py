@@ -178,6 +178,9 @@ def test_bad_operator_options_fail_naming_them(tmp_path):
         gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"stiffnes": 1.0}}})
     with pytest.raises(ConfigError, match="operator.human.delay = -0.1"):
         gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"delay": -0.1}}})
+    # a target's width shapes the iterative corrections: without them it would do nothing
+    with pytest.raises(ConfigError, match="goal_width = 0.05: expected 0 unless goal_approach"):
+        gym.make(ASSISTED, config={"operator": {"type": "human", "human": {"goal_width": 0.05}}})
     missing = str(tmp_path / "missing.zip")
     with pytest.raises(ConfigError, match="does not exist.*pickles"):
         gym.make(ASSISTED, config={"operator": {"type": "policy", "policy": {"path": missing}}})

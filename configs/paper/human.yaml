@@ -32,7 +32,9 @@ experiments:
   hold: {seconds: 25.0, settle: 5.0}
   # the goal mode's trips between stations on a hand-sized contour (radius 0.15 m:
   # 7.9-47 cm apart, nominal indices of difficulty 0.8-5.6 bits with the widths below);
-  # Fitts' law for each target width, the reaction time from each goal's appearance
+  # Fitts' law for each target width (a run of ``seconds`` for each width shown to a
+  # human that uses it, goal_width; one run for a human that aims at a point), each
+  # trip's endpoint where it comes to rest; the reaction time from each goal's appearance
   reaches:
     contour: {center: [0.0, 1.2], radius: 0.15}  # [m], within the paper arms' reach
     stations: 12

@@ -131,6 +131,11 @@ HUMAN_DEFAULTS = {
     # T > 0 [s] approaches the goal by iterative corrections, covering 1 - exp(-dt/T)
     # of what is left each step, so that its reaches follow Fitts' law (docs/human.md)
     "goal_approach": 0.0,  # [s]
+    # the width [m] of the target the human is shown (with goal_approach; 0: it aims at
+    # the station, a point, as every current id's human): it aims within it, its
+    # endpoints scattered with an SD of a 4.133th of it, and ends a trip once within
+    # half of it (docs/human.md)
+    "goal_width": 0.0,
 }
 INTERVAL_KEYS = ("tremor_band", "pause_time", "detour_time", "goal_dwell")
 
@@ -213,6 +218,12 @@ class HumanOperator(Operator):
         need(1 <= o["stiffness_ratio"] <= 10, "stiffness_ratio", "in [1, 10] (1: isotropic)")
         need(-180 <= o["stiffness_angle"] <= 180, "stiffness_angle", "in [-180, 180] [deg]")
         need(0 <= o["goal_approach"] <= 5, "goal_approach", "in [0, 5] [s] (0: the pace)")
+        need(0 <= o["goal_width"] <= 1, "goal_width", "in [0, 1] [m] (0: a point)")
+        need(
+            o["goal_width"] == 0 or o["goal_approach"] > 0,
+            "goal_width",
+            "0 unless goal_approach > 0 (it shapes the iterative corrections)",
+        )
         for key in INTERVAL_KEYS:
             low, high = o[key]
             need(0 <= low <= high, key, "[low, high] with 0 <= low <= high")

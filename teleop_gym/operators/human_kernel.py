@@ -60,7 +60,8 @@ S_CARRIED = 35  # [m/s]
 S_MEMORY_COUNT = 36  # views in the ring
 S_MEMORY_HEAD = 37  # the ring's oldest row
 S_TAKING_OVER = 38  # 1 from a "takes over" until it lets go again or draws a goal
-STATE_SIZE = 39
+S_ENDPOINT_ERROR = 39  # [m] along the way: where this trip's aim falls from its goal
+STATE_SIZE = 40
 
 # -- the options vector ---------------------------------------------------------------
 OPTION_KEYS = (
@@ -97,6 +98,7 @@ OPTION_KEYS = (
     "stiffness_ratio",
     "stiffness_angle",
     "goal_approach",
+    "goal_width",
 )
 (
     O_DELAY,
@@ -136,9 +138,13 @@ OPTION_KEYS = (
     O_STIFFNESS_RATIO,
     O_STIFFNESS_ANGLE,
     O_GOAL_APPROACH,
-) = range(37)
-OPTIONS_SIZE = 37
+    O_GOAL_WIDTH,
+) = range(38)
+OPTIONS_SIZE = 38
 ARRIVED = 1e-3  # [m] a trip that approaches its goal (goal_approach) is there this close
+# a goal of width W (goal_width) spans this many SD of the aim's scatter: 96 % of the
+# endpoints within it, so that ISO 9241-9's effective width is the target's own
+ENDPOINT_SPREAD = 4.133
 
 EVENT_KINDS = ("goal", "at", "lapse", "reversal", "pause", "detour", "takes over", "lets go")
 E_GOAL, E_AT, E_LAPSE, E_REVERSAL, E_PAUSE, E_DETOUR, E_TAKES_OVER, E_LETS_GO = range(8)
@@ -194,6 +200,9 @@ def _draw_goal(state, o, rng, t, phase, events, count):
     state[S_GOAL_PHASE] = phase + (gap if sense > 0 else gap - 2.0 * math.pi)
     count = _event(events, count, t, E_GOAL, goal)
     state[S_TAKING_OVER] = 0.0
+    if o[O_GOAL_APPROACH] > 0 and o[O_GOAL_WIDTH] > 0:  # shown a target of that width,
+        # it aims within it, as people do: the trip's endpoint scatters about the goal
+        state[S_ENDPOINT_ERROR] = rng.normal(0.0, o[O_GOAL_WIDTH] / ENDPOINT_SPREAD)
     if o[O_GOAL_RELEASE] > 0:  # a new trip: it signals first
         state[S_RELEASED] = 0.0
         state[S_SIGNAL_UNTIL] = t + o[O_GOAL_RELEASE]
@@ -367,13 +376,19 @@ def _advance_intent(state, o, rng, contour, seen, t, dt, events, count):
     if goals and o[O_GOAL_APPROACH] > 0 and not np.isnan(state[S_GOAL_PHASE]):
         # iterative corrections (Crossman and Goodeve 1963): each moment it covers a
         # share of what is left, so the time to come within W / 2 of the goal is
-        # T ln(2 D / W), Fitts' law with b = T ln 2
-        left = (state[S_GOAL_PHASE] - state[S_PHASE]) * state[S_DIRECTION]
-        if left * speed > ARRIVED:
+        # T ln(2 D / W), Fitts' law with b = T ln 2. Shown a width (goal_width), it
+        # aims at its endpoint and is done once within half the width of it: a last
+        # correction puts the intended point there, where it dwells
+        aim = state[S_GOAL_PHASE] + state[S_DIRECTION] * state[S_ENDPOINT_ERROR] / max(speed, 1e-9)
+        left = (aim - state[S_PHASE]) * state[S_DIRECTION]
+        if left * speed > max(ARRIVED, 0.5 * o[O_GOAL_WIDTH]):
             share = 1.0 - math.exp(-dt / o[O_GOAL_APPROACH])
             state[S_PHASE] += state[S_DIRECTION] * left * share
             return count
         state[S_PHASE] = state[S_GOAL_PHASE]
+        count = _arrive(state, o, rng, t, events, count)
+        state[S_PHASE] = aim  # at its endpoint (the goal itself without a width)
+        return count
     else:
         state[S_PHASE] += state[S_DIRECTION] * state[S_PACE] * dt / max(speed, 1e-9)
     if goals and (state[S_PHASE] - state[S_GOAL_PHASE]) * state[S_DIRECTION] >= 0.0:

@@ -197,9 +197,26 @@ def _smooth(x: np.ndarray, n: int) -> np.ndarray:
 
 
 # -- 2. reaches: Fitts' law and the reaction time --------------------------------------
-def reaches(e: dict, preset: str) -> dict:
+SETTLED = 0.5  # [s] a trip's endpoint: the median of where it is over its last 0.5 s
+
+
+def _shown_widths(e: dict, preset: str) -> bool:
+    """Whether the human uses a target's width (``goal_width`` needs its iterative
+    corrections, ``goal_approach``): then each width is a block of its own, the width
+    shown; a human that aims at the station, a point, is scored on every width from
+    the same trips."""
+    from teleop_gym.operators.human import HumanOperator
+
+    options = dict(_config(e, preset, {})["operator"]["human"])
+    return HumanOperator(options.pop("preset", None), **options).options["goal_approach"] > 0
+
+
+def _reach_trips(e: dict, preset: str, shown: dict) -> tuple[list, str, float]:
+    """The trips of one run of the goal mode (``shown``: human options over the run's),
+    each with its time, signed position along the way, and endpoint; the run's end
+    reason and the contour's radius [m]."""
     r = e["reaches"]
-    human = {"goals": int(r["stations"]), "goal_dwell": list(r["goal_dwell"])}
+    human = {"goals": int(r["stations"]), "goal_dwell": list(r["goal_dwell"]), **shown}
     sim = _simulation(e, preset, human, e["seed"], r.get("contour"))
     contour = sim.task.vector
     center, radius = contour[0:2], float(contour[2])
@@ -222,23 +239,39 @@ def reaches(e: dict, preset: str) -> dict:
         there = holder.station_phase(goal)
         there += 2 * math.pi * round((turned[-1] - there) / (2 * math.pi))
         sense = math.copysign(1.0, there - turned[0])  # it moves toward the station
+        s = radius * (turned - there) * sense  # negative before it, 0 on it
+        trip_t = t[inside] - start
         trips.append(
             {
-                "t": t[inside] - start,
-                "s": radius * (turned - there) * sense,  # negative before it, 0 on it
-                "xm": xm[inside],
+                "t": trip_t,
+                "s": s,
+                "endpoint": float(np.median(s[trip_t >= trip_t[-1] - SETTLED])),
                 "distance": radius * abs(there - turned[0]),
             }
         )
-    spacing = 2 * math.pi * radius / r["stations"]
+    return trips, result.reason, radius
+
+
+def reaches(e: dict, preset: str) -> dict:
+    r = e["reaches"]
+    shown = _shown_widths(e, preset)
+    if shown:  # a block of trips for each width, the width shown
+        runs = [_reach_trips(e, preset, {"goal_width": w}) for w in r["widths"]]
+    else:  # one run, scored on every width
+        runs = [_reach_trips(e, preset, {})] * len(r["widths"])
+    blocks = dict(zip(r["widths"], runs, strict=True))
+    every = [trip for trips, _, _ in (runs if shown else runs[:1]) for trip in trips]
+    reasons = sorted({reason for _, reason, _ in runs})
+    spacing = 2 * math.pi * runs[0][2] / r["stations"]
     reaction = [  # the onset of the movement toward the station, within 1 s
         analysis.onset(trip["t"][trip["t"] <= 1.0], trip["s"][trip["t"] <= 1.0], 0.0)
-        for trip in trips
+        for trip in every
     ]
     reaction = np.array([x for x in reaction if np.isfinite(x)])
     conditions = []
     dwell = int(round(r["dwell"] * RATE))
     for width in r["widths"]:
+        trips = blocks[width][0]
         for k in range(1, r["stations"] // 2 + 1):
             mine = [trip for trip in trips if abs(trip["distance"] / spacing - k) < 0.25]
             times, ends, moved = [], [], []
@@ -247,8 +280,8 @@ def reaches(e: dict, preset: str) -> dict:
                 if end is None:
                     continue
                 times.append(trip["t"][end])
-                ends.append(trip["s"][end])
-                moved.append(trip["distance"] + trip["s"][end])
+                ends.append(trip["endpoint"])
+                moved.append(trip["distance"] + trip["endpoint"])
             if len(times) < 3:
                 continue
             conditions.append(
@@ -262,7 +295,12 @@ def reaches(e: dict, preset: str) -> dict:
                     "effective_distance_m": float(np.mean(moved)),
                 }
             )
-    out = {"trips": len(trips), "conditions": conditions, "reason": result.reason}
+    out = {
+        "trips": len(every),
+        "widths_shown": shown,
+        "conditions": conditions,
+        "reason": reasons[0] if len(reasons) == 1 else ", ".join(reasons),
+    }
     if reaction.size:
         out["reaction_time_s"] = float(np.median(reaction))
         out["reaction_time_iqr_s"] = np.percentile(reaction, [25, 75]).tolist()
