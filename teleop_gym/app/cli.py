@@ -762,6 +762,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     _MADE.clear()
+    from teleop_gym.core.jit import share_scope_copies
+
+    share_scope_copies()  # a command's own first compile: numba's inliner, without its
+    # quadratic copies (the same machine code; teleop_gym.core.jit)
     try:
         return args.func(args)
     except KeyboardInterrupt:

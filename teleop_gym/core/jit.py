@@ -237,10 +237,10 @@ def _scope_deepcopy(scope, memo):
 
 def share_scope_copies() -> bool:
     """Install the inliner's shared scope copy (see above) in this process; returns
-    whether it is installed.  Called by ``teleop-gym compile``'s pool processes only,
-    which compile nothing but this suite's kernels; a process that compiles lazily
-    keeps numba as it is.  A numba whose inliner or scope differ from what this was
-    written against (0.60-0.68) is left alone."""
+    whether it is installed.  Called in the processes that are this suite's own: the
+    ``teleop-gym`` command and its compile pool.  A program that imports the package
+    (``gym.make`` in a user's script) keeps numba as it is.  A numba whose inliner or
+    scope differ from what this was written against (0.68) is left alone."""
     from numba.core import inline_closurecall, ir
 
     worker = inline_closurecall.InlineWorker
