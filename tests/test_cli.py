@@ -15,11 +15,12 @@ from teleop_gym.core.progress import Progress
 
 
 def _error(capsys, *args) -> str:
-    """Run the CLI in this process; it must fail with one line on stderr."""
+    """Run the CLI in this process; it must fail with one line on stderr (beside the
+    compile notices, ``teleop_gym: ...``, of a run that meets a cold cache)."""
     code = main(list(args))
     captured = capsys.readouterr()
     assert code == 2, (code, captured.err)
-    lines = captured.err.strip().splitlines()
+    lines = [x for x in captured.err.strip().splitlines() if not x.startswith("teleop_gym: ")]
     assert len(lines) == 1 and lines[0].startswith("teleop-gym: error: "), captured.err
     assert "Traceback" not in captured.err
     return lines[0]
