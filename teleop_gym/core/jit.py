@@ -11,7 +11,7 @@ therefore lives in a folder named by a hash of the source of every kernel module
 (unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 
 Compiling is the one long silent wait of a first run (every kernel: about 5 min in
-one process, about 3 min on 2 cores through ``teleop-gym compile``; once per machine
+one process, about 2.5 min on 2 cores through ``teleop-gym compile``; once per machine
 and release).  A listener on numba's
 compile events says so on stderr when the first kernel of a process compiles (the
 cache's location included), and every ``PROGRESS_EVERY`` seconds while compiling
@@ -127,7 +127,7 @@ class _CompileNotice:
             self._say(
                 "compiling the numba kernels (once per machine and release: about 5 min "
                 f"for every kernel in one process, `teleop-gym compile` does it on "
-                f"every core in about 3 min on 2); cache: {where}"
+                f"every core in about 2.5 min on 2); cache: {where}"
             )
             if self.watch:
                 threading.Thread(target=self._watch, name="compile-notice", daemon=True).start()
@@ -202,7 +202,7 @@ def kernel(function=None, *, cache: bool = True, inline: bool = False):
         )
 
 
-# -- a faster inliner for the compile pool -------------------------------------------
+# -- a faster inliner for the suite's own processes -----------------------------------
 #
 # numba inlines a kernel marked ``inline="always"`` by copying the callee's IR block by
 # block (``InlineWorker.inline_ir``), and each block's ``copy.deepcopy`` copies the
@@ -244,9 +244,11 @@ def share_scope_copies() -> bool:
     from numba.core import inline_closurecall, ir
 
     worker = inline_closurecall.InlineWorker
+    if not hasattr(worker, "inline_ir"):
+        return False
     if getattr(worker.inline_ir, "_teleop_gym_shared_scopes", False):
         return True
-    if "__deepcopy__" in vars(ir.Scope) or not hasattr(worker, "inline_ir"):
+    if "__deepcopy__" in vars(ir.Scope):
         return False
     original = worker.inline_ir
 
