@@ -22,6 +22,7 @@ from teleop_gym.model.plant import (
 )
 from teleop_gym.operators.base import Operator, OperatorView
 from teleop_gym.operators.human import HumanOperator, point_on
+from teleop_gym.operators.human_kernel import ENDPOINT_SPREAD
 
 
 class ReferenceHuman(Operator):
@@ -86,7 +87,7 @@ class ReferenceHuman(Operator):
         self.events.append((t, f"goal {self.goal}"))
         self.taking_over = False
         if o["goal_approach"] > 0 and o["goal_width"] > 0:  # it aims within the width
-            self.endpoint_error = self.rng.normal(0.0, o["goal_width"] / 4.133)
+            self.endpoint_error = self.rng.normal(0.0, o["goal_width"] / ENDPOINT_SPREAD)
         if o["goal_release"] > 0:  # a new trip: it signals first
             self.released, self.signal_until = False, t + o["goal_release"]
             if o["signal_delay"] > 0:  # late: it holds still, then signals

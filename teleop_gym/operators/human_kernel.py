@@ -385,7 +385,6 @@ def _advance_intent(state, o, rng, contour, seen, t, dt, events, count):
             share = 1.0 - math.exp(-dt / o[O_GOAL_APPROACH])
             state[S_PHASE] += state[S_DIRECTION] * left * share
             return count
-        state[S_PHASE] = state[S_GOAL_PHASE]
         count = _arrive(state, o, rng, t, events, count)
         state[S_PHASE] = aim  # at its endpoint (the goal itself without a width)
         return count

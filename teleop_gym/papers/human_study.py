@@ -259,7 +259,6 @@ def reaches(e: dict, preset: str) -> dict:
         runs = [_reach_trips(e, preset, {"goal_width": w}) for w in r["widths"]]
     else:  # one run, scored on every width
         runs = [_reach_trips(e, preset, {})] * len(r["widths"])
-    blocks = dict(zip(r["widths"], runs, strict=True))
     every = [trip for trips, _, _ in (runs if shown else runs[:1]) for trip in trips]
     reasons = sorted({reason for _, reason, _ in runs})
     spacing = 2 * math.pi * runs[0][2] / r["stations"]
@@ -270,8 +269,7 @@ def reaches(e: dict, preset: str) -> dict:
     reaction = np.array([x for x in reaction if np.isfinite(x)])
     conditions = []
     dwell = int(round(r["dwell"] * RATE))
-    for width in r["widths"]:
-        trips = blocks[width][0]
+    for width, (trips, _, _) in zip(r["widths"], runs, strict=True):
         for k in range(1, r["stations"] // 2 + 1):
             mine = [trip for trip in trips if abs(trip["distance"] / spacing - k) < 0.25]
             times, ends, moved = [], [], []
