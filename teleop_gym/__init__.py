@@ -47,36 +47,66 @@ _POPULATION = {
     },
 }
 
+# the ids whose velocity field is on, from their next versions: the target system in
+# two RK4 sub-steps a tick (0.5 ms) instead of ten, within 1e-6 m of the converged
+# integration over 30 s of each id's recorded inputs (docs/model.md 3a)
+_CHEAP_TARGET = {"target_system": {"max_substep": 5e-4}}
+# and a scripted human whose arm's stiffness is an ellipse of 3 to 1, its major axis
+# toward a shoulder across the device, as people's are (docs/human.md, "The fixes")
+_ELONGATED_ARM = {"operator": {"human": {"stiffness_ratio": 3.0}}}
+
+
+def _over(*presets: dict) -> dict:
+    """The presets merged, a later one's keys over an earlier one's, dict by dict."""
+    out: dict = {}
+    for preset in presets:
+        for key, value in preset.items():
+            if isinstance(value, dict) and isinstance(out.get(key), dict):
+                out[key] = _over(out[key], value)
+            else:
+                out[key] = value
+    return out
+
+
 # id -> (entry point, preset merged under the user's config): the current versions
 ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # the agent is the operator: no assist, free space
     "TeleopGym/ContourFollowing-v2": (_CONTOUR, {}),
     # the operator with a virtual fixture: the velocity field's pull onto the contour
     # (its drive along it off: the agent supplies the progress)
-    "TeleopGym/ContourFollowingAssisted-v2": (_CONTOUR, _FIXTURE),
+    "TeleopGym/ContourFollowingAssisted-v3": (_CONTOUR, _over(_FIXTURE, _CHEAP_TARGET)),
     # the paper's setting of [TMDB] appendix I: MIF, spring field (185), the full
     # assist, target M_T = 1 kg, B_T = K_T = 0, the paper's start
-    "TeleopGym/ContourFollowingPaper-v1": (_CONTOUR, _PAPER),
+    "TeleopGym/ContourFollowingPaper-v2": (_CONTOUR, _over(_PAPER, _CHEAP_TARGET)),
     # physical guidance: a pymunk groove along the contour, no assist
     "TeleopGym/ContourFollowingGroove-v2": (_CONTOUR, _GROOVE),
     # the agent is the assist; a scripted human (a preset per episode) holds the master
-    "TeleopGym/AssistedContour-v2": (_ASSIST, {}),
+    "TeleopGym/AssistedContour-v3": (_ASSIST, _over(_CHEAP_TARGET, _ELONGATED_ARM)),
     # the assist must infer the human's hidden direction and pace, on a heavy device:
-    # the human cannot keep the pace alone, a drive the wrong way fights it (the
-    # shipped assist policy's task)
-    "TeleopGym/AssistedIntent-v1": (_INTENT, _HEAVY),
+    # the human cannot keep the pace alone, a drive the wrong way fights it
+    "TeleopGym/AssistedIntent-v2": (_INTENT, _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM)),
     # the agent at the master site, the slave across a channel whose one-way delay is
     # drawn per episode in [0, 0.2] s: it sees the slave late (docs/delay.md)
     "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
-    "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
+    "TeleopGym/AssistedIntentDelay-v1": (
+        _INTENT_DELAY,
+        _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM),
+    ),
     # the benchmark on humans it never trained with: a population per episode, the
     # held-out one by default, `operator.population: train` for training
     "TeleopGym/AssistedGoal-v2": (_GOAL, _POPULATION),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task,
-# AssistedIntent-v0 (the current task on the light device), AssistedGoal-v0 and -v1
+# AssistedIntent-v0 (the current task on the light device), AssistedGoal-v0 and -v1,
+# and the field's ids before their target's two sub-steps and the elongated arm
 LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
+    "TeleopGym/ContourFollowingAssisted-v2": (_CONTOUR, _FIXTURE),
+    "TeleopGym/ContourFollowingPaper-v1": (_CONTOUR, _PAPER),
+    "TeleopGym/AssistedContour-v2": (_ASSIST, {}),
+    # the shipped assist policy's task
+    "TeleopGym/AssistedIntent-v1": (_INTENT, _HEAVY),
+    "TeleopGym/AssistedIntentDelay-v0": (_INTENT_DELAY, _HEAVY),
     "TeleopGym/ContourFollowing-v0": (_CONTOUR_V1, _FIXED_START),
     "TeleopGym/ContourFollowingAssisted-v0": (
         _CONTOUR_V1,
@@ -122,6 +152,22 @@ def _make_vector_env(env_id: str, num_envs: int = 1, **kwargs):
     return TeleopVectorEnv(env_id, num_envs, **kwargs)
 
 
+# the field's ids before their target's two sub-steps: retired with the native vector
+# env they had as current ids (a training config of a shipped policy names one)
+_RETIRED_WITH_VECTOR = (
+    "TeleopGym/ContourFollowingAssisted-v2",
+    "TeleopGym/ContourFollowingPaper-v1",
+    "TeleopGym/AssistedContour-v2",
+    "TeleopGym/AssistedIntent-v1",
+    "TeleopGym/AssistedIntentDelay-v0",
+)
+
+
+def _vectorised(env_id: str) -> bool:
+    """Has ``env_id`` the native vector env: every current id, and the retired ones above."""
+    return env_id in ENVIRONMENTS or env_id in _RETIRED_WITH_VECTOR
+
+
 def register_envs() -> None:
     """Register every id of :data:`ENV_IDS` and :data:`LEGACY_ENV_IDS` with Gymnasium;
     calling it again is a no-op."""
@@ -136,7 +182,7 @@ def register_envs() -> None:
             max_episode_steps=LEGACY_MAX_EPISODE_STEPS if env_id in _TIME_LIMITED else None,
             kwargs={"preset": preset},
             vector_entry_point=(  # a partial, not a closure: a spec must pickle
-                functools.partial(_make_vector_env, env_id) if env_id in ENVIRONMENTS else None
+                functools.partial(_make_vector_env, env_id) if _vectorised(env_id) else None
             ),
         )
 

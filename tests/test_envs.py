@@ -1,6 +1,7 @@
 """Every environment id, with every controller (as panda-gym tests its ids in one loop)."""
 
 import pickle
+import re
 import subprocess
 import sys
 import warnings
@@ -49,7 +50,7 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
     names = {env_id.rsplit("-", 1)[0] for env_id in teleop_gym.ENV_IDS}
     assert len(names) == len(teleop_gym.ENV_IDS)  # one current version of each
     for env_id in teleop_gym.ENV_IDS:
-        assert env_id.startswith("TeleopGym/") and env_id[-3:] in ("-v0", "-v1", "-v2")
+        assert env_id.startswith("TeleopGym/") and re.fullmatch(r"-v\d+", env_id[-3:])
         assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
         assert env_id not in teleop_gym.LEGACY_ENV_IDS
     for env_id in teleop_gym.LEGACY_ENV_IDS:

@@ -293,6 +293,7 @@ def test_the_seed_draws_the_start_in_every_learning_id():
         env = gym.make(env_id)
         # the first release's ids; AssistedIntent-v0 and AssistedGoal-v0 came later
         fixed = env_id.endswith("-v0") and "Intent" not in env_id and "Goal" not in env_id
+        fixed = fixed or "Paper" in env_id  # ContourFollowingPaper-v1: the paper's start
         assert np.array_equal(env.reset(seed=0)[0], env.reset(seed=1)[0]) == fixed
 
 
@@ -372,9 +373,9 @@ def test_perf_reports_every_current_id(monkeypatch):
 def test_perf_times_a_delay_id_against_its_base_id():
     from teleop_gym.benchmark import perf
 
-    delay = "TeleopGym/AssistedIntentDelay-v0"
+    delay = "TeleopGym/AssistedIntentDelay-v1"
     rows = perf.id_speeds([delay], steps=5, repeats=1, sizes=(16,), rounds=3)
-    row = rows["AssistedIntentDelay-v0"]
+    row = rows["AssistedIntentDelay-v1"]
     assert row["lean_one"] > 0 and row["full_vector_16"] > 0
     assert row["base_id"] == perf.DELAY_BASES[delay]
     assert row["lean_vs_base"] == sorted(row["lean_vs_base_rounds"])[1] > 0

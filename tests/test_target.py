@@ -3,6 +3,16 @@
 import numpy as np
 import pytest
 
+import teleop_gym
+from teleop_gym.controllers.layout import (
+    P_DAMPING,
+    P_FIELD,
+    P_GAMMA,
+    P_MASS,
+    P_STIFFNESS,
+    P_TARGET_FORCE,
+    S_TARGET,
+)
 from teleop_gym.model.target import advance_target
 from teleop_gym.model.velocity_field import VelocityField
 from teleop_gym.simulation.build import build
@@ -108,3 +118,96 @@ def test_the_kept_tick_map_is_made_again_when_the_target_changes():
         expected = _rk4_sub_steps(expected, 2, accel, 1.0, damping, 4.0, 1e-3, 1e-4)
         assert np.abs(state - expected).max() < 1e-14
     assert P_PROPAGATOR + PROPAGATOR_SIZE <= len(build({}, warn=False).params)
+
+
+# -- the field's ids: the target's sub-steps against the converged integration -----------
+def _record_inputs(env_id: str, seconds: float, seed: int):
+    """An episode of ``env_id`` (MIF, actions uniform in [-0.5, 0.5] from ``seed``):
+    each step's controller parameters (the field's gains, the assistant's force) and
+    target state before its ticks, and its ticks' log rows."""
+    import warnings
+
+    import gymnasium as gym
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = gym.make(env_id, config={"controller": "mif", "episode_length": seconds})
+    sim = env.unwrapped.sim
+    steps, advance = [], sim.advance_into
+
+    def recorded(count, log):
+        before = sim.params.copy(), sim.cstate[S_TARGET : S_TARGET + 6].copy()
+        done = advance(count, log)
+        steps.append((*before, log[:done].copy()))
+        return done
+
+    sim.advance_into = recorded
+    rng = np.random.default_rng(seed)
+    env.reset(seed=seed)
+    terminated = truncated = False
+    while not (terminated or truncated):
+        action = rng.uniform(-0.5, 0.5, env.action_space.shape).astype(np.float32)
+        _, _, terminated, truncated, info = env.step(action)
+    assert info["termination_reason"] == "time_limit"
+    return sim, steps
+
+
+def _replay(sim, steps, max_substep: float) -> np.ndarray:
+    """MIF's target driven open loop by the recorded inputs, (21): its input
+    (F_H + F_E + the assistant's force) / M_T held over each tick; xi_d before each."""
+    c = sim.column
+    hand, environment = [c["FH_x"], c["FH_y"]], [c["FE_x"], c["FE_y"]]
+    state = steps[0][1].copy()
+    out = []
+    for params, _, log in steps:
+        mass, damping, stiffness = params[P_MASS], params[P_DAMPING], params[P_STIFFNESS]
+        gamma, field = params[P_GAMMA], params[P_FIELD : P_FIELD + 10].copy()
+        force = params[P_TARGET_FORCE : P_TARGET_FORCE + 2]
+        for row in log:
+            out.append(state[0:2].copy())
+            accel = (row[hand] + row[environment] + force) / mass
+            advance_target(
+                state, 2, accel, gamma, mass, damping, stiffness, field, sim.dt, max_substep
+            )
+    return np.array(out)
+
+
+FIELD_IDS = [  # the current ids whose velocity field is on: their sub-steps are set
+    env_id
+    for env_id, (_, preset) in teleop_gym.ENVIRONMENTS.items()
+    if "max_substep" in preset.get("target_system", {})
+]
+
+
+def test_every_current_id_with_the_field_on_has_its_sub_steps_set():
+    import warnings
+
+    import gymnasium as gym
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        on = [
+            i for i in teleop_gym.ENV_IDS if gym.make(i).unwrapped.config["velocity_field"]["gamma"]
+        ]
+    # AssistedGoal-v2 keeps its 0.1 ms: its references are the benchmark's (docs/envs/)
+    assert set(on) - set(FIELD_IDS) == {"TeleopGym/AssistedGoal-v2"}
+    assert set(FIELD_IDS) <= set(on)
+
+
+@pytest.mark.parametrize("env_id", FIELD_IDS)
+def test_a_field_ids_target_is_within_1e_6_m_of_the_converged_integration_over_30_s(env_id):
+    """The budget of the field's ids' sub-steps (docs/model.md 3a): 30 s of the id's
+    recorded inputs through its own sub-steps and through the converged 0.0125 ms ones."""
+    sim, steps = _record_inputs(env_id, 30.0, seed=3)
+    substep = sim.controller.target.max_substep
+    assert substep == 5e-4
+    assert any(params[P_GAMMA] != 0.0 for params, _, _ in steps)  # the field acted
+    own = _replay(sim, steps, substep)
+    logged = np.concatenate([log for _, _, log in steps])
+    c = sim.column
+    assert len(logged) == 30_000
+    # the replay is the run's own integration: its target, bit for bit
+    assert np.array_equal(own, logged[:, [c["xid_x"], c["xid_y"]]])
+    converged = _replay(sim, steps, 1.25e-5)
+    error = np.abs(own - converged).max()
+    assert 1e-12 < error < 1e-6

@@ -1,6 +1,8 @@
 """The native vector environment: N copies stepped together equal N single
 environments bit for bit, with Gymnasium's autoreset; the SB3 adapter."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -110,8 +112,18 @@ def test_stacked_infos_are_gymnasiums(alike):
 def test_every_current_id_has_the_native_vector_entry_point():
     for env_id in teleop_gym.ENV_IDS:
         assert gym.spec(env_id).vector_entry_point is not None
+    retired = set(teleop_gym._RETIRED_WITH_VECTOR)  # kept it when the field's ids moved on
+    assert retired <= set(teleop_gym.LEGACY_ENV_IDS)
     for env_id in teleop_gym.LEGACY_ENV_IDS:
-        assert gym.spec(env_id).vector_entry_point is None
+        assert (gym.spec(env_id).vector_entry_point is not None) == (env_id in retired)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)  # an earlier version
+        envs = gym.make_vec(
+            "TeleopGym/AssistedIntent-v1", 2, vectorization_mode="vector_entry_point"
+        )
+    envs.reset(seed=0)
+    assert np.all(np.isfinite(envs.step(np.zeros((2, 4), np.float32))[0]))
+    envs.close()
 
 
 @pytest.mark.slow

@@ -28,6 +28,12 @@ EPISODE_HASHES = {
     "TeleopGym/AssistedIntentDelay-v0": "778fa7de9066d400",
     "TeleopGym/AssistedGoal-v1": "a334d69ab62897e1",
     "TeleopGym/AssistedGoal-v2": "72fafbc624ac47d8",
+    # the field's ids with the target in two sub-steps a tick and the elongated arm
+    "TeleopGym/ContourFollowingAssisted-v3": "5811ada703d21a68",
+    "TeleopGym/ContourFollowingPaper-v2": "48a3b99f7cc3d38e",
+    "TeleopGym/AssistedContour-v3": "cd130bdf0fb6e614",
+    "TeleopGym/AssistedIntent-v2": "6f3ea78786bb2c80",
+    "TeleopGym/AssistedIntentDelay-v1": "bdab589171616691",
     "TeleopGym/ContourFollowing-v0": "3be76e51d1a6a492",
     "TeleopGym/ContourFollowingAssisted-v0": "0c3c0372b4e8d4a9",
     "TeleopGym/ContourFollowingGroove-v0": "27157e3549c558e0",

@@ -49,13 +49,13 @@ PARTS = (
 )
 FIELD_IDS = (
     "TeleopGym/ContourFollowing-v2",
-    "TeleopGym/ContourFollowingAssisted-v2",
-    "TeleopGym/ContourFollowingPaper-v1",
-    "TeleopGym/AssistedContour-v2",
-    "TeleopGym/AssistedIntent-v1",
+    "TeleopGym/ContourFollowingAssisted-v3",
+    "TeleopGym/ContourFollowingPaper-v2",
+    "TeleopGym/AssistedContour-v3",
+    "TeleopGym/AssistedIntent-v2",
 )
 SCENE_IDS = ("TeleopGym/ContourFollowingGroove-v2",)
-DELAY_IDS = ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/AssistedIntentDelay-v0")
+DELAY_IDS = ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/AssistedIntentDelay-v1")
 
 
 def _steps(env, count: int = 2) -> None:

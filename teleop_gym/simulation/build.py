@@ -367,12 +367,34 @@ def check_sampled_loop(config: dict, controller, arms, joints) -> None:
             f"{RK4_IMAGINARY_LIMIT:.3f} / h = {RK4_IMAGINARY_LIMIT / h:.4g} 1/s "
             "(raise target_system.mass or lower target_system.max_substep)"
         )
+    gamma = config["velocity_field"]["gamma"]
+    if gamma != 0.0:
+        rate = field_rate(controller.field_assist.field) * gamma
+        if not h * rate <= RK4_REAL_LIMIT:
+            raise ConfigError(
+                f"target_system.max_substep = {t.max_substep:g}: the velocity field pulls "
+                f"onto its contour at up to {rate:.4g} 1/s (k_o = "
+                f"{controller.field_assist.field.k_o:g}, eps = "
+                f"{controller.field_assist.field.eps:g}), and an RK4 sub-step of h = {h:g} s "
+                f"runs only below {RK4_REAL_LIMIT:.3f} / h = {RK4_REAL_LIMIT / h:.4g} 1/s: "
+                f"lower max_substep to at most {RK4_REAL_LIMIT / rate:.3g} s (docs/model.md 3a)"
+            )
     for key, value, limit, why in controller.sampled_limits(dt, arms, joints):
         if not value < limit:
             raise ConfigError(
                 f"{key} = {value:g} cannot run at dt_control = {dt:g} s: needs {key} < "
                 f"{limit:.4g} ({why})"
             )
+
+
+def field_rate(field, points: int = 256) -> float:
+    """The velocity field's fastest pull onto its contour [1/s]: the largest decay rate,
+    ``-Re(lambda)``, of its Jacobian's eigenvalues at ``points`` points on the contour
+    (``k_o |grad f|^2 / eps`` for the circle: 2400 1/s for the paper's, docs/model.md 3a)."""
+    rate = 0.0
+    for p in field.contour.points(points):
+        rate = max(rate, -float(np.linalg.eigvals(field.jacobian(p)).real.min()))
+    return rate
 
 
 def build(override: dict | None = None, warn: bool = True) -> Simulation:
