@@ -99,6 +99,7 @@ def test_reproduce_human_on_a_short_config_reports_every_figure(tmp_path):
     spec = load_yaml(config_dir() / "paper" / "human.yaml")
     e = spec["experiments"]
     e["presets"] = ["default", "expert"]
+    e["variants"] = {"default+fixes": e["variants"]["default+fixes"]}  # the short run's
     e["hold"] = {"seconds": 10.0, "settle": 2.0}
     e["reaches"].update(seconds=120.0, stations=6)
     e["tracking"].update(period=20.0, periods=1, run_in=5.0, harmonics=[2, 3, 5, 7, 11, 17, 27])
@@ -155,10 +156,19 @@ def test_docs_human_table_is_what_reproduce_human_writes(tmp_path):
     written = (tmp_path / "human" / "table.md").read_text()
     page = (Path(__file__).parent.parent / "docs" / "human.md").read_text()
     assert written in page
-    # the fixed human (the variants): the default within every published range; the
-    # novice out on Fitts' law on the effective width only, by its own motor noise
-    # (docs/human.md, "What is out of range")
-    expected = {"default+fixes": [], "novice+fixes": ["throughput_bits_s", "fitts_r2"]}
+    # the fixed human (the variants): the default within every published range, each
+    # other preset out only where its own trait puts it (docs/human.md, "What is out
+    # of range"): the novice's noise, the expert's light tremor and stiff arm, the
+    # enhanced tremor, the fatigued arm's slow reaches, the distracted one's wander
+    expected = {
+        "default+fixes": [],
+        "novice+fixes": ["throughput_bits_s", "fitts_r2"],
+        "expert+fixes": ["tremor_rms_moving_um", "crossover_rad_s"],
+        "tremor+fixes": ["tremor_rms_hold_um", "fitts_r2"],
+        "fatigued+fixes": ["throughput_bits_s"],
+        "distracted+fixes": ["tremor_peak_hz"],
+    }
+    assert set(expected) == {p + "+fixes" for p in metrics["presets"] if "+" not in p}
     for variant, figures in expected.items():
         out = [r["figure"] for r in metrics["presets"][variant]["judged"] if not r["in_range"]]
         assert out == figures, (variant, out)

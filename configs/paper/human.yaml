@@ -20,6 +20,20 @@ experiments:
     novice+fixes:
       preset: novice
       human: {goal_reaction: 0.22, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
+    # the expert's perception delay (0.12 s) is a tracking delay, under people's
+    # fastest simple visual reactions: it reacts at their floor, 0.15 s
+    expert+fixes:
+      preset: expert
+      human: {goal_reaction: 0.15, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
+    tremor+fixes:
+      preset: tremor
+      human: {goal_reaction: 0.15, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
+    fatigued+fixes:
+      preset: fatigued
+      human: {goal_reaction: 0.18, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
+    distracted+fixes:
+      preset: distracted
+      human: {goal_reaction: 0.15, stiffness_ratio: 3.0, goal_approach: 0.216, max_lead: 1.0}
   # the device: UMIF, not MIF. MIF feeds the measured hand force to its target system,
   # and with a 300 N/m arm on the handle it holds in a sustained oscillation (7 Hz,
   # 0.26 mm RMS with the controller's default B_T; 3.5 Hz, about 1 cm with B_T = 0)
