@@ -211,3 +211,25 @@ def test_a_field_ids_target_is_within_1e_6_m_of_the_converged_integration_over_3
     converged = _replay(sim, steps, 1.25e-5)
     error = np.abs(own - converged).max()
     assert 1e-12 < error < 1e-6
+
+
+def test_the_fields_pull_is_its_jacobians_fastest_decay_on_the_contour():
+    from teleop_gym.simulation.build import field_rate
+
+    # the circle: k_o |grad f|^2 / eps, |grad f| = 2 r on it (docs/model.md 3a)
+    assert field_rate(VelocityField()) == pytest.approx(3.0 * 4.0 / 0.005, rel=1e-3)
+    sim = build({"contour": {"radius": 0.5}}, warn=False)
+    assert field_rate(sim.controller.field_assist.field) == pytest.approx(600.0, rel=1e-3)
+
+
+def test_a_sub_step_that_rk4_cannot_run_through_the_field_is_refused_with_the_largest_that_runs():
+    from teleop_gym.core.config import ConfigError
+
+    stiff = {"contour": {"shape": "superellipse", "a": 1.0, "b": 0.6, "exponent": 4.0}}
+    # 9600 1/s on its flat sides (|grad f| = 4 a there): 0.5 ms runs 4.8, past RK4's 2.785
+    with pytest.raises(ConfigError, match=r"target_system\.max_substep = 0\.0005") as caught:
+        build({**stiff, "target_system": {"max_substep": 5e-4}}, warn=False)
+    assert "at most 0.00029 s" in str(caught.value)
+    build({**stiff, "target_system": {"max_substep": 2.9e-4}}, warn=False)  # runs
+    # with the field off the same sub-step runs: nothing integrates the pull
+    build({**stiff, "target_system": {"max_substep": 5e-4}, "velocity_field": {"gamma": 0.0}})

@@ -390,11 +390,20 @@ def check_sampled_loop(config: dict, controller, arms, joints) -> None:
 def field_rate(field, points: int = 256) -> float:
     """The velocity field's fastest pull onto its contour [1/s]: the largest decay rate,
     ``-Re(lambda)``, of its Jacobian's eigenvalues at ``points`` points on the contour
-    (``k_o |grad f|^2 / eps`` for the circle: 2400 1/s for the paper's, docs/model.md 3a)."""
-    rate = 0.0
-    for p in field.contour.points(points):
-        rate = max(rate, -float(np.linalg.eigvals(field.jacobian(p)).real.min()))
-    return rate
+    (``k_o |grad f|^2 / eps`` for the circle: 2400 1/s for the paper's, docs/model.md 3a);
+    kept per field, since every environment's build asks for it."""
+    key = (*field.vector.tolist(), points)
+    if key not in _FIELD_RATES:
+        if len(_FIELD_RATES) >= 256:  # a sweep over many fields: start again
+            _FIELD_RATES.clear()
+        rate = 0.0
+        for p in field.contour.points(points):
+            rate = max(rate, -float(np.linalg.eigvals(field.jacobian(p)).real.min()))
+        _FIELD_RATES[key] = rate
+    return _FIELD_RATES[key]
+
+
+_FIELD_RATES: dict[tuple, float] = {}
 
 
 def build(override: dict | None = None, warn: bool = True) -> Simulation:
