@@ -238,3 +238,64 @@ def test_a_moving_target_is_seen_through_the_perception_delay():
     assert seen[-1][1] and not np.array_equal(human._contour, before)
     with pytest.raises(ValueError, match="shape"):
         human.show_contour(moved[:3], env.sim.t)
+
+
+def test_humans_drawn_from_a_population_are_measured_and_summarised(tmp_path):
+    """configs/paper/human-population.yaml: human.yaml's experiments (its ``base``) on
+    humans drawn from each population, each with its own physiology and the fixes."""
+    from teleop_gym.operators.population import load_population
+    from teleop_gym.papers.human_study import DRAWN_OPTIONS, JUDGED, run_human
+    from teleop_gym.papers.reproduce import load_reproduction
+
+    _, spec = load_reproduction("human-population")
+    e = spec["experiments"]
+    assert e["base"] == "human" and "published" not in e  # taken from human.yaml
+    for draw in e["draws"]:
+        draw["count"] = 1
+    # a short run: a section given here replaces the base's whole
+    b = load_reproduction("human")[1]["experiments"]
+    e["hold"] = {"seconds": 10.0, "settle": 2.0}
+    e["reaches"] = {**b["reaches"], "seconds": 120.0, "stations": 6}
+    short = {"period": 20.0, "periods": 1, "run_in": 5.0, "harmonics": [2, 3, 5, 7, 11, 17, 27]}
+    e["tracking"] = {**b["tracking"], **short}
+    result = run_human("human-population", spec, tmp_path)
+    assert set(result["presets"]) == {"default"}  # the base's variants replaced by none
+    humans = result["draws"]["humans"]
+    assert set(humans) == {"train 0", "heldout 0"}
+    for label, human in humans.items():
+        population = load_population(human["population"])
+        kind = next(t for t in population.types if t.name == human["type"])
+        options = human["human"]
+        for key in DRAWN_OPTIONS:  # its own draw, within its type's range
+            low, high = kind.ranges[key]
+            assert low <= options[key] <= high, (label, key)
+        assert options["goal_reaction"] == max(options["delay"], 0.15)
+        assert options["stiffness_ratio"] == 3.0 and options["goal_approach"] == 0.216
+        assert [row["figure"] for row in human["judged"]] == [name for _, name in JUDGED]
+        # the fixes act: a reaction time and an elongated arm, as measured
+        rows = {row["figure"]: row["value"] for row in human["judged"]}
+        assert rows["reaction_time_s"] > 0.15 and rows["stiffness_ratio"] > 2.5
+    summary = result["draws"]["summary"]
+    assert {p: s["humans"] for p, s in summary.items()} == {"train": 1, "heldout": 1}
+    written = (tmp_path / "draws.md").read_text()
+    assert "| throughput_bits_s | 3.7-4.9 |" in written and "heldout: in range" in written
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"base": "nothing"}, r"experiments\.base = 'nothing'"),
+        ({"draws": [{"population": "crowd", "count": 1, "seed": 0}]}, r"population = 'crowd'"),
+        ({"draws": [{"population": "train", "count": 0, "seed": 0}]}, r"count = 0"),
+        ({"draws": [{"population": "train", "count": 1, "seed": 0, "size": 2}]}, r"\['size'\]"),
+    ],
+)
+def test_a_bad_base_or_draw_is_refused_by_name(tmp_path, change, message):
+    from teleop_gym.core.config import ConfigError
+    from teleop_gym.papers.human_study import run_human
+    from teleop_gym.papers.reproduce import load_reproduction
+
+    _, spec = load_reproduction("human-population")
+    spec["experiments"].update(change)
+    with pytest.raises(ConfigError, match=message):
+        run_human("human-population", spec, tmp_path)

@@ -556,8 +556,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("reproduce", help="reproduce a paper run and write its figures")
     p.add_argument(
         "name",
-        help="delay, human, mif, mif-noassist, umif, umif-noassist, umif-reflect, spsd, all, "
-        "or a YAML path",
+        help="delay, human, human-population, mif, mif-noassist, umif, umif-noassist, "
+        "umif-reflect, spsd, all, or a YAML path",
     )
     p.add_argument("--out", default="out", help="output folder (default: out)")
     p.set_defaults(func=_reproduce)
