@@ -2,7 +2,7 @@
 # humans drawn from each population of configs/populations/goals.yaml through the
 # experiments of human.yaml, each with its drawn physiology and the fixes of
 # docs/human.md over it (a reaction time of its own delay, at least 0.15 s).
-#   teleop-gym reproduce human-population --out out    (about 7 min on 2 cores)
+#   teleop-gym reproduce human-population --out out    (about 6 min, one core)
 description: "the goals human's populations through the human-factors experiments of human.yaml"
 kind: human
 experiments:
