@@ -244,7 +244,8 @@ def test_humans_drawn_from_a_population_are_measured_and_summarised(tmp_path):
     """configs/paper/human-population.yaml: human.yaml's experiments (its ``base``) on
     humans drawn from each population, each with its own physiology and the fixes."""
     from teleop_gym.operators.population import load_population
-    from teleop_gym.papers.human_study import DRAWN_OPTIONS, JUDGED, run_human
+    from teleop_gym.papers.human_population import DRAWN_OPTIONS
+    from teleop_gym.papers.human_study import JUDGED, run_human
     from teleop_gym.papers.reproduce import load_reproduction
 
     _, spec = load_reproduction("human-population")
@@ -288,6 +289,11 @@ def test_humans_drawn_from_a_population_are_measured_and_summarised(tmp_path):
         ({"draws": [{"population": "crowd", "count": 1, "seed": 0}]}, r"population = 'crowd'"),
         ({"draws": [{"population": "train", "count": 0, "seed": 0}]}, r"count = 0"),
         ({"draws": [{"population": "train", "count": 1, "seed": 0, "size": 2}]}, r"\['size'\]"),
+        ({"draws": [{"population": "train", "count": 1, "seed": 0.5}]}, r"seed = 0\.5"),
+        (
+            {"draws": [{"population": "train", "count": 1, "seed": 0, "reaction_floor": "x"}]},
+            r"reaction_floor = 'x'",
+        ),
     ],
 )
 def test_a_bad_base_or_draw_is_refused_by_name(tmp_path, change, message):

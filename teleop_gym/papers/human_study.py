@@ -28,8 +28,8 @@ on (the config's ``published``), and ``in_range`` for each.
 A config may take another's experiments (``base``: its name in configs/paper/) and
 measure humans drawn from a population (``draws``: configs/paper/human-population.yaml,
 docs/reports/2026-12-24-population-vs-people.md): each draw's physiology
-(:data:`DRAWN_OPTIONS`) with the draw's ``human`` options over it, summarised per
-population in ``draws.md``.
+(:mod:`teleop_gym.papers.human_population`) with the draw's ``human`` options over it,
+summarised per population in ``draws.md``.
 """
 
 from __future__ import annotations
@@ -45,6 +45,12 @@ import numpy as np
 from teleop_gym.core.config import ConfigError
 from teleop_gym.papers import human_analysis as analysis
 from teleop_gym.papers.files import write_atomic, write_json
+from teleop_gym.papers.human_population import (
+    check_draws,
+    drawn_variants,
+    draws_summary,
+    draws_table,
+)
 
 EXPERIMENT_KEYS = {
     "presets",
@@ -61,10 +67,6 @@ EXPERIMENT_KEYS = {
     "base",
 }
 OPTIONAL_KEYS = {"variants", "draws", "base"}
-# what a drawn human keeps of its population's draw: the options the experiments act on
-# (the goals and release options are the experiments' own)
-DRAWN_OPTIONS = ("delay", "lag", "stiffness", "damping", "max_force", "tremor", "motor_noise")
-DRAW_KEYS = {"population", "count", "seed", "human", "reaction_floor"}
 RATE = 1000.0  # [Hz] the log's (one row a tick of 1 ms)
 
 
@@ -72,70 +74,18 @@ def _with_base(e: dict, path: str) -> dict:
     """``e`` over the experiments of the reproduction it names as its ``base``."""
     if "base" not in e:
         return e
-    from teleop_gym.papers.reproduce import load_reproduction, reproduction_names
+    from teleop_gym.core.config import load_yaml
+    from teleop_gym.core.resources import config_dir, config_names
 
     base = e["base"]
-    if base not in reproduction_names():
+    if base not in config_names("paper"):
         raise ConfigError(
-            f"{path}: experiments.base = {base!r}: expected one of {reproduction_names()}"
+            f"{path}: experiments.base = {base!r}: expected one of {config_names('paper')}"
         )
-    _, spec = load_reproduction(base)
-    under = spec.get("experiments") or {}
+    under = load_yaml(config_dir() / "paper" / f"{base}.yaml").get("experiments") or {}
     if "base" in under:
         raise ConfigError(f"{path}: experiments.base = {base!r} has a base of its own")
     return {**under, **{k: v for k, v in e.items() if k != "base"}}
-
-
-def _check_draws(draws, path: str) -> None:
-    from teleop_gym.operators.population import population_names
-
-    if not isinstance(draws, list):
-        raise ConfigError(f"{path}: experiments.draws = {draws!r}: expected a list")
-    for i, draw in enumerate(draws):
-        at = f"{path}: experiments.draws[{i}]"
-        if not isinstance(draw, dict) or not {"population", "count", "seed"} <= set(draw):
-            raise ConfigError(
-                f"{at}: expected {{population, count, seed[, human, reaction_floor]}}"
-            )
-        unknown = sorted(set(draw) - DRAW_KEYS)
-        if unknown:
-            raise ConfigError(f"{at}: unknown key(s) {unknown}; allowed: {sorted(DRAW_KEYS)}")
-        if draw["population"] not in population_names():
-            raise ConfigError(
-                f"{at}.population = {draw['population']!r}; known: {population_names()}"
-            )
-        count = draw["count"]
-        if not (isinstance(count, int) and not isinstance(count, bool) and count >= 1):
-            raise ConfigError(f"{at}.count = {count!r}: expected a whole number >= 1")
-        if not isinstance(draw.get("human", {}), dict):
-            raise ConfigError(f"{at}.human = {draw['human']!r}: expected a mapping")
-
-
-def drawn_variants(e: dict) -> dict[str, dict]:
-    """The humans of ``experiments.draws`` as variants, ``"<population> <i>"``: each
-    ``{preset: default, human, population, type}``, its population's draw of
-    :data:`DRAWN_OPTIONS`, with ``goal_reaction`` its own delay (at least the draw's
-    ``reaction_floor``, if given) and the draw's ``human`` options over them."""
-    from teleop_gym.operators.population import draw_human, load_population
-
-    out = {}
-    for draw in e.get("draws") or []:
-        population = load_population(draw["population"])
-        rng = np.random.default_rng(draw["seed"])
-        for i in range(draw["count"]):
-            kind, options = draw_human(population, rng)
-            human = {k: options[k] for k in DRAWN_OPTIONS if k in options}
-            if "reaction_floor" in draw:
-                delay = human.get("delay", 0.15)
-                human["goal_reaction"] = max(delay, float(draw["reaction_floor"]))
-            human.update(draw.get("human") or {})
-            out[f"{draw['population']} {i}"] = {
-                "preset": "default",
-                "human": human,
-                "population": draw["population"],
-                "type": kind,
-            }
-    return out
 
 
 def _check(spec: dict, path: str) -> dict:
@@ -144,7 +94,7 @@ def _check(spec: dict, path: str) -> dict:
         raise ConfigError(f"{path}: experiments = {e!r}: expected a mapping")
     e = _with_base(e, path)
     if "draws" in e:
-        _check_draws(e["draws"], path)
+        check_draws(e["draws"], path)
     unknown = sorted(set(e) - EXPERIMENT_KEYS)
     if unknown:
         raise ConfigError(
@@ -564,11 +514,12 @@ def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
         "wall_time_s": time.perf_counter() - started,
     }
     if drawn:
-        result["draws"] = {"humans": humans, "summary": draws_summary(humans)}
+        names = [name for _, name in JUDGED]
+        result["draws"] = {"humans": humans, "summary": draws_summary(humans, names)}
     write_json(target / "metrics.json", result)
     write_atomic(target / "table.md", markdown_table(result))
     if drawn:
-        write_atomic(target / "draws.md", draws_table(result))
+        write_atomic(target / "draws.md", draws_table(result, [name for _, name in JUDGED]))
     from teleop_gym.papers.files import figures_possible
 
     if figures_possible():
@@ -576,50 +527,6 @@ def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
 
         human_figures(result, spectra, target)
     return result
-
-
-def draws_summary(humans: dict) -> dict:
-    """Per population: how many drawn humans have each figure in range, its median,
-    minimum and maximum, and how many have every figure in range."""
-    out = {}
-    for population in dict.fromkeys(h["population"] for h in humans.values()):
-        mine = [h for h in humans.values() if h["population"] == population]
-        figures = {}
-        for i, (_, name) in enumerate(JUDGED):
-            values = np.array([h["judged"][i]["value"] for h in mine], dtype=float)
-            finite = values[np.isfinite(values)]
-            figures[name] = {
-                "in_range": int(sum(h["judged"][i]["in_range"] for h in mine)),
-                "median": float(np.median(finite)) if finite.size else None,
-                "min": float(finite.min()) if finite.size else None,
-                "max": float(finite.max()) if finite.size else None,
-            }
-        every = sum(all(row["in_range"] for row in h["judged"]) for h in mine)
-        out[population] = {"humans": len(mine), "all_in_range": int(every), "figures": figures}
-    return out
-
-
-def draws_table(result: dict) -> str:
-    """The drawn humans per population: a row per judged figure, its published range,
-    and for each population the humans in range and the median (min-max)."""
-    summary = result["draws"]["summary"]
-    names = list(summary)
-    head = " | ".join(f"{p}: in range | {p}: median (min-max)" for p in names)
-    lines = [f"| figure | published | {head} |", "|---" * (2 * len(names) + 2) + "|"]
-    for _, figure in JUDGED:
-        low, high = result["published"][figure]["range"]
-        cells = []
-        for p in names:
-            row, count = summary[p]["figures"][figure], summary[p]["humans"]
-            spread = (
-                "n/a"
-                if row["median"] is None
-                else f"{row['median']:.3g} ({row['min']:.3g}-{row['max']:.3g})"
-            )
-            cells += [f"{row['in_range']}/{count}", spread]
-        lines.append(f"| {figure} | {low:g}-{high:g} | " + " | ".join(cells) + " |")
-    every = ", ".join(f"{p} {summary[p]['all_in_range']}/{summary[p]['humans']}" for p in names)
-    return "\n".join(lines) + f"\n\nEvery figure in range: {every}.\n"
 
 
 def markdown_table(result: dict) -> str:
