@@ -162,10 +162,10 @@ def operator_hand(env, limit: float):
         vector = operator.hand_vector(None)
         sim.set_hand(vector)
         return hand_force(vector, sim.t)
-    if type(operator) is HumanOperator and sim.channel is None:  # no view object needed
-        vector = operator.hand_vector_from(
-            sim.last_row, env._human_view_columns, sim.t, sim.operator_period
-        )
+    if type(operator) is HumanOperator:  # no view object needed
+        # at the master site over a channel: the row as that site knows it, the slave late
+        row = sim.last_row if sim.channel is None else sim.master_site_view(sim.last_row)[0]
+        vector = operator.hand_vector_from(row, env._human_view_columns, sim.t, sim.operator_period)
         return hold_hand(sim, vector, limit)
     view = sim.operator_view()
     if operator.needs_observation:  # a policy trained on the task's observation
