@@ -62,6 +62,8 @@ class AssistedContourEnv(TeleopEnv):
     (1 while a field lever is on).
 
     ## Version history
+    - v3: the target system in two RK4 sub-steps a tick (0.5 ms, ten before); the
+      human's arm an ellipse of stiffness 3 to 1 (``operator.human.stiffness_ratio``).
     - v2: the human operator with a preset drawn per episode; the field's two parts
       as separate levers and rate limits on every lever (v1's gamma stepped into the
       target system: 5 -> 205 N m at a 3.5 mm offset); the assist no longer knows more
@@ -178,6 +180,8 @@ class AssistedIntentEnv(AssistedContourEnv):
     Defaults: ``operator.human.reverse_start`` 0.5, ``operator.human.pace_spread`` 0.4.
 
     ## Version history
+    - v2: the target system in two RK4 sub-steps a tick (0.5 ms, ten before); the
+      human's arm an ellipse of stiffness 3 to 1 (``operator.human.stiffness_ratio``).
     - v1: a heavy device, target damping ``target_system.damping`` 40 N s/m (v0: the
       MIF default): the pace alone takes 10 N, more than a novice or a tired human
       holds, so the human alone lags and tires, and a drive along the contour the

@@ -72,6 +72,9 @@ class ContourFollowingEnv(TeleopEnv):
     ``reward_weights``.
 
     ## Version history
+    - ContourFollowingAssisted-v3, ContourFollowingPaper-v2: the target system in two
+      RK4 sub-steps a tick (``target_system.max_substep`` 0.5 ms, ten before), within
+      1e-6 m of the converged integration over 30 s of recorded inputs.
     - v2: the redesigned task: potential-based progress and a speed term about the
       pace, a failure that never pays, 30 s episodes, bounded observations of
       differences (no duplicated positions, no unbounded counter), every cost term in

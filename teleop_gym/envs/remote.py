@@ -148,6 +148,8 @@ class AssistedIntentDelayEnv(MasterSite, AssistedIntentEnv):
         DELAY_DOC
         + """
     ## Version history
+    - v1: AssistedIntent-v2's sub-steps and human (two RK4 sub-steps a tick, the
+      elongated arm).
     - v0: first release.
     """
     )
