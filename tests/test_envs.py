@@ -50,7 +50,7 @@ def test_env_ids_are_listed_and_registration_is_idempotent():
     names = {env_id.rsplit("-", 1)[0] for env_id in teleop_gym.ENV_IDS}
     assert len(names) == len(teleop_gym.ENV_IDS)  # one current version of each
     for env_id in teleop_gym.ENV_IDS:
-        assert env_id.startswith("TeleopGym/") and re.fullmatch(r"-v\d+", env_id[-3:])
+        assert re.fullmatch(r"TeleopGym/[A-Za-z]+-v\d+", env_id)
         assert gym.spec(env_id).max_episode_steps is None  # the env ends at episode_length
         assert env_id not in teleop_gym.LEGACY_ENV_IDS
     for env_id in teleop_gym.LEGACY_ENV_IDS:
