@@ -57,6 +57,8 @@ from pathlib import Path
 
 import numpy as np
 
+from teleop_gym.core.config import deep_merge
+
 SIZES = (42, 256, 256, 4)
 INPUTS = {"belief": 42, "station": 55, "observation": 23}  # what the student sees: --inputs
 # the card's wrapper for (--inputs, --base): the levers themselves or a residual on the blend
@@ -75,17 +77,6 @@ STATIONS = 6  # AssistedGoal's stations: the outputs of a station choice (--acti
 
 def _sizes(inputs: str, action: str = "levers") -> tuple[int, ...]:
     return (INPUTS[inputs], *SIZES[1:-1], STATIONS if action == "station" else SIZES[-1])
-
-
-def deep_merge(base: dict, extra: dict) -> dict:
-    """``extra`` over ``base``, nested mappings merged (the env validates the result)."""
-    out = dict(base)
-    for key, value in extra.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = deep_merge(out[key], value)
-        else:
-            out[key] = value
-    return out
 
 
 def _network(state=None, inputs: str = "belief", action: str = "levers"):

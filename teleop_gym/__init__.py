@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import functools
 
+from teleop_gym.core.config import deep_merge as _over
+
 __version__ = "0.2.0"
 
 _CONTOUR = "teleop_gym.envs:ContourFollowingEnv"
@@ -54,18 +56,6 @@ _CHEAP_TARGET = {"target_system": {"max_substep": 5e-4}}
 # and a scripted human whose arm's stiffness is an ellipse of 3 to 1, its major axis
 # toward a shoulder across the device, as people's are (docs/human.md, "The fixes")
 _ELONGATED_ARM = {"operator": {"human": {"stiffness_ratio": 3.0}}}
-
-
-def _over(*presets: dict) -> dict:
-    """The presets merged, a later one's keys over an earlier one's, dict by dict."""
-    out: dict = {}
-    for preset in presets:
-        for key, value in preset.items():
-            if isinstance(value, dict) and isinstance(out.get(key), dict):
-                out[key] = _over(out[key], value)
-            else:
-                out[key] = value
-    return out
 
 
 # id -> (entry point, preset merged under the user's config): the current versions

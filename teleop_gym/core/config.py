@@ -252,6 +252,20 @@ def _check_value(path: str, default, value):
     return copy.deepcopy(value)
 
 
+def deep_merge(*layers: Mapping) -> dict:
+    """The layers merged, a later one's keys over an earlier one's, nested mappings key
+    by key; no key or type is checked (the id presets, where :func:`merge` checks the
+    result against an environment's defaults later)."""
+    out: dict = {}
+    for layer in layers:
+        for key, value in layer.items():
+            if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+                out[key] = deep_merge(out[key], value)
+            else:
+                out[key] = value
+    return out
+
+
 def merge(defaults: Mapping, override: Mapping | None, path: str = "") -> dict:
     """Deep-merge ``override`` over ``defaults``, validating keys and types."""
     result = copy.deepcopy(dict(defaults))
