@@ -475,6 +475,18 @@ def judged(metrics: dict, published: dict) -> list[dict]:
     return rows
 
 
+def _measured(e: dict, label: str, log) -> dict:
+    """Every experiment on one preset or variant, its judged figures; the hold's
+    spectrum under ``_spectrum`` (for the figures)."""
+    metrics = {name: experiment(e, label) for name, experiment in EXPERIMENTS.items()}
+    metrics["_spectrum"] = metrics["hold"].pop("_spectrum", None)
+    metrics["judged"] = judged(metrics, e["published"])
+    if log is not None:
+        inside = sum(row["in_range"] for row in metrics["judged"])
+        log(f"reproduce human: {label}: {inside}/{len(JUDGED)} figures in range")
+    return metrics
+
+
 def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
     """Every experiment for every preset; ``metrics.json`` and the figures in ``target``."""
     e = _check(spec, f"configs/paper/{stem}.yaml")
@@ -482,44 +494,33 @@ def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
     presets = {}
     spectra = {}
     for preset in [*e["presets"], *(e.get("variants") or {})]:
-        metrics = {}
-        for name, experiment in EXPERIMENTS.items():
-            metrics[name] = experiment(e, preset)
-        spectra[preset] = metrics["hold"].pop("_spectrum", None)
-        metrics["judged"] = judged(metrics, e["published"])
-        presets[preset] = metrics
-        if log is not None:
-            inside = sum(row["in_range"] for row in metrics["judged"])
-            log(f"reproduce human: {preset}: {inside}/{len(JUDGED)} figures in range")
+        presets[preset] = _measured(e, preset, log)
+        spectra[preset] = presets[preset].pop("_spectrum")
     drawn = drawn_variants(e)
     if drawn:  # each drawn human as a variant of its own, judged as the presets are
         e = {**e, "variants": {**(e.get("variants") or {}), **drawn}}
-    humans = {}
-    for label, variant in drawn.items():
-        metrics = {name: experiment(e, label) for name, experiment in EXPERIMENTS.items()}
-        metrics["hold"].pop("_spectrum", None)
-        humans[label] = {
+    humans = {
+        label: {
             "population": variant["population"],
             "type": variant["type"],
             "human": variant["human"],
-            "judged": judged(metrics, e["published"]),
+            "judged": _measured(e, label, log)["judged"],
         }
-        if log is not None:
-            inside = sum(row["in_range"] for row in humans[label]["judged"])
-            log(f"reproduce human: {label}: {inside}/{len(JUDGED)} figures in range")
+        for label, variant in drawn.items()
+    }
     result = {
         "reason": "ok",
         "presets": presets,
         "published": e["published"],
         "wall_time_s": time.perf_counter() - started,
     }
+    names = [name for _, name in JUDGED]
     if drawn:
-        names = [name for _, name in JUDGED]
         result["draws"] = {"humans": humans, "summary": draws_summary(humans, names)}
     write_json(target / "metrics.json", result)
     write_atomic(target / "table.md", markdown_table(result))
     if drawn:
-        write_atomic(target / "draws.md", draws_table(result, [name for _, name in JUDGED]))
+        write_atomic(target / "draws.md", draws_table(result, names))
     from teleop_gym.papers.files import figures_possible
 
     if figures_possible():
