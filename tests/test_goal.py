@@ -397,6 +397,41 @@ def test_the_station_oracle_with_the_hand_rules_out_when_the_hand_pushes_on(rule
         make_policy("station_oracle:0.4:3", env)
 
 
+@pytest.mark.parametrize("rule", [1, 2])
+def test_the_station_oracle_with_signal_holds_until_the_hand_shows_the_way(rule):
+    """station_oracle:WAIT:RULE:0:0.5:1 (``signal``): at each trip's start it holds where
+    the slave is (its label ``arc`` 0) until the hand shows the trip's way by its rule
+    (rule 1: a push beyond 1 N along it; rule 2: the leaky impulse past 0.4 N s), then
+    drives as without ``signal``; the trip's way is never used before."""
+    from teleop_gym.learning.levers import hand_along
+
+    env = gym.make("TeleopGym/AssistedGoal-v1", config=CLEAN).unwrapped
+    dt = env.config["dt_agent"]
+    policy = make_policy(f"station_oracle:0.6:{rule}:0:0.5:1", env)
+    assert policy.signal
+    observation, _ = env.reset(seed=2)
+    impulse, trip, shown, held, went = 0.0, None, False, 0, set()
+    for _ in range(env.max_steps):
+        along = hand_along(observation)
+        impulse = impulse * np.exp(-dt / 0.5) + (along if abs(along) > 1.0 else 0.0) * dt
+        action, _ = policy.predict(observation)
+        if policy.trip is not None:
+            if policy.trip != trip:
+                trip, shown = policy.trip, False
+            push = along if rule == 1 else impulse / 0.4
+            shown = shown or push * policy.direction > 1.0
+            if not shown:
+                assert policy.arc == 0.0, (trip, policy.arc)
+                np.testing.assert_allclose(action[1:], 0.0, atol=1e-12)
+                held += 1
+            elif abs(policy.arc) > 0.0:
+                went.add(trip)
+        observation, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    assert held >= 5 and len(went) >= 2, (held, went)
+
+
 def test_the_station_oracle_gives_way_to_a_hand_that_pushes_against_it():
     """station_oracle:WAIT:HAND:GIVE: where the hand pushes beyond GIVE [N] against the
     way it drives, it follows the hand (the power assist's levers) for 0.5 s, its label

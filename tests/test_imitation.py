@@ -88,11 +88,22 @@ def test_the_students_sizes_come_from_the_environment(tmp_path):
         assert sizes[-1] == goals and sizes[0] == 23 + 4 + 2 * goals + 3 + 7 + goals
 
 
+def test_the_teacher_spec_names_the_wait_the_hand_rule_and_the_signal():
+    from teleop_gym.learning.imitation import teacher_spec
+
+    assert teacher_spec("oracle") is None
+    assert teacher_spec("station:0.6") == (0.6, 0, False)
+    assert teacher_spec("station:0.6:hand") == (0.6, 1, False)
+    assert teacher_spec("station:0.6:impulse:signal") == (0.6, 2, True)
+    assert teacher_spec("station:0.4:signal") == (0.4, 0, True)
+
+
 @pytest.mark.parametrize(
     ("hyperparameters", "message"),
     [
         ({"teacher": "wizard"}, "hyperparameters.teacher"),
         ({"teacher": "station:-1"}, "hyperparameters.teacher"),
+        ({"teacher": "station:0.6:signal:impulse"}, "hyperparameters.teacher"),
         ({"action": "dance"}, "hyperparameters.action"),
         ({"episodes": 3}, "unknown DAgger key"),
         ({"hidden": [0]}, "hyperparameters.hidden"),

@@ -214,7 +214,7 @@ def _hopper(env, **kwargs):
 
 @register_baseline(
     "station_oracle",
-    arguments=("wait", "hand", "give", "hold"),
+    arguments=("wait", "hand", "give", "hold", "signal"),
     role="goal",
     description="privileged: told at each station reached whether it is the goal",
 )

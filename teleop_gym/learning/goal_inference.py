@@ -175,6 +175,12 @@ class StationOracle:
     :class:`StationMemory`'s push threshold (a push as the memory sees it: a noisy
     pilot's random spikes at a station do not rule it out).
     At the goal it holds the goal. It never uses the goal's arc before it arrives.
+    With ``signal`` it does not use the trip's direction before the hand shows it
+    either: at the start of each trip it holds where the slave is until the hand's
+    push along the trip's way shows (by its ``hand`` rule: a push beyond ``dead``, or
+    the leaky impulse past the memory's threshold; with ``hand`` 0, the leaky impulse),
+    so that a student's label turns to "go" where its inputs do (the label before the
+    signal is a guess from its inputs: docs/reports/2026-12-24-heldout-learners.md).
     With ``give`` [N] > 0 it gives way to the hand: where the hand pushes beyond
     ``give`` against the way it drives, it follows the hand for ``hold`` [s] (the power
     assist's levers with goal_blend_assist's gain and dead band, :func:`blend_follower`;
@@ -191,10 +197,20 @@ class StationOracle:
     :param dead: [N] the push along the trip's way that ``hand`` 1 reads
     :param give: [N] give way to a hand pushing this hard against the drive (0: never)
     :param hold: [s] how long it follows the hand once it gives way
+    :param signal: hold at each trip's start until the hand's push shows its way
     """
 
     def __init__(
-        self, env, wait=0.0, near=0.02, goal_time=0.3, hand=False, dead=1.0, give=0.0, hold=0.5
+        self,
+        env,
+        wait=0.0,
+        near=0.02,
+        goal_time=0.3,
+        hand=False,
+        dead=1.0,
+        give=0.0,
+        hold=0.5,
+        signal=False,
     ):
         goal_stations(env, "station_oracle", needs="hidden_intent")
         check_ranges(
@@ -215,6 +231,7 @@ class StationOracle:
         self.give, self.hold, self.giving = float(give), float(hold), 0.0
         self.wait, self.dt = float(wait), float(env.config["dt_agent"])
         self.hand, self.dead, self.pushed = int(hand), float(dead), False
+        self.signal, self.shown = bool(signal), False  # wait for the signal; seen on this trip
         # keeps the hand's leaky impulse [N s] along the task's direction (hand 2)
         self.memory = StationMemory(self.filter.stations, self.dt, dead, near)
         self.trip = None
@@ -255,6 +272,13 @@ class StationOracle:
                 return float(gaps[station])
             self.ruled_out.add(station)
 
+    def _signalled(self, observation) -> bool:
+        """Whether the hand shows the trip's way now (``signal``): a push beyond ``dead``
+        along it (``hand`` 1), else the leaky impulse along it past the threshold."""
+        if self.hand == 1:
+            return hand_along(observation) * self.direction > self.dead
+        return self.memory.integral * self.direction > self.memory.impulse
+
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         f = self.filter
         intent = self.env.hidden_intent()
@@ -271,7 +295,13 @@ class StationOracle:
                 here = np.abs(f.gaps(observation)) < f.near  # where the trip starts: not it
                 self.ruled_out = {int(i) for i in np.flatnonzero(here)}
                 self.direction = 1.0 if intent["goal_arc"] >= 0.0 else -1.0
-            arc = self.target(observation, intent["goal"], intent["goal_arc"])
+                self.shown = False
+            if self.signal and not self.shown:
+                self.shown = self._signalled(observation)
+            if self.signal and not self.shown:
+                arc = 0.0  # the trip's way not shown yet: hold where the slave is
+            else:
+                arc = self.target(observation, intent["goal"], intent["goal_arc"])
         if start or self.trip is None:
             self.giving = 0.0
         self.drive = arc  # [m] where the goal law would drive

@@ -15,7 +15,8 @@ A training file's ``hyperparameters`` (defaults in :data:`DAGGER_DEFAULTS`):
   the belief and the station memory) or ``levers`` (the four levers, wrapper
   ``goal_direct``, mean squared error, inputs the belief);
 - ``teacher``: ``oracle`` (``oracle_assist``, the cell's variant) or
-  ``station:WAIT[:hand]`` (``station_oracle``: the goal only at the stations);
+  ``station:WAIT[:hand|:impulse][:signal]`` (``station_oracle``: the goal only at the
+  stations; ``signal``: nor the trip's way before the hand shows it);
 - ``episodes_per_round``, ``epochs``, ``batch_size``, ``learning_rate``, ``hidden``
   (the MLP's hidden widths), ``cells`` (name: config merged over ``env.config``; each
   round's episodes are spread over them, episode k in cell k mod n).
@@ -94,21 +95,27 @@ def dagger_options(config: dict) -> dict:
     return o
 
 
-def teacher_spec(text: str) -> tuple[float, int] | None:
-    """None for ``oracle``; (wait, hand rule) for ``station:WAIT[:hand|:impulse]``."""
+def teacher_spec(text: str) -> tuple[float, int, bool] | None:
+    """None for ``oracle``; (wait, hand rule, signal) for
+    ``station:WAIT[:hand|:impulse][:signal]`` (``signal``: the teacher holds at each
+    trip's start until the hand shows its way, :class:`StationOracle`'s ``signal``)."""
     if text == "oracle":
         return None
     name, _, rest = str(text).partition(":")
-    wait, _, hand = rest.partition(":")
+    wait, _, tail = rest.partition(":")
+    parts = tail.split(":") if tail else []
+    signal = bool(parts) and parts[-1] == "signal"
+    hand = ":".join(parts[:-1] if signal else parts)
     try:
         wait_s = float(wait or 0.0)
     except ValueError:
         wait_s = -1.0
     if name != "station" or not wait_s >= 0.0 or hand not in HAND_RULES:
         raise ConfigError(
-            f"hyperparameters.teacher = {text!r}: expected oracle or station:WAIT[:hand|:impulse]"
+            f"hyperparameters.teacher = {text!r}: expected oracle or "
+            "station:WAIT[:hand|:impulse][:signal]"
         )
-    return wait_s, HAND_RULES[hand]
+    return wait_s, HAND_RULES[hand], signal
 
 
 def student_network(sizes, state=None):
@@ -166,7 +173,7 @@ def collect(job) -> tuple[np.ndarray, np.ndarray, list[float]]:
         if station is None:
             teacher = OracleAssist(plain, **oracle_for(env_id, plain))
         else:
-            teacher = StationOracle(plain, wait=station[0], hand=station[1])
+            teacher = StationOracle(plain, wait=station[0], hand=station[1], signal=station[2])
         belief = GoalBelief(plain, memory=choose)
         observation, _ = env.reset(seed=seed)
         total = 0.0
