@@ -120,6 +120,27 @@ def test_a_bad_dagger_option_is_refused_by_name_before_any_folder(
     assert not (tmp_path / "run").exists()
 
 
+def test_a_teacher_per_seed_teaches_each_seed_and_names_a_seed_without_one(tmp_path):
+    """``teacher`` as a mapping of seed: teacher: each seed is taught by its own rule
+    (its card names it); a seed the mapping lacks, or a key that is not a seed, is
+    refused by name before any folder."""
+    teachers = {0: "station:0.6:impulse", 1: "station:0.6:hand:signal"}
+    hyper = {**TINY["hyperparameters"], "teacher": teachers}
+    config = _config(tmp_path, seeds=[0, 1], timesteps=300, hyperparameters=hyper)
+    paths = train(config, tmp_path / "run", log=lambda *_: None)
+    taught = [json.loads((p.parent / "card.json").read_text())["hyperparameters"] for p in paths]
+    assert [t["teacher"] for t in taught] == [teachers[0], teachers[1]]
+    for seeds, teacher, message in (
+        ([0, 2], teachers, "no teacher for seed 2"),
+        ([0], {"zero": "station:0.6"}, "key 'zero'; expected a seed"),
+        ([0], {0: "station:0.6:slow"}, "hyperparameters.teacher"),
+    ):
+        bad = _config(tmp_path, seeds=seeds, hyperparameters={**hyper, "teacher": teacher})
+        with pytest.raises(ConfigError, match=message):
+            train(bad, tmp_path / "bad", log=lambda *_: None)
+        assert not (tmp_path / "bad").exists()
+
+
 def test_dagger_needs_a_goal_id(tmp_path):
     config = _config(tmp_path, env={"id": "TeleopGym/AssistedIntent-v1", "config": {}})
     with pytest.raises(ConfigError, match="goal stations"):

@@ -16,7 +16,8 @@ A training file's ``hyperparameters`` (defaults in :data:`DAGGER_DEFAULTS`):
   ``goal_direct``, mean squared error, inputs the belief);
 - ``teacher``: ``oracle`` (``oracle_assist``, the cell's variant) or
   ``station:WAIT[:hand|:impulse][:signal]`` (``station_oracle``: the goal only at the
-  stations; ``signal``: nor the trip's way before the hand shows it);
+  stations; ``signal``: nor the trip's way before the hand shows it); or a mapping of
+  seed: teacher, each seed taught by its own (an ensemble's members of several rules);
 - ``episodes_per_round``, ``epochs``, ``batch_size``, ``learning_rate``, ``hidden``
   (the MLP's hidden widths), ``cells`` (name: config merged over ``env.config``; each
   round's episodes are spread over them, episode k in cell k mod n).
@@ -89,10 +90,34 @@ def dagger_options(config: dict) -> dict:
     o = fit_options(config, DAGGER_DEFAULTS, "DAgger", whole)
     if o["action"] not in ("station", "levers"):
         raise ConfigError(f"hyperparameters.action = {o['action']!r}: expected station or levers")
-    teacher_spec(o["teacher"])
+    teachers = o["teacher"] if isinstance(o["teacher"], dict) else {None: o["teacher"]}
+    if not teachers:
+        raise ConfigError(
+            "hyperparameters.teacher: an empty mapping; give a teacher, or seed: teacher"
+        )
+    for seed, text in teachers.items():
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
+            raise ConfigError(
+                f"hyperparameters.teacher: key {seed!r}; expected a seed (a whole number)"
+            )
+        teacher_spec(text)
     if not isinstance(o["cells"], dict) or not o["cells"]:
         raise ConfigError("hyperparameters.cells: expected a mapping of name: config")
     return o
+
+
+def seed_options(o: dict, seed: int) -> dict:
+    """``o`` with the teacher of ``seed``: ``teacher`` itself, or from a mapping of
+    seed: teacher (the members of one ensemble taught by different rules)."""
+    teacher = o["teacher"]
+    if isinstance(teacher, dict):
+        if seed not in teacher:
+            raise ConfigError(
+                f"hyperparameters.teacher has no teacher for seed {seed}; "
+                f"it names seeds {sorted(teacher)}"
+            )
+        teacher = teacher[seed]
+    return {**o, "teacher": teacher}
 
 
 def teacher_spec(text: str) -> tuple[float, int, bool] | None:
@@ -310,6 +335,8 @@ def check_dagger_config(config: dict) -> None:
             f"ensemble: true needs station students (hyperparameters.action = station); "
             f"this file trains {o['action']!r}"
         )
+    for seed in config.get("seeds", []):
+        seed_options(o, seed)  # each seed has its teacher
     if config["wrapper"] not in ("none", wrapper_name(o)):
         raise ConfigError(
             f"wrapper = {config['wrapper']!r}: DAgger with action {o['action']} trains the "
@@ -343,7 +370,7 @@ def train_dagger_seed(config: dict, run_dir: Path, seed: int, resume: bool, log)
     from teleop_gym.learning.models import make_env
     from teleop_gym.learning.references import normalised, reference
 
-    o = dagger_options(config)
+    o = seed_options(dagger_options(config), seed)
     env_id = config["env"]["id"]
     cells = _cells(config, o)
     final = run_dir / "model.zip"
