@@ -22,7 +22,9 @@ def test_the_operator_and_assist_policies_are_shipped_one_per_id():
     shipped = {
         "operator_ppo",
         "assist_intent_ppo",
+        "assist_goal_v2_station_ensemble",
         "legacy/assist_goal_v1_station_ensemble",
+        "legacy/assist_goal_v2_impulse_ensemble",
         "legacy/assist_goal_dagger",
         "legacy/assist_goal_v1_dagger",
         "legacy/assist_goal_v1_stations",
