@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from teleop_gym.core.config import ConfigError
+from teleop_gym.core.config import ConfigError, deep_merge
 
 DAGGER_DEFAULTS = {
     "action": "station",
@@ -311,17 +311,7 @@ def wrapper_name(o: dict) -> str:
 
 def _cells(config: dict, o: dict) -> list[tuple[str, dict]]:
     base = config["env"]["config"]
-    return [(name, _deep(base, extra)) for name, extra in o["cells"].items()]
-
-
-def _deep(base: dict, extra: dict) -> dict:
-    out = dict(base)
-    for key, value in (extra or {}).items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _deep(out[key], value)
-        else:
-            out[key] = value
-    return out
+    return [(name, deep_merge(base, extra or {})) for name, extra in o["cells"].items()]
 
 
 def check_dagger_config(config: dict) -> None:
