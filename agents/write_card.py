@@ -212,6 +212,13 @@ def main() -> None:
         else "## Learning curves\n\nAn ensemble: its members' curves are in their cards "
         "(`members` in card.json).\n"
     )
+    handover = ""
+    if card.get("arbitration"):  # the card's hand-over (docs/training.md, "The hand-over")
+        a = card["arbitration"]
+        handover = (
+            f"| hand-over | to the power assist where the ensemble's confidence is below "
+            f"{a['high']:g}, in full at {a['low']:g} and below (card key `arbitration`) |\n"
+        )
     text = f"""# {args.title or args.name}
 
 | | |
@@ -222,7 +229,7 @@ def main() -> None:
 | seed | {card["seed"]} |
 | steps | {card["timesteps"]:,} at the default rate (dt_control 1 ms, dt_agent 20 ms) |
 | wall time | {card["wall_time_s"] / 60:.1f} min on 2 cores ({card["threads"]} torch thread, {args.load}) |
-{best_constant}
+{handover}{best_constant}
 Load: `teleop_gym.learning.training.load_model("agents/policies/{args.name}/model.zip")`;
 evaluate: `teleop-gym evaluate agents/policies/{args.name}/model.zip --episodes 50`;
 {how}.

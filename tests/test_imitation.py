@@ -169,6 +169,86 @@ def test_an_ensemble_run_writes_the_seeds_as_one_policy_with_their_mean_logits(t
     card = load_card(tmp_path / "run" / "ensemble" / "model.zip")
     assert card["seed"] == [0, 1] and card["hyperparameters"]["net"] == [55, 16, 16, 6]
     assert card["timesteps"] == sum(load_card(p)["timesteps"] for p in paths)
+    assert "arbitration" not in card  # no hand-over unless the file asks for one
+
+
+def test_an_ensemble_with_a_hand_over_follows_the_hand_by_its_confidence(tmp_path):
+    """``arbitration: {low, high}`` goes into the ensemble's card, and its policy hands
+    over to the follower by the ensemble's confidence (the largest probability of the
+    mean logits' softmax): with the range [0, 1] the levers are ``c`` times the
+    station's and ``1 - c`` times the follower's; the choice stays the argmax of the
+    mean logits, and a range that every confidence is above drives as without it."""
+    import gymnasium as gym
+    import torch
+
+    from teleop_gym.learning.evaluation import make_policy
+    from teleop_gym.learning.goal_belief import GoalBelief, GoalStationPolicy, station_levers
+    from teleop_gym.learning.levers import blend_follower
+    from teleop_gym.learning.models import load_model
+
+    hyper = {**TINY["hyperparameters"], "hidden": [8, 8]}
+    config = _config(
+        tmp_path,
+        seeds=[0, 1],
+        ensemble=True,
+        hyperparameters=hyper,
+        arbitration={"low": 0.0, "high": 1.0},
+    )
+    paths = train(config, tmp_path / "run", log=lambda *_: None)
+    path = tmp_path / "run" / "ensemble" / "model.zip"
+    assert json.loads((path.parent / "card.json").read_text())["arbitration"] == {
+        "low": 0.0,
+        "high": 1.0,
+    }
+    members = [load_model(p).policy for p in paths]
+    env = gym.make(TINY["env"]["id"], config=TINY["env"]["config"]).unwrapped
+    policy = make_policy(str(path), env)
+    assert isinstance(policy, GoalStationPolicy) and policy.arbitration == {"low": 0.0, "high": 1.0}
+    plain = GoalStationPolicy(policy.model, env, {"low": 0.0, "high": 1e-9})
+    check = GoalBelief(env, memory=True)
+    observation, _ = env.reset(seed=3)
+    shares = []
+    for k in range(40):
+        action, _ = policy.predict(observation)
+        steady, _ = plain.predict(observation)
+        seen, _ = check.observe(observation, start=k == 0)
+        x = torch.as_tensor(np.clip(seen, -1, 1)[None], dtype=torch.float32)
+        with torch.no_grad():
+            logits = sum(m.action_net(m.mlp_extractor.forward_actor(x)) for m in members) / 2
+        probabilities = torch.softmax(logits, -1)[0].numpy()
+        assert policy.choice == int(np.argmax(probabilities)) == plain.choice
+        assert policy.confidence == pytest.approx(float(probabilities.max()), abs=1e-5)
+        levers = station_levers(check, observation, policy.choice)
+        follow = blend_follower(check.filter, observation)
+        c = policy.confidence
+        np.testing.assert_allclose(action, c * levers + (1 - c) * follow, atol=1e-6)
+        assert np.array_equal(steady, levers)  # every confidence above the range
+        shares.append(c)
+        observation, *_ = env.step(action)
+    assert 1 / 6 <= min(shares) and max(shares) < 1.0
+
+
+@pytest.mark.parametrize(
+    ("arbitration", "message"),
+    [
+        ({"low": 0.5}, "exactly \\['low', 'high'\\]"),
+        ({"low": 0.5, "high": 0.8, "to": "blend"}, "exactly"),
+        ({"low": 0.8, "high": 0.5}, "expected 0 <= low < high <= 1"),
+        ({"low": -0.1, "high": 0.5}, "expected 0 <= low < high <= 1"),
+        ({"low": 0.1, "high": True}, "arbitration.high = True: expected a number"),
+        ("0.5,0.8", "expected null or a mapping"),
+    ],
+)
+def test_a_bad_hand_over_is_refused_before_any_folder(tmp_path, arbitration, message):
+    with pytest.raises(ConfigError, match=message):
+        config = _config(tmp_path, seeds=[0, 1], ensemble=True, arbitration=arbitration)
+        train(config, tmp_path / "run", log=lambda *_: None)
+    assert not (tmp_path / "run").exists()
+
+
+def test_a_hand_over_needs_an_ensemble(tmp_path):
+    with pytest.raises(ConfigError, match="arbitration.*with ensemble: true"):
+        _config(tmp_path, arbitration={"low": 0.5, "high": 0.8})
 
 
 @pytest.mark.parametrize(
@@ -188,3 +268,28 @@ def test_an_ensemble_that_cannot_be_made_is_refused_before_any_folder(tmp_path, 
         config = _config(tmp_path, **changes)
         train(config, tmp_path / "run", log=lambda *_: None)
     assert not (tmp_path / "run").exists()
+
+
+def test_the_ensemble_command_refuses_a_bad_hand_over_by_name(tmp_path, capsys):
+    from teleop_gym.app.cli import main
+
+    members = [str(tmp_path / "a"), str(tmp_path / "b")]
+    code = main(["ensemble", *members, "--out", str(tmp_path / "x"), "--arbitration", "0.5"])
+    assert code == 2
+    assert "--arbitration '0.5': expected LOW,HIGH" in capsys.readouterr().err
+    code = main(["ensemble", *members, "--out", str(tmp_path / "x"), "--arbitration", "0.9,0.5"])
+    assert code == 2
+    assert "expected 0 <= low < high <= 1" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_hand_over_is_a_station_choosers_only():
+    import gymnasium as gym
+
+    from teleop_gym.learning.goal_belief import wrap_policy
+
+    env = gym.make(TINY["env"]["id"], config=TINY["env"]["config"]).unwrapped
+    with pytest.raises(ConfigError, match="arbitration .* with wrapper 'goal_direct'"):
+        wrap_policy(object(), env, "goal_direct", {"low": 0.5, "high": 0.8})
+    with pytest.raises(ConfigError, match="low = nan"):
+        wrap_policy(object(), env, "goal_station_choice", {"low": float("nan"), "high": 0.8})

@@ -90,6 +90,43 @@ def test_a_leaderboard_run_again_takes_its_finished_cells_from_its_cache(tmp_pat
     assert again["table"]["station_hopper"]["cells"] == first["table"]["station_hopper"]["cells"]
 
 
+def test_a_model_changed_at_the_same_path_is_run_again_not_taken_from_the_cache(
+    tmp_path, monkeypatch
+):
+    """The cache knows a model on disk by its zip and its card, not by its path alone:
+    the same files again are taken from it, a new card (a hand-over, say) or a new zip
+    at the same path runs its cells again."""
+    import teleop_gym.benchmark.leaderboard as board
+
+    model = tmp_path / "policy" / "model.zip"
+    model.parent.mkdir()
+    model.write_bytes(b"a model")
+    (model.parent / "card.json").write_text("{}")
+    ran = []
+
+    def episodes(job):
+        ran.append(job[0])
+        return {"returns": [100.0 * len(ran), 50.0], "failures": 0, "humans": [None, None]}
+
+    monkeypatch.setattr(board, "_cell_scores", episodes)
+    cells = {"mif train": {"operator": {"population": "train"}}}
+    cache = tmp_path / "cells.jsonl"
+
+    def run():
+        board.run_leaderboard([str(model)], V2, 2, 1, [], cells=cells, progress=False, cache=cache)
+
+    run()
+    run()
+    assert len(ran) == 1  # the same zip and card: from the cache
+    (model.parent / "card.json").write_text('{"arbitration": {"low": 0.5, "high": 0.8}}')
+    run()
+    assert len(ran) == 2
+    model.write_bytes(b"another model")
+    run()
+    run()
+    assert len(ran) == 3
+
+
 @pytest.mark.slow
 def test_the_ray_backend_gives_the_local_runs_numbers(tmp_path):
     """--backend ray: each (policy, cell) a Ray task on a local instance; the same

@@ -45,3 +45,7 @@ hyperparameters:
 eval: {every: 1, episodes: 2, seed: 100000}
 threads: 1
 ensemble: true  # the seven as one policy (runs/<name>/ensemble): the shipped one
+# where the seven are unsure (their mean's largest probability below 0.8), the policy
+# hands over to the follower, in full below 0.5 (docs/training.md, "The hand-over"):
+# the range chosen on the training humans' selection seeds
+arbitration: {low: 0.5, high: 0.8}

@@ -313,11 +313,24 @@ def _train(args) -> int:
 
 
 def _ensemble(args) -> int:
+    from teleop_gym.core.config import ConfigError
     from teleop_gym.learning.ensemble import ensemble_runs
 
+    arbitration = None
+    if args.arbitration is not None:
+        parts = args.arbitration.split(",")
+        try:
+            low, high = (float(x) for x in parts)
+        except ValueError:
+            raise ConfigError(
+                f"--arbitration {args.arbitration!r}: expected LOW,HIGH (two numbers, "
+                "0 <= LOW < HIGH <= 1)"
+            ) from None
+        arbitration = {"low": low, "high": high}
     out = _writable_folder(args.out)
-    path = ensemble_runs(args.members, out)
-    print(f"written {path}: {len(args.members)} members (the mean of their logits)")
+    path = ensemble_runs(args.members, out, arbitration)
+    handover = "" if arbitration is None else f", handing over below {arbitration['high']:g}"
+    print(f"written {path}: {len(args.members)} members (the mean of their logits{handover})")
     return 0
 
 
@@ -695,6 +708,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("members", nargs="+", help="run folders of model.zip and card.json (2 or more)")
     p.add_argument("--out", required=True, help="folder of the ensemble's model.zip and card.json")
+    p.add_argument(
+        "--arbitration",
+        metavar="LOW,HIGH",
+        help="hand over to the follower where the ensemble's confidence is below HIGH "
+        "(in full below LOW): the card's arbitration (docs/training.md)",
+    )
     p.set_defaults(func=_ensemble)
     p = sub.add_parser(
         "references", help="the assist ids' reference returns of the normalised score"

@@ -25,6 +25,7 @@ name (``teleop-gym evaluate``'s), or ``module:Class`` (a class built as
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -151,9 +152,29 @@ def _ray_cells(work, todo, jobs: int, address: str | None):
                 yield pending.pop(ref), ray.get(ref)
 
 
+def _fingerprint(member: str) -> str | None:
+    """For a model on disk: the SHA-256 of its zip and of its card (what the policy is:
+    a card's wrapper or hand-over changes it as a new zip does); None for a name."""
+    path = Path(member)
+    if not path.is_file():
+        return None
+    digest = hashlib.sha256(path.read_bytes())
+    for candidate in (path.with_suffix(".json"), path.parent / "card.json"):
+        if candidate.is_file():
+            digest.update(candidate.read_bytes())
+            break
+    return digest.hexdigest()
+
+
 def _job_key(job) -> str:
+    """A (member, cell)'s key in the cache: a model on disk with its fingerprint, so
+    that a model or card changed at the same path is run again, never taken stale."""
     member, env_id, config, episodes = job
-    return json.dumps([member, env_id, config, episodes], sort_keys=True, default=str)
+    key = [member, env_id, config, episodes]
+    fingerprint = _fingerprint(member)
+    if fingerprint is not None:
+        key.append(fingerprint)
+    return json.dumps(key, sort_keys=True, default=str)
 
 
 def _cached(path: Path | None) -> dict[str, dict]:

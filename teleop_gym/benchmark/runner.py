@@ -71,7 +71,8 @@ def _policy(spec: str, env):
     from teleop_gym.learning.goal_belief import wrap_policy
     from teleop_gym.learning.models import load_card
 
-    return wrap_policy(_model(path), env, load_card(path).get("wrapper", "none"))
+    card = load_card(path)
+    return wrap_policy(_model(path), env, card.get("wrapper", "none"), card.get("arbitration"))
 
 
 def _run_env_episode(episode: Episode) -> dict:

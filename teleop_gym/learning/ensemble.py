@@ -117,9 +117,14 @@ def member_cards(folders: list[Path]) -> list[dict]:
     return cards
 
 
-def ensemble_runs(folders, out) -> Path:
+def ensemble_runs(folders, out, arbitration=None) -> Path:
     """The students in ``folders`` (run folders of model.zip and card.json) as one model in
-    ``out`` (model.zip and card.json, each written atomically); its path."""
+    ``out`` (model.zip and card.json, each written atomically); its path. ``arbitration``
+    (``{"low", "high"}`` or None) goes into the card: the policy's hand-over to the
+    follower where the ensemble is unsure (:class:`GoalStationPolicy`)."""
+    from teleop_gym.learning.goal_belief import check_arbitration
+
+    arbitration = check_arbitration(arbitration)
     import gymnasium as gym
     import torch
 
@@ -163,6 +168,7 @@ def ensemble_runs(folders, out) -> Path:
                 ],
             },
             "members": cards,
+            **({} if arbitration is None else {"arbitration": arbitration}),
             "member_folders": [str(f) for f in folders],
             "format": "a stable-baselines3 PPO zip whose policy logits are the mean of the "
             "members' (their MLPs side by side)",

@@ -89,7 +89,7 @@ def make_policy(spec, env):
 
         model, card = load_model(spec), load_card(spec)
         check_model_fits(spec, model, card, env)
-        return wrap_policy(model, env, card.get("wrapper", "none"))
+        return wrap_policy(model, env, card.get("wrapper", "none"), card.get("arbitration"))
     if re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", spec):  # a user's module:Class
         return _user_policy(spec, env)
     names = ", ".join(usage for usage, _, _ in describe())

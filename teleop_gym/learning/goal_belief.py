@@ -274,22 +274,82 @@ class GoalStationWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         return self._seen(observation, False), reward, terminated, truncated, info
 
 
+ARBITRATION_KEYS = ("low", "high")
+
+
+def check_arbitration(arbitration, where: str = "arbitration"):
+    """``arbitration`` (None, or a mapping of ``low`` and ``high``, ``0 <= low < high <=
+    1``: the confidence range of :class:`GoalStationPolicy`'s hand-over) checked, as a
+    dict of floats or None; anything else is refused, naming the value."""
+    if arbitration is None:
+        return None
+    if not isinstance(arbitration, dict) or set(arbitration) != set(ARBITRATION_KEYS):
+        raise ConfigError(
+            f"{where} = {arbitration!r}: expected null or a mapping of exactly "
+            f"{list(ARBITRATION_KEYS)} (the confidence range of the hand-over)"
+        )
+    values = {}
+    for key in ARBITRATION_KEYS:
+        value = arbitration[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where}.{key} = {value!r}: expected a number in [0, 1]")
+        values[key] = float(value)
+    if not 0.0 <= values["low"] < values["high"] <= 1.0:  # NaN fails it too
+        raise ConfigError(
+            f"{where} low = {values['low']!r}, high = {values['high']!r}: expected "
+            "0 <= low < high <= 1"
+        )
+    return values
+
+
 class GoalStationPolicy:
     """A model trained on :class:`GoalStationWrapper`, as a policy of the plain env: it
-    keeps its own filter and memory and drives to the station the model chooses."""
+    keeps its own filter and memory and drives to the station the model chooses.
 
-    def __init__(self, model, env):
+    With ``arbitration`` (``{"low": l, "high": h}``, a card's key) it hands over to the
+    power assist where the model is unsure (docs/training.md, "The hand-over"): its
+    confidence is the largest probability of its choice distribution (for an ensemble,
+    the softmax of the members' mean logits), and the levers are the station's in full
+    above ``h``, the follower's (:func:`blend_follower`, as goal_blend_assist follows)
+    below ``l``, linearly between: policy blending (Dragan and Srinivasa 2013) with the
+    learner's own confidence in place of a filter's. Where an ensemble's members
+    disagree, a student is off what it was taught (Menda et al. 2019, EnsembleDAgger),
+    and the hand it does not read is followed."""
+
+    def __init__(self, model, env, arbitration=None):
         self.model, self.belief = model, GoalBelief(env, memory=True)
-        self.seen, self.choice = None, None
+        self.arbitration = check_arbitration(arbitration)
+        self.seen, self.choice, self.confidence = None, None, None
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         start = bool(np.asarray(episode_start).any()) if episode_start is not None else False
         start = start or float(observation[TIME_LEFT]) >= 1.0
         seen, _ = self.belief.observe(observation, start)
         self.seen = np.clip(seen, -1.0, 1.0)  # what it saw and chose: kept for a look inside
-        choice, _ = self.model.predict(self.seen, deterministic=deterministic)
-        self.choice = int(np.asarray(choice).reshape(-1)[0])
-        return station_levers(self.belief, observation, self.choice), state
+        if self.arbitration is None:
+            choice, _ = self.model.predict(self.seen, deterministic=deterministic)
+            self.choice = int(np.asarray(choice).reshape(-1)[0])
+            return station_levers(self.belief, observation, self.choice), state
+        probabilities = self._probabilities()
+        self.confidence = float(probabilities.max())
+        if deterministic:
+            self.choice = int(np.argmax(probabilities))
+        else:
+            choice, _ = self.model.predict(self.seen, deterministic=False)
+            self.choice = int(np.asarray(choice).reshape(-1)[0])
+        levers = station_levers(self.belief, observation, self.choice)
+        follow = blend_follower(self.belief.filter, observation)
+        a = self.arbitration
+        return blend(levers, follow, probabilities, a["low"], a["high"]), state
+
+    def _probabilities(self) -> np.ndarray:
+        """The model's choice distribution at what it saw (one forward pass)."""
+        import torch
+
+        policy = self.model.policy
+        with torch.no_grad():
+            seen, _ = policy.obs_to_tensor(self.seen)
+            return policy.get_distribution(seen).distribution.probs[0].cpu().numpy()
 
 
 # none: the env as it is; goal_belief: the filter's belief seen, a residual on its
@@ -319,13 +379,19 @@ def wrap_env(env, name: str):
     return GoalBeliefWrapper(env, base=base, memory=memory)
 
 
-def wrap_policy(model, env, name: str):
-    """A model trained with ``wrapper`` as a policy of the plain env."""
+def wrap_policy(model, env, name: str, arbitration=None):
+    """A model trained with ``wrapper`` as a policy of the plain env; ``arbitration``
+    (a card's key, station choosers only): :class:`GoalStationPolicy`'s hand-over."""
     if name not in WRAPPERS:
         raise ConfigError(f"a model card's wrapper = {name!r}; allowed: {list(WRAPPERS)}")
+    if arbitration is not None and name != "goal_station_choice":
+        raise ConfigError(
+            f"a model card's arbitration = {arbitration!r} with wrapper {name!r}: the "
+            "hand-over is a station chooser's (wrapper goal_station_choice)"
+        )
     if name == "none":
         return model
     if name == "goal_station_choice":
-        return GoalStationPolicy(model, env)
+        return GoalStationPolicy(model, env, arbitration)
     base, memory = WRAPPERS[name]
     return GoalResidualPolicy(model, env, base=base, memory=memory)

@@ -52,6 +52,7 @@ TRAIN_DEFAULTS = {
     "tensorboard": False,
     "threads": 1,
     "ensemble": False,  # DAgger station students: also the seeds as one (<out>/ensemble)
+    "arbitration": None,  # the ensemble's hand-over to the follower: {low, high} or null
     "description": "",
 }
 
@@ -74,6 +75,7 @@ def load_training_config(path: str | Path) -> dict:
         )
     # free-form parts, checked by SB3 and by the environment: taken as given
     free = {"seeds": data.pop("seeds", [0]), "hyperparameters": data.pop("hyperparameters", {})}
+    free["arbitration"] = data.pop("arbitration", None)  # checked by check_arbitration
     env = data.get("env")
     env_config = env.pop("config", {}) if isinstance(env, dict) else {}
     config = merge(TRAIN_DEFAULTS, data, str(path))
@@ -117,7 +119,14 @@ def check_training_config(c: dict, where: str = "training config") -> None:
         "ensemble",
         "false, or true for DAgger station students over 2 or more seeds",
     )
-    from teleop_gym.learning.goal_belief import WRAPPERS
+    from teleop_gym.learning.goal_belief import WRAPPERS, check_arbitration
+
+    check_arbitration(c["arbitration"], f"{where}: arbitration")
+    need(
+        c["arbitration"] is None or c["ensemble"],
+        "arbitration",
+        "null, or a hand-over range with ensemble: true (the ensemble's card carries it)",
+    )
 
     need(c["wrapper"] in WRAPPERS, "wrapper", f"one of {list(WRAPPERS)}")
     need(
@@ -364,7 +373,9 @@ def train(
         if config["ensemble"]:
             from teleop_gym.learning.ensemble import ensemble_runs
 
-            path = ensemble_runs([p.parent for p in paths], Path(out) / "ensemble")
+            path = ensemble_runs(
+                [p.parent for p in paths], Path(out) / "ensemble", config["arbitration"]
+            )
             log(f"seeds {seeds} as one: {path} (the mean of their logits)")
         return paths
 
