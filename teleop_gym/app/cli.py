@@ -712,7 +712,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--arbitration",
         metavar="LOW,HIGH",
         help="hand over to the follower where the ensemble's confidence is below HIGH "
-        "(in full below LOW): the card's arbitration (docs/training.md)",
+        "(in full at LOW and below): the card's arbitration (docs/training.md)",
     )
     p.set_defaults(func=_ensemble)
     p = sub.add_parser(

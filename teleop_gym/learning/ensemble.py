@@ -122,16 +122,15 @@ def ensemble_runs(folders, out, arbitration=None) -> Path:
     ``out`` (model.zip and card.json, each written atomically); its path. ``arbitration``
     (``{"low", "high"}`` or None) goes into the card: the policy's hand-over to the
     follower where the ensemble is unsure (:class:`GoalStationPolicy`)."""
-    from teleop_gym.learning.goal_belief import check_arbitration
-
-    arbitration = check_arbitration(arbitration)
     import gymnasium as gym
     import torch
 
     import teleop_gym
     from teleop_gym.learning.artifacts import save_model_atomically, write_json_atomically
+    from teleop_gym.learning.goal_belief import check_arbitration
     from teleop_gym.learning.models import load_model
 
+    arbitration = check_arbitration(arbitration)  # before any member is read
     folders = [Path(f) for f in folders]
     out = Path(out)
     cards = member_cards(folders)
