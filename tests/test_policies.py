@@ -133,3 +133,5 @@ def test_a_current_policy_names_the_train_config_and_seeds_that_make_it(folder):
     assert config["algorithm"] == card["algorithm"]
     seeds = card["seed"] if isinstance(card["seed"], list) else [card["seed"]]
     assert set(seeds) <= set(config["seeds"]), (seeds, config["seeds"])
+    # the hand-over the file writes into an ensemble's card is the shipped card's
+    assert card.get("arbitration") == config.get("arbitration"), card.get("arbitration")
