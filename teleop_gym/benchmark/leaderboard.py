@@ -191,12 +191,12 @@ def _cached(path: Path | None) -> dict[str, dict]:
     return done
 
 
-def _keep(path: Path | None, job, result: dict) -> None:
+def _keep(path: Path | None, key: str, result: dict) -> None:
     if path is None:
         return
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as f:  # one whole line per (member, cell), on the disk at once
-        f.write(json.dumps({"job": _job_key(job), "result": result}) + "\n")
+        f.write(json.dumps({"job": key, "result": result}) + "\n")
         f.flush()
         os.fsync(f.fileno())
 
@@ -347,7 +347,8 @@ def run_leaderboard(
         for cell, config in cells.items()
     ]
     done = _cached(cache)
-    results = {k: done[_job_key(w[3])] for k, w in enumerate(work) if _job_key(w[3]) in done}
+    keys = [_job_key(w[3]) for w in work]  # once each: a model's key hashes its files
+    results = {k: done[key] for k, key in enumerate(keys) if key in done}
     todo = [k for k in range(len(work)) if k not in results]
     bar = Progress(
         "leaderboard",
@@ -363,7 +364,7 @@ def run_leaderboard(
         finished = _local_cells(work, todo, jobs)
     for k, result in finished:
         results[k] = result
-        _keep(cache, work[k][3], result)
+        _keep(cache, keys[k], result)
         bar.update(len(results) * episodes)
     bar.close()
     refs = _cell_references(env_id, cells)

@@ -68,11 +68,10 @@ def _policy(spec: str, env):
     path = policy_path(spec)
     if not path.endswith(".zip"):
         return make_policy(path, env)
-    from teleop_gym.learning.goal_belief import wrap_policy
+    from teleop_gym.learning.goal_belief import card_policy
     from teleop_gym.learning.models import load_card
 
-    card = load_card(path)
-    return wrap_policy(_model(path), env, card.get("wrapper", "none"), card.get("arbitration"))
+    return card_policy(_model(path), env, load_card(path))
 
 
 def _run_env_episode(episode: Episode) -> dict:

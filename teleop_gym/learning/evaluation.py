@@ -84,12 +84,12 @@ def make_policy(spec, env):
     if baseline is not None:
         return baseline
     if Path(spec).suffix == ".zip" or Path(spec).is_file():
-        from teleop_gym.learning.goal_belief import wrap_policy
+        from teleop_gym.learning.goal_belief import card_policy
         from teleop_gym.learning.models import load_card, load_model
 
         model, card = load_model(spec), load_card(spec)
         check_model_fits(spec, model, card, env)
-        return wrap_policy(model, env, card.get("wrapper", "none"), card.get("arbitration"))
+        return card_policy(model, env, card)
     if re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", spec):  # a user's module:Class
         return _user_policy(spec, env)
     names = ", ".join(usage for usage, _, _ in describe())

@@ -330,26 +330,25 @@ class GoalStationPolicy:
             choice, _ = self.model.predict(self.seen, deterministic=deterministic)
             self.choice = int(np.asarray(choice).reshape(-1)[0])
             return station_levers(self.belief, observation, self.choice), state
-        probabilities = self._probabilities()
+        self.choice, probabilities = self._choose(deterministic)
         self.confidence = float(probabilities.max())
-        if deterministic:
-            self.choice = int(np.argmax(probabilities))
-        else:
-            choice, _ = self.model.predict(self.seen, deterministic=False)
-            self.choice = int(np.asarray(choice).reshape(-1)[0])
         levers = station_levers(self.belief, observation, self.choice)
         follow = blend_follower(self.belief.filter, observation)
         a = self.arbitration
         return blend(levers, follow, probabilities, a["low"], a["high"]), state
 
-    def _probabilities(self) -> np.ndarray:
-        """The model's choice distribution at what it saw (one forward pass)."""
+    def _choose(self, deterministic: bool) -> tuple[int, np.ndarray]:
+        """(the choice, as the model's ``predict`` makes it, and the model's choice
+        distribution) at what it saw, from one forward pass."""
         import torch
 
         policy = self.model.policy
         with torch.no_grad():
             seen, _ = policy.obs_to_tensor(self.seen)
-            return policy.get_distribution(seen).distribution.probs[0].cpu().numpy()
+            distribution = policy.get_distribution(seen)
+            choice = distribution.get_actions(deterministic=deterministic)
+        probabilities = distribution.distribution.probs[0].cpu().numpy()
+        return int(choice.reshape(-1)[0]), probabilities
 
 
 # none: the env as it is; goal_belief: the filter's belief seen, a residual on its
@@ -377,6 +376,12 @@ def wrap_env(env, name: str):
         return GoalStationWrapper(env)
     base, memory = WRAPPERS[name]
     return GoalBeliefWrapper(env, base=base, memory=memory)
+
+
+def card_policy(model, env, card: dict):
+    """A model as a policy of the plain env by what its card says (its ``wrapper`` and
+    ``arbitration``): what ``make_policy`` and the suites' runner load a model with."""
+    return wrap_policy(model, env, card.get("wrapper", "none"), card.get("arbitration"))
 
 
 def wrap_policy(model, env, name: str, arbitration=None):
