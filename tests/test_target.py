@@ -144,6 +144,7 @@ def _record_inputs(env_id: str, seconds: float, seed: int):
     sim.advance_into = recorded
     rng = np.random.default_rng(seed)
     env.reset(seed=seed)
+    env.unwrapped.compiled_step = False  # the step in Python calls advance_into (same bits)
     terminated = truncated = False
     while not (terminated or truncated):
         action = rng.uniform(-0.5, 0.5, env.action_space.shape).astype(np.float32)

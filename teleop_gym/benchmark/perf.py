@@ -253,13 +253,21 @@ def id_speeds(
 
 def step_overhead(steps: int = 1000, repeats: int = 3, env_id: str = ENV_ID) -> dict:
     """Where one step's time goes (``env_id``, default ContourFollowing-v2; MIF, the
-    spring field): the ticks (the simulator's compiled call) against the whole
-    ``env.step``; ``step_overhead_fraction`` = 1 - ticks / step, the median over
-    ``repeats``."""
+    spring field, the lean info, as the speed targets are set): the ticks (the
+    simulator's compiled loop) against the whole ``env.step``;
+    ``step_overhead_fraction`` = 1 - ticks / step, the median over ``repeats``.
+
+    An id whose step is one compiled call (``compiled_step``,
+    :mod:`teleop_gym.envs.operator_step`) has no call of the loop alone to time, so
+    each round runs the episode twice from the same seed: in Python with the loop's
+    call timed (the ticks), then as the id steps (the step). Both run the same
+    arithmetic (the same bits)."""
     import gymnasium as gym
 
-    env = gym.make(env_id, config={"controller": "mif", "world": {"type": "paper_spring"}})
-    sim = env.unwrapped.sim
+    config = {"controller": "mif", "world": {"type": "paper_spring"}, "info_level": "lean"}
+    env = gym.make(env_id, config=config)
+    plain = env.unwrapped
+    sim, compiled = plain.sim, plain.compiled_step
     advance, spent = sim.advance_into, [0.0]
 
     def timed(count, log):
@@ -268,27 +276,41 @@ def step_overhead(steps: int = 1000, repeats: int = 3, env_id: str = ENV_ID) -> 
         spent[0] += time.perf_counter() - started
         return done
 
-    sim.advance_into = timed  # this instance only
-    actions = _actions(steps, env.action_space.shape[0])
-    env.reset(seed=0)
-    env.step(actions[0])
-    fractions, step_us, tick_us = [], [], []
-    for _ in range(repeats):
+    def run(timing_ticks: bool) -> float:
         env.reset(seed=0)
+        plain.compiled_step = compiled and not timing_ticks
+        if timing_ticks:
+            sim.advance_into = timed  # this instance only
         spent[0] = 0.0
         started = time.perf_counter()
         for action in actions:
             _, _, terminated, truncated, _ = env.step(action)
             if terminated or truncated:
                 env.reset()
+                plain.compiled_step = compiled and not timing_ticks
         total = time.perf_counter() - started
-        fractions.append(1.0 - spent[0] / total)
+        if timing_ticks:
+            del sim.advance_into
+        return total
+
+    actions = _actions(steps, env.action_space.shape[0])
+    env.reset(seed=0)
+    env.step(actions[0])
+    fractions, step_us, tick_us = [], [], []
+    for _ in range(repeats):
+        total = run(True)  # in Python, the loop's call timed
+        ticks = spent[0]
+        if compiled:
+            total = run(False)  # the step as the id takes it
+        fractions.append(1.0 - ticks / total)
         step_us.append(total / steps * 1e6)
-        tick_us.append(spent[0] / steps * 1e6)
+        tick_us.append(ticks / steps * 1e6)
+    plain.compiled_step = compiled
     return {
         "step_overhead_fraction": statistics.median(fractions),
         "step_us": statistics.median(step_us),
         "ticks_us_per_step": statistics.median(tick_us),
+        "compiled_step": compiled,
     }
 
 

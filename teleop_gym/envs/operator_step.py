@@ -1,0 +1,263 @@
+"""The operator's step in one compiled call.
+
+Where the agent is the operator (:class:`~teleop_gym.envs.roles.OperatorRole`) in a
+static world with no channel, a step's arithmetic is one kernel,
+:func:`_operator_step` bound to the controller's loop (as the native vector env's
+batch binds it, :func:`teleop_gym.model.loop.derived_loop`):
+
+1. the hand force ``max_hand_force * a`` on the master (``OperatorRole.apply``);
+2. the ticks (the controller's loop, :func:`teleop_gym.model.loop._loop`);
+3. the task's step (:func:`teleop_gym.envs.task.step_into`);
+4. the reward terms in ``OperatorRole.terms``'s order (:data:`OPERATOR_TERMS`) and
+   their weighted sum, added in that order from 0.0 as Python's ``sum`` adds them;
+5. the observation: the task's 15 entries and the action, clipped to [-1, 1] and
+   cast to float32, as :meth:`TeleopEnv._observation_from` does.
+
+Each part is the arithmetic of the step told in Python (the same kernels, the same
+operations in the same order), so an episode has the same bits either way
+(tests/test_versions.py hashes every id's seeded episode). The step's ends, the
+failure term, the safety net and the full info stay in Python
+(:meth:`TeleopEnv._finish_step`); a step that needs one of them takes that path
+with the terms this call wrote.
+
+Why: the Python around the compiled calls was more than half of such a step (the
+action's hand write, the loop's and the task's argument lists, the terms' dict, the
+reward's sum, the observation's concatenation and clip); docs/reports/ has the
+figures.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym.core.jit import kernel
+from teleop_gym.envs.task import (
+    R_CONTOUR_ERROR,
+    R_COORDINATION,
+    R_GAIN,
+    R_OBSERVATION,
+    R_SPEED,
+    step_into,
+)
+from teleop_gym.model.loop import bind, derived_loop
+
+# the reward terms of an operator's step, in OperatorRole.terms's order
+OPERATOR_TERMS = (
+    "progress",
+    "speed",
+    "contour_error",
+    "effort",
+    "alive",
+    "coordination",
+    "failure",
+)
+TASK_OBSERVATION_SIZE = 15
+
+
+def _operator_step(
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    t0,
+    dt,
+    substeps,
+    hand,
+    force_law,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    log,
+    meas,
+    out,
+    ticks,
+    last_row,
+    action,
+    max_hand_force,
+    contour,
+    columns,
+    constants,
+    state,
+    metrics,
+    result,
+    weights,
+    terms,
+    observation,
+):
+    """One operator step in a static world (see the module docstring); returns (ticks
+    done, the loop's status, the reward, whether the observation and the reward are
+    finite).
+
+    The first 18 arguments are the loop's (:meth:`Simulation._loop_arguments`),
+    ``ticks`` the simulation's tick count before the step and ``last_row`` its last
+    row (the task reads it where no tick ran); ``action`` the checked action
+    (float64); the task's arrays as :meth:`EpisodeTask.step` passes them; ``weights``
+    the reward weights in :data:`OPERATOR_TERMS` order; ``terms`` and ``observation``
+    (float32) are written."""
+    set_hand_force(hand, max_hand_force, action)
+    done, status = loop(  # noqa: F821 (bound by make_operator_step)
+        params,
+        cstate,
+        arm_master,
+        arm_slave,
+        y,
+        t0,
+        dt,
+        substeps,
+        hand,
+        force_law,
+        force_scaling,
+        singularity_margin,
+        max_joint_speed,
+        passivity,
+        count,
+        log,
+        meas,
+        out,
+    )
+    reward, finite = finish_operator_step(
+        done, log, last_row, action, (ticks + done) * dt, contour, columns, constants,
+        state, metrics, result, weights, terms, observation,
+    )  # fmt: skip
+    return done, status, reward, finite
+
+
+def _operator_scene_step(
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    ticks,
+    dt,
+    substeps,
+    hand,
+    force_law,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    log,
+    meas,
+    out,
+    scene,
+    addresses,
+    history,
+    last_row,
+    action,
+    max_hand_force,
+    contour,
+    columns,
+    constants,
+    state,
+    metrics,
+    result,
+    weights,
+    terms,
+    observation,
+):
+    """:func:`_operator_step` in a pymunk scene: the ticks through the controller's
+    compiled scene loop (:func:`teleop_gym.world.chipmunk.scene_loop`, its arguments
+    as :meth:`Simulation._run_scene` passes them, the clock its tick count)."""
+    set_hand_force(hand, max_hand_force, action)
+    done, status = scene_loop(  # noqa: F821 (bound by make_operator_scene_step)
+        params,
+        cstate,
+        arm_master,
+        arm_slave,
+        y,
+        ticks,
+        dt,
+        substeps,
+        hand,
+        force_law,
+        force_scaling,
+        singularity_margin,
+        max_joint_speed,
+        passivity,
+        count,
+        log,
+        meas,
+        out,
+        scene,
+        addresses,
+        history,
+    )
+    reward, finite = finish_operator_step(
+        done, log, last_row, action, (ticks + done) * dt, contour, columns, constants,
+        state, metrics, result, weights, terms, observation,
+    )  # fmt: skip
+    return done, status, reward, finite
+
+
+@kernel(inline=True)
+def set_hand_force(hand, max_hand_force, action):
+    """:meth:`Simulation.set_hand_force` of ``max_hand_force * action``
+    (``OperatorRole.apply``)."""
+    for i in range(hand.shape[0]):
+        hand[i] = 0.0
+    hand[0] = max_hand_force * action[0]
+    hand[1] = max_hand_force * action[1]
+
+
+@kernel
+def finish_operator_step(
+    done, log, last_row, action, t, contour, columns, constants, state, metrics, result,
+    weights, terms, observation,
+):  # fmt: skip
+    """The step after its ``done`` ticks: the task's step (at ``t``, from the last row
+    ticked, or ``last_row`` where none ran), the terms, the reward and the observation;
+    returns (reward, whether the observation and the reward are finite)."""
+    last = log[done - 1] if done > 0 else last_row
+    step_into(log[:done], last, contour, columns, constants, state, metrics, t, result)
+    effort = 0.0  # roles.squared_norm: the products summed in index order
+    for i in range(action.shape[0]):
+        effort += action[i] * action[i]
+    terms[0] = result[R_GAIN]
+    terms[1] = result[R_SPEED]
+    terms[2] = result[R_CONTOUR_ERROR]
+    terms[3] = -0.5 * effort
+    terms[4] = 1.0  # alive
+    terms[5] = result[R_COORDINATION]
+    terms[6] = 0.0  # failure: set by the task where the step terminates
+    reward = 0.0  # Python's sum of the weighted terms: from 0.0, in order
+    for k in range(terms.shape[0]):
+        reward += weights[k] * terms[k]
+    finite = np.isfinite(reward)
+    for i in range(observation.shape[0]):
+        if i < TASK_OBSERVATION_SIZE:
+            x = result[R_OBSERVATION + i]
+        else:
+            x = action[i - TASK_OBSERVATION_SIZE]
+        if x > 1.0:  # np.minimum, np.maximum: a NaN stays NaN
+            x = 1.0
+        elif x < -1.0:
+            x = -1.0
+        finite = finite and not np.isnan(x)
+        observation[i] = np.float32(x)
+    return reward, finite
+
+
+def make_operator_step(loop, name: str, cache: bool = True):
+    """:func:`_operator_step` compiled with a controller's ``loop`` bound."""
+    return kernel(bind(_operator_step, name, loop=loop), cache=cache)
+
+
+def make_operator_scene_step(loop, name: str, cache: bool = True):
+    """:func:`_operator_scene_step` compiled with the scene loop of a controller's
+    ``loop`` bound."""
+    from teleop_gym.world.chipmunk import scene_loop
+
+    return kernel(bind(_operator_scene_step, name, scene_loop=scene_loop(loop)), cache=cache)
+
+
+def operator_step(loop, scene: bool = False):
+    """The operator step compiled for ``loop``, in a static world or (``scene``) in a
+    pymunk scene (once per process)."""
+    if scene:
+        return derived_loop(loop, "_operator_scene_step", make_operator_scene_step)
+    return derived_loop(loop, "_operator_step", make_operator_step)

@@ -1,0 +1,124 @@
+"""The operator's step in one compiled call (teleop_gym/envs/operator_step.py): the ids
+whose agent is the operator in a static world take it, and it gives the same episodes
+as the step in Python, bit for bit: observations, rewards, ends, infos and the
+simulator's state, through clipped actions, terminations and resets."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import teleop_gym
+
+COMPILED = {  # the current ids, whether their step is one compiled call
+    "TeleopGym/ContourFollowing-v2": True,
+    "TeleopGym/ContourFollowingAssisted-v3": True,
+    "TeleopGym/ContourFollowingPaper-v2": True,
+    "TeleopGym/ContourFollowingGroove-v2": True,  # its pymunk scene by the compiled scene loop
+    "TeleopGym/AssistedContour-v3": False,  # the agent assists a scripted human
+    "TeleopGym/AssistedIntent-v2": False,
+    "TeleopGym/ContourFollowingDelay-v0": False,  # two sites over a channel
+    "TeleopGym/AssistedIntentDelay-v1": False,
+    "TeleopGym/AssistedGoal-v2": False,
+}
+
+
+def _make(env_id: str, config: dict):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return gym.make(env_id, config=config)
+
+
+def test_every_current_id_is_listed_with_its_step():
+    assert set(COMPILED) == set(teleop_gym.ENV_IDS)
+    for env_id, compiled in COMPILED.items():
+        plain = _make(env_id, {"episode_length": 0.1}).unwrapped
+        assert plain.compiled_step is compiled, env_id
+
+
+def _episodes(env_id: str, config: dict, compiled: bool, steps: int, seed: int):
+    """``steps`` steps of actions uniform in [-1.3, 1.3] (some clipped), resetting where
+    an episode ends; everything the agent is handed, and the simulator's end state."""
+    env = _make(env_id, config)
+    plain = env.unwrapped
+    rng = np.random.default_rng(seed)
+    observation, info = env.reset(seed=seed)
+    plain.compiled_step = compiled
+    out = [observation.tobytes(), repr(info)]
+    ends = 0
+    for _ in range(steps):
+        action = rng.uniform(-1.3, 1.3, env.action_space.shape).astype(np.float32)
+        observation, reward, terminated, truncated, info = env.step(action)
+        assert observation.dtype == np.float32
+        out += [observation.tobytes(), np.float64(reward).tobytes(), terminated, truncated]
+        out.append(repr(info))  # arrays print every entry at this size
+        if terminated or truncated:
+            ends += 1
+            observation, info = env.reset()
+            plain.compiled_step = compiled
+            out.append(observation.tobytes())
+    out += [plain.sim.y.tobytes(), plain.sim.cstate.tobytes(), plain.clipped_actions]
+    return out, ends
+
+
+CASES = [
+    ("TeleopGym/ContourFollowing-v2", {"controller": "mif"}),
+    ("TeleopGym/ContourFollowing-v2", {"controller": "umif", "world": {"type": "paper_spring"}}),
+    ("TeleopGym/ContourFollowing-v2", {"controller": "spsd"}),
+    ("TeleopGym/ContourFollowingAssisted-v3", {"controller": "mif"}),
+    ("TeleopGym/ContourFollowingPaper-v2", {}),
+    ("TeleopGym/ContourFollowingGroove-v2", {"controller": "mif"}),
+    ("TeleopGym/ContourFollowing-v2", {"controller": "spsd", "world": {"type": "wall"}}),
+]
+
+
+@pytest.mark.parametrize("level", ["lean", "full"])
+@pytest.mark.parametrize(("env_id", "config"), CASES)
+def test_the_compiled_step_gives_the_python_steps_bits(env_id, config, level):
+    # 2 s episodes with a tight contour limit: several end by leaving the contour
+    config = {
+        **config,
+        "info_level": level,
+        "episode_length": 2.0,
+        "termination": {"max_contour_error": 0.05},
+    }
+    python, ends = _episodes(env_id, config, False, 300, seed=5)
+    compiled, _ = _episodes(env_id, config, True, 300, seed=5)
+    assert ends >= 3  # ends of both kinds are in the episodes compared
+    assert python == compiled
+
+
+def test_the_compiled_step_refuses_what_the_python_step_refuses():
+    env = _make("TeleopGym/ContourFollowing-v2", {"episode_length": 0.04})
+    assert env.unwrapped.compiled_step
+    env.reset(seed=0)
+    before = env.unwrapped.sim.y.copy()
+    with pytest.raises(ValueError, match="not finite"):
+        env.step(np.array([np.nan, 0.0], np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3, np.float32))
+    assert np.array_equal(env.unwrapped.sim.y, before)  # nothing moved
+    env.step(np.zeros(2, np.float32))
+    *_, truncated, info = env.step(np.zeros(2, np.float32))
+    assert truncated and info["termination_reason"] == "time_limit"
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step(np.zeros(2, np.float32))
+
+
+def test_a_reset_with_a_config_chooses_the_step_again():
+    env = _make("TeleopGym/ContourFollowing-v2", {"episode_length": 0.1})
+    plain = env.unwrapped
+    env.reset(seed=0, options={"config": {"channel": {"two_sites": True}}})
+    assert not plain.compiled_step  # two sites over a channel: the step in Python
+    env.step(np.zeros(2, np.float32))
+    env.reset(seed=0, options={"config": {"channel": {"two_sites": False}}})
+    assert plain.compiled_step
+    env.step(np.zeros(2, np.float32))
+
+
+def test_a_step_with_no_compiled_form_cannot_be_asked_for():
+    plain = _make("TeleopGym/AssistedIntent-v2", {"episode_length": 0.1}).unwrapped
+    with pytest.raises(ValueError, match="no compiled form"):
+        plain.compiled_step = True
+    plain.compiled_step = False  # the Python step it has
