@@ -122,3 +122,13 @@ def test_a_step_with_no_compiled_form_cannot_be_asked_for():
     with pytest.raises(ValueError, match="no compiled form"):
         plain.compiled_step = True
     plain.compiled_step = False  # the Python step it has
+
+
+def test_the_kernel_reads_the_loops_arguments_where_the_simulation_puts_them():
+    from teleop_gym.envs.operator_step import LOOP_DT, LOOP_HAND, LOOP_LOG
+
+    sim = _make("TeleopGym/ContourFollowing-v2", {}).unwrapped.sim
+    log = sim.new_log(3)
+    arguments = sim._loop_arguments(0.0, 3, log)
+    assert arguments[LOOP_HAND] is sim.hand and arguments[LOOP_LOG] is log
+    assert arguments[LOOP_DT] == sim.dt

@@ -491,13 +491,14 @@ class TeleopEnv(gym.Env):
         sim, task, log, count = self.sim, self.episode_task, self._log, self.ticks_per_step
         if scene is None:  # Simulation.advance_into's static world
             sim.force_law[:] = self.world.force_law()
-            ticks = (*sim._loop_arguments(sim.t, count, log), sim.ticks)
+            ticks = sim._loop_arguments(sim.t, count, log)
         else:  # and its scene (Simulation._run_scene)
             history = self.world.history_rows(count)
             ticks = (*sim._loop_arguments(sim.ticks, count, log), *scene, history)
         observation = np.empty(self.observation_space.shape, np.float32)
         done, status, reward, finite = self._operator_step(
-            *ticks,
+            ticks,
+            sim.ticks,
             sim.last_row,
             a,
             float(self.config["max_hand_force"]),

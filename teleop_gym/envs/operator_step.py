@@ -52,27 +52,12 @@ OPERATOR_TERMS = (
     "failure",
 )
 TASK_OBSERVATION_SIZE = 15
+# where the loop's arguments (Simulation._loop_arguments) hold dt, the hand, the log
+LOOP_DT, LOOP_HAND, LOOP_LOG = 6, 8, 15
 
 
 def _operator_step(
-    params,
-    cstate,
-    arm_master,
-    arm_slave,
-    y,
-    t0,
-    dt,
-    substeps,
-    hand,
-    force_law,
-    force_scaling,
-    singularity_margin,
-    max_joint_speed,
-    passivity,
-    count,
-    log,
-    meas,
-    out,
+    ticks_arguments,
     ticks,
     last_row,
     action,
@@ -87,131 +72,24 @@ def _operator_step(
     terms,
     observation,
 ):
-    """One operator step in a static world (see the module docstring); returns (ticks
-    done, the loop's status, the reward, whether the observation and the reward are
-    finite).
+    """One operator step (see the module docstring); returns (ticks done, the loop's
+    status, the reward, whether the observation and the reward are finite).
 
-    The first 18 arguments are the loop's (:meth:`Simulation._loop_arguments`),
-    ``ticks`` the simulation's tick count before the step and ``last_row`` its last
-    row (the task reads it where no tick ran); ``action`` the checked action
+    ``ticks_arguments`` are the bound ``loop``'s arguments as the simulation passes
+    them (:meth:`Simulation._run`, or :meth:`Simulation._run_scene` for a scene's
+    loop); ``ticks`` the simulation's tick count before the step and ``last_row`` its
+    last row (the task reads it where no tick ran); ``action`` the checked action
     (float64); the task's arrays as :meth:`EpisodeTask.step` passes them; ``weights``
     the reward weights in :data:`OPERATOR_TERMS` order; ``terms`` and ``observation``
     (float32) are written."""
-    set_hand_force(hand, max_hand_force, action)
-    done, status = loop(  # noqa: F821 (bound by make_operator_step)
-        params,
-        cstate,
-        arm_master,
-        arm_slave,
-        y,
-        t0,
-        dt,
-        substeps,
-        hand,
-        force_law,
-        force_scaling,
-        singularity_margin,
-        max_joint_speed,
-        passivity,
-        count,
-        log,
-        meas,
-        out,
-    )
-    reward, finite = finish_operator_step(
-        done, log, last_row, action, (ticks + done) * dt, contour, columns, constants,
-        state, metrics, result, weights, terms, observation,
-    )  # fmt: skip
-    return done, status, reward, finite
-
-
-def _operator_scene_step(
-    params,
-    cstate,
-    arm_master,
-    arm_slave,
-    y,
-    ticks,
-    dt,
-    substeps,
-    hand,
-    force_law,
-    force_scaling,
-    singularity_margin,
-    max_joint_speed,
-    passivity,
-    count,
-    log,
-    meas,
-    out,
-    scene,
-    addresses,
-    history,
-    last_row,
-    action,
-    max_hand_force,
-    contour,
-    columns,
-    constants,
-    state,
-    metrics,
-    result,
-    weights,
-    terms,
-    observation,
-):
-    """:func:`_operator_step` in a pymunk scene: the ticks through the controller's
-    compiled scene loop (:func:`teleop_gym.world.chipmunk.scene_loop`, its arguments
-    as :meth:`Simulation._run_scene` passes them, the clock its tick count)."""
-    set_hand_force(hand, max_hand_force, action)
-    done, status = scene_loop(  # noqa: F821 (bound by make_operator_scene_step)
-        params,
-        cstate,
-        arm_master,
-        arm_slave,
-        y,
-        ticks,
-        dt,
-        substeps,
-        hand,
-        force_law,
-        force_scaling,
-        singularity_margin,
-        max_joint_speed,
-        passivity,
-        count,
-        log,
-        meas,
-        out,
-        scene,
-        addresses,
-        history,
-    )
-    reward, finite = finish_operator_step(
-        done, log, last_row, action, (ticks + done) * dt, contour, columns, constants,
-        state, metrics, result, weights, terms, observation,
-    )  # fmt: skip
-    return done, status, reward, finite
-
-
-@kernel(inline=True)
-def set_hand_force(hand, max_hand_force, action):
-    """:meth:`Simulation.set_hand_force` of ``max_hand_force * action``
-    (``OperatorRole.apply``)."""
+    hand = ticks_arguments[LOOP_HAND]  # Simulation.set_hand_force(max_hand_force * a)
     for i in range(hand.shape[0]):
         hand[i] = 0.0
     hand[0] = max_hand_force * action[0]
     hand[1] = max_hand_force * action[1]
-
-
-@kernel
-def finish_operator_step(
-    done, log, last_row, action, t, contour, columns, constants, state, metrics, result,
-    weights, terms, observation,
-):  # fmt: skip
-    """The step after its ``done`` ticks: the task's step (at ``t``, from the last row
-    ticked, or ``last_row`` where none ran), the terms, the reward and the observation;
-    returns (reward, whether the observation and the reward are finite)."""
+    done, status = loop(*ticks_arguments)  # noqa: F821 (bound by make_operator_step)
+    t = (ticks + done) * ticks_arguments[LOOP_DT]  # Simulation._finish_run's clock
+    log = ticks_arguments[LOOP_LOG]
     last = log[done - 1] if done > 0 else last_row
     step_into(log[:done], last, contour, columns, constants, state, metrics, t, result)
     effort = 0.0  # roles.squared_norm: the products summed in index order
@@ -239,7 +117,7 @@ def finish_operator_step(
             x = -1.0
         finite = finite and not np.isnan(x)
         observation[i] = np.float32(x)
-    return reward, finite
+    return done, status, reward, finite
 
 
 def make_operator_step(loop, name: str, cache: bool = True):
@@ -248,11 +126,11 @@ def make_operator_step(loop, name: str, cache: bool = True):
 
 
 def make_operator_scene_step(loop, name: str, cache: bool = True):
-    """:func:`_operator_scene_step` compiled with the scene loop of a controller's
-    ``loop`` bound."""
+    """:func:`_operator_step` compiled with the scene loop of a controller's ``loop``
+    bound (:func:`teleop_gym.world.chipmunk.scene_loop`)."""
     from teleop_gym.world.chipmunk import scene_loop
 
-    return kernel(bind(_operator_scene_step, name, scene_loop=scene_loop(loop)), cache=cache)
+    return kernel(bind(_operator_step, name, loop=scene_loop(loop)), cache=cache)
 
 
 def operator_step(loop, scene: bool = False):
