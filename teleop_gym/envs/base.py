@@ -23,8 +23,8 @@ import gymnasium as gym
 import numpy as np
 
 from teleop_gym.core.config import ConfigError, load_yaml, merge, require, upgrade
-from teleop_gym.envs.operator_step import OPERATOR_TERMS, operator_step
-from teleop_gym.envs.roles import OperatorRole, Role
+from teleop_gym.envs.operator_step import CompiledOperatorStep
+from teleop_gym.envs.roles import Role
 from teleop_gym.envs.task import R_OBSERVATION, EpisodeTask, result_features
 from teleop_gym.model.contours import contour_point
 from teleop_gym.model.loop import STATUS_OK
@@ -328,11 +328,8 @@ class TeleopEnv(gym.Env):
         self._human_view_columns = np.array(
             [c for k in ("xm", "xm_dot", "xs", "xs_dot") for c in sim.signal_index(k)]
         )
-        self._operator_scene = False
-        self._operator_step = self._compiled_operator_step()
+        self._operator_step = CompiledOperatorStep.of(self, TeleopEnv)
         self._compiled = self._operator_step is not None
-        self._operator_weights = np.array([self.reward_weights.get(k, 0.0) for k in OPERATOR_TERMS])
-        self._operator_terms = np.zeros(len(OPERATOR_TERMS))
 
     @property
     def compiled_step(self) -> bool:
@@ -350,37 +347,6 @@ class TeleopEnv(gym.Env):
                 "(only an operator id in a static world or a pymunk scene, with no channel)"
             )
         self._compiled = bool(value)
-
-    def _compiled_operator_step(self):
-        """The step in one compiled call (:mod:`teleop_gym.envs.operator_step`) where
-        the agent is the operator of this class's own step, in a static world with no
-        channel; else None (the step in Python)."""
-        cls = type(self)
-        own = all(
-            getattr(cls, name) is getattr(TeleopEnv, name)
-            for name in (
-                "step",
-                "_check_action",
-                "_begin_step",
-                "_end_step",
-                "_end_step_after_task",
-                "_finish_step",
-                "_observation_from",
-            )
-        )
-        sim = self.sim
-        scene = not self.world.static  # a pymunk scene: its compiled loop, where it runs
-        if not (
-            own
-            and type(self.role) is OperatorRole
-            and type(self.episode_task) is EpisodeTask
-            and (self.world.static or hasattr(self.world, "compiled"))
-            and sim.channel is None
-            and set(OPERATOR_TERMS) <= set(self.reward_weights)
-        ):
-            return None
-        self._operator_scene = scene
-        return operator_step(sim.loop, scene)
 
     @property
     def world(self):
@@ -467,9 +433,10 @@ class TeleopEnv(gym.Env):
 
     def step(self, action):
         if self._compiled and self.sim.status == STATUS_OK:
-            scene = self.world.compiled() if self._operator_scene else None
-            if scene is not None or not self._operator_scene:
-                return self._compiled_step(action, scene)
+            compiled = self._operator_step
+            scene = compiled.scene_state(self.world)
+            if scene is not None or not compiled.scene:  # a scene's Python tick: below
+                return compiled(self, action, scene)
         a = self._begin_step(action)
         done = self.sim.advance_into(self.ticks_per_step, self._log)  # the loop runs its ticks
         return self._end_step(a, done)
@@ -479,63 +446,6 @@ class TeleopEnv(gym.Env):
             raise RuntimeError(
                 f"step() after the episode ended ({self._ended}): call reset() first"
             )
-
-    def _compiled_step(self, action, scene=None):
-        """:meth:`step` as one compiled call (:mod:`teleop_gym.envs.operator_step`):
-        the same arithmetic, so the same bits. ``scene``: a pymunk scene's (state,
-        addresses) for its compiled loop. A step that ends the episode, has a value
-        that is not finite, a full info or a window to draw finishes in
-        :meth:`_finish_step` with the terms the call wrote."""
-        self._refuse_ended()
-        a = self._check_action(action)
-        sim, task, log, count = self.sim, self.episode_task, self._log, self.ticks_per_step
-        if scene is None:  # Simulation.advance_into's static world
-            sim.force_law[:] = self.world.force_law()
-            ticks = sim._loop_arguments(sim.t, count, log)
-        else:  # and its scene (Simulation._run_scene)
-            history = self.world.history_rows(count)
-            ticks = (*sim._loop_arguments(sim.ticks, count, log), *scene, history)
-        observation = np.empty(self.observation_space.shape, np.float32)
-        done, status, reward, finite = self._operator_step(
-            ticks,
-            sim.ticks,
-            sim.last_row,
-            a,
-            float(self.config["max_hand_force"]),
-            task.vector,
-            task.columns,
-            task.constants,
-            task.state,
-            task.metric_vector,
-            task.result,
-            self._operator_weights,
-            self._operator_terms,
-            observation,
-        )
-        if scene is not None:
-            self.world.ticked(done)
-        sim._finish_run(done, status)
-        if done:
-            sim.last_row = log[done - 1].copy()
-        rows = self.step_rows = log[:done]
-        result = task.result
-        self.last_features = result_features(result)
-        self.steps += 1
-        reason = task.termination(rows, self.last_features[0])
-        terminated = reason is not None
-        truncated = not terminated and self.steps >= self.max_steps
-        if (
-            terminated
-            or truncated
-            or not finite
-            or not self.lean_info
-            or self.render_mode == "human"
-        ):
-            terms = dict(zip(OPERATOR_TERMS, self._operator_terms.tolist(), strict=True))
-            return self._finish_step(a, done, terms, reason, terminated, truncated, result)
-        task.add_return(reward)
-        self.previous_action = a
-        return observation, reward, False, False, {}
 
     def _begin_step(self, action) -> np.ndarray:
         """The first part of a step: the checked action's levers reach the plant."""

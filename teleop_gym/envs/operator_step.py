@@ -31,12 +31,15 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym.core.jit import kernel
+from teleop_gym.envs.roles import OperatorRole
 from teleop_gym.envs.task import (
     R_CONTOUR_ERROR,
     R_COORDINATION,
     R_GAIN,
     R_OBSERVATION,
     R_SPEED,
+    EpisodeTask,
+    result_features,
     step_into,
 )
 from teleop_gym.model.loop import bind, derived_loop
@@ -139,3 +142,102 @@ def operator_step(loop, scene: bool = False):
     if scene:
         return derived_loop(loop, "_operator_scene_step", make_operator_scene_step)
     return derived_loop(loop, "_operator_step", make_operator_step)
+
+
+# the steps of TeleopEnv that the compiled step stands for: a class that overrides one
+# of them steps in Python
+STEP_METHODS = (
+    "step",
+    "_check_action",
+    "_begin_step",
+    "_end_step",
+    "_end_step_after_task",
+    "_finish_step",
+    "_observation_from",
+)
+
+
+class CompiledOperatorStep:
+    """An environment's step as one compiled call (see the module docstring): the
+    kernel for its controller and world, and its reward weights in
+    :data:`OPERATOR_TERMS` order."""
+
+    def __init__(self, env, scene: bool):
+        self.scene = scene  # a pymunk scene's compiled loop, not a static force law
+        self.kernel = operator_step(env.sim.loop, scene)
+        self.weights = np.array([env.reward_weights[k] for k in OPERATOR_TERMS])
+        self.terms = np.zeros(len(OPERATOR_TERMS))
+
+    @classmethod
+    def of(cls, env, base) -> CompiledOperatorStep | None:
+        """The compiled step of ``env`` (an instance of ``base``, TeleopEnv) where its
+        agent is the operator of ``base``'s own step, in a static world or a pymunk
+        scene, with no channel; else None (it steps in Python)."""
+        cls_of = type(env)
+        own = all(getattr(cls_of, name) is getattr(base, name) for name in STEP_METHODS)
+        world = env.world
+        if not (
+            own
+            and type(env.role) is OperatorRole
+            and type(env.episode_task) is EpisodeTask
+            and (world.static or hasattr(world, "compiled"))
+            and env.sim.channel is None
+            and set(OPERATOR_TERMS) <= set(env.reward_weights)
+        ):
+            return None
+        return cls(env, scene=not world.static)
+
+    def scene_state(self, world):
+        """A scene's (state, addresses) for its compiled loop (None where it ticks in
+        Python, or in a static world)."""
+        return world.compiled() if self.scene else None
+
+    def __call__(self, env, action, scene=None):
+        """``env.step(action)`` in one compiled call: the same arithmetic, so the same
+        bits. ``scene``: :meth:`scene_state`. A step that ends the episode, has a value
+        that is not finite, a full info or a window to draw finishes in
+        :meth:`TeleopEnv._finish_step` with the terms the call wrote."""
+        env._refuse_ended()
+        a = env._check_action(action)
+        sim, task, log, count = env.sim, env.episode_task, env._log, env.ticks_per_step
+        if scene is None:  # Simulation.advance_into's static world
+            sim.force_law[:] = env.world.force_law()
+            ticks = sim._loop_arguments(sim.t, count, log)
+        else:  # and its scene (Simulation._run_scene)
+            history = env.world.history_rows(count)
+            ticks = (*sim._loop_arguments(sim.ticks, count, log), *scene, history)
+        observation = np.empty(env.observation_space.shape, np.float32)
+        done, status, reward, finite = self.kernel(
+            ticks,
+            sim.ticks,
+            sim.last_row,
+            a,
+            float(env.config["max_hand_force"]),
+            task.vector,
+            task.columns,
+            task.constants,
+            task.state,
+            task.metric_vector,
+            task.result,
+            self.weights,
+            self.terms,
+            observation,
+        )
+        if scene is not None:
+            env.world.ticked(done)
+        sim._finish_run(done, status)
+        if done:
+            sim.last_row = log[done - 1].copy()
+        rows = env.step_rows = log[:done]
+        result = task.result
+        env.last_features = result_features(result)
+        env.steps += 1
+        reason = task.termination(rows, env.last_features[0])
+        terminated = reason is not None
+        truncated = not terminated and env.steps >= env.max_steps
+        if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
+            terms = dict(zip(OPERATOR_TERMS, self.terms.tolist(), strict=True))
+            return env._finish_step(a, done, terms, reason, terminated, truncated, result)
+        task.add_return(reward)
+        env.previous_action = a
+        return observation, reward, False, False, {}
