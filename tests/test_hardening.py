@@ -354,7 +354,12 @@ def test_perf_reports_every_current_id(monkeypatch):
     from teleop_gym.benchmark import perf
 
     timed = []
-    monkeypatch.setattr(perf, "_one", lambda e, level, s, r: timed.append((e, level)) or 100.0)
+
+    def one(env_id, level, steps, repeats, python_step=False):
+        timed.append((env_id, level))
+        return 50.0 if python_step else 100.0
+
+    monkeypatch.setattr(perf, "_one", one)
     monkeypatch.setattr(
         perf, "vector_speeds", lambda sizes, s, r, env_id, config: {n: 10.0 * n for n in sizes}
     )
@@ -367,6 +372,10 @@ def test_perf_reports_every_current_id(monkeypatch):
         assert row["lean_vector_16"] == 160.0 and row["full_vector_64"] == 640.0
         assert row["lean_vs_reacher"] == 0.25 and len(row["lean_vs_reacher_rounds"]) == 3
         assert ("lean_vs_base" in row) == (f"TeleopGym/{name}" in perf.DELAY_BASES)
+        compiled = gym.make(f"TeleopGym/{name}").unwrapped.compiled_step
+        assert ("compiled_vs_python" in row) == compiled  # before and after, paired
+        if compiled:
+            assert row["compiled_vs_python"] == 2.0
 
 
 @pytest.mark.slow

@@ -23,8 +23,9 @@ warm-up step first (compilation excluded):
   ``info_level: lean`` and ``full``, and the paired ratio lean / full;
 - ``ids``: for every current id (the newest version of each), one environment and the
   native vector env at N = 16 and 64, with ``info_level: lean`` and ``full``; one lean
-  environment over Reacher-v5 (``lean_vs_reacher``) and, for the delay ids, over their
-  base id (``lean_vs_base``), both paired;
+  environment over Reacher-v5 (``lean_vs_reacher``), for the delay ids over their
+  base id (``lean_vs_base``) and, for an id whose step is one compiled call, over the
+  same id stepping in Python (``compiled_vs_python``: the speed before it), all paired;
 - ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field);
   ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id.
 
@@ -150,13 +151,17 @@ INFO_IDS = (
 )
 
 
-def _one(env_id: str, level: str, steps: int, repeats: int) -> float:
-    """One ``gym.make(env_id)`` environment's steps per second at an info level."""
+def _one(env_id: str, level: str, steps: int, repeats: int, python_step: bool = False) -> float:
+    """One ``gym.make(env_id)`` environment's steps per second at an info level;
+    ``python_step``: with its step in Python where it has a compiled one (the same
+    bits, ``compiled_step``: the speed before it)."""
     import gymnasium as gym
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         env = gym.make(env_id, config={"info_level": level})
+    if python_step:
+        env.unwrapped.compiled_step = False
     size = env.action_space.shape[0]
     rate = _steps_per_second(env, _actions(steps, size), repeats)
     env.close()
@@ -216,7 +221,9 @@ def id_speeds(
     vector env's aggregate at each N of ``sizes``; ``lean_vs_reacher``, one lean
     environment over Reacher-v5 (paired, the median of ``rounds``; None without
     gymnasium[mujoco]); and for each delay id ``lean_vs_base``, one lean environment
-    over one of its base id's (:data:`DELAY_BASES`, paired)."""
+    over one of its base id's (:data:`DELAY_BASES`, paired); and for an id whose step
+    is one compiled call, ``compiled_vs_python``: one lean environment over one stepping
+    in Python (paired)."""
     import teleop_gym
 
     anchor = reacher and reacher_speed(max(steps, 1000), 1) is not None
@@ -239,6 +246,13 @@ def id_speeds(
             row["lean_vs_reacher"], row["lean_vs_reacher_rounds"] = ratio, ratios
         else:
             row["lean_vs_reacher"] = None
+        if _has_compiled_step(env_id):  # the compiled step against the step in Python
+            ratio, ratios = paired_ratio(
+                lambda e=env_id: _one(e, "lean", steps, 1),
+                lambda e=env_id: _one(e, "lean", steps, 1, python_step=True),
+                rounds,
+            )
+            row["compiled_vs_python"], row["compiled_vs_python_rounds"] = ratio, ratios
         base = DELAY_BASES.get(env_id)
         if base is not None:
             ratio, ratios = paired_ratio(
@@ -249,6 +263,17 @@ def id_speeds(
             row["base_id"], row["lean_vs_base"], row["lean_vs_base_rounds"] = base, ratio, ratios
         rows[env_id.split("/")[1]] = row
     return rows
+
+
+def _has_compiled_step(env_id: str) -> bool:
+    import gymnasium as gym
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        env = gym.make(env_id, config={"episode_length": 0.1})
+    compiled = env.unwrapped.compiled_step
+    env.close()
+    return compiled
 
 
 def step_overhead(steps: int = 1000, repeats: int = 3, env_id: str = ENV_ID) -> dict:
@@ -463,6 +488,8 @@ def print_result(result: dict) -> None:
             ]
             if row.get("lean_vs_reacher") is not None:
                 cells.append(f"x Reacher {row['lean_vs_reacher']:.2f}")
+            if "compiled_vs_python" in row:
+                cells.append(f"compiled x python {row['compiled_vs_python']:.2f}")
             if "lean_vs_base" in row:
                 cells.append(f"x {row['base_id'].split('/')[1]} {row['lean_vs_base']:.2f}")
             print(f"  {name:28s} " + "  ".join(cells))
