@@ -1,7 +1,8 @@
-"""The operator's step in one compiled call (teleop_gym/envs/operator_step.py): the ids
-whose agent is the operator in a static world take it, and it gives the same episodes
-as the step in Python, bit for bit: observations, rewards, ends, infos and the
-simulator's state, through clipped actions, terminations and resets."""
+"""A step in one compiled call (teleop_gym/envs/operator_step.py, the operator's;
+teleop_gym/envs/assist_step.py, the assistant's): the ids whose step has one take it,
+and it gives the same episodes as the step in Python, bit for bit: observations,
+rewards, ends, infos, the simulator's and the human's state, through clipped actions,
+terminations and resets."""
 
 import warnings
 
@@ -16,11 +17,11 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/ContourFollowingAssisted-v3": True,
     "TeleopGym/ContourFollowingPaper-v2": True,
     "TeleopGym/ContourFollowingGroove-v2": True,  # its pymunk scene by the compiled scene loop
-    "TeleopGym/AssistedContour-v3": False,  # the agent assists a scripted human
-    "TeleopGym/AssistedIntent-v2": False,
+    "TeleopGym/AssistedContour-v3": True,  # the assistant of a scripted human
+    "TeleopGym/AssistedIntent-v2": True,
     "TeleopGym/ContourFollowingDelay-v0": False,  # two sites over a channel
     "TeleopGym/AssistedIntentDelay-v1": False,
-    "TeleopGym/AssistedGoal-v2": False,
+    "TeleopGym/AssistedGoal-v2": False,  # the goal task's role: its terms in Python
 }
 
 
@@ -59,6 +60,9 @@ def _episodes(env_id: str, config: dict, compiled: bool, steps: int, seed: int):
             plain.compiled_step = compiled
             out.append(observation.tobytes())
     out += [plain.sim.y.tobytes(), plain.sim.cstate.tobytes(), plain.clipped_actions]
+    human = plain.sim.operator
+    if human is not None and hasattr(human, "state"):  # the scripted human's, if any
+        out += [human.state.tobytes(), repr(human.events)]
     return out, ends
 
 
@@ -70,6 +74,13 @@ CASES = [
     ("TeleopGym/ContourFollowingPaper-v2", {}),
     ("TeleopGym/ContourFollowingGroove-v2", {"controller": "mif"}),
     ("TeleopGym/ContourFollowing-v2", {"controller": "spsd", "world": {"type": "wall"}}),
+    ("TeleopGym/AssistedIntent-v2", {"controller": "mif"}),
+    ("TeleopGym/AssistedIntent-v2", {"controller": "umif"}),  # the hand it observes: estimated
+    ("TeleopGym/AssistedContour-v3", {"controller": "spsd", "world": {"type": "paper_spring"}}),
+    ("TeleopGym/AssistedIntent-v1", {}),  # an earlier version, the same classes
+    # a pilot (its own hand_vector) and a tremor (the hand acts within the step)
+    ("TeleopGym/AssistedIntent-v2", {"operator": {"pilot": {"type": "noisy"}}}),
+    ("TeleopGym/AssistedContour-v3", {"human_presets": ["tremor"]}),
 ]
 
 
@@ -118,7 +129,7 @@ def test_a_reset_with_a_config_chooses_the_step_again():
 
 
 def test_a_step_with_no_compiled_form_cannot_be_asked_for():
-    plain = _make("TeleopGym/AssistedIntent-v2", {"episode_length": 0.1}).unwrapped
+    plain = _make("TeleopGym/AssistedGoal-v2", {"episode_length": 0.1}).unwrapped
     with pytest.raises(ValueError, match="no compiled form"):
         plain.compiled_step = True
     plain.compiled_step = False  # the Python step it has

@@ -23,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 
 from teleop_gym.core.config import ConfigError, load_yaml, merge, require, upgrade
+from teleop_gym.envs.assist_step import AssistStep
 from teleop_gym.envs.operator_step import CompiledOperatorStep
 from teleop_gym.envs.roles import Role
 from teleop_gym.envs.task import R_OBSERVATION, EpisodeTask, result_features
@@ -328,23 +329,28 @@ class TeleopEnv(gym.Env):
         self._human_view_columns = np.array(
             [c for k in ("xm", "xm_dot", "xs", "xs_dot") for c in sim.signal_index(k)]
         )
-        self._operator_step = CompiledOperatorStep.of(self, TeleopEnv)
-        self._compiled = self._operator_step is not None
+        # the step as one compiled call, where this environment's step has one
+        self._compiled_form = CompiledOperatorStep.of(self, TeleopEnv) or AssistStep.of(
+            self, TeleopEnv
+        )
+        self._compiled = self._compiled_form is not None
 
     @property
     def compiled_step(self) -> bool:
-        """Whether a step is one compiled call (:mod:`teleop_gym.envs.operator_step`:
-        the agent is the operator, in a static world or a pymunk scene, with no
-        channel). Set it False to step in Python (the same bits), for example to wrap
+        """Whether a step is one compiled call: an operator's in a static world or a
+        pymunk scene (:mod:`teleop_gym.envs.operator_step`), or an assistant's of a
+        scripted human in a static world (:mod:`teleop_gym.envs.assist_step`), with no
+        channel. Set it False to step in Python (the same bits), for example to wrap
         ``Simulation.advance_into``; a reset with a config chooses again."""
         return self._compiled
 
     @compiled_step.setter
     def compiled_step(self, value: bool) -> None:
-        if value and self._operator_step is None:
+        if value and self._compiled_form is None:
             raise ValueError(
-                "compiled_step = True: this environment's step has no compiled form "
-                "(only an operator id in a static world or a pymunk scene, with no channel)"
+                "compiled_step = True: this environment's step has no compiled form (an "
+                "operator's in a static world or a pymunk scene, or an assistant's of a "
+                "scripted human in a static world, with no channel)"
             )
         self._compiled = bool(value)
 
@@ -433,10 +439,9 @@ class TeleopEnv(gym.Env):
 
     def step(self, action):
         if self._compiled and self.sim.status == STATUS_OK:
-            compiled = self._operator_step
-            scene = compiled.scene_state(self.world)
-            if scene is not None or not compiled.scene:  # a scene's Python tick: below
-                return compiled(self, action, scene)
+            out = self._compiled_form(self, action)  # None: not this step (below)
+            if out is not None:
+                return out
         a = self._begin_step(action)
         done = self.sim.advance_into(self.ticks_per_step, self._log)  # the loop runs its ticks
         return self._end_step(a, done)

@@ -114,13 +114,21 @@ def _operator_step(
             x = result[R_OBSERVATION + i]
         else:
             x = action[i - TASK_OBSERVATION_SIZE]
-        if x > 1.0:  # np.minimum, np.maximum: a NaN stays NaN
-            x = 1.0
-        elif x < -1.0:
-            x = -1.0
-        finite = finite and not np.isnan(x)
-        observation[i] = np.float32(x)
+        finite = observation_entry(observation, i, x) and finite
     return done, status, reward, finite
+
+
+@kernel(inline=True)
+def observation_entry(observation, i, value) -> bool:
+    """``observation[i]``: ``value`` clipped to [-1, 1] and cast to float32, as
+    :meth:`TeleopEnv._observation_from` clips (``np.minimum``, ``np.maximum``: a NaN
+    stays NaN); whether it is not NaN."""
+    if value > 1.0:
+        value = 1.0
+    elif value < -1.0:
+        value = -1.0
+    observation[i] = np.float32(value)
+    return not np.isnan(value)
 
 
 def make_operator_step(loop, name: str, cache: bool = True):
@@ -187,16 +195,15 @@ class CompiledOperatorStep:
             return None
         return cls(env, scene=not world.static)
 
-    def scene_state(self, world):
-        """A scene's (state, addresses) for its compiled loop (None where it ticks in
-        Python, or in a static world)."""
-        return world.compiled() if self.scene else None
-
-    def __call__(self, env, action, scene=None):
+    def __call__(self, env, action):
         """``env.step(action)`` in one compiled call: the same arithmetic, so the same
-        bits. ``scene``: :meth:`scene_state`. A step that ends the episode, has a value
-        that is not finite, a full info or a window to draw finishes in
-        :meth:`TeleopEnv._finish_step` with the terms the call wrote."""
+        bits; None, before anything is touched, where a scene ticks in Python. A step
+        that ends the episode, has a value that is not finite, a full info or a window
+        to draw finishes in :meth:`TeleopEnv._finish_step` with the terms the call
+        wrote."""
+        scene = env.world.compiled() if self.scene else None  # (state, addresses)
+        if self.scene and scene is None:
+            return None
         env._refuse_ended()
         a = env._check_action(action)
         sim, task, log, count = env.sim, env.episode_task, env._log, env.ticks_per_step

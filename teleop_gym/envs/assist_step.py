@@ -1,0 +1,439 @@
+"""The assistant's step in one compiled call.
+
+Where the agent assists a scripted human (:class:`~teleop_gym.envs.roles.AssistantRole`
+with a :class:`~teleop_gym.operators.human.HumanOperator`: no pilot, no moving target
+shown) in a static world with no channel, a step is one kernel, :func:`_assist_step`
+bound to the controller's loop, as :mod:`teleop_gym.envs.operator_step` binds it:
+
+1. the levers move toward the action at their rate limits and reach the controller's
+   parameters (``AssistantRole.apply``, ``Controller.set_field_gains``,
+   ``set_target_force``);
+2. the human's step (its kernel, ``human_step_pointers``) on what it sees in the last
+   row, and its hand on the master (``operator_hand``, ``hold_hand``);
+3. the ticks, then the task's step (:func:`teleop_gym.envs.task.step_into`);
+4. the reward terms in ``AssistantRole.terms``'s order (:data:`ASSIST_TERMS`), their
+   weighted sum from 0.0 in that order, and the human's intent for the next step
+   (``EpisodeTask.set_intent``);
+5. the observation but its two hand entries: numpy's ``tanh`` is not the compiled
+   one (numpy's own vector loops round some values the other way), so the role's
+   ``tanh`` of the observed hand is taken in Python from the hand the call returns.
+
+Each part is the arithmetic of the Python step (the same kernels, the same operations
+in the same order; Python's ``min`` and ``max`` as :func:`_min`, :func:`_max`), so an
+episode has the same bits either way (tests/test_compiled_step.py,
+tests/test_versions.py). The ends, the failure term, the safety net and the full info
+stay in :meth:`TeleopEnv._finish_step`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teleop_gym.controllers.base import Controller
+from teleop_gym.controllers.layout import P_FIELD, P_GAMMA, P_TARGET_FORCE
+from teleop_gym.controllers.umif import UMIFController
+from teleop_gym.core.jit import kernel
+from teleop_gym.core.rng import POINTERS, generator_pointers
+from teleop_gym.envs.operator_step import (
+    LOOP_DT,
+    LOOP_HAND,
+    LOOP_LOG,
+    STEP_METHODS,
+    observation_entry,
+)
+from teleop_gym.envs.roles import PAIRWISE_BLOCK, AssistantRole, _mean_square
+from teleop_gym.envs.task import (
+    FORCE_SCALE,
+    K_DIRECTION,
+    K_PACE,
+    K_PACE_STEP,
+    R_CONTOUR_ERROR,
+    R_COORDINATION,
+    R_GAIN,
+    R_OBSERVATION,
+    R_SPEED,
+    R_TANGENT,
+    EpisodeTask,
+    result_features,
+    step_into,
+)
+from teleop_gym.model.loop import bind, derived_loop
+from teleop_gym.model.plant import H_LIMIT
+from teleop_gym.model.velocity_field import C_O, DIRECTION, K_O, velocity_field_xy
+from teleop_gym.operators.human import HumanOperator, event_text
+from teleop_gym.operators.human_kernel import (
+    S_DIRECTION,
+    S_PACE,
+    S_PAUSE_UNTIL,
+    human_step_pointers,
+)
+
+# the reward terms of an assistant's step, in AssistantRole.terms's order
+ASSIST_TERMS = (
+    "progress",
+    "alive",
+    "speed",
+    "contour_error",
+    "coordination",
+    "failure",
+    "human_effort",
+    "disagreement",
+    "lever_rate",
+    "field_jolt",
+)
+TASK_OBSERVATION_SIZE = 15
+OBS_HAND, OBS_LEVERS = 15, 17  # the role's entries: tanh of the observed hand, the levers
+# the role's constants (AssistStep.constants)
+(
+    A_GAIN_STEP,
+    A_FORCE_STEP,
+    A_MAX_CORRECTION,
+    A_HAND_LIMIT,
+    A_HAND_LIMIT_SQUARED,
+    A_JOLT_SCALE,
+    A_K_O,
+    A_C_O,
+    A_FIELD_DIRECTION,
+    A_TASK_DIRECTION,
+    A_AGENT_DT,
+) = range(11)
+ROLE_CONSTANTS_SIZE = 11
+# the log columns it reads (AssistStep.columns): the human's view (8: xm, xm', xs, xs'),
+# the hand force, the slave's velocity, the target, the observed hand (2, and 2 more
+# added where the controller estimates it, or -1)
+C_VIEW, C_HAND, C_SLAVE_VELOCITY, C_TARGET, C_OBSERVED, C_OBSERVED_ADDED = 0, 8, 9, 10, 11, 13
+ROLE_COLUMNS_SIZE = 15  # the observed hand's x and y columns (and the added pair's) each
+# what it returns besides the observation (AssistStep.outputs)
+O_CHANGE_SQUARE, O_HAND_HELD, O_HAND_FORCE, O_OBSERVED_HAND, O_EVENTS = 0, 1, 2, 4, 6
+OUTPUTS_SIZE = 7
+
+
+@kernel(inline=True)
+def _min(a, b):
+    """Python's ``min(a, b)``: ``b`` only where it is smaller (a NaN first stays)."""
+    return b if b < a else a
+
+
+@kernel(inline=True)
+def _max(a, b):
+    """Python's ``max(a, b)``."""
+    return b if b > a else a
+
+
+def _assist_step(
+    ticks_arguments,
+    ticks,
+    t,
+    last_row,
+    action,
+    role_constants,
+    role_columns,
+    levers,
+    levers_out,
+    change_out,
+    field,
+    field_out,
+    human_state,
+    human_options,
+    human_pointers,
+    human_contour,
+    human_dt,
+    human_view,
+    human_memory,
+    human_events,
+    hand_vector,
+    contour,
+    columns,
+    constants,
+    state,
+    metrics,
+    result,
+    weights,
+    terms,
+    observation,
+    outputs,
+):
+    """One assistant step (see the module docstring); returns (ticks done, the loop's
+    status, the reward, whether the reward and the observation's compiled entries are
+    finite).
+
+    ``ticks_arguments`` are the bound loop's (:meth:`Simulation._loop_arguments`),
+    ``ticks`` and ``t`` the simulation's tick count and time before the step,
+    ``last_row`` its last row; ``levers`` and ``field`` the role's before the step
+    (``levers_out``, ``change_out``, ``field_out`` written); the human's arrays as its
+    ``_step`` passes them (``hand_vector`` written); the task's arrays as
+    :meth:`EpisodeTask.step` passes them; ``weights`` in :data:`ASSIST_TERMS` order;
+    ``terms``, ``observation`` (float32, its hand entries left) and ``outputs``
+    (``O_`` layout) written."""
+    params = ticks_arguments[0]
+    # -- 1. the levers (AssistantRole.apply, _apply_levers) ---------------------------
+    force = role_constants[A_MAX_CORRECTION]
+    gain_step, force_step = role_constants[A_GAIN_STEP], role_constants[A_FORCE_STEP]
+    change_square = 0.0  # roles._numpy_sum of the squares, then / 4
+    for j in range(4):
+        if j == 0:
+            command = 0.5 * (action[0] + 1.0)
+        elif j == 1:
+            command = action[1]
+        else:
+            command = force * action[j]
+        step = gain_step if j < 2 else force_step
+        before = levers[j]
+        lever = before + _min(_max(command - before, -step), step)
+        change = _min(_max((lever - before) / step, -1.0), 1.0)
+        levers_out[j], change_out[j] = lever, change
+        change_square += change * change
+    outputs[O_CHANGE_SQUARE] = change_square / 4.0
+    normal, tangential = levers_out[0], levers_out[1]
+    params[P_FIELD + K_O] = role_constants[A_K_O] * normal
+    params[P_FIELD + C_O] = role_constants[A_C_O] * abs(tangential)
+    params[P_FIELD + DIRECTION] = role_constants[A_FIELD_DIRECTION] * (
+        -1.0 if tangential < 0 else 1.0
+    )
+    params[P_GAMMA] = 1.0 if (normal != 0.0 or tangential != 0.0) else 0.0
+    params[P_TARGET_FORCE], params[P_TARGET_FORCE + 1] = levers_out[2], levers_out[3]
+    # -- 2. the human's step and its hand (operator_hand, hold_hand) -------------------
+    for i in range(8):
+        human_view[i] = last_row[role_columns[C_VIEW + i]]
+    for i in range(hand_vector.shape[0]):
+        hand_vector[i] = 0.0
+    outputs[O_EVENTS] = human_step_pointers(
+        human_state,
+        human_options,
+        human_pointers,
+        human_contour,
+        t,
+        human_dt,
+        human_view,
+        human_memory,
+        human_events,
+        hand_vector,
+    )
+    hand = ticks_arguments[LOOP_HAND]
+    limit = role_constants[A_HAND_LIMIT]
+    within = False  # an impedance or a tremor acts within the step
+    for i in range(2, hand_vector.shape[0]):
+        within = within or hand_vector[i] != 0.0
+    if within:
+        hand_vector[H_LIMIT] = (
+            _min(hand_vector[H_LIMIT], limit) if hand_vector[H_LIMIT] > 0 else limit
+        )
+        for i in range(hand.shape[0]):
+            hand[i] = hand_vector[i]
+        outputs[O_HAND_HELD] = 0.0
+    else:  # a force held over the step
+        fx, fy = hand_vector[0], hand_vector[1]
+        norm = np.sqrt(fx * fx + fy * fy)
+        if norm > limit:
+            fx, fy = fx * (limit / norm), fy * (limit / norm)
+        for i in range(hand.shape[0]):
+            hand[i] = 0.0
+        hand[0], hand[1] = fx, fy
+        outputs[O_HAND_HELD] = 1.0
+        outputs[O_HAND_FORCE], outputs[O_HAND_FORCE + 1] = fx, fy
+    # -- 3. the ticks and the task's step ---------------------------------------------
+    done, status = loop(*ticks_arguments)  # noqa: F821 (bound by make_assist_step)
+    log = ticks_arguments[LOOP_LOG]
+    t_after = (ticks + done) * ticks_arguments[LOOP_DT]
+    last = log[done - 1] if done > 0 else last_row
+    step_into(log[:done], last, contour, columns, constants, state, metrics, t_after, result)
+    # -- 4. the terms (AssistantRole.terms, assist_costs), the reward, the intent ------
+    if outputs[O_HAND_HELD] != 0.0:
+        hx, hy = outputs[O_HAND_FORCE], outputs[O_HAND_FORCE + 1]
+        effort = (hx * hx + hy * hy) / role_constants[A_HAND_LIMIT_SQUARED]
+    else:  # the mean over the step's ticks of the hand force the plant received
+        effort = (
+            _mean_square(log[:done], role_columns[C_HAND]) / role_constants[A_HAND_LIMIT_SQUARED]
+        )
+    target = role_columns[C_TARGET]
+    gamma = params[P_GAMMA]
+    field_out[0] = field_out[1] = 0.0
+    if gamma != 0.0:
+        vx, vy = velocity_field_xy(params[P_FIELD : P_FIELD + 10], last[target], last[target + 1])
+        field_out[0], field_out[1] = gamma * vx, gamma * vy
+    dx, dy = field_out[0] - field[0], field_out[1] - field[1]
+    jolt = np.sqrt(dx * dx + dy * dy) / role_constants[A_JOLT_SCALE]
+    direction, pace = human_state[S_DIRECTION], human_state[S_PACE]
+    x = y = 0.0  # the human means the slave to stand still while it pauses
+    if not t_after < human_state[S_PAUSE_UNTIL]:
+        scale = pace * direction * role_constants[A_TASK_DIRECTION]
+        x, y = scale * result[R_TANGENT], scale * result[R_TANGENT + 1]
+    velocity = role_columns[C_SLAVE_VELOCITY]
+    dx, dy = last[velocity] - x, last[velocity + 1] - y
+    miss = np.sqrt(dx * dx + dy * dy) / pace
+    terms[0] = result[R_GAIN]
+    terms[1] = 1.0  # alive
+    terms[2] = result[R_SPEED]
+    terms[3] = result[R_CONTOUR_ERROR]
+    terms[4] = result[R_COORDINATION]
+    terms[5] = 0.0  # failure: set by the task where the step terminates
+    terms[6] = -_min(effort, 1.0)
+    terms[7] = -_min(miss, 2.0) / 2.0
+    terms[8] = -outputs[O_CHANGE_SQUARE]
+    terms[9] = -_min(jolt, 1.0)
+    reward = 0.0  # Python's sum of the weighted terms: from 0.0, in order
+    for k in range(terms.shape[0]):
+        reward += weights[k] * terms[k]
+    state[K_DIRECTION], state[K_PACE] = direction, pace  # EpisodeTask.set_intent
+    state[K_PACE_STEP] = state[K_PACE] * role_constants[A_AGENT_DT]
+    # -- 5. the observation (its hand entries in Python) -------------------------------
+    for i in range(2):
+        observed = last[role_columns[C_OBSERVED + i]]
+        added = role_columns[C_OBSERVED_ADDED + i]
+        outputs[O_OBSERVED_HAND + i] = observed if added < 0 else observed + last[added]
+    finite = np.isfinite(reward)
+    scales = (1.0, 1.0, force, force)
+    for i in range(observation.shape[0]):
+        if OBS_HAND <= i < OBS_LEVERS:
+            continue
+        if i < TASK_OBSERVATION_SIZE:
+            value = result[R_OBSERVATION + i]
+        else:
+            value = levers_out[i - OBS_LEVERS] / scales[i - OBS_LEVERS]
+        finite = observation_entry(observation, i, value) and finite
+    return done, status, reward, finite
+
+
+def make_assist_step(loop, name: str, cache: bool = True):
+    """:func:`_assist_step` compiled with a controller's ``loop`` bound."""
+    return kernel(bind(_assist_step, name, loop=loop), cache=cache)
+
+
+class AssistStep:
+    """An assistant environment's step as one compiled call (see the module
+    docstring): the kernel for its controller, the role's constants and columns, and
+    the reward weights in :data:`ASSIST_TERMS` order."""
+
+    def __init__(self, env):
+        sim, config, role = env.sim, env.config, env.role
+        self.kernel = derived_loop(sim.loop, "_assist_step", make_assist_step)
+        self.weights = np.array([env.reward_weights[k] for k in ASSIST_TERMS])
+        self.terms = np.zeros(len(ASSIST_TERMS))
+        limit = float(config["max_hand_force"])
+        field = sim.controller.field_assist.field
+        c = np.zeros(ROLE_CONSTANTS_SIZE)
+        c[A_GAIN_STEP], c[A_FORCE_STEP] = role.gain_step, role.force_step
+        c[A_MAX_CORRECTION] = config["max_correction_force"]
+        c[A_HAND_LIMIT], c[A_HAND_LIMIT_SQUARED] = limit, limit**2
+        c[A_JOLT_SCALE] = 0.1 * env.task.pace
+        c[A_K_O], c[A_C_O], c[A_FIELD_DIRECTION] = field.k_o, field.c_o, field.direction
+        c[A_TASK_DIRECTION] = float(env.task.direction)
+        c[A_AGENT_DT] = env.episode_task.dt
+        self.constants = c
+        column = sim.column
+        columns = np.full(ROLE_COLUMNS_SIZE, -1, dtype=np.int64)
+        columns[C_VIEW : C_VIEW + 8] = env._human_view_columns
+        columns[C_HAND] = env.hand_columns[0]
+        columns[C_SLAVE_VELOCITY] = env.slave_velocity_columns[0]
+        columns[C_TARGET] = env.target_columns[0]
+        if type(sim.controller).observed_forces is UMIFController.observed_forces:
+            # UMIF's estimate, Fhat_1:2 + Fhat_3:4 (UMIFController.observed_forces)
+            observed = [column[f"Fhat_{i}"] for i in (1, 2, 3, 4)]
+        else:
+            observed = [column["FH_x"], column["FH_y"], -1, -1]
+        columns[C_OBSERVED : C_OBSERVED + 4] = observed
+        self.columns = columns
+
+    @classmethod
+    def of(cls, env, base) -> AssistStep | None:
+        """The compiled step of ``env`` (an instance of ``base``, TeleopEnv) where it
+        assists a scripted human in ``base``'s own step, in a static world with no
+        channel and a controller whose levers, field and observed hand are the ones
+        written here; else None (it steps in Python)."""
+        controller = type(env.sim.controller)
+        observed = (Controller.observed_forces, UMIFController.observed_forces)
+        if not (
+            POINTERS
+            and all(getattr(type(env), name) is getattr(base, name) for name in STEP_METHODS)
+            and type(env.role) is AssistantRole
+            and type(env.episode_task) is EpisodeTask
+            and env.world.static
+            and env.sim.channel is None
+            and env.ticks_per_step <= PAIRWISE_BLOCK
+            and controller.set_field_gains is Controller.set_field_gains
+            and controller.set_target_force is Controller.set_target_force
+            and controller.field_velocity is Controller.field_velocity
+            and controller.observed_forces in observed
+            and set(ASSIST_TERMS) <= set(env.reward_weights)
+        ):
+            return None
+        return cls(env)
+
+    def __call__(self, env, action):
+        """``env.step(action)`` in one compiled call (see :class:`AssistStep`); None,
+        before anything is touched, where the human is not one the kernel steps (a
+        pilot, or a moving target shown)."""
+        sim = env.sim
+        human = sim.operator
+        if type(human) is not HumanOperator or human._shown:
+            return None
+        env._refuse_ended()
+        a = env._check_action(action)
+        task, role, log = env.episode_task, env.role, env._log
+        if human._pointers is None:  # as HumanOperator._step takes them
+            human._pointers = generator_pointers(human.rng)
+        human_dt = sim.operator_period
+        sim.force_law[:] = env.world.force_law()
+        observation = np.empty(env.observation_space.shape, np.float32)
+        levers, change, field = np.empty(4), np.empty(4), np.empty(2)
+        hand_vector = np.empty(len(sim.hand))
+        outputs = np.zeros(OUTPUTS_SIZE)
+        done, status, reward, finite = self.kernel(
+            sim._loop_arguments(sim.t, env.ticks_per_step, log),
+            sim.ticks,
+            sim.t,
+            sim.last_row,
+            a,
+            self.constants,
+            self.columns,
+            role.levers,
+            levers,
+            change,
+            role.field,
+            field,
+            human.state,
+            human._options,
+            human._pointers,
+            human._contour,
+            human_dt,
+            human._view,
+            human._ring(human_dt),
+            human._events,
+            hand_vector,
+            task.vector,
+            task.columns,
+            task.constants,
+            task.state,
+            task.metric_vector,
+            task.result,
+            self.weights,
+            self.terms,
+            observation,
+            outputs,
+        )
+        for when, kind, station in human._events[: int(outputs[O_EVENTS])]:
+            human.events.append((float(when), event_text(int(kind), int(station))))
+        role.levers, role.change, role.field = levers, change, field
+        role._change_square = float(outputs[O_CHANGE_SQUARE])
+        role.hand_force = (
+            outputs[O_HAND_FORCE : O_HAND_FORCE + 2].copy() if outputs[O_HAND_HELD] else None
+        )
+        sim._finish_run(done, status)
+        if done:
+            sim.last_row = log[done - 1].copy()
+        hand = np.tanh(outputs[O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
+        observation[OBS_HAND:OBS_LEVERS] = hand  # in [-1, 1] or NaN: the clip keeps it
+        rows = env.step_rows = log[:done]
+        result = task.result
+        env.last_features = result_features(result)
+        env.steps += 1
+        reason = task.termination(rows, env.last_features[0])
+        terminated = reason is not None
+        truncated = not terminated and env.steps >= env.max_steps
+        finite = finite and not np.isnan(hand).any()
+        if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
+            terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
+            return env._finish_step(a, done, terms, reason, terminated, truncated, result)
+        task.add_return(reward)
+        env.previous_action = a
+        return observation, reward, False, False, {}
