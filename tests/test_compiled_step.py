@@ -21,7 +21,7 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/AssistedIntent-v2": True,
     "TeleopGym/ContourFollowingDelay-v0": False,  # two sites over a channel
     "TeleopGym/AssistedIntentDelay-v1": False,
-    "TeleopGym/AssistedGoal-v2": False,  # the goal task's role: its terms in Python
+    "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in Python
 }
 
 
@@ -81,6 +81,9 @@ CASES = [
     # a pilot (its own hand_vector) and a tremor (the hand acts within the step)
     ("TeleopGym/AssistedIntent-v2", {"operator": {"pilot": {"type": "noisy"}}}),
     ("TeleopGym/AssistedContour-v3", {"human_presets": ["tremor"]}),
+    ("TeleopGym/AssistedGoal-v2", {}),  # the held-out population
+    ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}, "controller": "umif"}),
+    ("TeleopGym/AssistedGoal-v1", {"controller": "spsd"}),  # one scripted human's presets
 ]
 
 
@@ -129,7 +132,7 @@ def test_a_reset_with_a_config_chooses_the_step_again():
 
 
 def test_a_step_with_no_compiled_form_cannot_be_asked_for():
-    plain = _make("TeleopGym/AssistedGoal-v2", {"episode_length": 0.1}).unwrapped
+    plain = _make("TeleopGym/ContourFollowingDelay-v0", {"episode_length": 0.1}).unwrapped
     with pytest.raises(ValueError, match="no compiled form"):
         plain.compiled_step = True
     plain.compiled_step = False  # the Python step it has

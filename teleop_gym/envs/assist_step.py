@@ -18,6 +18,11 @@ bound to the controller's loop, as :mod:`teleop_gym.envs.operator_step` binds it
    one (numpy's own vector loops round some values the other way), so the role's
    ``tanh`` of the observed hand is taken in Python from the hand the call returns.
 
+The goal role (:class:`~teleop_gym.envs.goal.GoalRole`, AssistedGoal) takes the same
+call; its progress toward the human's goal (``goal_arc``, Python over the human's
+stations), its reward's sum and its two station entries are then computed in Python,
+as its own ``terms`` and ``observation`` do.
+
 Each part is the arithmetic of the Python step (the same kernels, the same operations
 in the same order; Python's ``min`` and ``max`` as :func:`_min`, :func:`_max`), so an
 episode has the same bits either way (tests/test_compiled_step.py,
@@ -26,6 +31,8 @@ stay in :meth:`TeleopEnv._finish_step`.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -80,6 +87,16 @@ ASSIST_TERMS = (
     "disagreement",
     "lever_rate",
     "field_jolt",
+)
+# the goal role's (GoalRole.terms): its progress, then the assistant's terms it keeps
+GOAL_TERMS = (
+    "goal_progress",
+    "contour_error",
+    "coordination",
+    "human_effort",
+    "lever_rate",
+    "field_jolt",
+    "failure",
 )
 TASK_OBSERVATION_SIZE = 15
 OBS_HAND, OBS_LEVERS = 15, 17  # the role's entries: tanh of the observed hand, the levers
@@ -283,7 +300,7 @@ def _assist_step(
         outputs[O_OBSERVED_HAND + i] = observed if added < 0 else observed + last[added]
     finite = np.isfinite(reward)
     scales = (1.0, 1.0, force, force)
-    for i in range(observation.shape[0]):
+    for i in range(OBS_LEVERS + 4):  # the goal role's station entries: in Python
         if OBS_HAND <= i < OBS_LEVERS:
             continue
         if i < TASK_OBSERVATION_SIZE:
@@ -304,10 +321,13 @@ class AssistStep:
     docstring): the kernel for its controller, the role's constants and columns, and
     the reward weights in :data:`ASSIST_TERMS` order."""
 
-    def __init__(self, env):
+    def __init__(self, env, goal: bool = False):
         sim, config, role = env.sim, env.config, env.role
         self.kernel = derived_loop(sim.loop, "_assist_step", make_assist_step)
-        self.weights = np.array([env.reward_weights[k] for k in ASSIST_TERMS])
+        # the goal role's reward is summed in Python, its progress there (goal_arc)
+        self.goal = goal
+        weights = env.reward_weights
+        self.weights = np.array([0.0 if goal else weights[k] for k in ASSIST_TERMS])
         self.terms = np.zeros(len(ASSIST_TERMS))
         limit = float(config["max_hand_force"])
         field = sim.controller.field_assist.field
@@ -340,13 +360,16 @@ class AssistStep:
         assists a scripted human in ``base``'s own step, in a static world with no
         channel and a controller whose levers, field and observed hand are the ones
         written here; else None (it steps in Python)."""
+        from teleop_gym.envs.goal import GoalRole, GoalTask  # (goal.py imports base.py)
+
         controller = type(env.sim.controller)
         observed = (Controller.observed_forces, UMIFController.observed_forces)
+        kind = (type(env.role), type(env.episode_task))
+        terms = {(AssistantRole, EpisodeTask): ASSIST_TERMS, (GoalRole, GoalTask): GOAL_TERMS}
         if not (
             POINTERS
             and all(getattr(type(env), name) is getattr(base, name) for name in STEP_METHODS)
-            and type(env.role) is AssistantRole
-            and type(env.episode_task) is EpisodeTask
+            and kind in terms
             and env.world.static
             and env.sim.channel is None
             and env.ticks_per_step <= PAIRWISE_BLOCK
@@ -354,10 +377,10 @@ class AssistStep:
             and controller.set_target_force is Controller.set_target_force
             and controller.field_velocity is Controller.field_velocity
             and controller.observed_forces in observed
-            and set(ASSIST_TERMS) <= set(env.reward_weights)
+            and set(terms[kind]) <= set(env.reward_weights)
         ):
             return None
-        return cls(env)
+        return cls(env, goal=kind[0] is GoalRole)
 
     def __call__(self, env, action):
         """``env.step(action)`` in one compiled call (see :class:`AssistStep`); None,
@@ -431,8 +454,20 @@ class AssistStep:
         terminated = reason is not None
         truncated = not terminated and env.steps >= env.max_steps
         finite = finite and not np.isnan(hand).any()
+        terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
+        if self.goal:  # GoalRole.terms, observation; _finish_step's reward
+            xs = sim.last_row[env.slave_columns]
+            terms = {
+                "goal_progress": role.goal_progress(env, role.previous_xs, xs),
+                **{k: terms[k] for k in GOAL_TERMS[1:]},
+            }
+            role.previous_xs = xs.copy()
+            weights = env.reward_weights
+            reward = float(sum(weights[k] * v for k, v in terms.items()))
+            entries = role.station_entries(env, sim.last_row)
+            observation[OBS_LEVERS + 4 :] = entries  # in [-1, 1] or NaN: the clip keeps it
+            finite = finite and math.isfinite(reward) and not any(map(math.isnan, entries))
         if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
-            terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
             return env._finish_step(a, done, terms, reason, terminated, truncated, result)
         task.add_return(reward)
         env.previous_action = a
