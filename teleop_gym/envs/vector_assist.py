@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from teleop_gym.envs.assist_step import GOAL_TERMS
 from teleop_gym.envs.roles import (
     AssistantRole,
     mean_square_rows,
@@ -229,7 +230,7 @@ def step_assistants(venv, actions: np.ndarray):
             **costs,
             "failure": np.zeros(n),
         }
-        terms = {k: terms[k] for k in _GOAL_ORDER}
+        terms = {k: terms[k] for k in GOAL_TERMS}
     else:
         terms = {
             "progress": result[:, R_GAIN].copy(),
@@ -285,17 +286,6 @@ def step_assistants(venv, actions: np.ndarray):
         env.role.previous_xs = lasts[i, env.slave_columns]
     info = _stacked_info(venv, lasts, times, terms, weights, done, levers)
     return observations, reward, np.zeros(n, dtype=bool), np.zeros(n, dtype=bool), info
-
-
-_GOAL_ORDER = (
-    "goal_progress",
-    "contour_error",
-    "coordination",
-    "human_effort",
-    "lever_rate",
-    "field_jolt",
-    "failure",
-)
 
 
 def _disagreement(envs, intents, result, lasts, times) -> np.ndarray:
