@@ -146,3 +146,31 @@ def test_the_kernel_reads_the_loops_arguments_where_the_simulation_puts_them():
     arguments = sim._loop_arguments(0.0, 3, log)
     assert arguments[LOOP_HAND] is sim.hand and arguments[LOOP_LOG] is log
     assert arguments[LOOP_DT] == sim.dt
+
+
+@pytest.mark.parametrize("env_id", ["TeleopGym/ContourFollowing-v2", "TeleopGym/AssistedIntent-v2"])
+def test_a_pickled_environment_steps_the_same_in_another_process(env_id, tmp_path):
+    """The copy takes its kernel again from the cache (a pickled kernel of a bound
+    source would compile anew in the other process, for a minute or more)."""
+    import pickle
+    import subprocess
+    import sys
+
+    plain = _make(env_id, {}).unwrapped
+    action = np.full(plain.action_space.shape, 0.2, np.float32)
+    plain.reset(seed=4)
+    plain.step(action)
+    path = tmp_path / "env.pkl"
+    path.write_bytes(pickle.dumps(plain))
+    expected = [plain.step(action)[1] for _ in range(3)]
+    code = (
+        "import pickle, sys, numpy as np\n"
+        f"env = pickle.loads(open({str(path)!r}, 'rb').read())\n"
+        "assert env.compiled_step and env._compiled_form.kernel is None\n"
+        f"a = np.full(env.action_space.shape, 0.2, np.float32)\n"
+        "print(repr([env.step(a)[1] for _ in range(3)]))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True
+    )
+    assert out.stdout.strip() == repr(expected)

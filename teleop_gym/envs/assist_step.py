@@ -323,12 +323,14 @@ class AssistStep:
 
     def __init__(self, env, goal: bool = False):
         sim, config, role = env.sim, env.config, env.role
-        self.kernel = derived_loop(sim.loop, "_assist_step", make_assist_step)
+        self.kernel = self._kernel(env)
         # the goal role's reward is summed in Python, its progress there (goal_arc)
         self.goal = goal
         weights = env.reward_weights
         self.weights = np.array([0.0 if goal else weights[k] for k in ASSIST_TERMS])
         self.terms = np.zeros(len(ASSIST_TERMS))
+        self.hand_vector = np.zeros(len(sim.hand))  # the human's, before hold_hand's
+        self.outputs = np.zeros(OUTPUTS_SIZE)
         limit = float(config["max_hand_force"])
         field = sim.controller.field_assist.field
         c = np.zeros(ROLE_CONSTANTS_SIZE)
@@ -382,6 +384,15 @@ class AssistStep:
             return None
         return cls(env, goal=kind[0] is GoalRole)
 
+    @staticmethod
+    def _kernel(env):
+        return derived_loop(env.sim.loop, "_assist_step", make_assist_step)
+
+    # a copy (pickle, deepcopy) takes its kernel again in its own process, from the
+    # cache, at its first step (a pickled kernel of a bound source would compile anew)
+    def __getstate__(self):
+        return {**self.__dict__, "kernel": None}
+
     def __call__(self, env, action):
         """``env.step(action)`` in one compiled call (see :class:`AssistStep`); None,
         before anything is touched, where the human is not one the kernel steps (a
@@ -398,10 +409,10 @@ class AssistStep:
         human_dt = sim.operator_period
         sim.force_law[:] = env.world.force_law()
         observation = np.empty(env.observation_space.shape, np.float32)
-        levers, change, field = np.empty(4), np.empty(4), np.empty(2)
-        hand_vector = np.empty(len(sim.hand))
-        outputs = np.zeros(OUTPUTS_SIZE)
-        done, status, reward, finite = self.kernel(
+        levers, change, field = np.empty(4), np.empty(4), np.empty(2)  # the role's, new
+        hand_vector, outputs = self.hand_vector, self.outputs  # written by the call
+        kernel = self.kernel = self.kernel or self._kernel(env)
+        done, status, reward, finite = kernel(
             sim._loop_arguments(sim.t, env.ticks_per_step, log),
             sim.ticks,
             sim.t,
@@ -453,13 +464,15 @@ class AssistStep:
         reason = task.termination(rows, env.last_features[0])
         terminated = reason is not None
         truncated = not terminated and env.steps >= env.max_steps
-        finite = finite and not np.isnan(hand).any()
-        terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
+        h0, h1 = hand.tolist()
+        finite = finite and not (math.isnan(h0) or math.isnan(h1))
+        terms = None  # the dict of the terms, where a step needs it
         if self.goal:  # GoalRole.terms, observation; _finish_step's reward
             xs = sim.last_row[env.slave_columns]
+            values = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
             terms = {
                 "goal_progress": role.goal_progress(env, role.previous_xs, xs),
-                **{k: terms[k] for k in GOAL_TERMS[1:]},
+                **{k: values[k] for k in GOAL_TERMS[1:]},
             }
             role.previous_xs = xs.copy()
             weights = env.reward_weights
@@ -468,6 +481,8 @@ class AssistStep:
             observation[OBS_LEVERS + 4 :] = entries  # in [-1, 1] or NaN: the clip keeps it
             finite = finite and math.isfinite(reward) and not any(map(math.isnan, entries))
         if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
+            if terms is None:
+                terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
             return env._finish_step(a, done, terms, reason, terminated, truncated, result)
         task.add_return(reward)
         env.previous_action = a

@@ -172,7 +172,7 @@ class CompiledOperatorStep:
 
     def __init__(self, env, scene: bool):
         self.scene = scene  # a pymunk scene's compiled loop, not a static force law
-        self.kernel = operator_step(env.sim.loop, scene)
+        self.kernel = self._kernel(env)
         self.weights = np.array([env.reward_weights[k] for k in OPERATOR_TERMS])
         self.terms = np.zeros(len(OPERATOR_TERMS))
 
@@ -195,6 +195,14 @@ class CompiledOperatorStep:
             return None
         return cls(env, scene=not world.static)
 
+    def _kernel(self, env):
+        return operator_step(env.sim.loop, self.scene)
+
+    # a copy (pickle, deepcopy) takes its kernel again in its own process, from the
+    # cache, at its first step (a pickled kernel of a bound source would compile anew)
+    def __getstate__(self):
+        return {**self.__dict__, "kernel": None}
+
     def __call__(self, env, action):
         """``env.step(action)`` in one compiled call: the same arithmetic, so the same
         bits; None, before anything is touched, where a scene ticks in Python. A step
@@ -214,7 +222,8 @@ class CompiledOperatorStep:
             history = env.world.history_rows(count)
             ticks = (*sim._loop_arguments(sim.ticks, count, log), *scene, history)
         observation = np.empty(env.observation_space.shape, np.float32)
-        done, status, reward, finite = self.kernel(
+        kernel = self.kernel = self.kernel or self._kernel(env)
+        done, status, reward, finite = kernel(
             ticks,
             sim.ticks,
             sim.last_row,
