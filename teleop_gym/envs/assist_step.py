@@ -98,6 +98,9 @@ GOAL_TERMS = (
     "field_jolt",
     "failure",
 )
+# the task's methods the call stands for (a task class may change the rest: the goal
+# task's failure and weights)
+TASK_METHODS = ("step", "terms", "set_intent", "add_return", "observation")
 TASK_OBSERVATION_SIZE = 15
 OBS_HAND, OBS_LEVERS = 15, 17  # the role's entries: tanh of the observed hand, the levers
 # the role's constants (AssistStep.constants)
@@ -362,16 +365,17 @@ class AssistStep:
         assists a scripted human in ``base``'s own step, in a static world with no
         channel and a controller whose levers, field and observed hand are the ones
         written here; else None (it steps in Python)."""
-        from teleop_gym.envs.goal import GoalRole, GoalTask  # (goal.py imports base.py)
-
         controller = type(env.sim.controller)
         observed = (Controller.observed_forces, UMIFController.observed_forces)
-        kind = (type(env.role), type(env.episode_task))
-        terms = {(AssistantRole, EpisodeTask): ASSIST_TERMS, (GoalRole, GoalTask): GOAL_TERMS}
+        role, task = type(env.role), type(env.episode_task)
+        # the goal role (envs/goal.py) declares its own; a subclass of a role, its own
+        goal = role.__dict__.get("compiled_assist_step") == "goal"
+        terms = GOAL_TERMS if goal else ASSIST_TERMS
         if not (
             POINTERS
             and all(getattr(type(env), name) is getattr(base, name) for name in STEP_METHODS)
-            and kind in terms
+            and (role is AssistantRole or goal)
+            and all(getattr(task, name) is getattr(EpisodeTask, name) for name in TASK_METHODS)
             and env.world.static
             and env.sim.channel is None
             and env.ticks_per_step <= PAIRWISE_BLOCK
@@ -379,10 +383,10 @@ class AssistStep:
             and controller.set_target_force is Controller.set_target_force
             and controller.field_velocity is Controller.field_velocity
             and controller.observed_forces in observed
-            and set(terms[kind]) <= set(env.reward_weights)
+            and set(terms) <= set(env.reward_weights)
         ):
             return None
-        return cls(env, goal=kind[0] is GoalRole)
+        return cls(env, goal=goal)
 
     @staticmethod
     def _kernel(env):

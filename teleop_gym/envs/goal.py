@@ -39,6 +39,10 @@ class GoalRole(AssistantRole):
     stations (the phase from station 0, where the episode starts); its reward is the
     progress toward the human's hidden goal station."""
 
+    # its step in the assistant's compiled call, its progress, reward and station
+    # entries after it in Python (teleop_gym/envs/assist_step.py)
+    compiled_assist_step = "goal"
+
     def start(self, env) -> None:
         super().start(env)
         xs = env.sim.slave_position()
