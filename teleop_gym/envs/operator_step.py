@@ -1,12 +1,13 @@
 """The operator's step in one compiled call.
 
 Where the agent is the operator (:class:`~teleop_gym.envs.roles.OperatorRole`) in a
-static world with no channel, a step's arithmetic is one kernel,
+static world or a pymunk scene, with no channel, a step's arithmetic is one kernel,
 :func:`_operator_step` bound to the controller's loop (as the native vector env's
 batch binds it, :func:`teleop_gym.model.loop.derived_loop`):
 
 1. the hand force ``max_hand_force * a`` on the master (``OperatorRole.apply``);
-2. the ticks (the controller's loop, :func:`teleop_gym.model.loop._loop`);
+2. the ticks (the controller's loop, :func:`teleop_gym.model.loop._loop`, or in a
+   scene its compiled scene loop, :func:`teleop_gym.world.chipmunk.scene_loop`);
 3. the task's step (:func:`teleop_gym.envs.task.step_into`);
 4. the reward terms in ``OperatorRole.terms``'s order (:data:`OPERATOR_TERMS`) and
    their weighted sum, added in that order from 0.0 as Python's ``sum`` adds them;
