@@ -46,10 +46,15 @@ from teleop_gym.envs.operator_step import (
     LOOP_HAND,
     LOOP_LOG,
     STEP_METHODS,
+    finishes_in_python,
+    keep_ticks,
     observation_entry,
 )
 from teleop_gym.envs.roles import PAIRWISE_BLOCK, AssistantRole, _mean_square
 from teleop_gym.envs.task import (
+    C_DT,
+    C_TASK_DIRECTION,
+    C_TASK_PACE,
     FORCE_SCALE,
     K_DIRECTION,
     K_PACE,
@@ -60,8 +65,8 @@ from teleop_gym.envs.task import (
     R_OBSERVATION,
     R_SPEED,
     R_TANGENT,
+    TASK_OBSERVATION_SIZE,
     EpisodeTask,
-    result_features,
     step_into,
 )
 from teleop_gym.model.loop import bind, derived_loop
@@ -101,8 +106,8 @@ GOAL_TERMS = (
 # the task's methods the call stands for (a task class may change the rest: the goal
 # task's failure and weights)
 TASK_METHODS = ("step", "terms", "set_intent", "add_return", "observation")
-TASK_OBSERVATION_SIZE = 15
-OBS_HAND, OBS_LEVERS = 15, 17  # the role's entries: tanh of the observed hand, the levers
+OBS_HAND = TASK_OBSERVATION_SIZE  # the role's entries: tanh of the observed hand, then
+OBS_LEVERS = OBS_HAND + 2  # the levers
 # the role's constants (AssistStep.constants)
 (
     A_GAIN_STEP,
@@ -110,14 +115,11 @@ OBS_HAND, OBS_LEVERS = 15, 17  # the role's entries: tanh of the observed hand, 
     A_MAX_CORRECTION,
     A_HAND_LIMIT,
     A_HAND_LIMIT_SQUARED,
-    A_JOLT_SCALE,
     A_K_O,
     A_C_O,
     A_FIELD_DIRECTION,
-    A_TASK_DIRECTION,
-    A_AGENT_DT,
-) = range(11)
-ROLE_CONSTANTS_SIZE = 11
+) = range(8)
+ROLE_CONSTANTS_SIZE = 8  # the task's direction, pace and dt: its own constants
 # the log columns it reads (AssistStep.columns): the human's view (8: xm, xm', xs, xs'),
 # the hand force, the slave's velocity, the target, the observed hand (2, and 2 more
 # added where the controller estimates it, or -1)
@@ -272,11 +274,11 @@ def _assist_step(
         vx, vy = velocity_field_xy(params[P_FIELD : P_FIELD + 10], last[target], last[target + 1])
         field_out[0], field_out[1] = gamma * vx, gamma * vy
     dx, dy = field_out[0] - field[0], field_out[1] - field[1]
-    jolt = np.sqrt(dx * dx + dy * dy) / role_constants[A_JOLT_SCALE]
+    jolt = np.sqrt(dx * dx + dy * dy) / (0.1 * constants[C_TASK_PACE])
     direction, pace = human_state[S_DIRECTION], human_state[S_PACE]
     x = y = 0.0  # the human means the slave to stand still while it pauses
     if not t_after < human_state[S_PAUSE_UNTIL]:
-        scale = pace * direction * role_constants[A_TASK_DIRECTION]
+        scale = pace * direction * constants[C_TASK_DIRECTION]
         x, y = scale * result[R_TANGENT], scale * result[R_TANGENT + 1]
     velocity = role_columns[C_SLAVE_VELOCITY]
     dx, dy = last[velocity] - x, last[velocity + 1] - y
@@ -295,7 +297,7 @@ def _assist_step(
     for k in range(terms.shape[0]):
         reward += weights[k] * terms[k]
     state[K_DIRECTION], state[K_PACE] = direction, pace  # EpisodeTask.set_intent
-    state[K_PACE_STEP] = state[K_PACE] * role_constants[A_AGENT_DT]
+    state[K_PACE_STEP] = state[K_PACE] * constants[C_DT]
     # -- 5. the observation (its hand entries in Python) -------------------------------
     for i in range(2):
         observed = last[role_columns[C_OBSERVED + i]]
@@ -340,10 +342,7 @@ class AssistStep:
         c[A_GAIN_STEP], c[A_FORCE_STEP] = role.gain_step, role.force_step
         c[A_MAX_CORRECTION] = config["max_correction_force"]
         c[A_HAND_LIMIT], c[A_HAND_LIMIT_SQUARED] = limit, limit**2
-        c[A_JOLT_SCALE] = 0.1 * env.task.pace
         c[A_K_O], c[A_C_O], c[A_FIELD_DIRECTION] = field.k_o, field.c_o, field.direction
-        c[A_TASK_DIRECTION] = float(env.task.direction)
-        c[A_AGENT_DT] = env.episode_task.dt
         self.constants = c
         column = sim.column
         columns = np.full(ROLE_COLUMNS_SIZE, -1, dtype=np.int64)
@@ -456,18 +455,9 @@ class AssistStep:
         role.hand_force = (
             outputs[O_HAND_FORCE : O_HAND_FORCE + 2].copy() if outputs[O_HAND_HELD] else None
         )
-        sim._finish_run(done, status)
-        if done:
-            sim.last_row = log[done - 1].copy()
+        reason, terminated, truncated = keep_ticks(env, done, status)
         hand = np.tanh(outputs[O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
         observation[OBS_HAND:OBS_LEVERS] = hand  # in [-1, 1] or NaN: the clip keeps it
-        rows = env.step_rows = log[:done]
-        result = task.result
-        env.last_features = result_features(result)
-        env.steps += 1
-        reason = task.termination(rows, env.last_features[0])
-        terminated = reason is not None
-        truncated = not terminated and env.steps >= env.max_steps
         h0, h1 = hand.tolist()
         finite = finite and not (math.isnan(h0) or math.isnan(h1))
         terms = None  # the dict of the terms, where a step needs it
@@ -484,10 +474,10 @@ class AssistStep:
             entries = role.station_entries(env, sim.last_row)
             observation[OBS_LEVERS + 4 :] = entries  # in [-1, 1] or NaN: the clip keeps it
             finite = finite and math.isfinite(reward) and not any(map(math.isnan, entries))
-        if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
+        if finishes_in_python(env, terminated, truncated, finite):
             if terms is None:
                 terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
-            return env._finish_step(a, done, terms, reason, terminated, truncated, result)
+            return env._finish_step(a, done, terms, reason, terminated, truncated, task.result)
         task.add_return(reward)
         env.previous_action = a
         return observation, reward, False, False, {}

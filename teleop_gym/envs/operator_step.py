@@ -39,6 +39,7 @@ from teleop_gym.envs.task import (
     R_GAIN,
     R_OBSERVATION,
     R_SPEED,
+    TASK_OBSERVATION_SIZE,
     EpisodeTask,
     result_features,
     step_into,
@@ -55,7 +56,6 @@ OPERATOR_TERMS = (
     "coordination",
     "failure",
 )
-TASK_OBSERVATION_SIZE = 15
 # where the loop's arguments (Simulation._loop_arguments) hold dt, the hand, the log
 LOOP_DT, LOOP_HAND, LOOP_LOG = 6, 8, 15
 
@@ -242,19 +242,33 @@ class CompiledOperatorStep:
         )
         if scene is not None:
             env.world.ticked(done)
-        sim._finish_run(done, status)
-        if done:
-            sim.last_row = log[done - 1].copy()
-        rows = env.step_rows = log[:done]
-        result = task.result
-        env.last_features = result_features(result)
-        env.steps += 1
-        reason = task.termination(rows, env.last_features[0])
-        terminated = reason is not None
-        truncated = not terminated and env.steps >= env.max_steps
-        if terminated or truncated or not finite or not env.lean_info or env.render_mode == "human":
+        reason, terminated, truncated = keep_ticks(env, done, status)
+        if finishes_in_python(env, terminated, truncated, finite):
             terms = dict(zip(OPERATOR_TERMS, self.terms.tolist(), strict=True))
-            return env._finish_step(a, done, terms, reason, terminated, truncated, result)
+            return env._finish_step(a, done, terms, reason, terminated, truncated, task.result)
         task.add_return(reward)
         env.previous_action = a
         return observation, reward, False, False, {}
+
+
+def keep_ticks(env, done: int, status: int) -> tuple[str | None, bool, bool]:
+    """What a compiled step keeps of its ``done`` ticks, as the Python step does
+    (``Simulation.advance_into``, ``TeleopEnv._end_step_after_task``): the simulation's
+    clock and last row, the step's rows, features and count; returns its ends
+    (reason, terminated, truncated)."""
+    sim, log, task = env.sim, env._log, env.episode_task
+    sim._finish_run(done, status)
+    if done:
+        sim.last_row = log[done - 1].copy()
+    rows = env.step_rows = log[:done]
+    env.last_features = result_features(task.result)
+    env.steps += 1
+    reason = task.termination(rows, env.last_features[0])
+    terminated = reason is not None
+    return reason, terminated, not terminated and env.steps >= env.max_steps
+
+
+def finishes_in_python(env, terminated: bool, truncated: bool, finite: bool) -> bool:
+    """Whether a compiled step ends in :meth:`TeleopEnv._finish_step`: the episode ends,
+    a value is not finite, the info is the full one or a window draws the step."""
+    return terminated or truncated or not finite or not env.lean_info or env.render_mode == "human"

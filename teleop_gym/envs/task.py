@@ -102,8 +102,9 @@ COLUMNS_SIZE = 21
 R_DISTANCE, R_TANGENT, R_PHASE, R_GAIN = 0, 1, 3, 4
 R_SPEED, R_CONTOUR_ERROR, R_COORDINATION = 5, 6, 7  # the task's cost terms
 R_CONTACT = 8  # peak |F_E| over the step (NaN if not finite; 0 without ticks)
-R_OBSERVATION = 9  # 15 entries
-RESULT_SIZE = R_OBSERVATION + 15
+R_OBSERVATION = 9
+TASK_OBSERVATION_SIZE = 15  # the task's part of every id's observation
+RESULT_SIZE = R_OBSERVATION + TASK_OBSERVATION_SIZE
 
 
 @kernel
