@@ -276,6 +276,16 @@ def _assist_params():
             yield pytest.param(env_id, extra, mode, marks=marks, id=f"{env_id}-extra{index}-{mode}")
 
 
+def _assist_actions(rng, step: int, observations) -> np.ndarray:
+    """Three copies' assist actions that reach every end: out of the box now and then
+    (clipped), and for a while no pull with the target force outward (failures)."""
+    scale = 1.6 if step % 20 > 14 else 1.0
+    actions = rng.uniform(-scale, scale, (3, 4)).astype(np.float32)
+    if step % 75 > 40:
+        actions[:, 0], actions[:, 2:4] = -1.0, observations[:, 3:5]  # phase cos, sin
+    return actions
+
+
 @pytest.mark.parametrize("env_id, extra, mode", list(_assist_params()))
 def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
     """The assist ids' batched step (levers, humans, ticks, task, terms, reward,
@@ -308,10 +318,7 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
         rng = np.random.default_rng(2)
         ends = clipped = failures = 0
         for step in range(150):
-            scale = 1.6 if step % 20 > 14 else 1.0  # out of the box now and then: clipped
-            actions = rng.uniform(-scale, scale, (3, 4)).astype(np.float32)
-            if step % 75 > 40:  # no pull, the target force outward: failures
-                actions[:, 0], actions[:, 2:4] = -1.0, observations[:, 3:5]  # phase cos, sin
+            actions = _assist_actions(rng, step, observations)
             a, b = fast.step(actions), slow.step(actions)
             observations = a[0]
             for x, y in zip(a[:4], b[:4], strict=True):
@@ -333,6 +340,83 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
     pilot = extra.get("operator", {}).get("pilot")
     if pilot:  # the wrapper was stepped through its own hand_vector
         assert all(pilot["type"] in e.sim.operator.name for e in fast.envs)
+
+
+# the compiled assist step over all copies (vector_assist_step) with the lean info: the
+# goal and the intent ids, every controller, a population with its rings of different
+# lengths, changes of mind; against the copy-by-copy step and the batched Python step
+COMPILED_CASES = [  # (compiled only: without the compiler the human has no pointers)
+    ("TeleopGym/AssistedIntent-v2", {}),
+    ("TeleopGym/AssistedIntent-v2", {"controller": "umif"}),
+    ("TeleopGym/AssistedIntent-v2", {"controller": "spsd"}),
+    (
+        "TeleopGym/AssistedIntent-v2",
+        {"operator": {"human": {"change_rate": 0.5, "lapse_rate": 0.3, "fatigue_time": 2.0}}},
+    ),
+    ("TeleopGym/AssistedContour-v3", {}),
+    ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}}),
+    ("TeleopGym/AssistedGoal-v2", {"controller": "umif"}),  # the held-out population
+]
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+@pytest.mark.parametrize("env_id, extra", COMPILED_CASES)
+def test_the_compiled_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
+    """With the lean info the assist copies step in one compiled call over all copies
+    (teleop_gym.envs.vector_assist_step); it returns exactly what stepping each copy
+    does and what the batched Python step does, through clipped actions, failures, time
+    limits and both autoresets, and leaves the humans' events and generators alike."""
+    import teleop_gym.envs.vector as vector_module
+
+    config = {
+        "episode_length": 1.0,  # 50 steps: time limits
+        "termination": {"max_contour_error": 0.015},  # pushed away, it leaves the band
+        "randomize": {"offset": 0.005},
+        "info_level": "lean",
+        **extra,
+    }
+    fast, batched, slow = (TeleopVectorEnv(env_id, 3, mode, config=config) for _ in range(3))
+    batched.compiled_step = False  # the batched Python step (vector_assist)
+    slow._assists_batched = lambda: False  # every step copy by copy
+    observations, _ = fast.reset(seed=4)
+    for v in (batched, slow):
+        v.reset(seed=4)
+    assert fast._assists_compiled() and not batched.compiled_step
+    compiled, step_compiled = [], vector_module.step_compiled
+
+    def counted(venv, actions):
+        result = step_compiled(venv, actions)
+        compiled.append(result is not None)
+        return result
+
+    vector_module.step_compiled = counted
+    try:
+        rng = np.random.default_rng(5)
+        ends = failures = clipped = 0
+        for step in range(150):
+            actions = _assist_actions(rng, step, observations)
+            a, b, c = fast.step(actions), batched.step(actions), slow.step(actions)
+            observations = a[0]
+            for other in (b, c):
+                for x, y in zip(a[:4], other[:4], strict=True):
+                    assert x.dtype == y.dtype and np.array_equal(x, y), step
+                _same(a[4], other[4], f"step {step}")
+            ends += int(a[2].sum() + a[3].sum())
+            failures += int(a[2].sum())
+            counts = [[e.clipped_actions for e in v.envs] for v in (fast, batched, slow)]
+            assert counts[0] == counts[1] == counts[2], step  # (lean: no info)
+            clipped = max(clipped, *counts[0])
+    finally:
+        vector_module.step_compiled = step_compiled
+    assert ends >= 3 and failures >= 1 and clipped >= 1
+    assert sum(compiled) > 100  # most steps took the compiled path
+    for envs in zip(fast.envs, batched.envs, slow.envs, strict=True):
+        humans = [e.sim.operator for e in envs]  # the humans too
+        assert humans[0].events == humans[1].events == humans[2].events
+        for h in humans[1:]:
+            assert np.array_equal(humans[0].state, h.state, equal_nan=True)
+        draws = [h.rng.random(3) for h in humans]
+        assert np.array_equal(draws[0], draws[1]) and np.array_equal(draws[0], draws[2])
 
 
 # -- actions: exactly the space's shape and real numbers; a failed step changes nothing --
@@ -403,6 +487,7 @@ def test_a_vector_step_that_raises_changes_no_copy(env_id, config):
     [
         ("TeleopGym/ContourFollowing-v2", {"controller": "mif", "episode_length": 0.2}),
         ("TeleopGym/AssistedIntent-v1", {"episode_length": 0.2}),
+        ("TeleopGym/AssistedGoal-v2", {"episode_length": 0.2, "info_level": "lean"}),
     ],
 )
 def test_a_pickled_or_copied_vector_env_is_an_independent_exact_copy(copy_with, env_id, config):

@@ -103,9 +103,13 @@ def warm_part(part: str) -> None:
     elif kind == "scene":
         for env_id in SCENE_IDS:
             _steps(gym.make(env_id, config=config))
-    else:  # the native vector env's batched loop
+    else:  # the native vector env's batched loop, and the assistants' compiled batch
+        lean = {**config, "info_level": "lean"}  # the assistants' (envs/vector_assist_step.py)
         for env_id in FIELD_IDS:
-            _steps(gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config))
+            for options in (config, lean) if env_id.startswith("TeleopGym/Assisted") else (config,):
+                _steps(
+                    gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=options)
+                )
 
 
 def _prepare_process() -> None:

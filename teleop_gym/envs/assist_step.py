@@ -35,11 +35,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
 from teleop_gym.controllers.base import Controller
 from teleop_gym.controllers.layout import P_FIELD, P_GAMMA, P_TARGET_FORCE
 from teleop_gym.controllers.umif import UMIFController
-from teleop_gym.core.jit import kernel
+from teleop_gym.core.jit import kernel, parallel_kernel
 from teleop_gym.core.rng import POINTERS, generator_pointers
 from teleop_gym.envs.operator_step import (
     LOOP_DT,
@@ -321,6 +322,133 @@ def make_assist_step(loop, name: str, cache: bool = True):
     return kernel(bind(_assist_step, name, loop=loop), cache=cache)
 
 
+def _assist_batch(
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    clocks,
+    dt,
+    substeps,
+    hand,
+    force_law,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    logs,
+    meas,
+    out,
+    ticks,
+    last_rows,
+    actions,
+    role_constants,
+    role_columns,
+    levers,
+    levers_out,
+    change_out,
+    field,
+    field_out,
+    human_state,
+    human_options,
+    human_pointers,
+    human_dt,
+    human_view,
+    human_memory,
+    memory_size,
+    human_events,
+    hand_vectors,
+    contour,
+    columns,
+    constants,
+    state,
+    metrics,
+    result,
+    weights,
+    terms,
+    observations,
+    outputs,
+    done,
+    status,
+    rewards,
+    finite,
+):
+    """:func:`_assist_step` for every copy i of the native vector env (row i of each
+    stacked array; the human's ring of views ``human_memory[i, :memory_size[i]]``), the
+    copies on as many threads as there are cores; (ticks done, status, reward, finite)
+    into ``done[i]``, ``status[i]``, ``rewards[i]``, ``finite[i]``. Each row is exactly
+    the single environment's call, so the copies equal single environments."""
+    for i in prange(y.shape[0]):
+        ticks_arguments = (
+            params[i],
+            cstate[i],
+            arm_master,
+            arm_slave,
+            y[i],
+            clocks[i],
+            dt,
+            substeps,
+            hand[i],
+            force_law[i],
+            force_scaling,
+            singularity_margin,
+            max_joint_speed,
+            passivity[i],
+            count,
+            logs[i],
+            meas[i],
+            out[i],
+        )
+        d, s, r, f = step(  # noqa: F821 (bound by make_assist_batch)
+            ticks_arguments,
+            ticks[i],
+            clocks[i],
+            last_rows[i],
+            actions[i],
+            role_constants,
+            role_columns,
+            levers[i],
+            levers_out[i],
+            change_out[i],
+            field[i],
+            field_out[i],
+            human_state[i],
+            human_options[i],
+            human_pointers[i],
+            contour,
+            human_dt,
+            human_view[i],
+            human_memory[i, : memory_size[i]],
+            human_events[i],
+            hand_vectors[i],
+            contour,
+            columns,
+            constants[i],
+            state[i],
+            metrics[i],
+            result[i],
+            weights,
+            terms[i],
+            observations[i],
+            outputs[i],
+        )
+        done[i], status[i], rewards[i], finite[i] = d, s, r, f
+
+
+def make_assist_batch(loop, name: str, cache: bool = True):
+    """:func:`_assist_batch` compiled with the assistant's step for a controller's
+    ``loop`` bound (the native vector env's)."""
+    step = derived_loop(loop, "_assist_step", make_assist_step)
+    return parallel_kernel(bind(_assist_batch, name, step=step), cache=cache)
+
+
+def assist_batch(loop):
+    """The batched assistant step compiled for ``loop`` (once per process)."""
+    return derived_loop(loop, "_assist_batch", make_assist_batch)
+
+
 class AssistStep:
     """An assistant environment's step as one compiled call (see the module
     docstring): the kernel for its controller, the role's constants and columns, and
@@ -448,36 +576,57 @@ class AssistStep:
             observation,
             outputs,
         )
+        role.levers, role.change, role.field = levers, change, field
+        return self.finish(env, a, done, status, reward, finite, observation, outputs, self.terms)
+
+    @staticmethod
+    def goal_part(env, last_row, terms):
+        """The goal role's part of a step at its new ``last_row`` (GoalRole.terms and
+        observation, _finish_step's reward), from the ``terms`` the call wrote; changes
+        nothing. Returns (the named terms, the reward, the two station entries, the
+        slave's position)."""
+        role = env.role
+        xs = last_row[env.slave_columns]
+        values = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
+        named = {
+            "goal_progress": role.goal_progress(env, role.previous_xs, xs),
+            **{k: values[k] for k in GOAL_TERMS[1:]},
+        }
+        weights = env.reward_weights
+        reward = float(sum(weights[k] * v for k, v in named.items()))
+        return named, reward, role.station_entries(env, last_row), xs
+
+    def finish(self, env, a, done, status, reward, finite, observation, outputs, terms):
+        """The rest of a step after its compiled call (the single environment's and the
+        native vector env's, :func:`teleop_gym.envs.vector_assist_step.step_compiled`):
+        the human's events, the role's hand, the ticks kept, the hand's ``tanh``
+        entries, the goal role's part, and the ends in :meth:`TeleopEnv._finish_step`
+        where the step needs it. ``outputs``, ``terms`` and ``observation`` are what
+        the call wrote for this environment; returns the step's five values."""
+        sim, task, role, human = env.sim, env.episode_task, env.role, env.sim.operator
+        done = int(done)
         for when, kind, station in human._events[: int(outputs[O_EVENTS])]:
             human.events.append((float(when), event_text(int(kind), int(station))))
-        role.levers, role.change, role.field = levers, change, field
         role._change_square = float(outputs[O_CHANGE_SQUARE])
         role.hand_force = (
             outputs[O_HAND_FORCE : O_HAND_FORCE + 2].copy() if outputs[O_HAND_HELD] else None
         )
-        reason, terminated, truncated = keep_ticks(env, done, status)
+        reason, terminated, truncated = keep_ticks(env, done, int(status))
         hand = np.tanh(outputs[O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
         observation[OBS_HAND:OBS_LEVERS] = hand  # in [-1, 1] or NaN: the clip keeps it
         h0, h1 = hand.tolist()
-        finite = finite and not (math.isnan(h0) or math.isnan(h1))
-        terms = None  # the dict of the terms, where a step needs it
+        finite = bool(finite) and not (math.isnan(h0) or math.isnan(h1))
+        named = None  # the dict of the terms, where a step needs it
         if self.goal:  # GoalRole.terms, observation; _finish_step's reward
-            xs = sim.last_row[env.slave_columns]
-            values = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
-            terms = {
-                "goal_progress": role.goal_progress(env, role.previous_xs, xs),
-                **{k: values[k] for k in GOAL_TERMS[1:]},
-            }
+            named, reward, entries, xs = self.goal_part(env, sim.last_row, terms)
             role.previous_xs = xs.copy()
-            weights = env.reward_weights
-            reward = float(sum(weights[k] * v for k, v in terms.items()))
-            entries = role.station_entries(env, sim.last_row)
             observation[OBS_LEVERS + 4 :] = entries  # in [-1, 1] or NaN: the clip keeps it
             finite = finite and math.isfinite(reward) and not any(map(math.isnan, entries))
         if finishes_in_python(env, terminated, truncated, finite):
-            if terms is None:
-                terms = dict(zip(ASSIST_TERMS, self.terms.tolist(), strict=True))
-            return env._finish_step(a, done, terms, reason, terminated, truncated, task.result)
+            if named is None:
+                named = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
+            return env._finish_step(a, done, named, reason, terminated, truncated, task.result)
+        reward = float(reward)
         task.add_return(reward)
         env.previous_action = a
         return observation, reward, False, False, {}

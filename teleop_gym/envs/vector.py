@@ -50,6 +50,7 @@ from teleop_gym.envs.vector_assist import (
     masked,
     step_assistants,
 )
+from teleop_gym.envs.vector_assist_step import CompiledAssistBatch, compiled_copies, step_compiled
 from teleop_gym.envs.vector_info import stack_infos, unstack_infos  # noqa: F401 (re-exported)
 
 
@@ -125,6 +126,11 @@ class TeleopVectorEnv(VectorEnv):
         self._fast_key, self._fast = None, False
         self._assist_key, self._assist_fast = None, False
         self._assist_batch = AssistBatch()  # the assist copies' role arrays, stacked
+        self._compiled_key, self._compiled = None, False
+        self._compiled_assist = CompiledAssistBatch()  # and their humans', logs'
+        # whether assist copies step in one compiled call (vector_assist_step); False:
+        # the batched step of vector_assist (the same bits)
+        self.compiled_step = True
 
     @property
     def batched(self) -> bool:
@@ -159,7 +165,11 @@ class TeleopVectorEnv(VectorEnv):
             if fast is not None:
                 return fast
         elif self._assists_batched():
-            fast = step_assistants(self, actions)
+            fast = None
+            if self.compiled_step and self._assists_compiled():
+                fast = step_compiled(self, actions)  # None: not this step
+            if fast is None:
+                fast = step_assistants(self, actions)
             if fast is not None:
                 return fast
         observations, rewards, terminated, truncated, infos = self._step_each(actions)
@@ -183,6 +193,14 @@ class TeleopVectorEnv(VectorEnv):
             self._assist_key = key
             self._assist_fast = self._batched and assist_copies(self.envs)
         return self._assist_fast
+
+    def _assists_compiled(self) -> bool:
+        """Whether the assist copies' step can be one compiled call
+        (:func:`teleop_gym.envs.vector_assist_step.step_compiled`)."""
+        key = tuple(id(e.sim) for e in self.envs)
+        if self._compiled_key != key:
+            self._compiled_key, self._compiled = key, compiled_copies(self.envs)
+        return self._compiled
 
     def _step_operators(self, actions):
         """:meth:`step` for operator copies with every copy's task, reward, observation
@@ -291,6 +309,7 @@ class TeleopVectorEnv(VectorEnv):
             self._batched = batchable([e.sim for e in self.envs])
             self._fast_key = None  # and whether the operator step can be batched
             self._assist_key = None
+            self._compiled_key = None
         return np.stack(observations), infos
 
     def step_each(self, actions):
