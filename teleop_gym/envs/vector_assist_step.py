@@ -38,7 +38,14 @@ from teleop_gym.envs.assist_step import (
     AssistStep,
     assist_batch,
 )
-from teleop_gym.envs.task import FORCE_SCALE, M_RETURN, R_CONTACT, R_DISTANCE, result_features
+from teleop_gym.envs.task import (
+    FORCE_SCALE,
+    M_RETURN,
+    R_CONTACT,
+    R_DISTANCE,
+    R_PHASE,
+    R_TANGENT,
+)
 from teleop_gym.envs.vector_info import stack_infos
 from teleop_gym.operators.human import HumanOperator, event_text
 from teleop_gym.simulation.sim import STATUS_OK, Stacked
@@ -261,21 +268,32 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
             return None
         observations[:, OBS_LEVERS + 4 :] = entries  # in [-1, 1]: the kernel clipped the rest
     observations[:, OBS_HAND:OBS_LEVERS] = hand
-    held = outputs[:, O_HAND_HELD] != 0.0
-    for i, env in enumerate(envs):  # what keep_ticks and finish keep of each copy's step
-        sim, role, count = env.sim, env.role, int(done[i])
-        human = sim.operator
-        for when, kind, station in human._events[: int(outputs[i, O_EVENTS])]:
-            human.events.append((float(when), event_text(int(kind), int(station))))
-        role._change_square = float(outputs[i, O_CHANGE_SQUARE])
-        role.hand_force = outputs[i, O_HAND_FORCE : O_HAND_FORCE + 2].copy() if held[i] else None
+    # what keep_ticks and finish keep of each copy's step (numpy's rows and values taken
+    # as Python's once: an element read from numpy costs more than the rest of the loop)
+    events = outputs[:, O_EVENTS].tolist()
+    change = outputs[:, O_CHANGE_SQUARE].tolist()
+    held = (outputs[:, O_HAND_HELD] != 0.0).tolist()
+    hands = list(outputs[:, O_HAND_FORCE : O_HAND_FORCE + 2].copy())
+    distances, phases = result[:, R_DISTANCE].tolist(), result[:, R_PHASE].tolist()
+    tangents = list(result[:, R_TANGENT : R_TANGENT + 2].copy())  # result_features's
+    rows = zip(
+        done.tolist(), steps.tolist(), was_clipped.tolist(), list(lasts), list(clipped), strict=True
+    )
+    for i, (env, (count, step, was, last, action)) in enumerate(zip(envs, rows, strict=True)):
+        sim, role = env.sim, env.role
+        if events[i]:
+            human = sim.operator
+            for when, kind, station in human._events[: int(events[i])]:
+                human.events.append((float(when), event_text(int(kind), int(station))))
+        role._change_square = change[i]
+        role.hand_force = hands[i] if held[i] else None
         sim._finish_run(count, STATUS_OK)
-        sim.last_row = lasts[i]
+        sim.last_row = last
         env.step_rows = env._log[:count]
-        env.last_features = result_features(result[i])
-        env.steps = int(steps[i])
-        env.clipped_actions += int(was_clipped[i])
-        env.previous_action = clipped[i]
+        env.last_features = (distances[i], tangents[i], phases[i])
+        env.steps = step
+        env.clipped_actions += int(was)
+        env.previous_action = action
         if goals is not None:
             role.previous_xs = goals[i][3].copy()
     task["metric_vector"][:, M_RETURN] += rewards  # EpisodeTask.add_return

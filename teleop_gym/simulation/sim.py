@@ -14,6 +14,9 @@ Build one from a config with :func:`teleop_gym.simulation.build.build`.
 
 from __future__ import annotations
 
+from itertools import repeat
+from operator import is_
+
 import numpy as np
 
 from teleop_gym.model.arms import forward_kinematics, jacobian
@@ -508,11 +511,13 @@ class Stacked:
 
     def bind(self, objects) -> dict:
         """The stacks for ``objects`` (rebuilt if the objects or a shape changed)."""
-        if len(objects) != len(self.objects) or any(
-            a is not b for a, b in zip(objects, self.objects, strict=True)
-        ):
+        if len(objects) != len(self.objects) or not all(map(is_, objects, self.objects)):
             self._build(objects)
         views = self.views
+        if all(  # every array still its view (the common call: the checks in C's loops)
+            all(map(is_, map(getattr, objects, repeat(key)), views[key])) for key in self.keys
+        ):
+            return self.stack
         for j, item in enumerate(objects):
             for key in self.keys:
                 array, view = getattr(item, key), views[key][j]
