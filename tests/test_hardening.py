@@ -348,6 +348,9 @@ def test_perf_reports_every_figure_it_promises():
         assert row["lean_over_full"] == sorted(row["lean_over_full_rounds"])[1]
 
 
+LEAN = {"info_level": "lean", "episode_length": 0.1}
+
+
 def test_perf_reports_every_current_id(monkeypatch):
     """perf's ``ids``: every current id with every figure (the timings replaced by a
     stand-in that records what was timed; the real timings in the slow test below)."""
@@ -360,9 +363,11 @@ def test_perf_reports_every_current_id(monkeypatch):
         return 50.0 if python_step else 100.0
 
     monkeypatch.setattr(perf, "_one", one)
-    monkeypatch.setattr(
-        perf, "vector_speeds", lambda sizes, s, r, env_id, config: {n: 10.0 * n for n in sizes}
-    )
+
+    def vector(sizes, s, r, env_id, config, python_step=False):
+        return {n: (5.0 if python_step else 10.0) * n for n in sizes}
+
+    monkeypatch.setattr(perf, "vector_speeds", vector)
     monkeypatch.setattr(perf, "reacher_speed", lambda steps, repeats: 400.0)
     rows = perf.id_speeds(steps=5, repeats=1, rounds=3)
     assert set(rows) == {e.split("/")[1] for e in teleop_gym.ENV_IDS}
@@ -376,6 +381,16 @@ def test_perf_reports_every_current_id(monkeypatch):
         assert ("compiled_vs_python" in row) == compiled  # before and after, paired
         if compiled:
             assert row["compiled_vs_python"] == 2.0
+        assert row["lean_vector_16_vs_reacher"] == 0.4  # 160 / 400, paired
+        vector = gym.make_vec(
+            f"TeleopGym/{name}", 2, vectorization_mode="vector_entry_point", config=LEAN
+        )
+        vector.reset(seed=0)
+        batch = vector._assists_batched() and vector._assists_compiled()
+        assert ("vector_16_compiled_vs_python" in row) == batch
+        assert batch == (name.startswith("Assisted") and "Delay" not in name)
+        if batch:
+            assert row["vector_16_compiled_vs_python"] == 2.0
 
 
 @pytest.mark.slow

@@ -25,7 +25,10 @@ warm-up step first (compilation excluded):
   native vector env at N = 16 and 64, with ``info_level: lean`` and ``full``; one lean
   environment over Reacher-v5 (``lean_vs_reacher``), for the delay ids over their
   base id (``lean_vs_base``) and, for an id whose step is one compiled call, over the
-  same id stepping in Python (``compiled_vs_python``: the speed before it), all paired;
+  same id stepping in Python (``compiled_vs_python``: the speed before it); the lean
+  native vector env at N = 16 in aggregate over one Reacher-v5
+  (``lean_vector_16_vs_reacher``) and, where its assist copies step in one compiled
+  call, over its batched Python step (``vector_16_compiled_vs_python``), all paired;
 - ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field);
   ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id.
 
@@ -100,16 +103,21 @@ def vector_speeds(
     mode: str = "vector_entry_point",
     env_id: str = ENV_ID,
     config: dict | None = None,
+    python_step: bool = False,
 ) -> dict:
     """{N: aggregate steps per second} of gym.make_vec(env_id, N, mode): the native
     vector environment by default, or ``sync`` (Gymnasium's SyncVectorEnv); ``config``:
-    the environments' config (the id's own by default)."""
+    the environments' config (the id's own by default); ``python_step``: the native
+    env's assist copies in its batched Python step, not its compiled one (the same
+    bits, ``TeleopVectorEnv.compiled_step``: the speed before it)."""
     import gymnasium as gym
 
     rows = {}
     for n in sizes:
         options = {} if config is None else {"config": config}
         envs = gym.make_vec(env_id, num_envs=n, vectorization_mode=mode, **options)
+        if python_step:
+            envs.unwrapped.compiled_step = False
         size = envs.single_action_space.shape[0]
         actions = _actions(steps * n, size).reshape(steps, n, size)
         envs.reset(seed=0)
@@ -246,6 +254,24 @@ def id_speeds(
             row["lean_vs_reacher"], row["lean_vs_reacher_rounds"] = ratio, ratios
         else:
             row["lean_vs_reacher"] = None
+        if anchor:  # the native vector env at N = 16 in aggregate over one Reacher-v5
+            ratio, ratios = paired_ratio(
+                lambda e=env_id: _vector_16(e, steps),
+                lambda: reacher_speed(max(steps, 1000), 1),
+                rounds,
+            )
+            row["lean_vector_16_vs_reacher"], row["lean_vector_16_vs_reacher_rounds"] = (
+                ratio,
+                ratios,
+            )
+        if _has_compiled_vector(env_id):  # its compiled batch against its Python batch
+            ratio, ratios = paired_ratio(
+                lambda e=env_id: _vector_16(e, steps),
+                lambda e=env_id: _vector_16(e, steps, python_step=True),
+                rounds,
+            )
+            row["vector_16_compiled_vs_python"] = ratio
+            row["vector_16_compiled_vs_python_rounds"] = ratios
         if _has_compiled_step(env_id):  # the compiled step against the step in Python
             ratio, ratios = paired_ratio(
                 lambda e=env_id: _one(e, "lean", steps, 1),
@@ -263,6 +289,28 @@ def id_speeds(
             row["base_id"], row["lean_vs_base"], row["lean_vs_base_rounds"] = base, ratio, ratios
         rows[env_id.split("/")[1]] = row
     return rows
+
+
+def _vector_16(env_id: str, steps: int, python_step: bool = False) -> float:
+    """The lean native vector env's aggregate steps per second at N = 16."""
+    count = max(10, steps // 10)
+    config = {"info_level": "lean"}
+    return vector_speeds((16,), count, 1, env_id=env_id, config=config, python_step=python_step)[16]
+
+
+def _has_compiled_vector(env_id: str) -> bool:
+    """Whether the id's lean native vector env steps its copies in one compiled call
+    (the assist ids, :mod:`teleop_gym.envs.vector_assist_step`)."""
+    import gymnasium as gym
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        config = {"episode_length": 0.1, "info_level": "lean"}
+        envs = gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config)
+    envs.reset(seed=0)
+    compiled = envs._assists_batched() and envs._assists_compiled()
+    envs.close()
+    return compiled
 
 
 def _has_compiled_step(env_id: str) -> bool:
@@ -490,6 +538,10 @@ def print_result(result: dict) -> None:
                 cells.append(f"x Reacher {row['lean_vs_reacher']:.2f}")
             if "compiled_vs_python" in row:
                 cells.append(f"compiled x python {row['compiled_vs_python']:.2f}")
+            if row.get("lean_vector_16_vs_reacher") is not None:
+                cells.append(f"N=16 x Reacher {row['lean_vector_16_vs_reacher']:.2f}")
+            if "vector_16_compiled_vs_python" in row:
+                cells.append(f"N=16 compiled x python {row['vector_16_compiled_vs_python']:.2f}")
             if "lean_vs_base" in row:
                 cells.append(f"x {row['base_id'].split('/')[1]} {row['lean_vs_base']:.2f}")
             print(f"  {name:28s} " + "  ".join(cells))
