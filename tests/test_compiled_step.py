@@ -19,8 +19,8 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/ContourFollowingGroove-v2": True,  # its pymunk scene by the compiled scene loop
     "TeleopGym/AssistedContour-v3": True,  # the assistant of a scripted human
     "TeleopGym/AssistedIntent-v2": True,
-    "TeleopGym/ContourFollowingDelay-v0": False,  # two sites over a channel
-    "TeleopGym/AssistedIntentDelay-v1": False,
+    "TeleopGym/ContourFollowingDelay-v0": False,  # an operator at two sites over a channel
+    "TeleopGym/AssistedIntentDelay-v1": True,  # the assistant at the master site
     "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in Python
 }
 
@@ -84,6 +84,18 @@ CASES = [
     ("TeleopGym/AssistedGoal-v2", {}),  # the held-out population
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}, "controller": "umif"}),
     ("TeleopGym/AssistedGoal-v1", {"controller": "spsd"}),  # one scripted human's presets
+    # at the master site over a channel: the slave seen late, by the human and the agent
+    ("TeleopGym/AssistedIntentDelay-v1", {}),
+    ("TeleopGym/AssistedIntentDelay-v1", {"controller": "umif", "delay_range": [0.05, 0.05]}),
+    (  # a lossy, jittery channel with the passivity tool, and no delay at all
+        "TeleopGym/AssistedIntentDelay-v1",
+        {
+            "controller": "spsd",
+            "delay_range": [0.0, 0.0],
+            "channel": {"jitter": 0.01, "loss": 0.2, "passivity": "tdpa"},
+        },
+    ),
+    ("TeleopGym/AssistedIntentDelay-v0", {"delay_range": [0.02, 0.15]}),  # its earlier version
 ]
 
 

@@ -299,6 +299,7 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
         **extra,
     }
     fast = TeleopVectorEnv(env_id, 3, mode, config=config)
+    fast.compiled_step = False  # its batched Python step (the compiled one: below)
     slow = TeleopVectorEnv(env_id, 3, mode, config=config)
     slow._assists_batched = lambda: False  # every step copy by copy
     observations, info = fast.reset(seed=3)
@@ -356,6 +357,8 @@ COMPILED_CASES = [  # (compiled only: without the compiler the human has no poin
     ("TeleopGym/AssistedContour-v3", {}),
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}}),
     ("TeleopGym/AssistedGoal-v2", {"controller": "umif"}),  # the held-out population
+    ("TeleopGym/AssistedIntentDelay-v1", {}),  # at the master site: the slave seen late
+    ("TeleopGym/AssistedIntentDelay-v1", {"controller": "umif", "channel": {"loss": 0.2}}),
 ]
 
 

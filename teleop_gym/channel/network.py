@@ -318,6 +318,12 @@ class Channel:
         packet = state[start + B_HELD : start + B_HELD + PACKET_SIZE]
         return int(state[start + B_LATEST]), packet
 
+    def held_offsets(self, dt: float, direction: str) -> tuple[int, int]:
+        """Where :meth:`held_packet` reads in the state: the packet's first entry and
+        the tick it was sent at (for a compiled step that reads them itself)."""
+        start = _held_block_start(self, dt, direction)
+        return start + B_HELD, start + B_LATEST
+
     def held(self, state: np.ndarray, dt: float, direction: str) -> dict:
         """The packet a site holds now: ``direction`` ``forward`` (what the slave site has
         of the master) or ``back`` (what the master site has of the slave); ``sent`` is

@@ -3,7 +3,6 @@ across a delayed channel (docs/model.md section 10, docs/delay.md)."""
 
 from __future__ import annotations
 
-import bisect
 import copy
 
 import numpy as np
@@ -77,13 +76,21 @@ class MasterSite:
         config["channel"]["two_sites"] = True
         super()._configure(config)
         self.delay = config["delay_range"][1]
-        self._nominal_ticks, self._nominals = [], []
+        self._new_progress(0)
 
     def observation_names(self) -> list[str]:
         return [*super().observation_names(), "delay"]
 
+    def _new_progress(self, size: int) -> None:
+        """An empty store of the slave's progress for ``size`` steps: the tick of each
+        step's last row (-1: the start) and the progress then, in arrays that the
+        compiled step (envs/assist_step.py) appends to; ``_nominal_count`` entries kept."""
+        self._nominal_ticks = np.zeros(size, dtype=np.int64)
+        self._nominals = np.zeros(size)
+        self._nominal_count = np.zeros(1, dtype=np.int64)
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        self._nominal_ticks, self._nominals = [], []  # the reset's first observation: now
+        self._new_progress(0)  # the reset's first observation: now
         _, info = super().reset(seed=seed, options=options)
         low, high = self.config["delay_range"]
         # from a generator spawned off the episode's: the episode's own draws (the start,
@@ -92,7 +99,10 @@ class MasterSite:
         self.delay = low + (high - low) * draw
         self.sim.set_channel_delay(self.delay)
         # the slave's progress by the tick of each step's last row (-1: the start)
-        self._nominal_ticks, self._nominals = [-1], [float(self.episode_task.state[K_NOMINAL])]
+        self._new_progress(self.max_steps + 2)
+        self._nominal_ticks[0] = -1
+        self._nominals[0] = float(self.episode_task.state[K_NOMINAL])
+        self._nominal_count[0] = 1
         info["delay"] = self.delay
         return self._observation(self.last_row, self.last_features), info
 
@@ -100,13 +110,18 @@ class MasterSite:
         """Keep the slave's progress after this step (the task's step has run), for the
         lead as the master site knows it (:meth:`_observation_from`); the vector env's
         batched step calls it for each copy, as this env's own step does."""
-        self._nominal_ticks.append(self.sim.ticks - 1)
-        self._nominals.append(float(self.episode_task.state[K_NOMINAL]))
+        count = int(self._nominal_count[0])
+        self._nominal_ticks[count] = self.sim.ticks - 1
+        self._nominals[count] = float(self.episode_task.state[K_NOMINAL])
+        self._nominal_count[0] = count + 1
 
     def forget_progress(self) -> None:
         """Undo :meth:`keep_progress` (a batched step that falls back to copy by copy)."""
-        self._nominal_ticks.pop()
-        self._nominals.pop()
+        self._nominal_count[0] -= 1
+
+    def delay_entry(self) -> float:
+        """The observation's last entry: the episode's delay over the range's upper end."""
+        return self.delay / max(self.config["delay_range"][1], 1e-9)
 
     def _end_step_after_task(self, a, done, result):
         self.keep_progress()
@@ -117,20 +132,24 @@ class MasterSite:
         view, sent = sim.master_site_view(row)
         state = task.state
         nominal = state[K_NOMINAL]
-        if self._nominal_ticks:  # the lead as of the packet: the progress and pace then
-            k = max(0, bisect.bisect_right(self._nominal_ticks, sent) - 1)
+        count = int(self._nominal_count[0])
+        if count:  # the lead as of the packet: the progress and pace then
+            ticks = self._nominal_ticks[:count]
+            k = max(0, int(np.searchsorted(ticks, sent, side="right")) - 1)  # bisect_right
             late = sim.ticks - 1 - sent  # ticks since the packet (0 without a delay)
-            state[K_NOMINAL] = self._nominals[k] + self.task.pace * late * sim.dt
+            state[K_NOMINAL] = float(self._nominals[k]) + self.task.pace * late * sim.dt
         try:  # (the task's observation finds the slave's features in the view itself)
             task_part = task.observation(view, None, sim.t)
         finally:
             state[K_NOMINAL] = nominal
-        high = self.config["delay_range"][1]
-        parts = [task_part, *self.role.observation(self, view), [self.delay / max(high, 1e-9)]]
+        parts = [task_part, *self.role.observation(self, view), [self.delay_entry()]]
         observation = np.concatenate(parts, dtype=np.float64)
         np.minimum(observation, 1.0, out=observation)  # clip to [-1, 1] (NaN stays NaN)
         np.maximum(observation, -1.0, out=observation)
         return observation.astype(np.float32)
+
+
+MasterSite.master_site = MasterSite  # what the compiled step looks for (envs/assist_step.py)
 
 
 class ContourFollowingDelayEnv(MasterSite, ContourFollowingEnv):

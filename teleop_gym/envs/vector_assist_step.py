@@ -35,6 +35,7 @@ from teleop_gym.envs.assist_step import (
     OBS_HAND,
     OBS_LEVERS,
     OUTPUTS_SIZE,
+    V_DELAY_ENTRY,
     AssistStep,
     assist_batch,
 )
@@ -103,6 +104,8 @@ class CompiledAssistBatch:
     def __init__(self):
         self.humans = Stacked(HUMAN_ARRAYS)
         self.logs = Stacked(("_log",))
+        self.progress = Stacked(("_nominal_ticks", "_nominals", "_nominal_count"))  # sites'
+
         self.rings = Rings()
         self.work: dict = {}
 
@@ -129,6 +132,8 @@ class CompiledAssistBatch:
                 status=np.zeros(n, dtype=np.int64),
                 rewards=np.zeros(n),
                 finite=np.zeros(n, dtype=np.bool_),
+                views=np.empty((n, len(form.view))),
+                site_results=np.zeros((n, len(form.site_result))),
             )
         return work
 
@@ -217,6 +222,8 @@ def step_compiled(venv, actions: np.ndarray):
         work["terms"],
         observations,
         work["outputs"],
+        form.site_columns,
+        *_site_arrays(batch, envs, form, work),
         work["done"],
         work["status"],
         work["rewards"],
@@ -229,6 +236,22 @@ def step_compiled(venv, actions: np.ndarray):
     if together is not None:
         return together
     return _finish(venv, clipped, was_clipped, observations, work)
+
+
+def _site_arrays(batch, envs, form, work) -> tuple:
+    """The master sites' arrays of every copy (:class:`AssistStep`'s ``site_values``,
+    the progress stores stacked, the work arrays); empty stores without a channel."""
+    n = len(envs)
+    if form.remote:
+        progress = batch.progress.bind(envs)
+        values = np.empty((n, len(form.site_values)))
+        values[:] = form.site_values
+        values[:, V_DELAY_ENTRY] = [e.delay_entry() for e in envs]
+        stores = (progress["_nominal_ticks"], progress["_nominals"], progress["_nominal_count"])
+    else:
+        values = np.zeros((n, len(form.site_values)))
+        stores = (np.zeros((n, 1), np.int64), np.zeros((n, 1)), np.zeros((n, 1), np.int64))
+    return values, *stores, work["views"], work["site_results"]
 
 
 def _finish_together(venv, clipped, was_clipped, observations, work, logs):
