@@ -19,7 +19,7 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/ContourFollowingGroove-v2": True,  # its pymunk scene by the compiled scene loop
     "TeleopGym/AssistedContour-v3": True,  # the assistant of a scripted human
     "TeleopGym/AssistedIntent-v2": True,
-    "TeleopGym/ContourFollowingDelay-v0": False,  # an operator at two sites over a channel
+    "TeleopGym/ContourFollowingDelay-v0": True,  # the operator at the master site
     "TeleopGym/AssistedIntentDelay-v1": True,  # the assistant at the master site
     "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in Python
 }
@@ -96,6 +96,11 @@ CASES = [
         },
     ),
     ("TeleopGym/AssistedIntentDelay-v0", {"delay_range": [0.02, 0.15]}),  # its earlier version
+    ("TeleopGym/ContourFollowingDelay-v0", {}),
+    (
+        "TeleopGym/ContourFollowingDelay-v0",
+        {"controller": "mif", "channel": {"jitter": 0.01, "passivity": "wave"}},
+    ),
 ]
 
 
@@ -144,7 +149,8 @@ def test_a_reset_with_a_config_chooses_the_step_again():
 
 
 def test_a_step_with_no_compiled_form_cannot_be_asked_for():
-    plain = _make("TeleopGym/ContourFollowingDelay-v0", {"episode_length": 0.1}).unwrapped
+    config = {"episode_length": 0.1, "channel": {"two_sites": True}}  # a scene over a channel
+    plain = _make("TeleopGym/ContourFollowingGroove-v2", config).unwrapped
     with pytest.raises(ValueError, match="no compiled form"):
         plain.compiled_step = True
     plain.compiled_step = False  # the Python step it has

@@ -388,7 +388,7 @@ def test_perf_reports_every_current_id(monkeypatch):
         vector.reset(seed=0)
         batch = vector._assists_batched() and vector._assists_compiled()
         assert ("vector_16_compiled_vs_python" in row) == batch
-        assert batch == (name.startswith("Assisted") and "Delay" not in name)
+        assert batch == name.startswith("Assisted")  # the delay id at its master site too
         if batch:
             assert row["vector_16_compiled_vs_python"] == 2.0
 

@@ -46,19 +46,26 @@ from teleop_gym.envs.operator_step import (
     LOOP_DT,
     LOOP_HAND,
     LOOP_LOG,
-    STEP_METHODS,
     finishes_in_python,
     keep_ticks,
     observation_entry,
 )
 from teleop_gym.envs.roles import PAIRWISE_BLOCK, AssistantRole, _mean_square
+from teleop_gym.envs.site_step import (
+    S_REMOTE,
+    V_DELAY_ENTRY,
+    MasterSiteArrays,
+    keep_progress,
+    master_site_observation,
+    master_site_view,
+    own_step,
+)
 from teleop_gym.envs.task import (
     C_DT,
     C_TASK_DIRECTION,
     C_TASK_PACE,
     FORCE_SCALE,
     K_DIRECTION,
-    K_NOMINAL,
     K_PACE,
     K_PACE_STEP,
     R_CONTOUR_ERROR,
@@ -67,10 +74,8 @@ from teleop_gym.envs.task import (
     R_OBSERVATION,
     R_SPEED,
     R_TANGENT,
-    RESULT_SIZE,
     TASK_OBSERVATION_SIZE,
     EpisodeTask,
-    observe_into,
     step_into,
 )
 from teleop_gym.model.loop import bind, derived_loop
@@ -107,8 +112,6 @@ GOAL_TERMS = (
     "field_jolt",
     "failure",
 )
-# the two methods of a step that the master site has its own of (envs/remote.py)
-SITE_METHODS = ("_end_step_after_task", "_observation_from")
 # the task's methods the call stands for (a task class may change the rest: the goal
 # task's failure and weights)
 TASK_METHODS = ("step", "terms", "set_intent", "add_return", "observation")
@@ -131,14 +134,6 @@ ROLE_CONSTANTS_SIZE = 8  # the task's direction, pace and dt: its own constants
 # added where the controller estimates it, or -1)
 C_VIEW, C_HAND, C_SLAVE_VELOCITY, C_TARGET, C_OBSERVED, C_OBSERVED_ADDED = 0, 8, 9, 10, 11, 13
 ROLE_COLUMNS_SIZE = 15  # the observed hand's x and y columns (and the added pair's) each
-# at the master site over a channel (envs/remote.py, MasterSite): AssistStep.site_columns
-# holds whether the step is there, where the held packet of the slave and the tick it was
-# sent at sit in the loop state, and the log columns the packet's entries replace;
-# AssistStep.site_values the contour task's pace and the observation's delay entry
-S_REMOTE, S_HELD, S_LATEST, S_COLUMNS, S_ENTRIES = 0, 1, 2, 3, 9
-SITE_COLUMNS_SIZE = 15
-V_PACE, V_DELAY_ENTRY = 0, 1
-SITE_VALUES_SIZE = 2
 # what it returns besides the observation (AssistStep.outputs)
 O_CHANGE_SQUARE, O_HAND_HELD, O_HAND_FORCE, O_OBSERVED_HAND, O_EVENTS = 0, 1, 2, 4, 6
 OUTPUTS_SIZE = 7
@@ -245,7 +240,7 @@ def _assist_step(
     remote = site_columns[S_REMOTE] != 0
     seen = last_row  # at the master site: the slave as the held packet has it
     if remote and ticks > 0:
-        _master_site_view(last_row, ticks_arguments[1], site_columns, view)
+        master_site_view(last_row, ticks_arguments[1], site_columns, view)
         seen = view
     for i in range(8):
         human_view[i] = seen[role_columns[C_VIEW + i]]
@@ -292,10 +287,7 @@ def _assist_step(
     last = log[done - 1] if done > 0 else last_row
     step_into(log[:done], last, contour, columns, constants, state, metrics, t_after, result)
     if remote:  # MasterSite.keep_progress
-        count = nominal_count[0]
-        nominal_ticks[count] = ticks + done - 1
-        nominal_values[count] = state[K_NOMINAL]
-        nominal_count[0] = count + 1
+        keep_progress(ticks + done, state, nominal_ticks, nominal_values, nominal_count)
     # -- 4. the terms (AssistantRole.terms, assist_costs), the reward, the intent ------
     if outputs[O_HAND_HELD] != 0.0:
         hx, hy = outputs[O_HAND_FORCE], outputs[O_HAND_FORCE + 1]
@@ -343,11 +335,12 @@ def _assist_step(
     finite = np.isfinite(reward)
     task_part = result
     if remote:  # the task's entries at the master site (MasterSite._observation_from)
-        _master_site_observation(
+        master_site_observation(
             last,
             ticks + done,
             t_after,
-            ticks_arguments,
+            ticks_arguments[1],
+            ticks_arguments[LOOP_DT],
             contour,
             columns,
             constants,
@@ -374,58 +367,6 @@ def _assist_step(
             value = site_values[V_DELAY_ENTRY]
         finite = observation_entry(observation, i, value) and finite
     return done, status, reward, finite
-
-
-@kernel(inline=True)
-def _master_site_view(row, loop_state, site_columns, view):
-    """``row`` as the master site knows it (Simulation.master_site_view, after a tick):
-    the slave's position, velocity and F_E from the held packet, into ``view``."""
-    for j in range(row.shape[0]):
-        view[j] = row[j]
-    held = site_columns[S_HELD]
-    for j in range(6):
-        view[site_columns[S_COLUMNS + j]] = loop_state[held + site_columns[S_ENTRIES + j]]
-
-
-@kernel(inline=True)
-def _master_site_observation(
-    last,
-    ticks,
-    t,
-    ticks_arguments,
-    contour,
-    columns,
-    constants,
-    state,
-    site_columns,
-    site_values,
-    nominal_ticks,
-    nominal_values,
-    count,
-    view,
-    site_result,
-):
-    """The task's entries as the master site knows them after ``ticks`` ticks
-    (MasterSite._observation_from) into ``site_result``: at the view of the last row,
-    with the lead as of the held packet (the progress then, and the pace since)."""
-    sent = -1  # before the first tick: the start, which both sites know
-    seen = last
-    if ticks > 0:
-        _master_site_view(last, ticks_arguments[1], site_columns, view)
-        seen = view
-        sent = np.int64(ticks_arguments[1][site_columns[S_LATEST]])
-    nominal = state[K_NOMINAL]
-    if count > 0:
-        k = count  # bisect_right over the sorted ticks: the entries at or before it
-        while k > 0 and nominal_ticks[k - 1] > sent:
-            k -= 1
-        k = max(0, k - 1)
-        late = ticks - 1 - sent  # ticks since the packet
-        state[K_NOMINAL] = nominal_values[k] + site_values[V_PACE] * late * ticks_arguments[LOOP_DT]
-    for j in range(site_result.shape[0]):
-        site_result[j] = 0.0
-    observe_into(seen, contour, columns, constants, state, t, site_result)
-    state[K_NOMINAL] = nominal
 
 
 def make_assist_step(loop, name: str, cache: bool = True):
@@ -610,30 +551,7 @@ class AssistStep:
             observed = [column["FH_x"], column["FH_y"], -1, -1]
         columns[C_OBSERVED : C_OBSERVED + 4] = observed
         self.columns = columns
-        # at the master site over a channel (MasterSite): the held packet's place and map
-        self.remote = sim.channel is not None
-        site = np.zeros(SITE_COLUMNS_SIZE, dtype=np.int64)
-        self.site_values = np.zeros(SITE_VALUES_SIZE)
-        if self.remote:
-            held, latest = sim.channel.held_offsets(sim.dt, "back")
-            held_columns, held_entries = sim._held_map
-            site[S_REMOTE], site[S_HELD], site[S_LATEST] = 1, held, latest
-            site[S_COLUMNS : S_COLUMNS + 6] = held_columns
-            site[S_ENTRIES : S_ENTRIES + 6] = held_entries
-            self.site_values[V_PACE] = float(env.task.pace)
-        self.site_columns = site
-        self.view = np.empty(sim.log_width)
-        self.site_result = np.zeros(RESULT_SIZE)
-        # no store of the slave's progress without a site (the call's arguments' types)
-        self.no_progress = (np.zeros(1, np.int64), np.zeros(1), np.zeros(1, np.int64))
-
-    def progress(self, env) -> tuple:
-        """The slave's progress store the call appends to (MasterSite's), and the
-        observation's delay entry set; the empty one without a site."""
-        if not self.remote:
-            return self.no_progress
-        self.site_values[V_DELAY_ENTRY] = env.delay_entry()
-        return env._nominal_ticks, env._nominals, env._nominal_count
+        self.site = MasterSiteArrays(env)  # at the master site over a channel, or empty
 
     @classmethod
     def of(cls, env, base) -> AssistStep | None:
@@ -650,18 +568,12 @@ class AssistStep:
         # the master site over a channel (envs/remote.py) declares itself, with its two
         # methods of a step; no goal role there
         site = getattr(type(env), "master_site", None)
-
-        def own(name):
-            methods = site if site is not None and name in SITE_METHODS else base
-            return getattr(type(env), name) is getattr(methods, name)
-
         if not (
             POINTERS
-            and all(own(name) for name in STEP_METHODS)
+            and own_step(env, base)
             and (role is AssistantRole or (goal and site is None))
             and all(getattr(task, name) is getattr(EpisodeTask, name) for name in TASK_METHODS)
             and env.world.static
-            and (env.sim.channel is None) == (site is None)
             and env.ticks_per_step <= PAIRWISE_BLOCK
             and controller.set_field_gains is Controller.set_field_gains
             and controller.set_target_force is Controller.set_target_force
@@ -732,11 +644,7 @@ class AssistStep:
             self.terms,
             observation,
             outputs,
-            self.site_columns,
-            self.site_values,
-            *self.progress(env),
-            self.view,
-            self.site_result,
+            *self.site.arguments(env),
         )
         role.levers, role.change, role.field = levers, change, field
         return self.finish(env, a, done, status, reward, finite, observation, outputs, self.terms)

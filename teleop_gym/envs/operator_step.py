@@ -33,6 +33,14 @@ import numpy as np
 
 from teleop_gym.core.jit import kernel
 from teleop_gym.envs.roles import OperatorRole
+from teleop_gym.envs.site_step import (
+    S_REMOTE,
+    V_DELAY_ENTRY,
+    MasterSiteArrays,
+    keep_progress,
+    master_site_observation,
+    own_step,
+)
 from teleop_gym.envs.task import (
     R_CONTOUR_ERROR,
     R_COORDINATION,
@@ -75,9 +83,20 @@ def _operator_step(
     weights,
     terms,
     observation,
+    site_columns,
+    site_values,
+    nominal_ticks,
+    nominal_values,
+    nominal_count,
+    view,
+    site_result,
 ):
     """One operator step (see the module docstring); returns (ticks done, the loop's
     status, the reward, whether the observation and the reward are finite).
+
+    At the master site over a channel (``site_columns[S_REMOTE]``,
+    :mod:`teleop_gym.envs.site_step`) the slave's progress is kept and the task's
+    entries and the last one (the delay) are what that site knows.
 
     ``ticks_arguments`` are the bound ``loop``'s arguments as the simulation passes
     them (:meth:`Simulation._run`, or :meth:`Simulation._run_scene` for a scene's
@@ -96,6 +115,9 @@ def _operator_step(
     log = ticks_arguments[LOOP_LOG]
     last = log[done - 1] if done > 0 else last_row
     step_into(log[:done], last, contour, columns, constants, state, metrics, t, result)
+    remote = site_columns[S_REMOTE] != 0
+    if remote:  # MasterSite.keep_progress
+        keep_progress(ticks + done, state, nominal_ticks, nominal_values, nominal_count)
     effort = 0.0  # roles.squared_norm: the products summed in index order
     for i in range(action.shape[0]):
         effort += action[i] * action[i]
@@ -110,11 +132,34 @@ def _operator_step(
     for k in range(terms.shape[0]):
         reward += weights[k] * terms[k]
     finite = np.isfinite(reward)
+    task_part = result
+    if remote:  # the task's entries at the master site (MasterSite._observation_from)
+        master_site_observation(
+            last,
+            ticks + done,
+            t,
+            ticks_arguments[1],
+            ticks_arguments[LOOP_DT],
+            contour,
+            columns,
+            constants,
+            state,
+            site_columns,
+            site_values,
+            nominal_ticks,
+            nominal_values,
+            nominal_count[0],
+            view,
+            site_result,
+        )
+        task_part = site_result
     for i in range(observation.shape[0]):
         if i < TASK_OBSERVATION_SIZE:
-            x = result[R_OBSERVATION + i]
-        else:
+            x = task_part[R_OBSERVATION + i]
+        elif i < TASK_OBSERVATION_SIZE + action.shape[0]:
             x = action[i - TASK_OBSERVATION_SIZE]
+        else:  # the master site's last entry: the episode's delay
+            x = site_values[V_DELAY_ENTRY]
         finite = observation_entry(observation, i, x) and finite
     return done, status, reward, finite
 
@@ -153,19 +198,6 @@ def operator_step(loop, scene: bool = False):
     return derived_loop(loop, "_operator_step", make_operator_step)
 
 
-# the steps of TeleopEnv that the compiled step stands for: a class that overrides one
-# of them steps in Python
-STEP_METHODS = (
-    "step",
-    "_check_action",
-    "_begin_step",
-    "_end_step",
-    "_end_step_after_task",
-    "_finish_step",
-    "_observation_from",
-)
-
-
 class CompiledOperatorStep:
     """An environment's step as one compiled call (see the module docstring): the
     kernel for its controller and world, and its reward weights in
@@ -174,6 +206,7 @@ class CompiledOperatorStep:
     def __init__(self, env, scene: bool):
         self.scene = scene  # a pymunk scene's compiled loop, not a static force law
         self.kernel = self._kernel(env)
+        self.site = MasterSiteArrays(env)  # at the master site over a channel, or empty
         self.weights = np.array([env.reward_weights[k] for k in OPERATOR_TERMS])
         self.terms = np.zeros(len(OPERATOR_TERMS))
 
@@ -182,15 +215,12 @@ class CompiledOperatorStep:
         """The compiled step of ``env`` (an instance of ``base``, TeleopEnv) where its
         agent is the operator of ``base``'s own step, in a static world or a pymunk
         scene, with no channel; else None (it steps in Python)."""
-        cls_of = type(env)
-        own = all(getattr(cls_of, name) is getattr(base, name) for name in STEP_METHODS)
         world = env.world
         if not (
-            own
+            own_step(env, base)  # at the master site over a channel too (no scene there)
             and type(env.role) is OperatorRole
             and type(env.episode_task) is EpisodeTask
-            and (world.static or hasattr(world, "compiled"))
-            and env.sim.channel is None
+            and (world.static or (hasattr(world, "compiled") and env.sim.channel is None))
             and set(OPERATOR_TERMS) <= set(env.reward_weights)
         ):
             return None
@@ -239,6 +269,7 @@ class CompiledOperatorStep:
             self.weights,
             self.terms,
             observation,
+            *self.site.arguments(env),
         )
         if scene is not None:
             env.world.ticked(done)

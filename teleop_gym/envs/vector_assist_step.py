@@ -35,10 +35,10 @@ from teleop_gym.envs.assist_step import (
     OBS_HAND,
     OBS_LEVERS,
     OUTPUTS_SIZE,
-    V_DELAY_ENTRY,
     AssistStep,
     assist_batch,
 )
+from teleop_gym.envs.site_step import V_DELAY_ENTRY
 from teleop_gym.envs.task import (
     FORCE_SCALE,
     M_RETURN,
@@ -132,8 +132,8 @@ class CompiledAssistBatch:
                 status=np.zeros(n, dtype=np.int64),
                 rewards=np.zeros(n),
                 finite=np.zeros(n, dtype=np.bool_),
-                views=np.empty((n, len(form.view))),
-                site_results=np.zeros((n, len(form.site_result))),
+                views=np.empty((n, len(form.site.view))),
+                site_results=np.zeros((n, len(form.site.result))),
             )
         return work
 
@@ -222,7 +222,7 @@ def step_compiled(venv, actions: np.ndarray):
         work["terms"],
         observations,
         work["outputs"],
-        form.site_columns,
+        form.site.columns,
         *_site_arrays(batch, envs, form, work),
         work["done"],
         work["status"],
@@ -242,14 +242,14 @@ def _site_arrays(batch, envs, form, work) -> tuple:
     """The master sites' arrays of every copy (:class:`AssistStep`'s ``site_values``,
     the progress stores stacked, the work arrays); empty stores without a channel."""
     n = len(envs)
-    if form.remote:
+    if form.site.remote:
         progress = batch.progress.bind(envs)
-        values = np.empty((n, len(form.site_values)))
-        values[:] = form.site_values
+        values = np.empty((n, len(form.site.values)))
+        values[:] = form.site.values
         values[:, V_DELAY_ENTRY] = [e.delay_entry() for e in envs]
         stores = (progress["_nominal_ticks"], progress["_nominals"], progress["_nominal_count"])
     else:
-        values = np.zeros((n, len(form.site_values)))
+        values = np.zeros((n, len(form.site.values)))
         stores = (np.zeros((n, 1), np.int64), np.zeros((n, 1)), np.zeros((n, 1), np.int64))
     return values, *stores, work["views"], work["site_results"]
 
