@@ -386,9 +386,9 @@ def test_perf_reports_every_current_id(monkeypatch):
             f"TeleopGym/{name}", 2, vectorization_mode="vector_entry_point", config=LEAN
         )
         vector.reset(seed=0)
-        batch = vector._assists_batched() and vector._assists_compiled()
+        batch = vector._compiled_kind() is not None
         assert ("vector_16_compiled_vs_python" in row) == batch
-        assert batch == name.startswith("Assisted")  # the delay id at its master site too
+        assert batch == ("Groove" not in name)  # every id but the pymunk scene
         if batch:
             assert row["vector_16_compiled_vs_python"] == 2.0
 

@@ -343,7 +343,7 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
         assert all(pilot["type"] in e.sim.operator.name for e in fast.envs)
 
 
-# the compiled assist step over all copies (vector_assist_step) with the lean info: the
+# the compiled assist step over all copies (vector_step) with the lean info: the
 # goal and the intent ids, every controller, a population with its rings of different
 # lengths, changes of mind; against the copy-by-copy step and the batched Python step
 COMPILED_CASES = [  # (compiled only: without the compiler the human has no pointers)
@@ -366,7 +366,7 @@ COMPILED_CASES = [  # (compiled only: without the compiler the human has no poin
 @pytest.mark.parametrize("env_id, extra", COMPILED_CASES)
 def test_the_compiled_assist_step_equals_the_copy_by_copy_step(env_id, extra, mode):
     """With the lean info the assist copies step in one compiled call over all copies
-    (teleop_gym.envs.vector_assist_step); it returns exactly what stepping each copy
+    (teleop_gym.envs.vector_step); it returns exactly what stepping each copy
     does and what the batched Python step does, through clipped actions, failures, time
     limits and both autoresets, and leaves the humans' events and generators alike."""
     import teleop_gym.envs.vector as vector_module
@@ -384,15 +384,15 @@ def test_the_compiled_assist_step_equals_the_copy_by_copy_step(env_id, extra, mo
     observations, _ = fast.reset(seed=4)
     for v in (batched, slow):
         v.reset(seed=4)
-    assert fast._assists_compiled() and not batched.compiled_step
-    compiled, step_compiled = [], vector_module.step_compiled
+    assert fast._compiled_kind() == "assist" and not batched.compiled_step
+    compiled, step_compiled = [], vector_module.step_assistants_compiled
 
     def counted(venv, actions):
         result = step_compiled(venv, actions)
         compiled.append(result is not None)
         return result
 
-    vector_module.step_compiled = counted
+    vector_module.step_assistants_compiled = counted
     try:
         rng = np.random.default_rng(5)
         ends = failures = clipped = 0
@@ -410,7 +410,7 @@ def test_the_compiled_assist_step_equals_the_copy_by_copy_step(env_id, extra, mo
             assert counts[0] == counts[1] == counts[2], step  # (lean: no info)
             clipped = max(clipped, *counts[0])
     finally:
-        vector_module.step_compiled = step_compiled
+        vector_module.step_assistants_compiled = step_compiled
     assert ends >= 3 and failures >= 1 and clipped >= 1
     assert sum(compiled) > 100  # most steps took the compiled path
     for envs in zip(fast.envs, batched.envs, slow.envs, strict=True):
@@ -420,6 +420,84 @@ def test_the_compiled_assist_step_equals_the_copy_by_copy_step(env_id, extra, mo
             assert np.array_equal(humans[0].state, h.state, equal_nan=True)
         draws = [h.rng.random(3) for h in humans]
         assert np.array_equal(draws[0], draws[1]) and np.array_equal(draws[0], draws[2])
+
+
+# the compiled operator step over all copies (vector_step) with the lean info
+COMPILED_OPERATOR_CASES = [
+    ("TeleopGym/ContourFollowing-v2", {}),
+    ("TeleopGym/ContourFollowing-v2", {"controller": "umif", "world": {"type": "paper_spring"}}),
+    ("TeleopGym/ContourFollowing-v2", {"controller": "spsd"}),
+    (  # the field holds it near the contour: a tighter band
+        "TeleopGym/ContourFollowingAssisted-v3",
+        {"termination": {"max_contour_error": 0.015}, "randomize": {"offset": 0.005}},
+    ),
+    ("TeleopGym/ContourFollowingPaper-v2", {}),
+    ("TeleopGym/ContourFollowingDelay-v0", {}),  # at the master site: the slave seen late
+    (
+        "TeleopGym/ContourFollowingDelay-v0",
+        {
+            "controller": "umif",
+            "channel": {"loss": 0.2},
+            "termination": {"max_contour_error": 0.025},
+        },
+    ),
+]
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+@pytest.mark.parametrize("env_id, extra", COMPILED_OPERATOR_CASES)
+def test_the_compiled_operator_step_equals_the_copy_by_copy_step(env_id, extra, mode):
+    """With the lean info the operator copies in a static world step in one compiled
+    call over all copies (teleop_gym.envs.vector_step); it returns exactly what the
+    batched step and stepping each copy do, through clipped actions, terminations,
+    truncations and both autoresets."""
+    import teleop_gym.envs.vector as vector_module
+
+    config = {
+        "episode_length": 0.6,  # 30 steps: truncations
+        "termination": {"max_contour_error": 0.05},  # strong pushes leave the contour
+        "randomize": {"offset": 0.01},
+        "info_level": "lean",
+        **extra,
+    }
+    fast, batched, slow = (TeleopVectorEnv(env_id, 3, mode, config=config) for _ in range(3))
+    batched.compiled_step = False
+    slow.compiled_step, slow._operators_batched = False, lambda: False  # copy by copy
+    for v in (fast, batched, slow):
+        v.reset(seed=5)
+    assert fast._compiled_kind() == "operator"
+    compiled, step_compiled = [], vector_module.step_operators_compiled
+
+    def counted(venv, actions):
+        result = step_compiled(venv, actions)
+        compiled.append(result is not None)
+        return result
+
+    vector_module.step_operators_compiled = counted
+    try:
+        rng = np.random.default_rng(1)
+        terminations = truncations = clipped = 0
+        for step in range(90):
+            scale = 1.6 if step % 20 > 14 else 0.4  # out of the box now and then: clipped
+            actions = rng.uniform(-scale, scale, (3, 2)).astype(np.float32)
+            if 40 <= step < 60:  # a sustained push two ways: it leaves the band
+                actions[:] = (1.0, -1.0) if step < 50 else (-1.0, -1.0)
+            a, b, c = fast.step(actions), batched.step(actions), slow.step(actions)
+            for other in (b, c):
+                for x, y in zip(a[:4], other[:4], strict=True):
+                    assert x.dtype == y.dtype and np.array_equal(x, y), step
+                _same(a[4], other[4], f"step {step}")
+            terminations, truncations = terminations + a[2].sum(), truncations + a[3].sum()
+            counts = [[e.clipped_actions for e in v.envs] for v in (fast, batched, slow)]
+            assert counts[0] == counts[1] == counts[2], step
+            clipped = max(clipped, *counts[0])
+    finally:
+        vector_module.step_operators_compiled = step_compiled
+    assert terminations >= 1 and truncations >= 1 and clipped >= 1
+    assert sum(compiled) > 45  # most steps took the compiled path
+    for envs in zip(fast.envs, batched.envs, slow.envs, strict=True):
+        states = [np.concatenate([e.sim.y, e.sim.cstate]) for e in envs]
+        assert np.array_equal(states[0], states[1]) and np.array_equal(states[0], states[2])
 
 
 # -- actions: exactly the space's shape and real numbers; a failed step changes nothing --

@@ -91,9 +91,13 @@ def warm_part(part: str) -> None:
         for world in ("free", "wall"):
             channel = {"two_sites": True}
             build({**config, "world": {"type": world}, "channel": channel}, warn=False).run(0.01)
+        lean = {**config, "info_level": "lean"}  # one compiled call (envs/vector_step.py)
         for env_id in DELAY_IDS:  # and the channel's batched loop
             _steps(gym.make(env_id, config=config))
-            _steps(gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config))
+            for options in (config, lean):
+                _steps(
+                    gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=options)
+                )
     elif kind == "":
         from teleop_gym.simulation.build import build
 
@@ -104,9 +108,9 @@ def warm_part(part: str) -> None:
         for env_id in SCENE_IDS:
             _steps(gym.make(env_id, config=config))
     else:  # the native vector env's batched loop, and the assistants' compiled batch
-        lean = {**config, "info_level": "lean"}  # the assistants' (envs/vector_assist_step.py)
+        lean = {**config, "info_level": "lean"}  # one compiled call (envs/vector_step.py)
         for env_id in FIELD_IDS:
-            for options in (config, lean) if env_id.startswith("TeleopGym/Assisted") else (config,):
+            for options in (config, lean):
                 _steps(
                     gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=options)
                 )

@@ -300,7 +300,7 @@ def _vector_16(env_id: str, steps: int, python_step: bool = False) -> float:
 
 def _has_compiled_vector(env_id: str) -> bool:
     """Whether the id's lean native vector env steps its copies in one compiled call
-    (the assist ids, :mod:`teleop_gym.envs.vector_assist_step`)."""
+    (:mod:`teleop_gym.envs.vector_step`)."""
     import gymnasium as gym
 
     with warnings.catch_warnings():
@@ -308,7 +308,7 @@ def _has_compiled_vector(env_id: str) -> bool:
         config = {"episode_length": 0.1, "info_level": "lean"}
         envs = gym.make_vec(env_id, 2, vectorization_mode="vector_entry_point", config=config)
     envs.reset(seed=0)
-    compiled = envs._assists_batched() and envs._assists_compiled()
+    compiled = envs._compiled_kind() is not None
     envs.close()
     return compiled
 

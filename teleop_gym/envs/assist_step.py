@@ -668,7 +668,7 @@ class AssistStep:
 
     def finish(self, env, a, done, status, reward, finite, observation, outputs, terms):
         """The rest of a step after its compiled call (the single environment's and the
-        native vector env's, :func:`teleop_gym.envs.vector_assist_step.step_compiled`):
+        native vector env's, :func:`teleop_gym.envs.vector_step.step_assistants_compiled`):
         the human's events, the role's hand, the ticks kept, the hand's ``tanh``
         entries, the goal role's part, and the ends in :meth:`TeleopEnv._finish_step`
         where the step needs it. ``outputs``, ``terms`` and ``observation`` are what

@@ -30,8 +30,9 @@ figures.
 from __future__ import annotations
 
 import numpy as np
+from numba import prange
 
-from teleop_gym.core.jit import kernel
+from teleop_gym.core.jit import kernel, parallel_kernel
 from teleop_gym.envs.roles import OperatorRole
 from teleop_gym.envs.site_step import (
     S_REMOTE,
@@ -198,6 +199,113 @@ def operator_step(loop, scene: bool = False):
     return derived_loop(loop, "_operator_step", make_operator_step)
 
 
+def _operator_batch(
+    params,
+    cstate,
+    arm_master,
+    arm_slave,
+    y,
+    clocks,
+    dt,
+    substeps,
+    hand,
+    force_law,
+    force_scaling,
+    singularity_margin,
+    max_joint_speed,
+    passivity,
+    count,
+    logs,
+    meas,
+    out,
+    ticks,
+    last_rows,
+    actions,
+    max_hand_force,
+    contour,
+    columns,
+    constants,
+    state,
+    metrics,
+    result,
+    weights,
+    terms,
+    observations,
+    site_columns,
+    site_values,
+    nominal_ticks,
+    nominal_values,
+    nominal_count,
+    views,
+    site_results,
+    done,
+    status,
+    rewards,
+    finite,
+):
+    """:func:`_operator_step` for every copy i of the native vector env in a static
+    world (row i of each stacked array), the copies on as many threads as there are
+    cores; (ticks done, status, reward, finite) into ``done[i]``, ``status[i]``,
+    ``rewards[i]``, ``finite[i]``. Each row is exactly the single environment's call."""
+    for i in prange(y.shape[0]):
+        ticks_arguments = (
+            params[i],
+            cstate[i],
+            arm_master,
+            arm_slave,
+            y[i],
+            clocks[i],
+            dt,
+            substeps,
+            hand[i],
+            force_law[i],
+            force_scaling,
+            singularity_margin,
+            max_joint_speed,
+            passivity[i],
+            count,
+            logs[i],
+            meas[i],
+            out[i],
+        )
+        d, s, r, f = step(  # noqa: F821 (bound by make_operator_batch)
+            ticks_arguments,
+            ticks[i],
+            last_rows[i],
+            actions[i],
+            max_hand_force,
+            contour,
+            columns,
+            constants[i],
+            state[i],
+            metrics[i],
+            result[i],
+            weights,
+            terms[i],
+            observations[i],
+            site_columns,
+            site_values[i],
+            nominal_ticks[i],
+            nominal_values[i],
+            nominal_count[i],
+            views[i],
+            site_results[i],
+        )
+        done[i], status[i], rewards[i], finite[i] = d, s, r, f
+
+
+def make_operator_batch(loop, name: str, cache: bool = True):
+    """:func:`_operator_batch` compiled with the operator's step for a controller's
+    ``loop`` bound (the native vector env's)."""
+    step = derived_loop(loop, "_operator_step", make_operator_step)
+    return parallel_kernel(bind(_operator_batch, name, step=step), cache=cache)
+
+
+def operator_batch(loop):
+    """The batched operator step compiled for ``loop`` (once per process)."""
+    return derived_loop(loop, "_operator_batch", make_operator_batch)
+
+
 class CompiledOperatorStep:
     """An environment's step as one compiled call (see the module docstring): the
     kernel for its controller and world, and its reward weights in
@@ -273,10 +381,19 @@ class CompiledOperatorStep:
         )
         if scene is not None:
             env.world.ticked(done)
-        reason, terminated, truncated = keep_ticks(env, done, status)
-        if finishes_in_python(env, terminated, truncated, finite):
-            terms = dict(zip(OPERATOR_TERMS, self.terms.tolist(), strict=True))
-            return env._finish_step(a, done, terms, reason, terminated, truncated, task.result)
+        return self.finish(env, a, done, status, reward, finite, observation, self.terms)
+
+    def finish(self, env, a, done, status, reward, finite, observation, terms):
+        """The rest of a step after its compiled call (the single environment's and the
+        native vector env's, :mod:`teleop_gym.envs.vector_step`): the ticks kept, and
+        the ends in :meth:`TeleopEnv._finish_step` where the step needs it; returns the
+        step's five values."""
+        task, done = env.episode_task, int(done)
+        reason, terminated, truncated = keep_ticks(env, done, int(status))
+        if finishes_in_python(env, terminated, truncated, bool(finite)):
+            named = dict(zip(OPERATOR_TERMS, terms.tolist(), strict=True))
+            return env._finish_step(a, done, named, reason, terminated, truncated, task.result)
+        reward = float(reward)
         task.add_return(reward)
         env.previous_action = a
         return observation, reward, False, False, {}

@@ -50,8 +50,13 @@ from teleop_gym.envs.vector_assist import (
     masked,
     step_assistants,
 )
-from teleop_gym.envs.vector_assist_step import CompiledAssistBatch, compiled_copies, step_compiled
 from teleop_gym.envs.vector_info import stack_infos, unstack_infos  # noqa: F401 (re-exported)
+from teleop_gym.envs.vector_step import (
+    CompiledBatch,
+    compiled_copies,
+    step_assistants_compiled,
+    step_operators_compiled,
+)
 
 
 def _operator_copies(envs) -> bool:
@@ -126,10 +131,10 @@ class TeleopVectorEnv(VectorEnv):
         self._fast_key, self._fast = None, False
         self._assist_key, self._assist_fast = None, False
         self._assist_batch = AssistBatch()  # the assist copies' role arrays, stacked
-        self._compiled_key, self._compiled = None, False
-        self._compiled_assist = CompiledAssistBatch()  # and their humans', logs'
-        # whether assist copies step in one compiled call (vector_assist_step); False:
-        # the batched step of vector_assist (the same bits)
+        self._compiled_key, self._compiled = None, None
+        self._compiled_batch = CompiledBatch()  # the compiled steps' stacks (vector_step)
+        # whether the copies step in one compiled call where they can (vector_step);
+        # False: the batched steps (the same bits)
         self.compiled_step = True
 
     @property
@@ -160,14 +165,19 @@ class TeleopVectorEnv(VectorEnv):
 
     def step(self, actions):
         actions = self._checked(actions)
+        compiled = self._compiled_kind() if self.compiled_step else None
+        if compiled == "operator":  # one compiled call over the copies (vector_step)
+            fast = step_operators_compiled(self, actions)  # None: not this step
+            if fast is not None:
+                return fast
         if self._operators_batched():
             fast = self._step_operators(actions)
             if fast is not None:
                 return fast
         elif self._assists_batched():
             fast = None
-            if self.compiled_step and self._assists_compiled():
-                fast = step_compiled(self, actions)  # None: not this step
+            if compiled == "assist":
+                fast = step_assistants_compiled(self, actions)  # None: not this step
             if fast is None:
                 fast = step_assistants(self, actions)
             if fast is not None:
@@ -194,12 +204,13 @@ class TeleopVectorEnv(VectorEnv):
             self._assist_fast = self._batched and assist_copies(self.envs)
         return self._assist_fast
 
-    def _assists_compiled(self) -> bool:
-        """Whether the assist copies' step can be one compiled call
-        (:func:`teleop_gym.envs.vector_assist_step.step_compiled`)."""
+    def _compiled_kind(self) -> str | None:
+        """Which of the copies' steps can be one compiled call, ``"assist"`` or
+        ``"operator"`` (:func:`teleop_gym.envs.vector_step.compiled_copies`), or None."""
         key = tuple(id(e.sim) for e in self.envs)
         if self._compiled_key != key:
-            self._compiled_key, self._compiled = key, compiled_copies(self.envs)
+            kind = compiled_copies(self.envs) if self._batched else None
+            self._compiled_key, self._compiled = key, kind
         return self._compiled
 
     def _step_operators(self, actions):
