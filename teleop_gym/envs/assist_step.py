@@ -2,8 +2,10 @@
 
 Where the agent assists a scripted human (:class:`~teleop_gym.envs.roles.AssistantRole`
 with a :class:`~teleop_gym.operators.human.HumanOperator`: no pilot, no moving target
-shown) in a static world with no channel, a step is one kernel, :func:`_assist_step`
-bound to the controller's loop, as :mod:`teleop_gym.envs.operator_step` binds it:
+shown) in a static world, with no channel or at the master site of one
+(AssistedIntentDelay, :mod:`teleop_gym.envs.site_step`), a step is one kernel,
+:func:`_assist_step` bound to the controller's loop, as
+:mod:`teleop_gym.envs.operator_step` binds it:
 
 1. the levers move toward the action at their rate limits and reach the controller's
    parameters (``AssistantRole.apply``, ``Controller.set_field_gains``,
@@ -556,8 +558,9 @@ class AssistStep:
     @classmethod
     def of(cls, env, base) -> AssistStep | None:
         """The compiled step of ``env`` (an instance of ``base``, TeleopEnv) where it
-        assists a scripted human in ``base``'s own step, in a static world with no
-        channel and a controller whose levers, field and observed hand are the ones
+        assists a scripted human in ``base``'s own step, in a static world (with no
+        channel, or at the master site of one) and a controller whose levers, field
+        and observed hand are the ones
         written here; else None (it steps in Python)."""
         controller = type(env.sim.controller)
         observed = (Controller.observed_forces, UMIFController.observed_forces)

@@ -340,7 +340,9 @@ class TeleopEnv(gym.Env):
         """Whether a step is one compiled call: an operator's in a static world or a
         pymunk scene (:mod:`teleop_gym.envs.operator_step`), or an assistant's of a
         scripted human in a static world (:mod:`teleop_gym.envs.assist_step`), with no
-        channel. Set it False to step in Python (the same bits), for example to wrap
+        channel or at the master site of one (the delay ids,
+        :mod:`teleop_gym.envs.site_step`). Set it False to step in Python (the same
+        bits), for example to wrap
         ``Simulation.advance_into``; a reset with a config chooses again."""
         return self._compiled
 
@@ -350,7 +352,8 @@ class TeleopEnv(gym.Env):
             raise ValueError(
                 "compiled_step = True: this environment's step has no compiled form (an "
                 "operator's in a static world or a pymunk scene, or an assistant's of a "
-                "scripted human in a static world, with no channel)"
+                "scripted human in a static world, with no channel or at the master site "
+                "of one)"
             )
         self._compiled = bool(value)
 

@@ -1,7 +1,9 @@
 """The operator's step in one compiled call.
 
 Where the agent is the operator (:class:`~teleop_gym.envs.roles.OperatorRole`) in a
-static world or a pymunk scene, with no channel, a step's arithmetic is one kernel,
+static world or a pymunk scene with no channel, or in a static world at the master
+site of one (ContourFollowingDelay, :mod:`teleop_gym.envs.site_step`), a step's
+arithmetic is one kernel,
 :func:`_operator_step` bound to the controller's loop (as the native vector env's
 batch binds it, :func:`teleop_gym.model.loop.derived_loop`):
 
@@ -322,7 +324,8 @@ class CompiledOperatorStep:
     def of(cls, env, base) -> CompiledOperatorStep | None:
         """The compiled step of ``env`` (an instance of ``base``, TeleopEnv) where its
         agent is the operator of ``base``'s own step, in a static world or a pymunk
-        scene, with no channel; else None (it steps in Python)."""
+        scene with no channel, or in a static world at the master site of one; else
+        None (it steps in Python)."""
         world = env.world
         if not (
             own_step(env, base)  # at the master site over a channel too (no scene there)
