@@ -134,7 +134,6 @@ class CompiledBatch:
         self.humans = Stacked(HUMAN_ARRAYS)
         self.logs = Stacked(("_log",))
         self.progress = Stacked(("_nominal_ticks", "_nominals", "_nominal_count"))  # sites'
-
         self.rings = Rings()
         self.work: dict = {}
         self.lasts, self.last_views = None, []
