@@ -31,15 +31,15 @@ from concurrent.futures.process import BrokenProcessPool
 
 HEARTBEAT = 5.0  # [s] between "still compiling" lines (no silent wait over 5 s)
 # every part, the longest first (seconds to compile, measured cold on 2 cores with the
-# pool's inliner, 2026-12-24)
+# pool's inliner, 2026-12-24, with the vector env's compiled batches: 289 s in all)
 PARTS = (
-    "mif_channel",  # ~70 s: the two sites over the channel (teleop_gym.channel), free
-    "umif_channel",  # and in a scene, and their batched loop
-    "spsd_channel",  # ~50 s
-    "mif",  # ~30 s: a controller's tick is inlined into each of its loops
-    "umif",  # ~20 s
-    "spsd",  # ~20 s
-    "mif_batch",  # ~10 s each: the native vector env's loop calls the field loop above
+    "mif_channel",  # ~130 s: the two sites over the channel (teleop_gym.channel), free
+    "umif_channel",  # and in a scene, their batched loop and the delay ids' compiled steps
+    "spsd_channel",  # ~100 s
+    "mif",  # ~40 s: a controller's tick is inlined into each of its loops
+    "umif",  # ~30 s
+    "spsd",  # ~25 s
+    "mif_batch",  # ~30-35 s each: the native vector env's loop and compiled batches
     "umif_batch",
     "spsd_batch",
     "mif_scene",  # ~5 s each (a pymunk scene's loop calls the field loop too)

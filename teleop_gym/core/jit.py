@@ -10,8 +10,8 @@ calls a changed kernel in another file would load stale machine code.  The cache
 therefore lives in a folder named by a hash of the source of every kernel module
 (unless ``NUMBA_CACHE_DIR`` is set): any change to any kernel starts a new cache.
 
-Compiling is the one long silent wait of a first run (every kernel: about 5 min in
-one process, about 2.5 min on 2 cores through ``teleop-gym compile``; once per machine
+Compiling is the one long silent wait of a first run (every kernel: several minutes
+in one process, about 5 min on 2 cores through ``teleop-gym compile``; once per machine
 and release).  A listener on numba's
 compile events says so on stderr when the first kernel of a process compiles (the
 cache's location included), and every ``PROGRESS_EVERY`` seconds while compiling
@@ -125,9 +125,9 @@ class _CompileNotice:
             self.started = self.last_notice = now
             where = _CACHE_DIR or os.environ.get("NUMBA_CACHE_DIR") or "numba's default"
             self._say(
-                "compiling the numba kernels (once per machine and release: about 5 min "
-                f"for every kernel in one process, `teleop-gym compile` does it on "
-                f"every core in about 2.5 min on 2); cache: {where}"
+                "compiling the numba kernels (once per machine and release: several "
+                f"minutes for every kernel in one process, `teleop-gym compile` does it "
+                f"on every core in about 5 min on 2); cache: {where}"
             )
             if self.watch:
                 threading.Thread(target=self._watch, name="compile-notice", daemon=True).start()
