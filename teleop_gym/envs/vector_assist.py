@@ -39,11 +39,11 @@ from teleop_gym.envs.task import (
     R_DISTANCE,
     R_GAIN,
     R_OBSERVATION,
+    R_PHASE,
     R_SPEED,
     R_TANGENT,
     EpisodeTask,
     metrics_view,
-    result_features,
     step_batch,
 )
 from teleop_gym.envs.vector_info import stack_infos
@@ -127,26 +127,38 @@ def advance_copies(venv):
     )
     result = task["result"]
     count = np.array([e.steps for e in envs]) + 1
-    distance, contact = result[:, R_DISTANCE], result[:, R_CONTACT]
     limits = first.config["termination"]
-    failing = (  # EpisodeTask.termination, element by element
-        np.array([s.status != 0 for s in sims])
+    failing = failing_copies(np.array([s.status for s in sims]), result, limits)
+    return done, lasts, times, result, count, failing
+
+
+def failing_copies(status: np.ndarray, result: np.ndarray, limits: dict) -> np.ndarray:
+    """EpisodeTask.termination for every copy, element by element: which copies'
+    simulations stopped (``status``), or whose contact force or distance in the task's
+    ``result`` is not finite or beyond the ``termination`` limits."""
+    distance, contact = result[:, R_DISTANCE], result[:, R_CONTACT]
+    return (
+        (status != 0)
         | ~(np.isfinite(contact) & np.isfinite(distance))
         | (contact > limits["max_contact_force"])
         | (np.abs(distance) > limits["max_contour_error"])
     )
-    return done, lasts, times, result, count, failing
 
 
 def keep_step(envs, clipped, was_clipped, done, count, result) -> None:
     """What each copy's own step keeps of it (TeleopEnv._end_step_after_task and
-    _finish_step): its clipped count, rows, steps, features and action."""
-    for i, env in enumerate(envs):
-        env.clipped_actions += int(was_clipped[i])
-        env.step_rows = env._log[: done[i]]
-        env.steps = int(count[i])
-        env.last_features = result_features(result[i])
-        env.previous_action = clipped[i]
+    _finish_step): its clipped count, rows, steps, features (result_features's) and
+    action. numpy's values are taken as Python's once: an element read from numpy
+    costs more than the rest of the loop."""
+    distances, phases = result[:, R_DISTANCE].tolist(), result[:, R_PHASE].tolist()
+    tangents = list(result[:, R_TANGENT : R_TANGENT + 2].copy())
+    rows = zip(envs, done.tolist(), list(count), was_clipped.tolist(), list(clipped), strict=True)
+    for i, (env, ticks, steps, was, action) in enumerate(rows):
+        env.clipped_actions += int(was)
+        env.step_rows = env._log[:ticks]
+        env.steps = int(steps)
+        env.last_features = (distances[i], tangents[i], phases[i])
+        env.previous_action = action
 
 
 def step_assistants(venv, actions: np.ndarray):

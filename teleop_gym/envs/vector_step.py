@@ -55,11 +55,8 @@ from teleop_gym.envs.site_step import V_DELAY_ENTRY
 from teleop_gym.envs.task import (
     FORCE_SCALE,
     M_RETURN,
-    R_CONTACT,
-    R_DISTANCE,
-    R_PHASE,
-    R_TANGENT,
 )
+from teleop_gym.envs.vector_assist import failing_copies, keep_step
 from teleop_gym.envs.vector_info import stack_infos
 from teleop_gym.operators.human import HumanOperator, event_text
 from teleop_gym.simulation.sim import STATUS_OK, Stacked
@@ -375,19 +372,10 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
     task = venv._task_state.stack
     result = task["result"]
     steps = [e.steps + 1 for e in envs]
-    limits = first.config["termination"]
-    distance, contact = result[:, R_DISTANCE], result[:, R_CONTACT]
-    # the observed hand's tanh: numpy's over all rows is its tanh of each row (its loop
-    # takes each element alike; tests/test_vector.py compares the bits)
-    going = (  # no end (EpisodeTask.termination) and every value finite
-        (status == STATUS_OK)
-        & np.isfinite(contact)
-        & np.isfinite(distance)
-        & (contact <= limits["max_contact_force"])
-        & (np.abs(distance) <= limits["max_contour_error"])
-        & work["finite"]
-    )
-    if assist:
+    # no end (EpisodeTask.termination) and every value finite
+    going = ~failing_copies(status, result, first.config["termination"]) & work["finite"]
+    if assist:  # the observed hand's tanh: numpy's over all rows is its tanh of each row
+        # (its loop takes each element alike; tests/test_vector.py compares the bits)
         hand = np.tanh(outputs[:, O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
         going &= ~np.isnan(hand[:, 0]) & ~np.isnan(hand[:, 1])
     if max(steps) >= first.max_steps or not going.all():  # or a time limit
@@ -405,24 +393,18 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
     if assist:
         observations[:, OBS_HAND:OBS_LEVERS] = hand
         _keep_assistants(envs, outputs)
-    # what keep_ticks and finish keep of each copy's step (numpy's rows and values taken
-    # as Python's once: an element read from numpy costs more than the rest of the loop)
-    distances, phases = result[:, R_DISTANCE].tolist(), result[:, R_PHASE].tolist()
-    tangents = list(result[:, R_TANGENT : R_TANGENT + 2].copy())  # result_features's
+    # what keep_ticks and finish keep of each copy's step: the simulation's clock and
+    # last row (Simulation._finish_run), then the env's (keep_step)
     last_views = venv._compiled_batch.keep_last_rows(lasts)
-    rows = zip(done.tolist(), steps, was_clipped.tolist(), last_views, list(clipped), strict=True)
-    for i, (env, (count, step, was, last, action)) in enumerate(zip(envs, rows, strict=True)):
+    for env, count, last in zip(envs, done.tolist(), last_views, strict=True):
         sim = env.sim
-        ticks = sim.ticks + count  # Simulation._finish_run
+        ticks = sim.ticks + count
         sim.ticks, sim.t, sim.status = ticks, ticks * sim.dt, STATUS_OK
         sim.last_row = last
-        env.step_rows = env._log[:count]
-        env.last_features = (distances[i], tangents[i], phases[i])
-        env.steps = step
-        env.clipped_actions += int(was)
-        env.previous_action = action
-        if goals is not None:
-            env.role.previous_xs = goals[i][3].copy()
+    keep_step(envs, clipped, was_clipped, done, steps, result)
+    if goals is not None:
+        for env, goal in zip(envs, goals, strict=True):
+            env.role.previous_xs = goal[3].copy()
     task["metric_vector"][:, M_RETURN] += rewards  # EpisodeTask.add_return
     falses = np.zeros(n, dtype=bool)
     return observations, rewards, falses, falses.copy(), {}  # the lean infos stack to {}
