@@ -21,9 +21,11 @@ shown) in a static world, with no channel or at the master site of one
    ``tanh`` of the observed hand is taken in Python from the hand the call returns.
 
 The goal role (:class:`~teleop_gym.envs.goal.GoalRole`, AssistedGoal) takes the same
-call; its progress toward the human's goal (``goal_arc``, Python over the human's
-stations), its reward's sum and its two station entries are then computed in Python,
-as its own ``terms`` and ``observation`` do.
+call with its part in it (``goal_weights`` not empty): the progress toward the human's
+goal in force (``GoalRole.goal_progress`` over ``AssistedIntentEnv.goal_arc``, from the
+human's state after its step), the reward's sum over :data:`GOAL_TERMS` and the two
+station entries (``GoalRole.station_entries``); the slave's position is kept as the
+role's ``previous_xs`` for the next step.
 
 Each part is the arithmetic of the Python step (the same kernels, the same operations
 in the same order; Python's ``min`` and ``max`` as :func:`_min`, :func:`_max`), so an
@@ -85,10 +87,16 @@ from teleop_gym.model.plant import H_LIMIT
 from teleop_gym.model.velocity_field import C_O, DIRECTION, K_O, velocity_field_xy
 from teleop_gym.operators.human import HumanOperator, event_text
 from teleop_gym.operators.human_kernel import (
+    O_GOALS,
     S_DIRECTION,
+    S_GOAL,
+    S_GOAL_PHASE,
     S_PACE,
     S_PAUSE_UNTIL,
+    S_START_PHASE,
+    S_STATION,
     human_step_pointers,
+    station_phase,
 )
 
 # the reward terms of an assistant's step, in AssistantRole.terms's order
@@ -114,6 +122,14 @@ GOAL_TERMS = (
     "field_jolt",
     "failure",
 )
+# where GOAL_TERMS[1:] sit in ASSIST_TERMS (the kernel's terms array)
+GOAL_TERM_INDEX = tuple(ASSIST_TERMS.index(k) for k in GOAL_TERMS[1:])
+PROGRESS_BOUND = 2.0  # GoalRole's goal_progress per step is clipped to +-2 (twice the task pace)
+# the goal role's values of a step (AssistStep.goal_values): the task pace's arc per
+# step, the task's direction, the contour's centre and first half-axis (task.vector),
+# station 0's phase (GoalRole.start_phase)
+G_STEP, G_DIRECTION, G_CX, G_CY, G_RADIUS, G_START_PHASE = range(6)
+GOAL_VALUES_SIZE = 6
 # the task's methods the call stands for (a task class may change the rest: the goal
 # task's failure and weights)
 TASK_METHODS = ("step", "terms", "set_intent", "add_return", "observation")
@@ -134,11 +150,15 @@ ROLE_CONSTANTS_SIZE = 8  # the task's direction, pace and dt: its own constants
 # the log columns it reads (AssistStep.columns): the human's view (8: xm, xm', xs, xs'),
 # the hand force, the slave's velocity, the target, the observed hand (2, and 2 more
 # added where the controller estimates it, or -1)
+# and the slave's position (2)
 C_VIEW, C_HAND, C_SLAVE_VELOCITY, C_TARGET, C_OBSERVED, C_OBSERVED_ADDED = 0, 8, 9, 10, 11, 13
-ROLE_COLUMNS_SIZE = 15  # the observed hand's x and y columns (and the added pair's) each
-# what it returns besides the observation (AssistStep.outputs)
+C_SLAVE = 15
+ROLE_COLUMNS_SIZE = 17  # the observed hand's x and y columns (and the added pair's) each
+# what it returns besides the observation (AssistStep.outputs): ... the goal role's
+# progress term
 O_CHANGE_SQUARE, O_HAND_HELD, O_HAND_FORCE, O_OBSERVED_HAND, O_EVENTS = 0, 1, 2, 4, 6
-OUTPUTS_SIZE = 7
+O_GOAL_PROGRESS = 7
+OUTPUTS_SIZE = 8
 
 
 @kernel(inline=True)
@@ -151,6 +171,22 @@ def _min(a, b):
 def _max(a, b):
     """Python's ``max(a, b)``."""
     return b if b > a else a
+
+
+@kernel(inline=True)
+def _goal_arc(human_state, human_options, goal_values, x, y):
+    """``AssistedIntentEnv.goal_arc`` at the slave position (x, y) [m], the goal in force
+    read from the human's state; the caller has checked that it is not None (goals on,
+    a start phase)."""
+    dwelling = np.isnan(human_state[S_GOAL_PHASE])
+    goal = int(human_state[S_STATION]) if dwelling else int(human_state[S_GOAL])
+    here = math.atan2(y - goal_values[G_CY], x - goal_values[G_CX])
+    gap = (station_phase(human_state, human_options, goal) - here + math.pi) % (
+        2.0 * math.pi
+    ) - math.pi
+    if abs(gap) > 0.9 * math.pi and not dwelling:  # the far side
+        gap = abs(gap) * human_state[S_DIRECTION]
+    return gap * goal_values[G_RADIUS] * goal_values[G_DIRECTION]
 
 
 def _assist_step(
@@ -192,6 +228,9 @@ def _assist_step(
     nominal_count,
     view,
     site_result,
+    goal_weights,
+    goal_values,
+    previous_xs,
 ):
     """One assistant step (see the module docstring); returns (ticks done, the loop's
     status, the reward, whether the reward and the observation's compiled entries are
@@ -210,7 +249,11 @@ def _assist_step(
     ``_step`` passes them (``hand_vector`` written); the task's arrays as
     :meth:`EpisodeTask.step` passes them; ``weights`` in :data:`ASSIST_TERMS` order;
     ``terms``, ``observation`` (float32, its hand entries left) and ``outputs``
-    (``O_`` layout) written."""
+    (``O_`` layout) written.
+
+    The goal role's part where ``goal_weights`` (in :data:`GOAL_TERMS` order) is not
+    empty: ``goal_values`` in the ``G_`` layout, ``previous_xs`` the role's (the slave's
+    position a step ago, written with the new one)."""
     params = ticks_arguments[0]
     # -- 1. the levers (AssistantRole.apply, _apply_levers) ---------------------------
     force = role_constants[A_MAX_CORRECTION]
@@ -324,9 +367,25 @@ def _assist_step(
     terms[7] = -_min(miss, 2.0) / 2.0
     terms[8] = -outputs[O_CHANGE_SQUARE]
     terms[9] = -_min(jolt, 1.0)
+    goal = goal_weights.shape[0] > 0
     reward = 0.0  # Python's sum of the weighted terms: from 0.0, in order
-    for k in range(terms.shape[0]):
-        reward += weights[k] * terms[k]
+    if goal:  # GoalRole.terms (goal_progress) and _finish_step's sum of its terms
+        xs0, xs1 = last[role_columns[C_SLAVE]], last[role_columns[C_SLAVE + 1]]
+        progress = 0.0
+        if human_options[O_GOALS] > 0 and not np.isnan(human_state[S_START_PHASE]):
+            before = _goal_arc(human_state, human_options, goal_values, previous_xs[0],
+                               previous_xs[1])  # fmt: skip
+            now = _goal_arc(human_state, human_options, goal_values, xs0, xs1)
+            progress = (abs(before) - abs(now)) / goal_values[G_STEP]
+        progress = _min(_max(progress, -PROGRESS_BOUND), PROGRESS_BOUND)
+        outputs[O_GOAL_PROGRESS] = progress
+        previous_xs[0], previous_xs[1] = xs0, xs1
+        reward += goal_weights[0] * progress
+        for k in range(len(GOAL_TERM_INDEX)):
+            reward += goal_weights[k + 1] * terms[GOAL_TERM_INDEX[k]]
+    else:
+        for k in range(terms.shape[0]):
+            reward += weights[k] * terms[k]
     state[K_DIRECTION], state[K_PACE] = direction, pace  # EpisodeTask.set_intent
     state[K_PACE_STEP] = state[K_PACE] * constants[C_DT]
     # -- 5. the observation (its hand entries in Python) -------------------------------
@@ -357,7 +416,16 @@ def _assist_step(
         )
         task_part = site_result
     scales = (1.0, 1.0, force, force)
-    entries = OBS_LEVERS + 5 if remote else OBS_LEVERS + 4  # the goal role's: in Python
+    entries = OBS_LEVERS + 5 if remote else OBS_LEVERS + 4
+    if goal:  # GoalRole.station_entries: cos, sin of the slave's phase from station 0
+        # (numpy's cast to float32 of values in [-1, 1] or NaN: no clip)
+        phase = (
+            math.atan2(xs1 - goal_values[G_CY], xs0 - goal_values[G_CX])
+            - goal_values[G_START_PHASE]
+        )
+        c, s = math.cos(phase), math.sin(phase)
+        observation[OBS_LEVERS + 4], observation[OBS_LEVERS + 5] = np.float32(c), np.float32(s)
+        finite = finite and not (np.isnan(c) or np.isnan(s))
     for i in range(entries):
         if OBS_HAND <= i < OBS_LEVERS:
             continue
@@ -431,6 +499,9 @@ def _assist_batch(
     nominal_count,
     views,
     site_results,
+    goal_weights,
+    goal_values,
+    previous_xs,
     done,
     status,
     rewards,
@@ -501,6 +572,9 @@ def _assist_batch(
             nominal_count[i],
             views[i],
             site_results[i],
+            goal_weights,
+            goal_values[i],
+            previous_xs[i],
         )
         done[i], status[i], rewards[i], finite[i] = d, s, r, f
 
@@ -530,6 +604,11 @@ class AssistStep:
         weights = env.reward_weights
         self.weights = np.array([0.0 if goal else weights[k] for k in ASSIST_TERMS])
         self.terms = np.zeros(len(ASSIST_TERMS))
+        # the goal role's reward weights in GOAL_TERMS order (empty: no goal role), its
+        # values of a step (G_ layout) and the role's previous_xs where it has none
+        self.goal_weights = np.array([float(weights[k]) for k in GOAL_TERMS] if goal else [])
+        self.goal_values = np.zeros(GOAL_VALUES_SIZE)
+        self.no_previous_xs = np.zeros(2)
         self.hand_vector = np.zeros(len(sim.hand))  # the human's, before hold_hand's
         self.outputs = np.zeros(OUTPUTS_SIZE)
         limit = float(config["max_hand_force"])
@@ -546,6 +625,7 @@ class AssistStep:
         columns[C_HAND] = env.hand_columns[0]
         columns[C_SLAVE_VELOCITY] = env.slave_velocity_columns[0]
         columns[C_TARGET] = env.target_columns[0]
+        columns[C_SLAVE : C_SLAVE + 2] = env.slave_columns
         if type(sim.controller).observed_forces is UMIFController.observed_forces:
             # UMIF's estimate, Fhat_1:2 + Fhat_3:4 (UMIFController.observed_forces)
             observed = [column[f"Fhat_{i}"] for i in (1, 2, 3, 4)]
@@ -590,6 +670,18 @@ class AssistStep:
     @staticmethod
     def _kernel(env):
         return derived_loop(env.sim.loop, "_assist_step", make_assist_step)
+
+    def fill_goal_values(self, env, values: np.ndarray) -> np.ndarray:
+        """``values`` (the ``G_`` layout) for ``env``'s step now: what GoalRole.goal_progress
+        and station_entries read of the task and the role (zeros without a goal role)."""
+        if self.goal:
+            task = env.task
+            vector = task.vector
+            values[G_STEP] = task.pace * env.config["dt_agent"]
+            values[G_DIRECTION] = float(task.direction)
+            values[G_CX], values[G_CY], values[G_RADIUS] = vector[0], vector[1], vector[2]
+            values[G_START_PHASE] = env.role.start_phase
+        return values
 
     # a copy (pickle, deepcopy) takes its kernel again in its own process, from the
     # cache, at its first step (a pickled kernel of a bound source would compile anew)
@@ -648,35 +740,21 @@ class AssistStep:
             observation,
             outputs,
             *self.site.arguments(env),
+            self.goal_weights,
+            self.fill_goal_values(env, self.goal_values),
+            role.previous_xs if self.goal else self.no_previous_xs,
         )
         role.levers, role.change, role.field = levers, change, field
         return self.finish(env, a, done, status, reward, finite, observation, outputs, self.terms)
-
-    @staticmethod
-    def goal_part(env, last_row, terms):
-        """The goal role's part of a step at its new ``last_row`` (GoalRole.terms and
-        observation, _finish_step's reward), from the ``terms`` the call wrote; changes
-        nothing. Returns (the named terms, the reward, the two station entries, the
-        slave's position)."""
-        role = env.role
-        xs = last_row[env.slave_columns]
-        values = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
-        named = {
-            "goal_progress": role.goal_progress(env, role.previous_xs, xs),
-            **{k: values[k] for k in GOAL_TERMS[1:]},
-        }
-        weights = env.reward_weights
-        reward = float(sum(weights[k] * v for k, v in named.items()))
-        return named, reward, role.station_entries(env, last_row), xs
 
     def finish(self, env, a, done, status, reward, finite, observation, outputs, terms):
         """The rest of a step after its compiled call (the single environment's and the
         native vector env's, :func:`teleop_gym.envs.vector_step.step_assistants_compiled`):
         the human's events, the role's hand, the ticks kept, the hand's ``tanh``
-        entries, the goal role's part, and the ends in :meth:`TeleopEnv._finish_step`
-        where the step needs it. ``outputs``, ``terms`` and ``observation`` are what
-        the call wrote for this environment; returns the step's five values."""
-        sim, task, role, human = env.sim, env.episode_task, env.role, env.sim.operator
+        entries, and the ends in :meth:`TeleopEnv._finish_step` where the step needs it
+        (with the goal role's terms by name). ``outputs``, ``terms`` and ``observation``
+        are what the call wrote for this environment; returns the step's five values."""
+        task, role, human = env.episode_task, env.role, env.sim.operator
         done = int(done)
         for when, kind, station in human._events[: int(outputs[O_EVENTS])]:
             human.events.append((float(when), event_text(int(kind), int(station))))
@@ -689,15 +767,13 @@ class AssistStep:
         observation[OBS_HAND:OBS_LEVERS] = hand  # in [-1, 1] or NaN: the clip keeps it
         h0, h1 = hand.tolist()
         finite = bool(finite) and not (math.isnan(h0) or math.isnan(h1))
-        named = None  # the dict of the terms, where a step needs it
-        if self.goal:  # GoalRole.terms, observation; _finish_step's reward
-            named, reward, entries, xs = self.goal_part(env, sim.last_row, terms)
-            role.previous_xs = xs.copy()
-            observation[OBS_LEVERS + 4 :] = entries  # in [-1, 1] or NaN: the clip keeps it
-            finite = finite and math.isfinite(reward) and not any(map(math.isnan, entries))
         if finishes_in_python(env, terminated, truncated, finite):
-            if named is None:
-                named = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
+            named = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
+            if self.goal:  # GoalRole.terms's, by name
+                named = {
+                    "goal_progress": float(outputs[O_GOAL_PROGRESS]),
+                    **{k: named[k] for k in GOAL_TERMS[1:]},
+                }
             return env._finish_step(a, done, named, reason, terminated, truncated, task.result)
         reward = float(reward)
         task.add_return(reward)

@@ -9,11 +9,11 @@ import numpy as np
 
 from teleop_gym.core.config import require
 from teleop_gym.envs.assist import AssistedIntentEnv
+from teleop_gym.envs.assist_step import PROGRESS_BOUND  # its compiled step's bound too
 from teleop_gym.envs.roles import AssistantRole
 from teleop_gym.envs.task import EpisodeTask
 from teleop_gym.operators.base import intent_holder
 
-PROGRESS_BOUND = 2.0  # goal_progress per step is clipped to +-2 (twice the task pace)
 COST_TERMS = ("contour_error", "coordination", "human_effort", "lever_rate", "field_jolt")
 
 
@@ -39,8 +39,9 @@ class GoalRole(AssistantRole):
     stations (the phase from station 0, where the episode starts); its reward is the
     progress toward the human's hidden goal station."""
 
-    # its step in the assistant's compiled call, its progress, reward and station
-    # entries after it in Python (teleop_gym/envs/assist_step.py)
+    # its step in the assistant's compiled call, with its progress, reward and station
+    # entries (teleop_gym/envs/assist_step.py: the arithmetic of goal_progress,
+    # station_entries and AssistedIntentEnv.goal_arc below)
     compiled_assist_step = "goal"
 
     def start(self, env) -> None:

@@ -131,6 +131,7 @@ class CompiledBatch:
         self.humans = Stacked(HUMAN_ARRAYS)
         self.logs = Stacked(("_log",))
         self.progress = Stacked(("_nominal_ticks", "_nominals", "_nominal_count"))  # sites'
+        self.goals = Stacked(("previous_xs",))  # the goal roles' (GoalRole)
         self.rings = Rings()
         self.work: dict = {}
         self.lasts, self.last_views = None, []
@@ -174,6 +175,8 @@ class CompiledBatch:
                 finite=np.zeros(n, dtype=np.bool_),
                 views=np.empty((n, len(form.site.view))),
                 site_results=np.zeros((n, len(form.site.result))),
+                goal_values=np.zeros((n, len(getattr(form, "goal_values", ())))),
+                no_previous_xs=np.zeros((n, 2)),
             )
         return work
 
@@ -243,6 +246,7 @@ def step_assistants_compiled(venv, actions: np.ndarray):
         work["outputs"],
         form.site.columns,
         *_site_arrays(batch, envs, form, work),
+        *_goal_arrays(batch, envs, form, work),
         work["done"],
         work["status"],
         work["rewards"],
@@ -360,6 +364,18 @@ def _site_arrays(batch, envs, form, work) -> tuple:
     return values, *stores, work["views"], work["site_results"]
 
 
+def _goal_arrays(batch, envs, form, work) -> tuple:
+    """The goal roles' arrays of every copy (:class:`AssistStep`'s ``goal_weights``, the
+    values of the step, the roles' ``previous_xs`` stacked); empty weights without one."""
+    values = work["goal_values"]
+    if not form.goal:
+        return form.goal_weights, values, work["no_previous_xs"]
+    for env, row in zip(envs, values, strict=True):
+        form.fill_goal_values(env, row)
+    previous = batch.goals.bind([e.role for e in envs])["previous_xs"]
+    return form.goal_weights, values, previous
+
+
 def _finish_together(venv, clipped, was_clipped, observations, work, logs):
     """The forms' ``finish`` for every copy at once, element by element, where no
     copy's episode ends and every value is finite (the common step); else None, before
@@ -368,7 +384,7 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
     first = envs[0]
     form = first._compiled_form
     assist = type(form) is AssistStep  # the role's hand and levers, the human's events
-    done, status, outputs, terms = work["done"], work["status"], work["outputs"], work["terms"]
+    done, status, outputs = work["done"], work["status"], work["outputs"]
     task = venv._task_state.stack
     result = task["result"]
     steps = [e.steps + 1 for e in envs]
@@ -382,14 +398,6 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
         return None
     lasts = logs[np.arange(n), done - 1]  # every copy ticked: its new last row
     rewards = work["rewards"].copy()
-    goals = None
-    if assist and form.goal:  # GoalRole's part, copy by copy (it reads the human's stations)
-        goals = [form.goal_part(e, lasts[i], terms[i]) for i, e in enumerate(envs)]
-        entries = np.array([g[2] for g in goals])
-        rewards[:] = [g[1] for g in goals]
-        if not (np.isfinite(rewards).all() and not np.isnan(entries).any()):
-            return None
-        observations[:, OBS_LEVERS + 4 :] = entries  # in [-1, 1]: the kernel clipped the rest
     if assist:
         observations[:, OBS_HAND:OBS_LEVERS] = hand
         _keep_assistants(envs, outputs)
@@ -402,9 +410,6 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
         sim.ticks, sim.t, sim.status = ticks, ticks * sim.dt, STATUS_OK
         sim.last_row = last
     keep_step(envs, clipped, was_clipped, done, steps, result)
-    if goals is not None:
-        for env, goal in zip(envs, goals, strict=True):
-            env.role.previous_xs = goal[3].copy()
     task["metric_vector"][:, M_RETURN] += rewards  # EpisodeTask.add_return
     falses = np.zeros(n, dtype=bool)
     return observations, rewards, falses, falses.copy(), {}  # the lean infos stack to {}

@@ -187,7 +187,9 @@ def collect(job) -> tuple[np.ndarray, np.ndarray, list[float]]:
     state, seeds, env_id, config, o = job
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        env = make_env(env_id, config)
+        # the lean info: the same observations and rewards (the info is not read), a
+        # faster step (the collection, 2026-12-24: 1,150-1,200 -> 1,310-1,390 steps/s)
+        env = make_env(env_id, deep_merge(config, {"info_level": "lean"}))
     plain = env.unwrapped
     sizes = _sizes(plain, o)
     station = teacher_spec(o["teacher"])
