@@ -21,7 +21,7 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/AssistedIntent-v2": True,
     "TeleopGym/ContourFollowingDelay-v0": True,  # the operator at the master site
     "TeleopGym/AssistedIntentDelay-v1": True,  # the assistant at the master site
-    "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in Python
+    "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in the call too
 }
 
 

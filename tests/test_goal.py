@@ -484,3 +484,38 @@ def test_the_learner_sees_the_nearest_station_third_with_the_memory():
         gaps = (gaps + memory.half) % (2 * memory.half) - memory.half
         np.testing.assert_array_equal(plain.order(gaps), np.argsort(gaps))
         assert memory.order(gaps).tolist() == [0, 1, 2, 3, 4, 5], offset
+
+
+@pytest.mark.kernels  # the compiled form, and as plain Python in the README's second pass
+def test_the_compiled_goal_arc_is_the_envs_on_every_branch():
+    """The assistant's compiled step takes AssistedGoal's goal part in the call
+    (teleop_gym/envs/assist_step.py); its arc to the goal in force equals
+    ``AssistedIntentEnv.goal_arc`` bit for bit at drawn slave positions and human
+    states: dwelling at a station or on a trip, either direction, and the far side
+    (a goal more than 0.9 pi away on a trip, measured the way the human goes)."""
+    from teleop_gym.envs.assist_step import AssistStep, _goal_arc
+    from teleop_gym.operators.human_kernel import S_DIRECTION, S_GOAL, S_GOAL_PHASE, S_STATION
+
+    env = gym.make("TeleopGym/AssistedGoal-v2").unwrapped
+    env.reset(seed=11)
+    env.step(np.zeros(4, np.float32))
+    human = intent_holder(env.sim.operator)
+    form = AssistStep(env, goal=True)  # (as plain Python the env steps without it)
+    values = form.fill_goal_values(env, np.zeros(len(form.goal_values)))
+    rng = np.random.default_rng(0)
+    center, radius = env.task.vector[0:2], float(env.task.vector[2])
+    far = dwelling = 0
+    for _ in range(400):
+        human.state[S_STATION] = rng.integers(0, 6)
+        human.state[S_GOAL] = rng.integers(0, 6)
+        human.state[S_DIRECTION] = rng.choice([-1.0, 1.0])
+        on_trip = rng.random() < 0.7
+        human.state[S_GOAL_PHASE] = rng.uniform(-7, 7) if on_trip else np.nan
+        angle = rng.uniform(-np.pi, np.pi)
+        xs = center + radius * rng.uniform(0.9, 1.1) * np.array([np.cos(angle), np.sin(angle)])
+        expected = env.goal_arc(xs)
+        got = _goal_arc(human.state, human._options, values, xs[0], xs[1])
+        assert got == expected, (human.state[[S_STATION, S_GOAL, S_GOAL_PHASE]], xs)
+        dwelling += not on_trip
+        far += on_trip and abs(expected) > 0.9 * np.pi * radius * 0.999
+    assert dwelling > 50 and far > 10  # both branches met
