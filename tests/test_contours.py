@@ -71,3 +71,33 @@ def test_at_and_near_a_circles_centre_the_distance_is_minus_the_radius(offset):
     dist, tangent, _ = contour_features(contour.vector, p, 1.0)
     assert dist == pytest.approx(-(0.5 - np.hypot(offset, 0.5 * offset)), abs=1e-12)
     assert np.hypot(*tangent) == pytest.approx(1.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("name, extra", SHAPES)
+def test_the_gradient_is_the_pow_formulas_bit_for_bit(name, extra):
+    """contour_gradient_xy takes ``|d|`` for ``|d| ** (n - 1)`` on the ellipse (n = 2),
+    contour_hessian 1 for ``|d| ** (n - 2)``: the same bits as C's ``pow``
+    (``math.pow``), at points inside, on and outside the contour, at its centre and
+    axes, and for every other exponent through pow itself."""
+    import math
+
+    from teleop_gym.model.contours import contour_gradient_xy, contour_hessian
+
+    contour = make_contour(name, **extra)
+    vector = contour.vector
+    a, b, n = vector[2], vector[3], vector[4]
+    rng = np.random.default_rng(3)
+    points = rng.uniform(-2.0, 2.0, (3000, 2)) + vector[0:2]
+    centre = vector[0:2]
+    points = np.concatenate([points, [centre, centre + [a, 0.0], centre + [0.0, -b]]])
+    for px, py in points.tolist():
+        dx, dy = (px - vector[0]) / a, (py - vector[1]) / b
+        expected = (
+            a * b * n * math.pow(abs(dx), n - 1.0) * np.sign(dx) / a,
+            a * b * n * math.pow(abs(dy), n - 1.0) * np.sign(dy) / b,
+        )
+        got = contour_gradient_xy(vector, px, py)
+        assert got[0] == expected[0] and got[1] == expected[1], (px, py)
+        h = contour_hessian(vector, np.array([px, py]))
+        assert h[0, 0] == a * b * n * (n - 1.0) * math.pow(abs(dx), n - 2.0) / (a * a)
+        assert h[1, 1] == a * b * n * (n - 1.0) * math.pow(abs(dy), n - 2.0) / (b * b)

@@ -33,10 +33,21 @@ def contour_value_xy(contour, px, py):
 
 @kernel(inline=True)
 def contour_gradient_xy(contour, px, py):
-    """grad f at (px, py) as a pair [m]."""
+    """grad f at (px, py) as a pair [m].
+
+    For the ellipse (n = 2) ``|d| ** (n - 1)`` is ``|d|``: C's ``pow(x, 1)`` is x
+    exactly, so the branch gives the same bits without the two calls (about 30 ns
+    each, of the 165 ns of a field velocity; tests/test_contours.py checks the bits).
+    The value's ``|d| ** 2`` keeps ``pow``: ``d * d`` differs from it in the last bit
+    for some d (docs/reports/2026-12-24-goal-step.md)."""
     a, b, n = contour[2], contour[3], contour[4]
     dx = (px - contour[0]) / a
     dy = (py - contour[1]) / b
+    if n == 2.0:
+        return (
+            a * b * n * abs(dx) * np.sign(dx) / a,
+            a * b * n * abs(dy) * np.sign(dy) / b,
+        )
     return (
         a * b * n * abs(dx) ** (n - 1.0) * np.sign(dx) / a,
         a * b * n * abs(dy) ** (n - 1.0) * np.sign(dy) / b,
@@ -64,8 +75,11 @@ def contour_hessian(contour, p):
     dx = (p[0] - contour[0]) / a
     dy = (p[1] - contour[1]) / b
     h = np.zeros((2, 2))
-    h[0, 0] = a * b * n * (n - 1.0) * abs(dx) ** (n - 2.0) / (a * a)
-    h[1, 1] = a * b * n * (n - 1.0) * abs(dy) ** (n - 2.0) / (b * b)
+    # the ellipse's |d| ** 0 is 1: C's pow(x, 0) is 1 for every x (the same bits)
+    ex = 1.0 if n == 2.0 else abs(dx) ** (n - 2.0)
+    ey = 1.0 if n == 2.0 else abs(dy) ** (n - 2.0)
+    h[0, 0] = a * b * n * (n - 1.0) * ex / (a * a)
+    h[1, 1] = a * b * n * (n - 1.0) * ey / (b * b)
     return h
 
 
