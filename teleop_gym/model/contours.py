@@ -43,15 +43,9 @@ def contour_gradient_xy(contour, px, py):
     a, b, n = contour[2], contour[3], contour[4]
     dx = (px - contour[0]) / a
     dy = (py - contour[1]) / b
-    if n == 2.0:
-        return (
-            a * b * n * abs(dx) * np.sign(dx) / a,
-            a * b * n * abs(dy) * np.sign(dy) / b,
-        )
-    return (
-        a * b * n * abs(dx) ** (n - 1.0) * np.sign(dx) / a,
-        a * b * n * abs(dy) ** (n - 1.0) * np.sign(dy) / b,
-    )
+    ex = abs(dx) if n == 2.0 else abs(dx) ** (n - 1.0)
+    ey = abs(dy) if n == 2.0 else abs(dy) ** (n - 1.0)
+    return a * b * n * ex * np.sign(dx) / a, a * b * n * ey * np.sign(dy) / b
 
 
 @kernel
