@@ -192,6 +192,22 @@ def test_bad_actions():
     assert np.allclose(info["F_H"], [10.0, -5.0])
 
 
+def test_the_step_keeps_its_own_copy_of_the_action():
+    """An action within [-1, 1] (the check's fast path) is kept as a copy, never the
+    caller's array; the bounds themselves are not clipping."""
+    env = gym.make("TeleopGym/ContourFollowing-v2", config={"info_level": "lean"}).unwrapped
+    env.reset(seed=0)
+    for values in ([0.25, -0.5], [1.0, -1.0]):
+        action = np.array(values)  # float64: the check's array could be this one
+        env.step(action)
+        kept = env.previous_action
+        action[:] = 0.75
+        assert kept is not action and kept.dtype == np.float64 and kept.tolist() == values
+    assert env.clipped_actions == 0
+    env.step(np.array([1.5, 0.0], dtype=np.float32))
+    assert env.clipped_actions == 1 and env.previous_action.tolist() == [1.0, 0.0]
+
+
 def test_config_errors_name_the_key(tmp_path):
     with pytest.raises(ConfigError, match="unknown config key 'config.contorl'"):
         gym.make("TeleopGym/ContourFollowing-v0", config={"contorl": 1})

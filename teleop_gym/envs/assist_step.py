@@ -756,8 +756,10 @@ class AssistStep:
         are what the call wrote for this environment; returns the step's five values."""
         task, role, human = env.episode_task, env.role, env.sim.operator
         done = int(done)
-        for when, kind, station in human._events[: int(outputs[O_EVENTS])]:
-            human.events.append((float(when), event_text(int(kind), int(station))))
+        events = int(outputs[O_EVENTS])
+        if events:  # (most steps have none)
+            for when, kind, station in human._events[:events]:
+                human.events.append((float(when), event_text(int(kind), int(station))))
         role._change_square = float(outputs[O_CHANGE_SQUARE])
         role.hand_force = (
             outputs[O_HAND_FORCE : O_HAND_FORCE + 2].copy() if outputs[O_HAND_HELD] else None

@@ -74,11 +74,11 @@ INFO_LEVELS = ("full", "lean")
 REAL_KINDS = "fiu"  # numpy dtype kinds of real numbers: float, signed and unsigned int
 
 
-def checked_actions(action, shape: tuple) -> np.ndarray:
-    """``action`` as float64 of exactly ``shape``, or a ``ValueError`` that names the
-    shape and type received and those expected (no reshaping: a (2, 1) action for a
-    (2,) space is a mistake, not a vector; strings, booleans and complex numbers are
-    refused)."""
+def checked_actions(action, shape: tuple, copy: bool = False) -> np.ndarray:
+    """``action`` as float64 of exactly ``shape`` (a new array with ``copy``), or a
+    ``ValueError`` that names the shape and type received and those expected (no
+    reshaping: a (2, 1) action for a (2,) space is a mistake, not a vector; strings,
+    booleans and complex numbers are refused)."""
     try:
         a = np.asarray(action)
     except ValueError:  # a ragged list: numpy's "inhomogeneous shape"
@@ -88,7 +88,7 @@ def checked_actions(action, shape: tuple) -> np.ndarray:
     if a.shape != shape or a.dtype.kind not in REAL_KINDS:
         got = f"shape {a.shape} and dtype {a.dtype}"
         raise ValueError(f"action has {got}; expected shape {shape} of real numbers in [-1, 1]")
-    return a.astype(np.float64, copy=False)
+    return a.astype(np.float64, copy=copy)
 
 
 PROBE_SECONDS = 0.1  # [s] the start run at construction (:func:`probe_start`)
@@ -431,14 +431,22 @@ class TeleopEnv(gym.Env):
         return observation, self._info({})
 
     def _check_action(self, action) -> np.ndarray:
-        a = checked_actions(action, (self.action_size,))
-        values = a.tolist()  # a few floats: Python's own arithmetic beats numpy's calls
+        """``action`` as a new float64 array, clipped to [-1, 1] (counted in
+        ``clipped_actions``); a ``ValueError`` for a wrong shape or type, or a value
+        that is not finite."""
+        a = checked_actions(action, (self.action_size,), copy=True)  # not the caller's
+        values = a.tolist()
+        for x in values:  # a few floats: Python's own comparisons beat numpy's calls
+            if not -1.0 <= x <= 1.0:  # out of range, or NaN
+                return self._clipped_action(values)
+        return a
+
+    def _clipped_action(self, values: list) -> np.ndarray:
+        """:meth:`_check_action` where a value is outside [-1, 1] or not a number."""
         if not all(math.isfinite(x) for x in values):
             raise ValueError(f"action {values} is not finite; expected values in [-1, 1]")
-        clipped = [min(max(x, -1.0), 1.0) for x in values]
-        if clipped != values:
-            self.clipped_actions += 1
-        return np.array(clipped)
+        self.clipped_actions += 1
+        return np.array([min(max(x, -1.0), 1.0) for x in values])
 
     def step(self, action):
         if self._compiled and self.sim.status == STATUS_OK:
