@@ -323,6 +323,7 @@ def test_perf_reports_every_figure_it_promises():
         rounds=3,
         ids=False,  # below: test_perf_reports_every_current_id
     )
+    assert result["machine"] == perf.machine()
     assert {"mif/paper_spring", "mif/groove", "spsd/free"} <= set(result["env_steps_per_second"])
     assert result["assist_steps_per_second"] > 0
     assert set(result["vector_assist_steps_per_second"]) == {"1", "16", "64"}
@@ -346,6 +347,29 @@ def test_perf_reports_every_figure_it_promises():
     for row in result["info_level"].values():  # lean over full, paired like the others
         assert row["lean_steps_per_second"] > 0 and row["full_steps_per_second"] > 0
         assert row["lean_over_full"] == sorted(row["lean_over_full_rounds"])[1]
+
+
+def test_perf_names_the_machine_its_figures_hold_for():
+    """perf's ``machine``: the processor, the cores and the versions a ratio to
+    Reacher-v5 depends on, as installed here (MuJoCo None where it is not)."""
+    import os
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    import numba
+
+    from teleop_gym.benchmark import perf
+
+    found = perf.machine()
+    assert isinstance(found["cpu"], str) and found["cpu"].strip()
+    assert found["cores"] == os.cpu_count() and found["python"] == platform.python_version()
+    assert found["numpy"] == np.__version__ and found["numba"] == numba.__version__
+    assert found["gymnasium"] == gym.__version__
+    try:
+        mujoco = version("mujoco")
+    except PackageNotFoundError:
+        mujoco = None
+    assert found["mujoco"] == mujoco
 
 
 LEAN = {"info_level": "lean", "episode_length": 0.1}

@@ -30,7 +30,11 @@ warm-up step first (compilation excluded):
   (``lean_vector_16_vs_reacher``) and, where its assist copies step in one compiled
   call, over its batched Python step (``vector_16_compiled_vs_python``), all paired;
 - ``step_overhead_fraction``: 1 - the ticks' time over the step's (MIF, spring field);
-  ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id.
+  ``assist_step_us`` and ``assist_ticks_us_per_step``: the same split for the assist id;
+- ``machine``: the processor, its cores and the versions of Python, numpy, numba,
+  gymnasium and MuJoCo (:func:`machine`): a ratio to Reacher-v5 holds for its machine
+  (ContourFollowing-v2 read 1.3 times Reacher-v5 on one machine here and 0.8 on another,
+  docs/reports/2026-12-25-action-check.md).
 
 Every ratio is **paired**: its two figures are measured back to back, ``rounds``
 times, and the ratio is the median of the rounds' ratios (``*_rounds`` lists them).
@@ -40,6 +44,7 @@ of figures taken minutes apart measures the drift more than the code.
 
 from __future__ import annotations
 
+import os
 import statistics
 import subprocess
 import sys
@@ -404,6 +409,37 @@ MAKE = (
 )
 
 
+def machine() -> dict:
+    """What the figures were measured on: the processor's model (``/proc/cpuinfo``'s
+    ``model name`` where there is one, else ``platform.processor()``), the cores, the
+    platform and the versions of Python, numpy, numba, gymnasium and MuJoCo (None
+    where it is not installed)."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    cpu = ""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as info:
+            cpu = next(
+                (ln.split(":", 1)[1].strip() for ln in info if ln.startswith("model name")), ""
+            )
+    except OSError:
+        pass
+    versions = {}
+    for package in ("numpy", "numba", "gymnasium", "mujoco"):
+        try:
+            versions[package] = version(package)
+        except PackageNotFoundError:
+            versions[package] = None
+    return {
+        "cpu": cpu or platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        **versions,
+    }
+
+
 def reacher_speed(steps: int = 5000, repeats: int = 3) -> float | None:
     """Reacher-v5's steps per second, or None without gymnasium[mujoco]."""
     import gymnasium as gym
@@ -436,7 +472,8 @@ def measure(
             log(f"perf: {text} ({time.perf_counter() - started:.0f} s so far)")
 
     stage("single environments, every controller and world")
-    result = {"env_steps_per_second": env_speeds(controllers, worlds, steps, repeats)}
+    result = {"machine": machine()}
+    result["env_steps_per_second"] = env_speeds(controllers, worlds, steps, repeats)
     stage("the bare simulator loop")
     result["loop_ticks_per_second"] = {
         k: v["ticks_per_second"] for k, v in loop_speed(controllers, loop_ticks, repeats).items()
@@ -552,6 +589,12 @@ def print_result(result: dict) -> None:
                 f"  {cell:34s} lean {row['lean_steps_per_second']:9,.0f}  full "
                 f"{row['full_steps_per_second']:9,.0f}  lean / full {row['lean_over_full']:.2f}"
             )
+    if "machine" in result:
+        m = result["machine"]
+        print(
+            f"machine: {m['cpu']}, {m['cores']} cores; Python {m['python']}, numba "
+            f"{m['numba']}, gymnasium {m['gymnasium']}, mujoco {m['mujoco']}"
+        )
     print("ContourFollowing-v2 steps per second (20 ticks of 1 ms a step):")
     for cell, rate in result["env_steps_per_second"].items():
         print(f"  {cell:24s} {rate:10,.0f}")
