@@ -327,8 +327,17 @@ def test_perf_reports_every_figure_it_promises():
     assert {"mif/paper_spring", "mif/groove", "spsd/free"} <= set(result["env_steps_per_second"])
     assert result["assist_steps_per_second"] > 0
     assert set(result["vector_assist_steps_per_second"]) == {"1", "16", "64"}
-    assert 0.0 < result["step_overhead_fraction"] < 1.0
-    assert 0.0 < result["assist_ticks_us_per_step"] < result["assist_step_us"]
+    assert np.isfinite(result["step_overhead_fraction"])  # below 1: ticks took time
+    assert result["step_overhead_fraction"] < 1.0  # (its sign: below)
+    assert result["ticks_us_per_step"] > 0 and result["assist_ticks_us_per_step"] > 0
+    # The split's sign needs more than 5 steps. It compares two runs of the episode, the
+    # ticks timed in Python and then the compiled step; over 5 steps (0.2 ms) the two
+    # differ by more than the 20-25 % that the Python adds when the other core is busy
+    # (CI once read -0.014). Over 400 steps a run, the median of 5 pairs:
+    for env_id in (perf.ENV_ID, perf.ASSIST_ID):
+        split = perf.step_overhead(steps=400, repeats=5, env_id=env_id)
+        assert 0.0 < split["step_overhead_fraction"] < 1.0, (env_id, split)
+        assert 0.0 < split["ticks_us_per_step"] < split["step_us"], (env_id, split)
     assert all(v > 0 for v in result["env_steps_per_second"].values())
     assert result["loop_ticks_per_second"]["mif"] > 0
     assert set(result["vector_steps_per_second"]) == {"1", "16", "64"}
