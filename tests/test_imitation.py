@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 import yaml
+from station_logits import ensemble_and_member_logits
 
 from teleop_gym.core.config import ConfigError
 from teleop_gym.learning.training import load_training_config, train
@@ -153,17 +154,12 @@ def test_an_ensemble_run_writes_the_seeds_as_one_policy_with_their_mean_logits(t
     with a card listing its members."""
     import torch
 
-    from teleop_gym.learning.models import load_card, load_model
+    from teleop_gym.learning.models import load_card
 
     hyper = {**TINY["hyperparameters"], "hidden": [8, 8]}
     config = _config(tmp_path, seeds=[0, 1], ensemble=True, hyperparameters=hyper)
     paths = train(config, tmp_path / "run", log=lambda *_: None)
-    one = load_model(tmp_path / "run" / "ensemble" / "model.zip").policy
-    members = [load_model(p).policy for p in paths]
-    x = torch.as_tensor(np.random.default_rng(3).uniform(-1, 1, (100, 55)), dtype=torch.float32)
-    with torch.no_grad():
-        ours = one.action_net(one.mlp_extractor.forward_actor(x))
-        logits = [m.action_net(m.mlp_extractor.forward_actor(x)) for m in members]
+    ours, logits = ensemble_and_member_logits(tmp_path / "run" / "ensemble" / "model.zip", paths)
     torch.testing.assert_close(ours, (logits[0] + logits[1]) / 2, atol=1e-5, rtol=0)
     assert not torch.allclose(logits[0], logits[1], atol=1e-3)  # two students, not one
     card = load_card(tmp_path / "run" / "ensemble" / "model.zip")

@@ -142,10 +142,11 @@ def ensemble_runs(folders, out, arbitration=None) -> Path:
     env.close()
     save_model_atomically(model, out / "model.zip")
     width = model.policy.mlp_extractor.policy_net[0].out_features
+    algorithms = sorted({c["algorithm"] for c in cards})  # DAgger, PPO fine-tuned, or both
     write_json_atomically(
         out / "card.json",
         {
-            "algorithm": "DAgger",
+            "algorithm": "+".join(algorithms),
             "env_id": env_id,
             "env_config": env_config,
             "wrapper": WRAPPER,

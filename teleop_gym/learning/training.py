@@ -2,8 +2,11 @@
 
 A training file (``configs/train/*.yaml``) names the algorithm (PPO or SAC), the
 environment id and its config (for the assist ids, ``human_presets``), the
-timesteps, the seeds, the hyperparameters and the parallel environments.  Each seed
-trains into ``OUT/seed_<s>/``:
+timesteps, the seeds, the hyperparameters and the parallel environments (over
+``cells``, rollout env i in cell i mod n). A PPO or SAC run may start from a trained
+model (``init``), PPO's first updates fitting its value function alone
+(``value_warmup``): fine-tuning (docs/training.md). Each seed trains into
+``OUT/seed_<s>/``:
 
 - ``checkpoint.zip`` and ``checkpoint.json`` every ``checkpoint_every`` steps, each
   written to a temporary file and renamed (a kill never leaves a half-written one);
@@ -53,6 +56,11 @@ TRAIN_DEFAULTS = {
     "threads": 1,
     "ensemble": False,  # DAgger station students: also the seeds as one (<out>/ensemble)
     "arbitration": None,  # the ensemble's hand-over to the follower: {low, high} or null
+    # PPO/SAC from a trained policy: a model.zip, or seed: model.zip (docs/training.md,
+    # "Fine-tuning"); value_warmup: PPO's first steps train only the value function
+    "init": None,
+    "value_warmup": 0,
+    "cells": None,  # name: config over env.config; rollout env i runs cell i mod n
     "description": "",
 }
 
@@ -76,6 +84,8 @@ def load_training_config(path: str | Path) -> dict:
     # free-form parts, checked by SB3 and by the environment: taken as given
     free = {"seeds": data.pop("seeds", [0]), "hyperparameters": data.pop("hyperparameters", {})}
     free["arbitration"] = data.pop("arbitration", None)  # checked by check_arbitration
+    free["init"] = data.pop("init", None)  # checked by check_init
+    free["cells"] = data.pop("cells", None)  # each cell's config: made by check_hyperparameters
     env = data.get("env")
     env_config = env.pop("config", {}) if isinstance(env, dict) else {}
     config = merge(TRAIN_DEFAULTS, data, str(path))
@@ -115,9 +125,17 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     need(isinstance(c["threads"], int) and c["threads"] >= 1, "threads", "an integer >= 1")
     need(isinstance(c["ensemble"], bool), "ensemble", "true or false")
     need(
-        not c["ensemble"] or (c["algorithm"] == "DAgger" and len(c["seeds"]) >= 2),
+        not c["ensemble"]
+        or (
+            len(c["seeds"]) >= 2
+            and (
+                c["algorithm"] == "DAgger"
+                or (c["algorithm"] == "PPO" and c["wrapper"] == "goal_station_choice")
+            )
+        ),
         "ensemble",
-        "false, or true for DAgger station students over 2 or more seeds",
+        "false, or true for station students over 2 or more seeds (DAgger, or PPO with "
+        "wrapper goal_station_choice)",
     )
     from teleop_gym.learning.goal_belief import WRAPPERS, check_arbitration
 
@@ -136,6 +154,33 @@ def check_training_config(c: dict, where: str = "training config") -> None:
     )
     for key in ("checkpoint_every",):
         need(isinstance(c[key], int) and c[key] > 0, key, "an integer > 0")
+    need(_whole(c["value_warmup"], 0), "value_warmup", "a whole number of steps >= 0")
+    need(
+        c["value_warmup"] == 0 or (c["algorithm"] == "PPO" and c["init"] is not None),
+        "value_warmup",
+        "0, or steps > 0 for PPO with init (the value function of a policy trained before)",
+    )
+    need(
+        c["init"] is None or c["algorithm"] in ("PPO", "SAC"),
+        "init",
+        "null for DAgger and BC (they train from scratch)",
+    )
+    check_init(c, where)
+    need(
+        c["cells"] is None
+        or (
+            isinstance(c["cells"], dict)
+            and c["cells"]
+            and all(isinstance(v, dict) or v is None for v in c["cells"].values())
+        ),
+        "cells",
+        "null, or a mapping of name: config (merged over env.config)",
+    )
+    need(
+        c["cells"] is None or (c["algorithm"] in ("PPO", "SAC") and c["vec_env"] != "native"),
+        "cells",
+        "null for DAgger and BC (their cells are hyperparameters) and for vec_env native",
+    )
     need(isinstance(c["eval"]["every"], int) and c["eval"]["every"] > 0, "eval.every", "> 0")
     need(
         isinstance(c["eval"]["episodes"], int) and c["eval"]["episodes"] >= 1,
@@ -146,6 +191,50 @@ def check_training_config(c: dict, where: str = "training config") -> None:
 
     known = teleop_gym.ENV_IDS + teleop_gym.LEGACY_ENV_IDS
     need(c["env"]["id"] in known, "env.id", f"one of {list(known)}")
+
+
+def init_path(c: dict, seed: int) -> Path | None:
+    """The model.zip that ``seed`` starts from (``init``: one path, or seed: path), or
+    None (a fresh policy)."""
+    init = c["init"]
+    if init is None:
+        return None
+    if isinstance(init, dict):
+        if seed not in init:
+            raise ConfigError(f"init has no model for seed {seed}; it names seeds {sorted(init)}")
+        init = init[seed]
+    return Path(init)
+
+
+def check_init(c: dict, where: str = "training config") -> None:
+    """``init``: null, a model.zip, or a mapping of seed: model.zip for every seed; each
+    file a whole stable-baselines3 zip (checked before anything is trained)."""
+    init = c["init"]
+    if init is None:
+        return
+    if isinstance(init, dict):
+        bad = [k for k in init if isinstance(k, bool) or not isinstance(k, int)]
+        if bad or not init:
+            raise ConfigError(
+                f"{where}: init = {init!r}: expected a model.zip or a mapping of seed: model.zip"
+            )
+        missing = [s for s in c["seeds"] if s not in init]
+        if missing:
+            raise ConfigError(f"{where}: init names no model for seed(s) {missing}")
+    elif not isinstance(init, str):
+        raise ConfigError(f"{where}: init = {init!r}: expected a model.zip or seed: model.zip")
+    if "policy_kwargs" in c["hyperparameters"]:
+        raise ConfigError(
+            f"{where}: hyperparameters.policy_kwargs with init: the network is the init "
+            "model's; leave policy_kwargs out"
+        )
+    for seed in c["seeds"]:
+        path = init_path(c, seed)
+        if not path.is_file() or not whole_model_zip(path):
+            raise ConfigError(
+                f"{where}: init {str(path)!r} (seed {seed}) is not a whole "
+                "stable-baselines3 model.zip"
+            )
 
 
 # constructor arguments that train() sets itself (not hyperparameters of the file)
@@ -179,6 +268,11 @@ def check_hyperparameters(c: dict, where: str = "training config") -> None:
 
     from stable_baselines3 import PPO, SAC
 
+    for name, cell in rollout_cells(c):  # each cell's config made once, before any file
+        try:
+            make_env(c["env"]["id"], cell).close()
+        except ConfigError as error:
+            raise ConfigError(f"{where}: cells.{name}: {error}") from None
     algorithm = {"PPO": PPO, "SAC": SAC}[c["algorithm"]]
     allowed = sorted(
         name
@@ -327,6 +421,47 @@ def rollout_config(config: dict) -> dict:
     return {"info_level": "lean", **config["env"]["config"]}
 
 
+def rollout_cells(config: dict) -> list[tuple[str, dict]]:
+    """The rollouts' configs, (name, config): each of ``cells`` merged over
+    :func:`rollout_config`, or that alone; rollout env i runs cell i mod n."""
+    from teleop_gym.core.config import deep_merge
+
+    base = rollout_config(config)
+    if not config.get("cells"):
+        return [("env", base)]
+    return [(name, deep_merge(base, extra or {})) for name, extra in config["cells"].items()]
+
+
+def _value_warmup(steps: int):
+    """A callback that freezes the actor (the policy network and its head) while fewer
+    than ``steps`` steps are done, so that the first updates of a policy trained before
+    fit only its value function: a fresh critic's advantages would otherwise move a
+    good actor at random (the warm-up of fine-tuning from imitation, e.g. Nair et al.
+    2020, Uchendu et al. 2023)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class ValueWarmup(BaseCallback):
+        def _actor(self):
+            policy = self.model.policy
+            return [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters()]
+
+        def _set(self):
+            frozen = self.model.num_timesteps < steps
+            for p in self._actor():
+                p.requires_grad_(not frozen)
+
+        def _on_training_start(self):
+            self._set()
+
+        def _on_rollout_end(self):  # before the update on the rollout just collected
+            self._set()
+
+        def _on_step(self) -> bool:
+            return True
+
+    return ValueWarmup()
+
+
 def _next(n: int, every: int) -> int:
     return (n // every + 1) * every
 
@@ -395,6 +530,12 @@ def _train_seeds(config, out, resume, log, jobs, backend, address, seeds) -> lis
     for seed, path in zip(seeds, paths, strict=True):
         log(f"seed {seed}: {path}")
     return paths
+
+
+def _init_card(init: Path) -> dict | None:
+    """The card beside an init model.zip (what it was), or None where it has none."""
+    path = init.parent / "card.json"
+    return load_json(path, "init model's card") if path.is_file() else None
 
 
 def finished_run(run_dir: Path) -> bool:
@@ -467,11 +608,13 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
                 "it aside to train this seed from the start"
             )
 
+    cells = rollout_cells(config)
+
     def factory(rank, seed=seed):
         def make():
             from teleop_gym.learning.goal_belief import wrap_env
 
-            plain = make_env(config["env"]["id"], rollout_config(config))
+            plain = make_env(config["env"]["id"], cells[rank % len(cells)][1])
             env = Monitor(wrap_env(plain, config["wrapper"]))
             env.reset(seed=seed * 1000 + rank)
             return env
@@ -505,10 +648,25 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             ) from None
         tensorboard = str(run_dir / "tensorboard")
     wall_before = 0.0
+    init = init_path(config, seed)
     if resume and checkpoint.exists():
         model = algorithm.load(checkpoint, env=venv, device="cpu")
         wall_before = float(marker.get("wall_time_s", 0.0))
         log(f"seed {seed}: resuming at {model.num_timesteps:,} steps")
+    elif init is not None:  # fine-tuning: the init's network and weights, the file's settings
+        model = algorithm.load(
+            init,
+            env=venv,
+            device="cpu",
+            seed=seed,
+            verbose=0,
+            tensorboard_log=tensorboard,
+            **config["hyperparameters"],
+        )
+        model.num_timesteps = 0  # the init's own steps are its card's
+        for stale in ("evaluations.jsonl",):
+            if (run_dir / stale).exists():
+                (run_dir / stale).unlink()
     else:
         model = algorithm(
             config["policy"],
@@ -525,10 +683,13 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
     remaining = config["timesteps"] - model.num_timesteps
     started = time.perf_counter()
     if remaining > 0:
+        callbacks = [_callbacks(run_dir, config, seed, config["timesteps"], wall_before)]
+        if config["value_warmup"]:
+            callbacks.append(_value_warmup(config["value_warmup"]))
         model.learn(
             total_timesteps=remaining,
             reset_num_timesteps=False,
-            callback=_callbacks(run_dir, config, seed, config["timesteps"], wall_before),
+            callback=callbacks if len(callbacks) > 1 else callbacks[0],
         )
     wall = wall_before + time.perf_counter() - started
     save_model_atomically(model, final)
@@ -545,6 +706,9 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             "n_envs": config["n_envs"],
             "wrapper": config["wrapper"],
             "hyperparameters": config["hyperparameters"],
+            **({} if init is None else {"init": str(init), "init_card": _init_card(init)}),
+            **({"value_warmup": config["value_warmup"]} if config["value_warmup"] else {}),
+            **({"cells": config["cells"]} if config["cells"] else {}),
             "teleop_gym": __import__("teleop_gym").__version__,
         },
     )
