@@ -93,10 +93,24 @@ def test_the_teacher_spec_names_the_wait_the_hand_rule_and_the_signal():
     from teleop_gym.learning.imitation import teacher_spec
 
     assert teacher_spec("oracle") is None
-    assert teacher_spec("station:0.6") == (0.6, 0, False)
-    assert teacher_spec("station:0.6:hand") == (0.6, 1, False)
-    assert teacher_spec("station:0.6:impulse:signal") == (0.6, 2, True)
-    assert teacher_spec("station:0.4:signal") == (0.4, 0, True)
+    assert teacher_spec("station:0.6") == (0.6, 0, False, None)
+    assert teacher_spec("station:0.6:hand") == (0.6, 1, False, None)
+    assert teacher_spec("station:0.6:impulse:signal") == (0.6, 2, True, None)
+    assert teacher_spec("station:0.4:signal") == (0.4, 0, True, None)
+    assert teacher_spec("station:0.6:impulse:signal:0.2") == (0.6, 2, True, 0.2)
+    assert teacher_spec("station:0.6:impulse:0.1") == (0.6, 2, False, 0.1)
+
+
+def test_the_teachers_impulse_threshold_is_its_memorys():
+    import gymnasium as gym
+
+    from teleop_gym.learning.goal_inference import StationOracle
+
+    env = gym.make(TINY["env"]["id"], config=TINY["env"]["config"]).unwrapped
+    assert StationOracle(env, hand=2).memory.impulse == 0.4  # the memory's own
+    assert StationOracle(env, hand=2, signal=True, impulse=0.2).memory.impulse == 0.2
+    with pytest.raises(ConfigError, match="impulse = 0.0"):
+        StationOracle(env, impulse=0.0)
 
 
 @pytest.mark.parametrize(
@@ -105,6 +119,8 @@ def test_the_teacher_spec_names_the_wait_the_hand_rule_and_the_signal():
         ({"teacher": "wizard"}, "hyperparameters.teacher"),
         ({"teacher": "station:-1"}, "hyperparameters.teacher"),
         ({"teacher": "station:0.6:signal:impulse"}, "hyperparameters.teacher"),
+        ({"teacher": "station:0.6:impulse:signal:0"}, "IMPULSE > 0 N s"),
+        ({"teacher": "station:0.6:impulse:nan"}, "hyperparameters.teacher"),
         ({"action": "dance"}, "hyperparameters.action"),
         ({"episodes": 3}, "unknown DAgger key"),
         ({"hidden": [0]}, "hyperparameters.hidden"),

@@ -198,6 +198,8 @@ class StationOracle:
     :param give: [N] give way to a hand pushing this hard against the drive (0: never)
     :param hold: [s] how long it follows the hand once it gives way
     :param signal: hold at each trip's start until the hand's push shows its way
+    :param impulse: [N s] the leaky impulse's threshold of ``hand`` 2 and of the signal
+        (None: the station memory's own, 0.4)
     """
 
     def __init__(
@@ -211,6 +213,7 @@ class StationOracle:
         give=0.0,
         hold=0.5,
         signal=False,
+        impulse=None,
     ):
         goal_stations(env, "station_oracle", needs="hidden_intent")
         check_ranges(
@@ -225,6 +228,11 @@ class StationOracle:
                 "dead": (dead, dead >= 0.0, ">= 0 [N]"),
                 "give": (give, give >= 0.0, ">= 0 [N] (0: it never gives way)"),
                 "hold": (hold, hold > 0.0, "> 0 [s]"),
+                "impulse": (
+                    impulse,
+                    impulse is None or (math.isfinite(impulse) and impulse > 0.0),
+                    "> 0 [N s], or None for the station memory's own",
+                ),
             },
         )
         self.env, self.filter = env, GoalInferenceAssist(env, near=near, goal_time=goal_time)
@@ -233,7 +241,8 @@ class StationOracle:
         self.hand, self.dead, self.pushed = int(hand), float(dead), False
         self.signal, self.shown = bool(signal), False  # wait for the signal; seen on this trip
         # keeps the hand's leaky impulse [N s] along the task's direction (hand 2)
-        self.memory = StationMemory(self.filter.stations, self.dt, dead, near)
+        extra = {} if impulse is None else {"impulse": float(impulse)}
+        self.memory = StationMemory(self.filter.stations, self.dt, dead, near, **extra)
         self.trip = None
         self.ruled_out: set[int] = set()
         self.at, self.since = None, 0.0  # the station reached, and [s] near it since

@@ -15,8 +15,9 @@ A training file's ``hyperparameters`` (defaults in :data:`DAGGER_DEFAULTS`):
   the belief and the station memory) or ``levers`` (the four levers, wrapper
   ``goal_direct``, mean squared error, inputs the belief);
 - ``teacher``: ``oracle`` (``oracle_assist``, the cell's variant) or
-  ``station:WAIT[:hand|:impulse][:signal]`` (``station_oracle``: the goal only at the
-  stations; ``signal``: nor the trip's way before the hand shows it); or a mapping of
+  ``station:WAIT[:hand|:impulse][:signal][:IMPULSE]`` (``station_oracle``: the goal
+  only at the stations; ``signal``: nor the trip's way before the hand shows it;
+  ``IMPULSE``: the leaky impulse's threshold [N s], 0.4 unless given); or a mapping of
   seed: teacher, each seed taught by its own (an ensemble's members of several rules);
 - ``episodes_per_round``, ``epochs``, ``batch_size``, ``learning_rate``, ``hidden``
   (the MLP's hidden widths), ``cells`` (name: config merged over ``env.config``; each
@@ -120,27 +121,38 @@ def seed_options(o: dict, seed: int) -> dict:
     return {**o, "teacher": teacher}
 
 
-def teacher_spec(text: str) -> tuple[float, int, bool] | None:
-    """None for ``oracle``; (wait, hand rule, signal) for
-    ``station:WAIT[:hand|:impulse][:signal]`` (``signal``: the teacher holds at each
-    trip's start until the hand shows its way, :class:`StationOracle`'s ``signal``)."""
+def teacher_spec(text: str) -> tuple[float, int, bool, float | None] | None:
+    """None for ``oracle``; (wait, hand rule, signal, impulse) for
+    ``station:WAIT[:hand|:impulse][:signal][:IMPULSE]`` (``signal``: the teacher holds
+    at each trip's start until the hand shows its way, :class:`StationOracle`'s
+    ``signal``; ``IMPULSE`` [N s]: the leaky impulse's threshold of the impulse rule and
+    of the signal, None for the station memory's own, 0.4)."""
     if text == "oracle":
         return None
     name, _, rest = str(text).partition(":")
     wait, _, tail = rest.partition(":")
     parts = tail.split(":") if tail else []
+    impulse = None
+    if parts:
+        try:
+            impulse = float(parts[-1])
+        except ValueError:
+            pass
+        else:
+            parts = parts[:-1]
     signal = bool(parts) and parts[-1] == "signal"
     hand = ":".join(parts[:-1] if signal else parts)
     try:
         wait_s = float(wait or 0.0)
     except ValueError:
         wait_s = -1.0
-    if name != "station" or not wait_s >= 0.0 or hand not in HAND_RULES:
+    good_impulse = impulse is None or (math.isfinite(impulse) and impulse > 0.0)
+    if name != "station" or not wait_s >= 0.0 or hand not in HAND_RULES or not good_impulse:
         raise ConfigError(
             f"hyperparameters.teacher = {text!r}: expected oracle or "
-            "station:WAIT[:hand|:impulse][:signal]"
+            "station:WAIT[:hand|:impulse][:signal][:IMPULSE] (WAIT >= 0 s, IMPULSE > 0 N s)"
         )
-    return wait_s, HAND_RULES[hand], signal
+    return wait_s, HAND_RULES[hand], signal, impulse
 
 
 def student_network(sizes, state=None):
@@ -200,7 +212,8 @@ def collect(job) -> tuple[np.ndarray, np.ndarray, list[float]]:
         if station is None:
             teacher = OracleAssist(plain, **oracle_for(env_id, plain))
         else:
-            teacher = StationOracle(plain, wait=station[0], hand=station[1], signal=station[2])
+            wait, hand, signal, impulse = station
+            teacher = StationOracle(plain, wait=wait, hand=hand, signal=signal, impulse=impulse)
         belief = GoalBelief(plain, memory=choose)
         observation, _ = env.reset(seed=seed)
         total = 0.0
