@@ -5,7 +5,9 @@
 # (value_warmup: the actor frozen for 39 rollouts), then a small step (learning rate
 # 3e-5, clip 0.1). The ten rollout envs run the five headline cells, two each. The
 # seven fine-tuned students as one (the mean of their logits, runs/<name>/ensemble),
-# with the hand-over of the DAgger ensemble.
+# with the hand-over of the DAgger ensemble. A study of 2026-12-25, not a shipped policy:
+# as one they scored 4.0 points below the shipped assist on the training humans'
+# selection episodes (docs/reports/2026-12-25-fine-tuning.md).
 #   teleop-gym train configs/train/assist_goal_v2_station_ppo.yaml --jobs 2
 description: "assist policy: the seven DAgger station students fine-tuned by PPO (AssistedGoal-v2)"
 algorithm: PPO
