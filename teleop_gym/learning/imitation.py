@@ -324,9 +324,14 @@ def wrapper_name(o: dict) -> str:
     return "goal_station_choice" if o["action"] == "station" else "goal_direct"
 
 
+def cell_configs(base: dict, cells: dict) -> list[tuple[str, dict]]:
+    """(name, config) of each of ``cells`` (name: config or None) merged over ``base``:
+    DAgger's cells over ``env.config``, and PPO's rollout cells (``training.rollout_cells``)."""
+    return [(name, deep_merge(base, extra or {})) for name, extra in cells.items()]
+
+
 def _cells(config: dict, o: dict) -> list[tuple[str, dict]]:
-    base = config["env"]["config"]
-    return [(name, deep_merge(base, extra or {})) for name, extra in o["cells"].items()]
+    return cell_configs(config["env"]["config"], o["cells"])
 
 
 def check_dagger_config(config: dict) -> None:

@@ -268,7 +268,8 @@ def check_hyperparameters(c: dict, where: str = "training config") -> None:
 
     from stable_baselines3 import PPO, SAC
 
-    for name, cell in rollout_cells(c):  # each cell's config made once, before any file
+    # each cell's config made once, before any file (env.config alone: made by train())
+    for name, cell in rollout_cells(c) if c["cells"] else ():
         try:
             make_env(c["env"]["id"], cell).close()
         except ConfigError as error:
@@ -424,12 +425,12 @@ def rollout_config(config: dict) -> dict:
 def rollout_cells(config: dict) -> list[tuple[str, dict]]:
     """The rollouts' configs, (name, config): each of ``cells`` merged over
     :func:`rollout_config`, or that alone; rollout env i runs cell i mod n."""
-    from teleop_gym.core.config import deep_merge
+    from teleop_gym.learning.imitation import cell_configs
 
     base = rollout_config(config)
     if not config.get("cells"):
         return [("env", base)]
-    return [(name, deep_merge(base, extra or {})) for name, extra in config["cells"].items()]
+    return cell_configs(base, config["cells"])
 
 
 def _value_warmup(steps: int):
@@ -530,12 +531,6 @@ def _train_seeds(config, out, resume, log, jobs, backend, address, seeds) -> lis
     for seed, path in zip(seeds, paths, strict=True):
         log(f"seed {seed}: {path}")
     return paths
-
-
-def _init_card(init: Path) -> dict | None:
-    """The card beside an init model.zip (what it was), or None where it has none."""
-    path = init.parent / "card.json"
-    return load_json(path, "init model's card") if path.is_file() else None
 
 
 def finished_run(run_dir: Path) -> bool:
@@ -664,9 +659,6 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             **config["hyperparameters"],
         )
         model.num_timesteps = 0  # the init's own steps are its card's
-        for stale in ("evaluations.jsonl",):
-            if (run_dir / stale).exists():
-                (run_dir / stale).unlink()
     else:
         model = algorithm(
             config["policy"],
@@ -677,6 +669,7 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             tensorboard_log=tensorboard,
             **config["hyperparameters"],
         )
+    if not (resume and checkpoint.exists()):  # a run from its start: no stale curve
         for stale in ("evaluations.jsonl",):
             if (run_dir / stale).exists():
                 (run_dir / stale).unlink()
@@ -706,7 +699,7 @@ def _train_seed(config: dict, run_dir: Path, seed: int, resume: bool, log, algor
             "n_envs": config["n_envs"],
             "wrapper": config["wrapper"],
             "hyperparameters": config["hyperparameters"],
-            **({} if init is None else {"init": str(init), "init_card": _init_card(init)}),
+            **({} if init is None else {"init": str(init), "init_card": load_card(init) or None}),
             **({"value_warmup": config["value_warmup"]} if config["value_warmup"] else {}),
             **({"cells": config["cells"]} if config["cells"] else {}),
             "teleop_gym": __import__("teleop_gym").__version__,
