@@ -49,6 +49,10 @@ _POPULATION = {
     },
 }
 
+# v3: the populations' version 2 (configs/populations/goals-v2.yaml), whose humans carry
+# the fixes of docs/human.md, with ranges aligned to what people do
+_PEOPLE = {"operator": {"population_version": 2}}
+
 # the ids whose velocity field is on, from their next versions: the target system in
 # two RK4 sub-steps a tick (0.5 ms) instead of ten, within 1e-6 m of the converged
 # integration over 30 s of each id's recorded inputs (docs/model.md 3a)
@@ -83,8 +87,10 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
         _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM),
     ),
     # the benchmark on humans it never trained with: a population per episode, the
-    # held-out one by default, `operator.population: train` for training
-    "TeleopGym/AssistedGoal-v2": (_GOAL, _POPULATION),
+    # held-out one by default, `operator.population: train` for training; v3: the
+    # populations' version 2 (its humans aligned with people) and the field's ids'
+    # two target sub-steps a tick
+    "TeleopGym/AssistedGoal-v3": (_GOAL, _over(_POPULATION, _PEOPLE, _CHEAP_TARGET)),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task,
@@ -119,6 +125,9 @@ LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     # which station is the human after? one scripted human (a preset per episode) that
     # signals for 0.5 s and then lets go (v2 draws its humans from a population)
     "TeleopGym/AssistedGoal-v1": (_GOAL, _SIGNAL_AND_RELEASE),
+    # the assist benchmark of the shipped learned assist and its leaderboard: the
+    # populations' version 1, the target in ten sub-steps a tick
+    "TeleopGym/AssistedGoal-v2": (_GOAL, _POPULATION),
 }
 ENV_IDS: tuple[str, ...] = tuple(ENVIRONMENTS)  # the current versions
 LEGACY_ENV_IDS: tuple[str, ...] = tuple(LEGACY_ENVIRONMENTS)
@@ -150,6 +159,7 @@ _RETIRED_WITH_VECTOR = (
     "TeleopGym/AssistedContour-v2",
     "TeleopGym/AssistedIntent-v1",
     "TeleopGym/AssistedIntentDelay-v0",
+    "TeleopGym/AssistedGoal-v2",
 )
 
 

@@ -21,7 +21,7 @@ COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/AssistedIntent-v2": True,
     "TeleopGym/ContourFollowingDelay-v0": True,  # the operator at the master site
     "TeleopGym/AssistedIntentDelay-v1": True,  # the assistant at the master site
-    "TeleopGym/AssistedGoal-v2": True,  # its progress, reward and stations in the call too
+    "TeleopGym/AssistedGoal-v3": True,  # its progress, reward and stations in the call too
 }
 
 
@@ -81,7 +81,7 @@ CASES = [
     # a pilot (its own hand_vector) and a tremor (the hand acts within the step)
     ("TeleopGym/AssistedIntent-v2", {"operator": {"pilot": {"type": "noisy"}}}),
     ("TeleopGym/AssistedContour-v3", {"human_presets": ["tremor"]}),
-    ("TeleopGym/AssistedGoal-v2", {}),  # the held-out population
+    ("TeleopGym/AssistedGoal-v3", {}),  # the held-out population, version 2
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}, "controller": "umif"}),
     ("TeleopGym/AssistedGoal-v1", {"controller": "spsd"}),  # one scripted human's presets
     # at the master site over a channel: the slave seen late, by the human and the agent

@@ -133,6 +133,16 @@ def test_reproduce_human_on_a_short_config_reports_every_figure(tmp_path):
     assert fixed["stiffness"]["magnitude_N_m"] == pytest.approx(300.0, rel=0.02)
     low, high = e["published"]["stiffness_ratio"]["range"]
     assert low <= fixed["stiffness"]["ratio"] <= high
+    # timed from the movement's onset, each condition's time is the goal-timed one less
+    # that condition's reactions: shorter by about the reaction time for the human that
+    # reacts, by under 0.1 s for the one that moves at once
+    for name, most in (("default", 0.1), ("default+fixes", 0.35)):
+        reaches = presets[name]["reaches"]
+        for c in reaches["conditions"]:
+            assert 0.0 < c["mt_s"] - c["mt_onset_s"] < most, (name, c)
+        assert reaches["from_onset"]["throughput_bits_s"] > reaches["throughput_bits_s"]
+    gap = [c["mt_s"] - c["mt_onset_s"] for c in fixed["reaches"]["conditions"]]
+    assert np.mean(gap) == pytest.approx(fixed["reaches"]["reaction_time_s"], abs=0.06)
     # shown each width (goal_width, a block of trips each), the fixed human's endpoints
     # spread with the width, as people's do; a preset's, aiming at a point, do not
     assert fixed["reaches"]["widths_shown"] and not presets["default"]["reaches"]["widths_shown"]
@@ -267,7 +277,9 @@ def test_humans_drawn_from_a_population_are_measured_and_summarised(tmp_path):
         population = load_population(human["population"])
         kind = next(t for t in population.types if t.name == human["type"])
         options = human["human"]
-        for key in DRAWN_OPTIONS:  # its own draw, within its type's range
+        drawn = [key for key in DRAWN_OPTIONS if key in kind.ranges]
+        assert len(drawn) == 7  # version 1 draws the physiology, not the arm's ellipse
+        for key in drawn:  # its own draw, within its type's range
             low, high = kind.ranges[key]
             assert low <= options[key] <= high, (label, key)
         assert options["goal_reaction"] == max(options["delay"], 0.15)
@@ -276,8 +288,17 @@ def test_humans_drawn_from_a_population_are_measured_and_summarised(tmp_path):
         # the fixes act: a reaction time and an elongated arm, as measured
         rows = {row["figure"]: row["value"] for row in human["judged"]}
         assert rows["reaction_time_s"] > 0.15 and rows["stiffness_ratio"] > 2.5
+        # the fit timed from each trip's onset is kept beside the judged one: with the
+        # reaction left out of the time, a higher throughput
+        assert human["from_onset"]["throughput_bits_s"] > rows["throughput_bits_s"]
     summary = result["draws"]["summary"]
     assert {p: s["humans"] for p, s in summary.items()} == {"train": 1, "heldout": 1}
+    for population, row in summary.items():
+        onset = row["from_onset_throughput_bits_s"]
+        value = humans[f"{population} 0"]["from_onset"]["throughput_bits_s"]
+        assert onset["humans"] == 1 and onset["median"] == value
+        assert onset["in_range"] + onset["above"] + onset["below"] == 1
+        assert onset["above"] == int(value > 4.9) and onset["below"] == int(value < 3.7)
     written = (tmp_path / "draws.md").read_text()
     assert "| throughput_bits_s | 3.7-4.9 |" in written and "heldout: in range" in written
 

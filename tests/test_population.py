@@ -225,3 +225,87 @@ def test_a_fighter_pushes_harder_when_it_takes_over():
     before, after = t < first, (t >= first) & (t < first + 0.4)
     assert np.array_equal(calm[before], fierce[before])
     assert fierce[after].max() > 1.5 * calm[after].max()
+
+
+V3 = "TeleopGym/AssistedGoal-v3"
+
+
+def test_version_2_of_the_populations_aligns_each_human_with_people():
+    """configs/populations/goals-v2.yaml (AssistedGoal-v3's): version 1's types and
+    ranges with the held-out delay at most 0.27 s, tremor from 0.15 N, the arm's
+    ellipse drawn and each human's reaction time its own delay, at least 0.15 s."""
+    from teleop_gym.operators.population import population_file
+
+    assert population_file(1) == "goals" and population_file(2) == "goals-v2"
+    rng = np.random.default_rng(3)
+    for name in ("train", "heldout"):
+        old, new = load_population(name), load_population(name, population_file(2))
+        assert new.version == 2 and old.version == 1 and new.reaction_floor == 0.15
+        assert [t.name for t in new.types] == [t.name for t in old.types]
+        floors = 0
+        for _ in range(2000):
+            kind, options = draw_human(new, rng)
+            assert options["goal_reaction"] == max(options["delay"], 0.15)
+            floors += options["goal_reaction"] == 0.15
+            assert options["tremor"] >= 0.15 and options["delay"] <= 0.27
+            assert 1.5 <= options["stiffness_ratio"] <= 6.0
+        assert floors > 0  # the floor acts on the quickest humans
+        for t_old, t_new in zip(old.types, new.types, strict=True):
+            moved = {k for k in t_old.ranges if t_old.ranges[k] != t_new.ranges.get(k)}
+            assert moved <= {"delay", "tremor"}, (name, t_new.name, moved)
+            assert set(t_new.ranges) - set(t_old.ranges) == {"stiffness_ratio", "stiffness_angle"}
+    train, heldout = (load_population(n, population_file(2)) for n in ("train", "heldout"))
+    wider = 0
+    for key, (low, high) in heldout.types[0].ranges.items():  # still the wider
+        t_low, t_high = train.types[0].ranges[key]
+        assert low <= t_low and high >= t_high, key
+        wider += low < t_low or high > t_high
+    assert wider == len(heldout.types[0].ranges) == 14  # on every drawn option
+    assert heldout.types[0].ranges["stiffness_ratio"] == (1.5, 6.0)
+    assert train.types[0].ranges["stiffness_ratio"] == (2.0, 4.0)
+
+
+def test_v3_draws_from_version_2_and_v2_keeps_version_1():
+    for env_id, version in ((V2, 1), (V3, 2)):
+        for population in ("heldout", "train"):
+            env = gym.make(env_id, config={"operator": {"population": population}}).unwrapped
+            assert env.population.version == version
+            env.reset(seed=4)
+            holder = intent_holder(env.sim.operator)
+            drawn = env.human_draw
+            assert ("goal_reaction" in drawn) == (version == 2)
+            if version == 2:
+                assert holder.options["goal_reaction"] == max(drawn["delay"], 0.15)
+                assert holder.options["stiffness_ratio"] == drawn["stiffness_ratio"] > 1.0
+            else:
+                assert holder.options["goal_reaction"] == 0.0
+                assert holder.options["stiffness_ratio"] == 1.0
+    assert gym.make(V3).unwrapped.config["target_system"]["max_substep"] == 5e-4
+    assert gym.make(V2).unwrapped.config["target_system"]["max_substep"] == 1e-4
+
+
+@pytest.mark.parametrize(
+    ("version", "message"),
+    [
+        (0, r"population_version = 0: expected one of \[1, 2\]"),
+        (3, r"population_version = 3: expected one of \[1, 2\]"),
+        ("2", r"population_version'?: expected a number"),
+        (None, r"population_version'?: expected a number"),
+    ],
+)
+def test_a_bad_population_version_is_refused_by_name(version, message):
+    with pytest.raises(ConfigError, match=message):
+        gym.make(V3, config={"operator": {"population_version": version}})
+
+
+def test_a_bad_reaction_floor_is_refused_by_name(monkeypatch):
+    from teleop_gym.operators import population as module
+
+    data = {"version": 2, "populations": {"p": {"reaction_floor": "fast", "types": {"a": {}}}}}
+    monkeypatch.setattr(module, "_population_file", lambda file: data)
+    module.load_population.cache_clear()
+    try:
+        with pytest.raises(ConfigError, match=r"p\.reaction_floor = 'fast'"):
+            module.load_population("p", "goals-v2")
+    finally:
+        module.load_population.cache_clear()

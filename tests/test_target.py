@@ -190,9 +190,8 @@ def test_every_current_id_with_the_field_on_has_its_sub_steps_set():
         on = [
             i for i in teleop_gym.ENV_IDS if gym.make(i).unwrapped.config["velocity_field"]["gamma"]
         ]
-    # AssistedGoal-v2 keeps its 0.1 ms: its references are the benchmark's (docs/envs/)
-    assert set(on) - set(FIELD_IDS) == {"TeleopGym/AssistedGoal-v2"}
-    assert set(FIELD_IDS) <= set(on)
+    # every one (AssistedGoal-v2, retired, keeps its 0.1 ms: docs/envs/AssistedGoal.md)
+    assert set(on) == set(FIELD_IDS) and "TeleopGym/AssistedGoal-v3" in on
 
 
 @pytest.mark.parametrize("env_id", FIELD_IDS)

@@ -356,7 +356,7 @@ COMPILED_CASES = [  # (compiled only: without the compiler the human has no poin
     ),
     ("TeleopGym/AssistedContour-v3", {}),
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}}),
-    ("TeleopGym/AssistedGoal-v2", {"controller": "umif"}),  # the held-out population
+    ("TeleopGym/AssistedGoal-v3", {"controller": "umif"}),  # the held-out population
     ("TeleopGym/AssistedIntentDelay-v1", {}),  # at the master site: the slave seen late
     ("TeleopGym/AssistedIntentDelay-v1", {"controller": "umif", "channel": {"loss": 0.2}}),
 ]

@@ -34,6 +34,8 @@ EPISODE_HASHES = {
     "TeleopGym/AssistedContour-v3": "cd130bdf0fb6e614",
     "TeleopGym/AssistedIntent-v2": "6f3ea78786bb2c80",
     "TeleopGym/AssistedIntentDelay-v1": "bdab589171616691",
+    # the populations' version 2 and the target's two sub-steps
+    "TeleopGym/AssistedGoal-v3": "8dc657c7da8c3b4b",
     "TeleopGym/ContourFollowing-v0": "3be76e51d1a6a492",
     "TeleopGym/ContourFollowingAssisted-v0": "0c3c0372b4e8d4a9",
     "TeleopGym/ContourFollowingGroove-v0": "27157e3549c558e0",

@@ -18,7 +18,7 @@ warm-up step first (compilation excluded):
   AssistedIntent-v2 environment, scripted humans);
 - the assist id's native vector env at the same N (``vector_assist_steps_per_second``)
   and ``vector_assist_speedup_16`` (at 16 over one of its environments);
-- ``info_level``: for ContourFollowing-v2, AssistedIntent-v2, AssistedGoal-v2 and
+- ``info_level``: for ContourFollowing-v2, AssistedIntent-v2, AssistedGoal-v3 and
   AssistedIntentDelay-v1, one environment and the native vector env at N = 16 with
   ``info_level: lean`` and ``full``, and the paired ratio lean / full;
 - ``ids``: for every current id (the newest version of each), one environment and the
@@ -159,7 +159,7 @@ def vector_assist_speeds(sizes=(1, 16, 64), steps: int = 100, repeats: int = 3) 
 INFO_IDS = (
     ENV_ID,
     ASSIST_ID,
-    "TeleopGym/AssistedGoal-v2",
+    "TeleopGym/AssistedGoal-v3",
     "TeleopGym/AssistedIntentDelay-v1",
 )
 

@@ -155,10 +155,10 @@ C_VIEW, C_HAND, C_SLAVE_VELOCITY, C_TARGET, C_OBSERVED, C_OBSERVED_ADDED = 0, 8,
 C_SLAVE = 15
 ROLE_COLUMNS_SIZE = 17  # the observed hand's x and y columns (and the added pair's) each
 # what it returns besides the observation (AssistStep.outputs): ... the goal role's
-# progress term
+# progress term, the observed hand over FORCE_SCALE (the argument of the role's tanh)
 O_CHANGE_SQUARE, O_HAND_HELD, O_HAND_FORCE, O_OBSERVED_HAND, O_EVENTS = 0, 1, 2, 4, 6
-O_GOAL_PROGRESS = 7
-OUTPUTS_SIZE = 8
+O_GOAL_PROGRESS, O_SCALED_HAND = 7, 8
+OUTPUTS_SIZE = 10
 
 
 @kernel(inline=True)
@@ -393,7 +393,13 @@ def _assist_step(
         observed = last[role_columns[C_OBSERVED + i]]
         added = role_columns[C_OBSERVED_ADDED + i]
         outputs[O_OBSERVED_HAND + i] = observed if added < 0 else observed + last[added]
-    finite = np.isfinite(reward)
+        # numpy's division and this one round alike (IEEE), so the tanh in Python
+        # sees the bits of the role's ``tanh(hand / FORCE_SCALE)``; its tanh is NaN
+        # exactly where this is
+        outputs[O_SCALED_HAND + i] = outputs[O_OBSERVED_HAND + i] / FORCE_SCALE
+    finite = np.isfinite(reward) and not (
+        np.isnan(outputs[O_SCALED_HAND]) or np.isnan(outputs[O_SCALED_HAND + 1])
+    )
     task_part = result
     if remote:  # the task's entries at the master site (MasterSite._observation_from)
         master_site_observation(
@@ -765,10 +771,9 @@ class AssistStep:
             outputs[O_HAND_FORCE : O_HAND_FORCE + 2].copy() if outputs[O_HAND_HELD] else None
         )
         reason, terminated, truncated = keep_ticks(env, done, int(status))
-        hand = np.tanh(outputs[O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
-        observation[OBS_HAND:OBS_LEVERS] = hand  # in [-1, 1] or NaN: the clip keeps it
-        h0, h1 = hand.tolist()
-        finite = bool(finite) and not (math.isnan(h0) or math.isnan(h1))
+        # in [-1, 1] or NaN (the call's finite says which): the clip keeps it
+        observation[OBS_HAND:OBS_LEVERS] = np.tanh(outputs[O_SCALED_HAND : O_SCALED_HAND + 2])
+        finite = bool(finite)
         if finishes_in_python(env, terminated, truncated, finite):
             named = dict(zip(ASSIST_TERMS, terms.tolist(), strict=True))
             if self.goal:  # GoalRole.terms's, by name

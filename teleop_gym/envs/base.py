@@ -298,9 +298,10 @@ class TeleopEnv(gym.Env):
             )
         population = config["operator"].get("population")
         if population is not None:  # a human drawn per episode (docs/operators.md)
-            from teleop_gym.operators.population import load_population
+            from teleop_gym.operators.population import load_population, population_file
 
-            population = load_population(population)
+            version = config["operator"].get("population_version", 1)
+            population = load_population(population, population_file(version))
         ticks_per_step = int(round(config["dt_agent"] / config["dt_control"]))
         self.population = population
         self.config, self.sim, self.episode_task, self.role = config, sim, task, role

@@ -151,6 +151,11 @@ class AssistedGoalEnv(AssistedIntentEnv):
     As AssistedContour-v2 (30 s).
 
     ## Version history
+    - v3: the human drawn from the populations' version 2 (configs/populations/
+      goals-v2.yaml: its humans react, hold their arm and tremble as people do), the
+      target system in two RK4 sub-steps a tick; references of its own.
+    - v2: the human drawn per episode from a population (version 1: goals.yaml), the
+      held-out one by default; references per population.
     - v1: the human signals and lets go (its goal hidden from its motion); references
       of its own (configs/references/AssistedGoal-v1.yaml).
     - v0: first release: the human steers all the way (in LEGACY_ENV_IDS).
@@ -170,8 +175,11 @@ class AssistedGoalEnv(AssistedIntentEnv):
         human["pace_factor"] = 0.6
         human["goal_change"] = 0.05  # [1/s]
         # a population (configs/populations/goals.yaml: train, heldout) draws the human
-        # per episode in place of human_presets (v2: heldout)
+        # per episode in place of human_presets (v2: heldout), from the populations'
+        # version population_version (1: configs/populations/goals.yaml, v2's; 2:
+        # goals-v2.yaml, v3's, aligned with people: docs/human.md)
         config["operator"]["population"] = None
+        config["operator"]["population_version"] = 1
         config["reward"] = {
             "goal_progress": 1.0,
             "contour_error": 1.0,
@@ -195,10 +203,11 @@ class AssistedGoalEnv(AssistedIntentEnv):
             "a human with 3-24 stations (AssistedGoal's task is which station)",
         )
         population = config["operator"]["population"]
-        if population is not None:
-            from teleop_gym.operators.population import population_names
+        from teleop_gym.operators.population import population_file, population_names
 
-            known = population_names()
+        file = population_file(config["operator"]["population_version"])
+        if population is not None:
+            known = population_names(file)
             require(
                 population in known, "operator.population", population, f"one of {known} or null"
             )

@@ -27,8 +27,14 @@ from teleop_gym.learning.references import (
 # the cells `teleop-gym references` computes for every assist id: each controller with
 # the id's default presets, and MIF with each preset alone and with each pilot
 # (AssistedGoal: the noisy pilot at the rate of Reddy et al. 2018, 0.3)
-GOAL_IDS = ("TeleopGym/AssistedGoal-v0", "TeleopGym/AssistedGoal-v1", "TeleopGym/AssistedGoal-v2")
-POPULATION_IDS = ("TeleopGym/AssistedGoal-v2",)  # cells per population: its headline cells
+GOAL_IDS = (
+    "TeleopGym/AssistedGoal-v0",
+    "TeleopGym/AssistedGoal-v1",
+    "TeleopGym/AssistedGoal-v2",
+    "TeleopGym/AssistedGoal-v3",
+)
+# cells per population: its headline cells
+POPULATION_IDS = ("TeleopGym/AssistedGoal-v2", "TeleopGym/AssistedGoal-v3")
 NOISY_GOAL = {"operator": {"pilot": {"type": "noisy", "probability": 0.3}}}
 # the population ids' references run on blocks of REFERENCE_SEEDS more seeds until both 95 %
 # intervals are under TARGET_CI normalised points, up to MAX_REFERENCE_EPISODES

@@ -4,8 +4,13 @@ A population file (configs/populations/<file>.yaml) holds named populations; eac
 ``types`` that behave differently (a signaller, a steerer, one that pulses, ...), each
 with a ``weight``, fixed ``human`` options and ``ranges`` of options drawn uniformly
 per episode; the population's own ``human`` and ``ranges`` apply to every type, a
-type's replace them. :func:`draw_human` turns one episode's draws into the options of
-:class:`teleop_gym.operators.human.HumanOperator`.
+type's replace them; a population's ``reaction_floor`` [s] makes each human's
+``goal_reaction`` its own drawn ``delay``, at least the floor. :func:`draw_human` turns
+one episode's draws into the options of :class:`teleop_gym.operators.human.HumanOperator`.
+
+Each version of the populations is a file of its own (:data:`POPULATION_FILES`): an id
+draws from one version (``operator.population_version``), so a new version of the file
+is a new version of the ids that draw from it and the old ids keep their humans.
 """
 
 from __future__ import annotations
@@ -17,9 +22,12 @@ import numpy as np
 
 from teleop_gym.core.config import ConfigError
 
-POPULATION_FILE = "goals"  # configs/populations/goals.yaml: the goals human's populations
+# configs/populations/<file>.yaml by version: the goals human's populations
+# (1: AssistedGoal-v2's; 2: AssistedGoal-v3's, aligned with people, docs/human.md)
+POPULATION_FILES = {1: "goals", 2: "goals-v2"}
+POPULATION_FILE = POPULATION_FILES[1]
 TYPE_KEYS = {"description", "weight", "human", "ranges"}
-POPULATION_KEYS = {"description", "human", "ranges", "types"}
+POPULATION_KEYS = {"description", "human", "ranges", "types", "reaction_floor"}
 
 
 @dataclass(frozen=True)
@@ -42,11 +50,21 @@ class Population:
     version: int
     description: str
     types: tuple[HumanType, ...]
+    reaction_floor: float | None = None  # [s] goal_reaction = max(delay, floor); None: off
 
     @property
     def weights(self) -> np.ndarray:
         w = np.array([t.weight for t in self.types], dtype=np.float64)
         return w / w.sum()
+
+
+def population_file(version) -> str:
+    """The file of population ``version``; ConfigError naming the known versions."""
+    if isinstance(version, bool) or version not in POPULATION_FILES:
+        raise ConfigError(
+            f"operator.population_version = {version!r}: expected one of {sorted(POPULATION_FILES)}"
+        )
+    return POPULATION_FILES[version]
 
 
 def _check_ranges(where: str, ranges, known: set) -> dict:
@@ -130,19 +148,36 @@ def load_population(name: str, file: str = POPULATION_FILE) -> Population:
         )
     if not types:
         raise ConfigError(f"{where}: no types")
+    floor = spec.get("reaction_floor")
+    if floor is not None and (
+        not isinstance(floor, (int, float)) or isinstance(floor, bool) or not 0 <= floor <= 1
+    ):
+        raise ConfigError(f"{where}.reaction_floor = {floor!r}: expected a number in [0, 1] [s]")
     return Population(
-        name, file, int(data.get("version", 1)), str(spec.get("description", "")), tuple(types)
+        name,
+        file,
+        int(data.get("version", 1)),
+        str(spec.get("description", "")),
+        tuple(types),
+        None if floor is None else float(floor),
     )
 
 
 def draw_human(population: Population, rng: np.random.Generator) -> tuple[str, dict]:
     """One episode's human: (its type's name, its options): a type by weight, then each
-    range in the type's order of keys, uniformly (one draw each)."""
+    range in the type's order of keys, uniformly (one draw each); with the population's
+    ``reaction_floor``, ``goal_reaction`` is the drawn ``delay``, at least the floor (no
+    draw of its own, so a floor leaves the other draws as they were)."""
     index = int(rng.choice(len(population.types), p=population.weights))
     kind = population.types[index]
     options = dict(kind.human)
     for key, (low, high) in kind.ranges.items():
         options[key] = float(rng.uniform(low, high))
+    if population.reaction_floor is not None:
+        from teleop_gym.operators.human import HUMAN_DEFAULTS
+
+        delay = options.get("delay", HUMAN_DEFAULTS["delay"])
+        options["goal_reaction"] = max(float(delay), population.reaction_floor)
     return kind.name, options
 
 

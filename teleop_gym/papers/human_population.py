@@ -13,10 +13,28 @@ from __future__ import annotations
 import numpy as np
 
 from teleop_gym.core.config import ConfigError
-from teleop_gym.operators.population import draw_human, load_population, population_names
+from teleop_gym.operators.population import (
+    draw_human,
+    load_population,
+    population_file,
+    population_names,
+)
 
-DRAWN_OPTIONS = ("delay", "lag", "stiffness", "damping", "max_force", "tremor", "motor_noise")
-DRAW_KEYS = {"population", "count", "seed", "human", "reaction_floor"}
+# the physiology a draw keeps (version 2 of the populations also draws the arm's
+# ellipse and sets the reaction time: kept where drawn)
+DRAWN_OPTIONS = (
+    "delay",
+    "lag",
+    "stiffness",
+    "damping",
+    "max_force",
+    "tremor",
+    "motor_noise",
+    "stiffness_ratio",
+    "stiffness_angle",
+    "goal_reaction",
+)
+DRAW_KEYS = {"population", "count", "seed", "human", "reaction_floor", "version"}
 
 
 def check_draws(draws, path: str) -> None:
@@ -27,14 +45,18 @@ def check_draws(draws, path: str) -> None:
         at = f"{path}: experiments.draws[{i}]"
         if not isinstance(draw, dict) or not {"population", "count", "seed"} <= set(draw):
             raise ConfigError(
-                f"{at}: expected {{population, count, seed[, human, reaction_floor]}}"
+                f"{at}: expected {{population, count, seed[, human, reaction_floor, version]}}"
             )
         unknown = sorted(set(draw) - DRAW_KEYS)
         if unknown:
             raise ConfigError(f"{at}: unknown key(s) {unknown}; allowed: {sorted(DRAW_KEYS)}")
-        if draw["population"] not in population_names():
+        try:
+            file = population_file(draw.get("version", 1))
+        except ConfigError as error:
+            raise ConfigError(f"{at}.version: {error}") from None
+        if draw["population"] not in population_names(file):
             raise ConfigError(
-                f"{at}.population = {draw['population']!r}; known: {population_names()}"
+                f"{at}.population = {draw['population']!r}; known: {population_names(file)}"
             )
         count = draw["count"]
         if not (isinstance(count, int) and not isinstance(count, bool) and count >= 1):
@@ -50,12 +72,13 @@ def check_draws(draws, path: str) -> None:
 
 def drawn_variants(e: dict) -> dict[str, dict]:
     """The humans of ``experiments.draws`` as variants, ``"<population> <i>"``: each
-    ``{preset: default, human, population, type}``, its population's draw of
-    :data:`DRAWN_OPTIONS`, with ``goal_reaction`` its own delay (at least the draw's
-    ``reaction_floor``, if given) and the draw's ``human`` options over them."""
+    ``{preset: default, human, population, type}``, its population's draw (of the
+    populations' ``version``, 1 unless given) of :data:`DRAWN_OPTIONS`, with
+    ``goal_reaction`` its own delay (at least the draw's ``reaction_floor``, if given)
+    and the draw's ``human`` options over them."""
     out = {}
     for draw in e.get("draws") or []:
-        population = load_population(draw["population"])
+        population = load_population(draw["population"], population_file(draw.get("version", 1)))
         rng = np.random.default_rng(draw["seed"])
         for i in range(draw["count"]):
             kind, options = draw_human(population, rng)
@@ -73,6 +96,18 @@ def drawn_variants(e: dict) -> dict[str, dict]:
     return out
 
 
+def _spread(values: np.ndarray) -> dict:
+    """The median, minimum and maximum of ``values``' finite entries (None without any)."""
+    finite = values[np.isfinite(values)]
+    if not finite.size:
+        return {"median": None, "min": None, "max": None}
+    return {
+        "median": float(np.median(finite)),
+        "min": float(finite.min()),
+        "max": float(finite.max()),
+    }
+
+
 def draws_summary(humans: dict, names: list[str]) -> dict:
     """Per population: how many drawn humans have each judged figure (``names``, in the
     order of each human's ``judged`` rows) in range, its median, minimum and maximum,
@@ -83,16 +118,36 @@ def draws_summary(humans: dict, names: list[str]) -> dict:
         figures = {}
         for i, name in enumerate(names):
             values = np.array([h["judged"][i]["value"] for h in mine], dtype=float)
-            finite = values[np.isfinite(values)]
             figures[name] = {
                 "in_range": int(sum(h["judged"][i]["in_range"] for h in mine)),
-                "median": float(np.median(finite)) if finite.size else None,
-                "min": float(finite.min()) if finite.size else None,
-                "max": float(finite.max()) if finite.size else None,
+                **_spread(values),
             }
         every = sum(all(row["in_range"] for row in h["judged"]) for h in mine)
         out[population] = {"humans": len(mine), "all_in_range": int(every), "figures": figures}
     return out
+
+
+def onset_summary(humans: dict, population: str, published) -> dict:
+    """The throughput timed from each trip's onset (``from_onset``) of one population's
+    drawn humans: how many are within, above and below ``published`` (low, high), and
+    its median, minimum and maximum (None where no human has the fit)."""
+    low, high = published
+    values = np.array(
+        [
+            h["from_onset"]["throughput_bits_s"]
+            for h in humans.values()
+            if h["population"] == population and h.get("from_onset")
+        ],
+        dtype=float,
+    )
+    values = values[np.isfinite(values)]
+    return {
+        "humans": int(values.size),
+        "in_range": int(np.sum((values >= low) & (values <= high))),
+        "above": int(np.sum(values > high)),
+        "below": int(np.sum(values < low)),
+        **_spread(values),
+    }
 
 
 def draws_table(result: dict, names: list[str]) -> str:

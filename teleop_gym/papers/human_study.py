@@ -50,6 +50,7 @@ from teleop_gym.papers.human_population import (
     drawn_variants,
     draws_summary,
     draws_table,
+    onset_summary,
 )
 
 EXPERIMENT_KEYS = {
@@ -297,17 +298,16 @@ def reaches(e: dict, preset: str) -> dict:
     every = [trip for trips, _, _ in (runs if shown else runs[:1]) for trip in trips]
     reasons = sorted({reason for _, reason, _ in runs})
     spacing = 2 * math.pi * runs[0][2] / r["stations"]
-    reaction = [  # the onset of the movement toward the station, within 1 s
-        analysis.onset(trip["t"][trip["t"] <= 1.0], trip["s"][trip["t"] <= 1.0], 0.0)
-        for trip in every
-    ]
-    reaction = np.array([x for x in reaction if np.isfinite(x)])
+    for trip in every:  # the onset of the movement toward the station, within 1 s
+        early = trip["t"] <= 1.0
+        trip["onset"] = analysis.onset(trip["t"][early], trip["s"][early], 0.0)
+    reaction = np.array([trip["onset"] for trip in every if np.isfinite(trip["onset"])])
     conditions = []
     dwell = int(round(r["dwell"] * RATE))
     for width, (trips, _, _) in zip(r["widths"], runs, strict=True):
         for k in range(1, r["stations"] // 2 + 1):
             mine = [trip for trip in trips if abs(trip["distance"] / spacing - k) < 0.25]
-            times, ends, moved = [], [], []
+            times, ends, moved, from_onset = [], [], [], []
             for trip in mine:
                 end = _first_kept_entry(trip["s"], width / 2, dwell)
                 if end is None:
@@ -315,6 +315,8 @@ def reaches(e: dict, preset: str) -> dict:
                 times.append(trip["t"][end])
                 ends.append(trip["endpoint"])
                 moved.append(trip["distance"] + trip["endpoint"])
+                if np.isfinite(trip["onset"]) and trip["t"][end] > trip["onset"]:
+                    from_onset.append(trip["t"][end] - trip["onset"])
             if len(times) < 3:
                 continue
             conditions.append(
@@ -324,6 +326,9 @@ def reaches(e: dict, preset: str) -> dict:
                     "trips": len(times),
                     "missed": len(mine) - len(times),
                     "mt_s": float(np.mean(times)),
+                    # timed from the movement's onset (the reaction left out), as a
+                    # serial ISO 9241-9 task times it: NaN where no trip has an onset
+                    "mt_onset_s": float(np.mean(from_onset)) if from_onset else float("nan"),
                     "effective_width_m": analysis.effective_width(ends),
                     "effective_distance_m": float(np.mean(moved)),
                 }
@@ -351,6 +356,15 @@ def reaches(e: dict, preset: str) -> dict:
         )
         out["nominal_r2"] = nominal["r2"]
         out["nominal_b_s_per_bit"] = nominal["b_s_per_bit"]
+        timed = [c for c in conditions if np.isfinite(c["mt_onset_s"])]
+        if len(timed) >= 3:  # the same fit with the movement timed from its onset
+            onset = analysis.fitts(
+                [c["effective_distance_m"] for c in timed],
+                [c["effective_width_m"] for c in timed],
+                [c["mt_onset_s"] for c in timed],
+            )
+            keys = ("a_s", "b_s_per_bit", "r2", "throughput_bits_s")
+            out["from_onset"] = {k: onset[k] for k in keys}
     return out
 
 
@@ -499,15 +513,17 @@ def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
     drawn = drawn_variants(e)
     if drawn:  # each drawn human as a variant of its own, judged as the presets are
         e = {**e, "variants": {**(e.get("variants") or {}), **drawn}}
-    humans = {
-        label: {
+    humans = {}
+    for label, variant in drawn.items():
+        measured = _measured(e, label, log)
+        humans[label] = {
             "population": variant["population"],
             "type": variant["type"],
             "human": variant["human"],
-            "judged": _measured(e, label, log)["judged"],
+            "judged": measured["judged"],
+            # reported beside the judged figures: the fit timed from each trip's onset
+            "from_onset": measured["reaches"].get("from_onset"),
         }
-        for label, variant in drawn.items()
-    }
     result = {
         "reason": "ok",
         "presets": presets,
@@ -516,7 +532,12 @@ def run_human(stem: str, spec: dict, target: Path, log=None) -> dict:
     }
     names = [name for _, name in JUDGED]
     if drawn:
-        result["draws"] = {"humans": humans, "summary": draws_summary(humans, names)}
+        summary = draws_summary(humans, names)
+        for population, row in summary.items():  # the throughput timed from the onset
+            row["from_onset_throughput_bits_s"] = onset_summary(
+                humans, population, e["published"]["throughput_bits_s"]["range"]
+            )
+        result["draws"] = {"humans": humans, "summary": summary}
     write_json(target / "metrics.json", result)
     write_atomic(target / "table.md", markdown_table(result))
     if drawn:
