@@ -60,6 +60,11 @@ _CHEAP_TARGET = {"target_system": {"max_substep": 5e-4}}
 # and a scripted human whose arm's stiffness is an ellipse of 3 to 1, its major axis
 # toward a shoulder across the device, as people's are (docs/human.md, "The fixes")
 _ELONGATED_ARM = {"operator": {"human": {"stiffness_ratio": 3.0}}}
+# from the versions after those: the field squares an ellipse's |d / a| by a product,
+# not C's pow (the same field 1 ulp apart, a fifth of an evaluation's time cut;
+# docs/model.md 3a)
+_PRODUCTS = {"velocity_field": {"square": "product"}}
+_FAST_FIELD = _over(_CHEAP_TARGET, _PRODUCTS)
 
 
 # id -> (entry point, preset merged under the user's config): the current versions
@@ -68,35 +73,45 @@ ENVIRONMENTS: dict[str, tuple[str, dict]] = {
     "TeleopGym/ContourFollowing-v2": (_CONTOUR, {}),
     # the operator with a virtual fixture: the velocity field's pull onto the contour
     # (its drive along it off: the agent supplies the progress)
-    "TeleopGym/ContourFollowingAssisted-v3": (_CONTOUR, _over(_FIXTURE, _CHEAP_TARGET)),
+    "TeleopGym/ContourFollowingAssisted-v4": (_CONTOUR, _over(_FIXTURE, _FAST_FIELD)),
     # the paper's setting of [TMDB] appendix I: MIF, spring field (185), the full
     # assist, target M_T = 1 kg, B_T = K_T = 0, the paper's start
-    "TeleopGym/ContourFollowingPaper-v2": (_CONTOUR, _over(_PAPER, _CHEAP_TARGET)),
+    "TeleopGym/ContourFollowingPaper-v3": (_CONTOUR, _over(_PAPER, _FAST_FIELD)),
     # physical guidance: a pymunk groove along the contour, no assist
     "TeleopGym/ContourFollowingGroove-v2": (_CONTOUR, _GROOVE),
     # the agent is the assist; a scripted human (a preset per episode) holds the master
-    "TeleopGym/AssistedContour-v3": (_ASSIST, _over(_CHEAP_TARGET, _ELONGATED_ARM)),
+    "TeleopGym/AssistedContour-v4": (_ASSIST, _over(_FAST_FIELD, _ELONGATED_ARM)),
     # the assist must infer the human's hidden direction and pace, on a heavy device:
     # the human cannot keep the pace alone, a drive the wrong way fights it
-    "TeleopGym/AssistedIntent-v2": (_INTENT, _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM)),
+    "TeleopGym/AssistedIntent-v3": (_INTENT, _over(_HEAVY, _FAST_FIELD, _ELONGATED_ARM)),
     # the agent at the master site, the slave across a channel whose one-way delay is
     # drawn per episode in [0, 0.2] s: it sees the slave late (docs/delay.md)
     "TeleopGym/ContourFollowingDelay-v0": (_CONTOUR_DELAY, {}),
-    "TeleopGym/AssistedIntentDelay-v1": (
+    "TeleopGym/AssistedIntentDelay-v2": (
         _INTENT_DELAY,
-        _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM),
+        _over(_HEAVY, _FAST_FIELD, _ELONGATED_ARM),
     ),
     # the benchmark on humans it never trained with: a population per episode, the
     # held-out one by default, `operator.population: train` for training; v3: the
     # populations' version 2 (its humans aligned with people) and the field's ids'
-    # two target sub-steps a tick
-    "TeleopGym/AssistedGoal-v3": (_GOAL, _over(_POPULATION, _PEOPLE, _CHEAP_TARGET)),
+    # target (two sub-steps a tick, an ellipse squared by products)
+    "TeleopGym/AssistedGoal-v3": (_GOAL, _over(_POPULATION, _PEOPLE, _FAST_FIELD)),
 }
 # earlier versions, registered unchanged: the first release (v0, a fixed start) and
 # v1 (the start drawn from the seed), both with the first release's task,
 # AssistedIntent-v0 (the current task on the light device), AssistedGoal-v0 and -v1,
 # and the field's ids before their target's two sub-steps and the elongated arm
 LEGACY_ENVIRONMENTS: dict[str, tuple[str, dict]] = {
+    # the field's ids with the target's two sub-steps and the elongated arm, before the
+    # field's products (their field squares by C's pow)
+    "TeleopGym/ContourFollowingAssisted-v3": (_CONTOUR, _over(_FIXTURE, _CHEAP_TARGET)),
+    "TeleopGym/ContourFollowingPaper-v2": (_CONTOUR, _over(_PAPER, _CHEAP_TARGET)),
+    "TeleopGym/AssistedContour-v3": (_ASSIST, _over(_CHEAP_TARGET, _ELONGATED_ARM)),
+    "TeleopGym/AssistedIntent-v2": (_INTENT, _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM)),
+    "TeleopGym/AssistedIntentDelay-v1": (
+        _INTENT_DELAY,
+        _over(_HEAVY, _CHEAP_TARGET, _ELONGATED_ARM),
+    ),
     "TeleopGym/ContourFollowingAssisted-v2": (_CONTOUR, _FIXTURE),
     "TeleopGym/ContourFollowingPaper-v1": (_CONTOUR, _PAPER),
     "TeleopGym/AssistedContour-v2": (_ASSIST, {}),
@@ -160,6 +175,12 @@ _RETIRED_WITH_VECTOR = (
     "TeleopGym/AssistedIntent-v1",
     "TeleopGym/AssistedIntentDelay-v0",
     "TeleopGym/AssistedGoal-v2",
+    # and before the field's products
+    "TeleopGym/ContourFollowingAssisted-v3",
+    "TeleopGym/ContourFollowingPaper-v2",
+    "TeleopGym/AssistedContour-v3",
+    "TeleopGym/AssistedIntent-v2",
+    "TeleopGym/AssistedIntentDelay-v1",
 )
 
 

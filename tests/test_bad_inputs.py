@@ -186,6 +186,12 @@ def test_a_tiny_packet_rate_is_refused_by_name(rate):
         gym.make("TeleopGym/ContourFollowing-v2", config={"channel": {"rate": rate}})
 
 
+@pytest.mark.parametrize("square", ["products", "exact", ""])
+def test_an_unknown_way_to_square_the_field_is_refused_by_name(square):
+    with pytest.raises(ConfigError, match=rf"'velocity_field\.square' = '{square}'.*'pow'"):
+        gym.make("TeleopGym/AssistedIntent-v3", config={"velocity_field": {"square": square}})
+
+
 @pytest.mark.parametrize("delay", [-0.1, 2.5, 1e300, 1.0])
 def test_a_delay_id_refuses_an_explicit_channel_delay(delay):
     env_id = "TeleopGym/ContourFollowingDelay-v0"

@@ -14,13 +14,13 @@ import teleop_gym
 
 COMPILED = {  # the current ids, whether their step is one compiled call
     "TeleopGym/ContourFollowing-v2": True,
-    "TeleopGym/ContourFollowingAssisted-v3": True,
-    "TeleopGym/ContourFollowingPaper-v2": True,
+    "TeleopGym/ContourFollowingAssisted-v4": True,
+    "TeleopGym/ContourFollowingPaper-v3": True,
     "TeleopGym/ContourFollowingGroove-v2": True,  # its pymunk scene by the compiled scene loop
-    "TeleopGym/AssistedContour-v3": True,  # the assistant of a scripted human
-    "TeleopGym/AssistedIntent-v2": True,
+    "TeleopGym/AssistedContour-v4": True,  # the assistant of a scripted human
+    "TeleopGym/AssistedIntent-v3": True,
     "TeleopGym/ContourFollowingDelay-v0": True,  # the operator at the master site
-    "TeleopGym/AssistedIntentDelay-v1": True,  # the assistant at the master site
+    "TeleopGym/AssistedIntentDelay-v2": True,  # the assistant at the master site
     "TeleopGym/AssistedGoal-v3": True,  # its progress, reward and stations in the call too
 }
 
@@ -70,25 +70,25 @@ CASES = [
     ("TeleopGym/ContourFollowing-v2", {"controller": "mif"}),
     ("TeleopGym/ContourFollowing-v2", {"controller": "umif", "world": {"type": "paper_spring"}}),
     ("TeleopGym/ContourFollowing-v2", {"controller": "spsd"}),
-    ("TeleopGym/ContourFollowingAssisted-v3", {"controller": "mif"}),
-    ("TeleopGym/ContourFollowingPaper-v2", {}),
+    ("TeleopGym/ContourFollowingAssisted-v4", {"controller": "mif"}),
+    ("TeleopGym/ContourFollowingPaper-v3", {}),
     ("TeleopGym/ContourFollowingGroove-v2", {"controller": "mif"}),
     ("TeleopGym/ContourFollowing-v2", {"controller": "spsd", "world": {"type": "wall"}}),
-    ("TeleopGym/AssistedIntent-v2", {"controller": "mif"}),
-    ("TeleopGym/AssistedIntent-v2", {"controller": "umif"}),  # the hand it observes: estimated
-    ("TeleopGym/AssistedContour-v3", {"controller": "spsd", "world": {"type": "paper_spring"}}),
+    ("TeleopGym/AssistedIntent-v3", {"controller": "mif"}),
+    ("TeleopGym/AssistedIntent-v3", {"controller": "umif"}),  # the hand it observes: estimated
+    ("TeleopGym/AssistedContour-v4", {"controller": "spsd", "world": {"type": "paper_spring"}}),
     ("TeleopGym/AssistedIntent-v1", {}),  # an earlier version, the same classes
     # a pilot (its own hand_vector) and a tremor (the hand acts within the step)
-    ("TeleopGym/AssistedIntent-v2", {"operator": {"pilot": {"type": "noisy"}}}),
-    ("TeleopGym/AssistedContour-v3", {"human_presets": ["tremor"]}),
+    ("TeleopGym/AssistedIntent-v3", {"operator": {"pilot": {"type": "noisy"}}}),
+    ("TeleopGym/AssistedContour-v4", {"human_presets": ["tremor"]}),
     ("TeleopGym/AssistedGoal-v3", {}),  # the held-out population, version 2
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}, "controller": "umif"}),
     ("TeleopGym/AssistedGoal-v1", {"controller": "spsd"}),  # one scripted human's presets
     # at the master site over a channel: the slave seen late, by the human and the agent
-    ("TeleopGym/AssistedIntentDelay-v1", {}),
-    ("TeleopGym/AssistedIntentDelay-v1", {"controller": "umif", "delay_range": [0.05, 0.05]}),
+    ("TeleopGym/AssistedIntentDelay-v2", {}),
+    ("TeleopGym/AssistedIntentDelay-v2", {"controller": "umif", "delay_range": [0.05, 0.05]}),
     (  # a lossy, jittery channel with the passivity tool, and no delay at all
-        "TeleopGym/AssistedIntentDelay-v1",
+        "TeleopGym/AssistedIntentDelay-v2",
         {
             "controller": "spsd",
             "delay_range": [0.0, 0.0],
@@ -166,7 +166,7 @@ def test_the_kernel_reads_the_loops_arguments_where_the_simulation_puts_them():
     assert arguments[LOOP_DT] == sim.dt
 
 
-@pytest.mark.parametrize("env_id", ["TeleopGym/ContourFollowing-v2", "TeleopGym/AssistedIntent-v2"])
+@pytest.mark.parametrize("env_id", ["TeleopGym/ContourFollowing-v2", "TeleopGym/AssistedIntent-v3"])
 def test_a_pickled_environment_steps_the_same_in_another_process(env_id, tmp_path):
     """The copy takes its kernel again from the cache (a pickled kernel of a bound
     source would compile anew in the other process, for a minute or more)."""

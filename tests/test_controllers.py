@@ -12,6 +12,7 @@ from teleop_gym.controllers.saturation import FAMILY_SPSD, FAMILY_TANH, saturati
 from teleop_gym.controllers.spsd import spsd_teleop_control, spsd_torque
 from teleop_gym.controllers.umif import umif_control
 from teleop_gym.model.arms import paper_arm, zas_arm
+from teleop_gym.model.velocity_field import FIELD_SIZE
 
 # the kernels' own tests: the README's second pass runs them as plain Python
 pytestmark = pytest.mark.kernels
@@ -112,7 +113,7 @@ def _umif_reference(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot
     from teleop_gym.model.plant import coupled_inverse_apply, coupled_model
     from teleop_gym.model.target import advance_target, target_velocity_acceleration
 
-    field = params[L.P_FIELD : L.P_FIELD + 10]
+    field = params[L.P_FIELD : L.P_FIELD + FIELD_SIZE]
     gamma, mass = params[L.P_GAMMA], params[L.P_MASS]
     damping, stiffness = params[L.P_DAMPING], params[L.P_STIFFNESS]
     coupled = params[L.P_TARGET_INPUT] == L.TARGET_COUPLED
@@ -175,6 +176,7 @@ def test_umifs_compiled_tick_equals_its_vector_form_bit_for_bit(target_input, ga
 def test_spsd_teleop_tick_in_floats_equals_its_vector_form_bit_for_bit():
     """The teleoperator's SP-SD+ tick works in floats in the loop's work space (nothing
     allocated); its parts give the vector kernels' numbers exactly."""
+    from teleop_gym.controllers import layout as L
     from teleop_gym.controllers.spsd import (
         desired_joint_motion,
         desired_joint_motion_into,
@@ -182,7 +184,7 @@ def test_spsd_teleop_tick_in_floats_equals_its_vector_form_bit_for_bit():
     )
 
     arm = paper_arm().vector
-    sp = make_controller("spsd").parameter_vector()[20:36]  # layout.P_SPSD, SPSD_SIZE
+    sp = make_controller("spsd").parameter_vector()[L.P_SPSD : L.P_SPSD + L.SPSD_SIZE]
     rng = np.random.default_rng(3)
     checked = 0
     for _ in range(300):

@@ -92,3 +92,28 @@ def test_bad_contours_and_fields_are_refused():
         make_contour("star")
     with pytest.raises(ValueError, match="direction"):
         VelocityField(direction=0.5)
+
+
+@pytest.mark.parametrize("name", CONTOURS)
+def test_the_fields_products_are_its_pow_within_a_few_ulp_and_only_on_an_ellipse(name, rng):
+    """velocity_field.square: product (docs/model.md 3a): the same field and Jacobian as
+    C's pow, a few ulp of f apart on an ellipse; a superellipse keeps pow, bit for bit."""
+    contour = CONTOURS[name]
+    by_pow, by_products = VelocityField(contour), VelocityField(contour, products=True)
+    assert by_pow.vector[-1] == 0.0 and by_products.vector[-1] == 1.0
+    differ = 0
+    for _ in range(300):
+        p = rng.uniform(-1.6, 1.6, 2)
+        phi, phi_products = by_pow(p), by_products(p)
+        jac, jac_products = by_pow.jacobian(p), by_products.jacobian(p)
+        if contour.exponent != 2.0:
+            assert np.array_equal(phi, phi_products) and np.array_equal(jac, jac_products)
+            continue
+        # near the contour f = a b (u^2 + v^2 - 1) cancels, so an ulp of u^2 is an ulp of
+        # 1 in f: the pull k f grad f (k up to k_o / eps = 600 1/s m^-1) moves by 1e-13
+        assert np.allclose(phi_products, phi, rtol=1e-12, atol=1e-12), p
+        assert np.allclose(jac_products, jac, rtol=1e-12, atol=1e-8), p
+        differ += not np.array_equal(phi, phi_products)
+    # the products are taken: where a != b the gradient's arithmetic differs too, and the
+    # two fields part in the last bits (on the unit circle pow(x, 2) is rarely not x x)
+    assert name != "ellipse" or differ > 100

@@ -430,9 +430,9 @@ def test_perf_reports_every_current_id(monkeypatch):
 def test_perf_times_a_delay_id_against_its_base_id():
     from teleop_gym.benchmark import perf
 
-    delay = "TeleopGym/AssistedIntentDelay-v1"
+    delay = "TeleopGym/AssistedIntentDelay-v2"
     rows = perf.id_speeds([delay], steps=5, repeats=1, sizes=(16,), rounds=3)
-    row = rows["AssistedIntentDelay-v1"]
+    row = rows["AssistedIntentDelay-v2"]
     assert row["lean_one"] > 0 and row["full_vector_16"] > 0
     assert row["base_id"] == perf.DELAY_BASES[delay]
     assert row["lean_vs_base"] == sorted(row["lean_vs_base_rounds"])[1] > 0

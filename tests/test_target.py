@@ -14,7 +14,7 @@ from teleop_gym.controllers.layout import (
     S_TARGET,
 )
 from teleop_gym.model.target import advance_target
-from teleop_gym.model.velocity_field import VelocityField
+from teleop_gym.model.velocity_field import FIELD_SIZE, VelocityField
 from teleop_gym.simulation.build import build
 
 
@@ -162,7 +162,7 @@ def _replay(sim, steps, max_substep: float) -> np.ndarray:
     out = []
     for params, _, log in steps:
         mass, damping, stiffness = params[P_MASS], params[P_DAMPING], params[P_STIFFNESS]
-        gamma, field = params[P_GAMMA], params[P_FIELD : P_FIELD + 10].copy()
+        gamma, field = params[P_GAMMA], params[P_FIELD : P_FIELD + FIELD_SIZE].copy()
         force = params[P_TARGET_FORCE : P_TARGET_FORCE + 2]
         for row in log:
             out.append(state[0:2].copy())

@@ -37,8 +37,8 @@ def push_out(env, obs):
 
 
 def test_the_ids_split_into_operators_and_assists():
-    assert "TeleopGym/AssistedIntent-v2" in ASSIST_IDS
-    assert "TeleopGym/ContourFollowingAssisted-v3" in OPERATOR_IDS
+    assert "TeleopGym/AssistedIntent-v3" in ASSIST_IDS
+    assert "TeleopGym/ContourFollowingAssisted-v4" in OPERATOR_IDS
     assert len(OPERATOR_IDS) + len(ASSIST_IDS) == len(teleop_gym.ENV_IDS)
 
 

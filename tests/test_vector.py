@@ -347,18 +347,18 @@ def test_the_batched_assist_step_equals_the_copy_by_copy_step(env_id, extra, mod
 # goal and the intent ids, every controller, a population with its rings of different
 # lengths, changes of mind; against the copy-by-copy step and the batched Python step
 COMPILED_CASES = [  # (compiled only: without the compiler the human has no pointers)
-    ("TeleopGym/AssistedIntent-v2", {}),
-    ("TeleopGym/AssistedIntent-v2", {"controller": "umif"}),
-    ("TeleopGym/AssistedIntent-v2", {"controller": "spsd"}),
+    ("TeleopGym/AssistedIntent-v3", {}),
+    ("TeleopGym/AssistedIntent-v3", {"controller": "umif"}),
+    ("TeleopGym/AssistedIntent-v3", {"controller": "spsd"}),
     (
-        "TeleopGym/AssistedIntent-v2",
+        "TeleopGym/AssistedIntent-v3",
         {"operator": {"human": {"change_rate": 0.5, "lapse_rate": 0.3, "fatigue_time": 2.0}}},
     ),
-    ("TeleopGym/AssistedContour-v3", {}),
+    ("TeleopGym/AssistedContour-v4", {}),
     ("TeleopGym/AssistedGoal-v2", {"operator": {"population": "train"}}),
     ("TeleopGym/AssistedGoal-v3", {"controller": "umif"}),  # the held-out population
-    ("TeleopGym/AssistedIntentDelay-v1", {}),  # at the master site: the slave seen late
-    ("TeleopGym/AssistedIntentDelay-v1", {"controller": "umif", "channel": {"loss": 0.2}}),
+    ("TeleopGym/AssistedIntentDelay-v2", {}),  # at the master site: the slave seen late
+    ("TeleopGym/AssistedIntentDelay-v2", {"controller": "umif", "channel": {"loss": 0.2}}),
 ]
 
 
@@ -428,10 +428,10 @@ COMPILED_OPERATOR_CASES = [
     ("TeleopGym/ContourFollowing-v2", {"controller": "umif", "world": {"type": "paper_spring"}}),
     ("TeleopGym/ContourFollowing-v2", {"controller": "spsd"}),
     (  # the field holds it near the contour: a tighter band
-        "TeleopGym/ContourFollowingAssisted-v3",
+        "TeleopGym/ContourFollowingAssisted-v4",
         {"termination": {"max_contour_error": 0.015}, "randomize": {"offset": 0.005}},
     ),
-    ("TeleopGym/ContourFollowingPaper-v2", {}),
+    ("TeleopGym/ContourFollowingPaper-v3", {}),
     ("TeleopGym/ContourFollowingDelay-v0", {}),  # at the master site: the slave seen late
     (
         "TeleopGym/ContourFollowingDelay-v0",

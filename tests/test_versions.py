@@ -34,8 +34,14 @@ EPISODE_HASHES = {
     "TeleopGym/AssistedContour-v3": "cd130bdf0fb6e614",
     "TeleopGym/AssistedIntent-v2": "6f3ea78786bb2c80",
     "TeleopGym/AssistedIntentDelay-v1": "bdab589171616691",
-    # the populations' version 2 and the target's two sub-steps
-    "TeleopGym/AssistedGoal-v3": "8dc657c7da8c3b4b",
+    # the populations' version 2, the target's two sub-steps and the field's products
+    "TeleopGym/AssistedGoal-v3": "b47024a5ae09ec7d",
+    # the field's ids with an ellipse squared by products (velocity_field.square)
+    "TeleopGym/ContourFollowingAssisted-v4": "ab666fb49be5831c",
+    "TeleopGym/ContourFollowingPaper-v3": "eac9ee73cd4dab73",
+    "TeleopGym/AssistedContour-v4": "34da6a446c651692",
+    "TeleopGym/AssistedIntent-v3": "11cd99869a0fda01",
+    "TeleopGym/AssistedIntentDelay-v2": "b469f5083c194605",
     "TeleopGym/ContourFollowing-v0": "3be76e51d1a6a492",
     "TeleopGym/ContourFollowingAssisted-v0": "0c3c0372b4e8d4a9",
     "TeleopGym/ContourFollowingGroove-v0": "27157e3549c558e0",

@@ -11,8 +11,8 @@ cells:
     oracle_variant: goal time 0.5 s
     none: 138.90606094090003
     none_ci95: 7.683040528068091
-    oracle: 1080.3072286350466
-    oracle_ci95: 18.641939029718387
+    oracle: 1080.3072286350184
+    oracle_ci95: 18.641939029716873
     episodes: 900
     ci95_points:
       none: 0.82
@@ -27,8 +27,8 @@ cells:
     oracle_variant: goal time 0.2 s
     none: -111.93949655017911
     none_ci95: 14.834740694790117
-    oracle: 1110.775766060981
-    oracle_ci95: 23.092319476478416
+    oracle: 1110.7757660609823
+    oracle_ci95: 23.09231947647808
     episodes: 250
     ci95_points:
       none: 1.21
@@ -43,8 +43,8 @@ cells:
     oracle_variant: goal time 0.2 s
     none: 176.38518355924245
     none_ci95: 14.535775472223571
-    oracle: 1323.0882490409758
-    oracle_ci95: 22.025037358261766
+    oracle: 1323.088249040971
+    oracle_ci95: 22.02503735826121
     episodes: 350
     ci95_points:
       none: 1.27
@@ -59,8 +59,8 @@ cells:
     oracle_variant: goal time 0.3 s
     none: 134.78911746047035
     none_ci95: 10.49986207227013
-    oracle: 1268.346319257682
-    oracle_ci95: 22.390649420729552
+    oracle: 1268.3463192576792
+    oracle_ci95: 22.390649420729357
     episodes: 650
     ci95_points:
       none: 0.93
@@ -75,8 +75,8 @@ cells:
     oracle_variant: goal time 0.3 s
     none: -127.92502468781645
     none_ci95: 21.85309770728073
-    oracle: 1275.7831920065146
-    oracle_ci95: 24.954386142741857
+    oracle: 1275.7831920065153
+    oracle_ci95: 24.954386142742095
     episodes: 150
     ci95_points:
       none: 1.56
@@ -91,8 +91,8 @@ cells:
     oracle_variant: goal time 0.5 s
     none: 158.81600074438077
     none_ci95: 23.993887709422463
-    oracle: 1430.7780312071916
-    oracle_ci95: 22.416553106258508
+    oracle: 1430.7780312071827
+    oracle_ci95: 22.41655310625744
     episodes: 200
     ci95_points:
       none: 1.89
@@ -107,8 +107,8 @@ cells:
     oracle_variant: goal time 0.3 s
     none: -168.2542576122304
     none_ci95: 17.566133193796134
-    oracle: 1208.6505345501068
-    oracle_ci95: 25.53600818001377
+    oracle: 1208.650534563281
+    oracle_ci95: 25.536008182071267
     episodes: 300
     ci95_points:
       none: 1.28
@@ -123,8 +123,8 @@ cells:
     oracle_variant: goal time 0.3 s
     none: -165.31463323053157
     none_ci95: 27.670576985437812
-    oracle: 1365.085379787642
-    oracle_ci95: 24.872679140457933
+    oracle: 1365.0853797883174
+    oracle_ci95: 24.87267914064836
     episodes: 150
     ci95_points:
       none: 1.81
@@ -139,8 +139,8 @@ cells:
     oracle_variant: goal time 0.2 s
     none: 151.6800498688589
     none_ci95: 16.20774440503502
-    oracle: 1324.3698406150836
-    oracle_ci95: 22.625821407825878
+    oracle: 1324.3698406164813
+    oracle_ci95: 22.625821407730296
     episodes: 300
     ci95_points:
       none: 1.38
@@ -155,8 +155,8 @@ cells:
     oracle_variant: goal time 0.2 s
     none: 138.15414626365873
     none_ci95: 24.36757642636003
-    oracle: 1452.1924356182594
-    oracle_ci95: 20.7592224101216
+    oracle: 1452.1924356170928
+    oracle_ci95: 20.75922241005816
     episodes: 200
     ci95_points:
       none: 1.85

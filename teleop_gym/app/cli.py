@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-PLAY_ID = "TeleopGym/AssistedContour-v3"  # play's id where --env is not given
+PLAY_ID = "TeleopGym/AssistedContour-v4"  # play's id where --env is not given
 # folders this command made (the outermost of each): removed again if it fails and
 # leaves them empty, so that a typo leaves nothing behind
 _MADE: list[Path] = []

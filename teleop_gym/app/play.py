@@ -35,7 +35,7 @@ import numpy as np
 
 from teleop_gym.envs.render import NoWindowError
 
-ENV_ID = "TeleopGym/AssistedContour-v3"  # the current assist id: its levers, the task's reward
+ENV_ID = "TeleopGym/AssistedContour-v4"  # the current assist id: its levers, the task's reward
 GRAB_BUTTON = 1  # the left button holds the handle
 
 

@@ -49,13 +49,13 @@ PARTS = (
 )
 FIELD_IDS = (
     "TeleopGym/ContourFollowing-v2",
-    "TeleopGym/ContourFollowingAssisted-v3",
-    "TeleopGym/ContourFollowingPaper-v2",
-    "TeleopGym/AssistedContour-v3",
-    "TeleopGym/AssistedIntent-v2",
+    "TeleopGym/ContourFollowingAssisted-v4",
+    "TeleopGym/ContourFollowingPaper-v3",
+    "TeleopGym/AssistedContour-v4",
+    "TeleopGym/AssistedIntent-v3",
 )
 SCENE_IDS = ("TeleopGym/ContourFollowingGroove-v2",)
-DELAY_IDS = ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/AssistedIntentDelay-v1")
+DELAY_IDS = ("TeleopGym/ContourFollowingDelay-v0", "TeleopGym/AssistedIntentDelay-v2")
 
 
 def _steps(env, count: int = 2) -> None:

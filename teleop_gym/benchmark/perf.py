@@ -15,11 +15,11 @@ warm-up step first (compilation excluded):
 - where ``gymnasium[mujoco]`` is installed, Reacher-v5's steps per second in the same
   run, and the ratios ``ratio_vs_reacher_mif_spring``, ``ratio_vs_reacher_groove``,
   ``ratio_vs_reacher_spsd_free`` and ``ratio_vs_reacher_assist_intent`` (one
-  AssistedIntent-v2 environment, scripted humans);
+  AssistedIntent-v3 environment, scripted humans);
 - the assist id's native vector env at the same N (``vector_assist_steps_per_second``)
   and ``vector_assist_speedup_16`` (at 16 over one of its environments);
-- ``info_level``: for ContourFollowing-v2, AssistedIntent-v2, AssistedGoal-v3 and
-  AssistedIntentDelay-v1, one environment and the native vector env at N = 16 with
+- ``info_level``: for ContourFollowing-v2, AssistedIntent-v3, AssistedGoal-v3 and
+  AssistedIntentDelay-v2, one environment and the native vector env at N = 16 with
   ``info_level: lean`` and ``full``, and the paired ratio lean / full;
 - ``ids``: for every current id (the newest version of each), one environment and the
   native vector env at N = 16 and 64, with ``info_level: lean`` and ``full``; one lean
@@ -139,7 +139,7 @@ def vector_speeds(
     return rows
 
 
-ASSIST_ID = "TeleopGym/AssistedIntent-v2"  # the current assist id the speed work targets
+ASSIST_ID = "TeleopGym/AssistedIntent-v3"  # the current assist id the speed work targets
 
 
 def assist_speed(steps: int = 1000, repeats: int = 3) -> float:
@@ -160,7 +160,7 @@ INFO_IDS = (
     ENV_ID,
     ASSIST_ID,
     "TeleopGym/AssistedGoal-v3",
-    "TeleopGym/AssistedIntentDelay-v1",
+    "TeleopGym/AssistedIntentDelay-v2",
 )
 
 
@@ -217,7 +217,7 @@ def info_level_speeds(steps: int = 1000, repeats: int = 3, rounds: int = 5) -> d
 # each delay id beside the id it adds the channel to (issue of the delay ids' speed)
 DELAY_BASES = {
     "TeleopGym/ContourFollowingDelay-v0": "TeleopGym/ContourFollowing-v2",
-    "TeleopGym/AssistedIntentDelay-v1": "TeleopGym/AssistedIntent-v2",
+    "TeleopGym/AssistedIntentDelay-v2": "TeleopGym/AssistedIntent-v3",
 }
 
 
@@ -615,7 +615,7 @@ def print_result(result: dict) -> None:
         print("Reacher-v5: not measured (pip install 'gymnasium[mujoco]')")
     else:
         print(f"Reacher-v5: {reacher:,.0f} steps per second")
-    print(f"AssistedIntent-v2: {result['assist_steps_per_second']:,.0f} steps per second; vector:")
+    print(f"AssistedIntent-v3: {result['assist_steps_per_second']:,.0f} steps per second; vector:")
     for n, rate in result["vector_assist_steps_per_second"].items():
         print(f"  N = {n:20s} {rate:10,.0f}")
     print(

@@ -38,6 +38,7 @@ from teleop_gym.controllers.layout import (
 from teleop_gym.model.velocity_field import (
     C_O,
     DIRECTION,
+    FIELD_SIZE,
     K_O,
     VelocityField,
     field_velocity_rows,
@@ -213,7 +214,7 @@ class Controller:
         params[P_DAMPING] = self.target.damping
         params[P_STIFFNESS] = self.target.stiffness
         params[P_SUBSTEP] = self.target.max_substep
-        params[P_FIELD : P_FIELD + 10] = self.field_assist.field.vector
+        params[P_FIELD : P_FIELD + FIELD_SIZE] = self.field_assist.field.vector
         self.fill_parameters(params)
         return params
 
@@ -250,7 +251,9 @@ class Controller:
     def field_velocity_rows(params: np.ndarray, points: np.ndarray) -> np.ndarray:
         """:meth:`field_velocity` for N parameter vectors at N points (N, 2)."""
         out = np.empty((len(params), 2))
-        field_velocity_rows(params[:, P_FIELD : P_FIELD + 10], params[:, P_GAMMA], points, out)
+        field_velocity_rows(
+            params[:, P_FIELD : P_FIELD + FIELD_SIZE], params[:, P_GAMMA], points, out
+        )
         return out
 
     @staticmethod
@@ -258,7 +261,7 @@ class Controller:
         """gamma phi(p) [m/s] with the field vector and gamma of ``params``."""
         if params[P_GAMMA] == 0.0:
             return np.zeros(2)
-        field = params[P_FIELD : P_FIELD + 10]
+        field = params[P_FIELD : P_FIELD + FIELD_SIZE]
         return params[P_GAMMA] * velocity_field(field, np.asarray(p, dtype=np.float64))
 
     @staticmethod

@@ -10,12 +10,12 @@ vector that a controller's tick writes for the loop is laid out in
 # controller parameter vector
 P_KS, P_BETA, P_ALPHA1, P_ALPHA2, P_GAMMA = 0, 1, 2, 3, 4
 P_MASS, P_DAMPING, P_STIFFNESS, P_TARGET_INPUT, P_SUBSTEP = 5, 6, 7, 8, 9
-P_FIELD = 10  # 10 entries: the velocity-field vector of teleop_gym.model.velocity_field
-P_SPSD = 20  # 16 entries: the SP-SD+ vector below
-P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 36, 37
-P_TARGET_FORCE = 38  # 2 entries: an additive force on the target system's input [N]
-P_PROPAGATOR = 40  # 18 entries: the linear target's tick map (teleop_gym.model.target), kept
-PARAMETER_SIZE = 58
+P_FIELD = 10  # 11 entries (FIELD_SIZE): the field vector of teleop_gym.model.velocity_field
+P_SPSD = 21  # 16 entries: the SP-SD+ vector below
+P_MAX_JOINT_VELOCITY, P_MAX_JOINT_ACCELERATION = 37, 38
+P_TARGET_FORCE = 39  # 2 entries: an additive force on the target system's input [N]
+P_PROPAGATOR = 41  # 18 entries: the linear target's tick map (teleop_gym.model.target), kept
+PARAMETER_SIZE = 59
 
 # SP-SD+ vector (relative to its start)
 SP_FAMILY, SP_K1, SP_K2, SP_A, SP_B, SP_M1, SP_M2, SP_LINEAR, SP_TORQUE = (

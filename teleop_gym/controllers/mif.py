@@ -42,6 +42,7 @@ from teleop_gym.model.target import (
     advance_target_into,
     target_derivative_into,
 )
+from teleop_gym.model.velocity_field import FIELD_SIZE
 
 
 @kernel(inline=True)
@@ -50,7 +51,7 @@ def mif_control(
 ):
     """One MIF tick: writes T1, T2 (held over the tick) and advances the target; its
     vectors live in ``work`` (:func:`teleop_gym.model.loop.control_work`): nothing allocated."""
-    field = params[P_FIELD : P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + FIELD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]

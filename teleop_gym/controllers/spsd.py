@@ -89,7 +89,7 @@ from teleop_gym.model.target import (
     advance_target_into,
     target_derivative_into,
 )
-from teleop_gym.model.velocity_field import velocity_field_jacobian
+from teleop_gym.model.velocity_field import FIELD_SIZE, velocity_field_jacobian
 
 UNREACHABLE, SINGULAR = float(STATUS_UNREACHABLE), float(STATUS_SINGULAR)  # as out[O_STATUS]
 FILTER_SUBSTEP = 2.5e-4  # [s]: RK4 sub-step of the filter q_c over a tick [choice]
@@ -257,7 +257,7 @@ def spsd_teleop_control(
     """One tick of SP-SD+ inside the teleoperator (docs/model.md 6a): joint torques of
     both arms. Its vectors live in ``work`` (:func:`teleop_gym.model.loop.control_work`):
     nothing is allocated but the field's Jacobian while the field is on."""
-    field = params[P_FIELD : P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + FIELD_SIZE]
     sp = params[P_SPSD : P_SPSD + SPSD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]

@@ -67,7 +67,7 @@ from teleop_gym.model.target import (
     advance_target_into,
     target_derivative_into,
 )
-from teleop_gym.model.velocity_field import velocity_field_jacobian
+from teleop_gym.model.velocity_field import FIELD_SIZE, velocity_field_jacobian
 
 UMIF_WORK_SIZE = 108 + TARGET_WORK_SIZE  # the vectors below and the target's stages
 assert UMIF_WORK_SIZE <= CONTROL_WORK_SIZE
@@ -84,7 +84,7 @@ def advance_umif_target(params, target, n, accel, dt, stages):
         params[P_MASS],
         params[P_DAMPING],
         params[P_STIFFNESS],
-        params[P_FIELD : P_FIELD + 10],
+        params[P_FIELD : P_FIELD + FIELD_SIZE],
         dt,
         params[P_SUBSTEP],
         stages,
@@ -97,7 +97,7 @@ def umif_control(params, state, arm_master, arm_slave, qm, qm_dot, qs, qs_dot, d
     """One UMIF tick: writes T1, T2 and Fhat, and advances the target; its vectors live
     in ``work`` (UMIF_WORK_SIZE entries), nothing allocated on the paper's path (the
     same arithmetic, in the same order, as the vector expressions in the comments)."""
-    field = params[P_FIELD : P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + FIELD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     coupled_target = params[P_TARGET_INPUT] == TARGET_COUPLED
@@ -174,7 +174,7 @@ def umif_per_arm_control(
     target is driven by its own estimate of F_H plus the slave's estimate of F_E held in
     ``state[S_FE_REMOTE]`` (its own last tick's on one computer; the received one at the
     master site over a channel); the slave's new estimate goes there at the end."""
-    field = params[P_FIELD : P_FIELD + 10]
+    field = params[P_FIELD : P_FIELD + FIELD_SIZE]
     gamma, mass = params[P_GAMMA], params[P_MASS]
     damping, stiffness = params[P_DAMPING], params[P_STIFFNESS]
     target = state[S_TARGET : S_TARGET + 6]

@@ -62,6 +62,8 @@ class AssistedContourEnv(TeleopEnv):
     (1 while a field lever is on).
 
     ## Version history
+    - v4: the field squares an ellipse's ``|d / a|`` by a product, not C's pow
+      (``velocity_field.square: product``; the same field a few ulp apart, docs/model.md 3a).
     - v3: the target system in two RK4 sub-steps a tick (0.5 ms, ten before); the
       human's arm an ellipse of stiffness 3 to 1 (``operator.human.stiffness_ratio``).
     - v2: the human operator with a preset drawn per episode; the field's two parts
@@ -180,6 +182,8 @@ class AssistedIntentEnv(AssistedContourEnv):
     Defaults: ``operator.human.reverse_start`` 0.5, ``operator.human.pace_spread`` 0.4.
 
     ## Version history
+    - v3: the field squares an ellipse's ``|d / a|`` by a product, not C's pow
+      (``velocity_field.square: product``; the same field a few ulp apart, docs/model.md 3a).
     - v2: the target system in two RK4 sub-steps a tick (0.5 ms, ten before); the
       human's arm an ellipse of stiffness 3 to 1 (``operator.human.stiffness_ratio``).
     - v1: a heavy device, target damping ``target_system.damping`` 40 N s/m (v0: the

@@ -84,7 +84,7 @@ from teleop_gym.envs.task import (
 )
 from teleop_gym.model.loop import bind, derived_loop
 from teleop_gym.model.plant import H_LIMIT
-from teleop_gym.model.velocity_field import C_O, DIRECTION, K_O, velocity_field_xy
+from teleop_gym.model.velocity_field import C_O, DIRECTION, FIELD_SIZE, K_O, velocity_field_xy
 from teleop_gym.operators.human import HumanOperator, event_text
 from teleop_gym.operators.human_kernel import (
     O_GOALS,
@@ -345,7 +345,9 @@ def _assist_step(
     gamma = params[P_GAMMA]
     field_out[0] = field_out[1] = 0.0
     if gamma != 0.0:
-        vx, vy = velocity_field_xy(params[P_FIELD : P_FIELD + 10], last[target], last[target + 1])
+        vx, vy = velocity_field_xy(
+            params[P_FIELD : P_FIELD + FIELD_SIZE], last[target], last[target + 1]
+        )
         field_out[0], field_out[1] = gamma * vx, gamma * vy
     dx, dy = field_out[0] - field[0], field_out[1] - field[1]
     jolt = np.sqrt(dx * dx + dy * dy) / (0.1 * constants[C_TASK_PACE])

@@ -72,6 +72,9 @@ class ContourFollowingEnv(TeleopEnv):
     ``reward_weights``.
 
     ## Version history
+    - ContourFollowingAssisted-v4, ContourFollowingPaper-v3: the field squares an
+      ellipse's ``|d / a|`` by a product, not C's pow (``velocity_field.square:
+      product``; the same field a few ulp apart, docs/model.md 3a).
     - ContourFollowingAssisted-v3, ContourFollowingPaper-v2: the target system in two
       RK4 sub-steps a tick (``target_system.max_substep`` 0.5 ms, ten before), within
       1e-6 m of the converged integration over 30 s of recorded inputs.

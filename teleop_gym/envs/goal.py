@@ -153,7 +153,8 @@ class AssistedGoalEnv(AssistedIntentEnv):
     ## Version history
     - v3: the human drawn from the populations' version 2 (configs/populations/
       goals-v2.yaml: its humans react, hold their arm and tremble as people do), the
-      target system in two RK4 sub-steps a tick; references of its own.
+      target system in two RK4 sub-steps a tick and its field's ellipse squared by
+      products (``velocity_field.square: product``); references of its own.
     - v2: the human drawn per episode from a population (version 1: goals.yaml), the
       held-out one by default; references per population.
     - v1: the human signals and lets go (its goal hidden from its motion); references

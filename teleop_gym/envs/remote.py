@@ -167,6 +167,7 @@ class AssistedIntentDelayEnv(MasterSite, AssistedIntentEnv):
         DELAY_DOC
         + """
     ## Version history
+    - v2: AssistedIntent-v3's field (an ellipse squared by products).
     - v1: AssistedIntent-v2's sub-steps and human (two RK4 sub-steps a tick, the
       elongated arm).
     - v0: first release.

@@ -6,7 +6,11 @@
 
 with R the rotation by +90 degrees.  For the circle ``f = |p|^2 - r_o^2`` this is
 (188)-(189).  Kernels take the field vector
-``[cx, cy, a, b, n, k_o, eps, c_o, mu, direction]`` (contour first, docs/model.md 3a).
+``[cx, cy, a, b, n, k_o, eps, c_o, mu, direction, products]`` (contour first,
+docs/model.md 3a).  ``products`` (1) squares an ellipse's (n = 2) ``|d / a|`` by a
+product instead of C's ``pow``: the same function 1 ulp apart, about 50 ns faster an
+evaluation (the field's ids from their versions of docs/envs/, "Versions"); 0 keeps
+``pow``, the papers' runs' and the earlier ids' bits.
 """
 
 from __future__ import annotations
@@ -18,23 +22,36 @@ import numpy as np
 from teleop_gym.core.jit import kernel
 from teleop_gym.model.contours import (
     Contour,
-    contour_gradient,
     contour_gradient_xy,
     contour_hessian,
-    contour_value,
     contour_value_xy,
 )
 from teleop_gym.model.linalg import matvec
 
-K_O, EPS, C_O, MU, DIRECTION = range(5, 10)
+K_O, EPS, C_O, MU, DIRECTION, PRODUCTS = range(5, 11)
+FIELD_SIZE = 11  # entries of the field vector
+FIELD_SQUARES = ("pow", "product")  # velocity_field.square: products = 0 | 1
 GRADIENT_FLOOR = 1e-9  # [m]: guards |grad f| -> 0 (the circle's centre), docs/model.md 3a
+
+
+@kernel(inline=True)
+def _field_value_gradient(field, px, py):
+    """f and grad f at (px, py) for the field: by products on an ellipse where the field
+    asks for them (``field[PRODUCTS]``), else by the contour's kernels (C's pow)."""
+    if field[PRODUCTS] == 1.0 and field[4] == 2.0:
+        a, b = field[2], field[3]
+        dx = (px - field[0]) / a
+        dy = (py - field[1]) / b
+        return a * b * (dx * dx + dy * dy - 1.0), 2.0 * b * dx, 2.0 * a * dy
+    f = contour_value_xy(field, px, py)
+    g0, g1 = contour_gradient_xy(field, px, py)
+    return f, g0, g1
 
 
 @kernel(inline=True)
 def velocity_field_xy(field, px, py):
     """phi at (px, py) as a pair [m/s] (no allocation), docs/model.md 3a / [TMDB] (188)."""
-    f = contour_value_xy(field, px, py)
-    g0, g1 = contour_gradient_xy(field, px, py)
+    f, g0, g1 = _field_value_gradient(field, px, py)
     gn = max(np.sqrt(g0 * g0 + g1 * g1), GRADIENT_FLOOR)
     k = field[K_O] / (abs(f) * gn + field[EPS])
     c = field[DIRECTION] * field[C_O] * np.exp(-field[MU] * abs(f)) / gn
@@ -64,8 +81,9 @@ def field_velocity_rows(fields, gammas, points, out):
 @kernel
 def velocity_field_jacobian(field, p):
     """D phi(p) = d phi / d p [1/s], analytic (docs/model.md 3a: never a time difference)."""
-    f = contour_value(field, p)
-    g = contour_gradient(field, p)
+    f, g0, g1 = _field_value_gradient(field, p[0], p[1])
+    g = np.empty(2)
+    g[0], g[1] = g0, g1
     h = contour_hessian(field, p)
     gn_raw = np.sqrt(g[0] * g[0] + g[1] * g[1])
     gn = max(gn_raw, GRADIENT_FLOOR)
@@ -104,6 +122,7 @@ class VelocityField:
     c_o: float = 0.25  # [m/s]
     mu: float = 20.0  # [1/m]
     direction: float = 1.0  # +1 counter-clockwise for the circle, -1 clockwise
+    products: bool = False  # an ellipse squared by products, not pow (the module docstring)
 
     def __post_init__(self):
         for name in ("eps", "mu"):
@@ -120,7 +139,11 @@ class VelocityField:
     @property
     def vector(self) -> np.ndarray:
         return np.concatenate(
-            [self.contour.vector, [self.k_o, self.eps, self.c_o, self.mu, float(self.direction)]]
+            [
+                self.contour.vector,
+                [self.k_o, self.eps, self.c_o, self.mu, float(self.direction)],
+                [float(self.products)],
+            ]
         )
 
     def __call__(self, p) -> np.ndarray:

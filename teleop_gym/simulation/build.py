@@ -26,7 +26,7 @@ from teleop_gym.model.arms import inverse_kinematics, jacobian, make_arm
 from teleop_gym.model.contour_task import ContourTask
 from teleop_gym.model.contours import SHAPES, contour_point, make_contour
 from teleop_gym.model.linalg import inverse2
-from teleop_gym.model.velocity_field import VelocityField
+from teleop_gym.model.velocity_field import FIELD_SQUARES, VelocityField
 from teleop_gym.operators import OPERATORS, PILOT_DEFAULTS, make_operator, wrap_pilot
 from teleop_gym.simulation.sim import TARGET_STARTS, Simulation
 from teleop_gym.world import PAPER_SPRING_DAMPING, PAPER_SPRING_STIFFNESS, make_world, world_names
@@ -106,6 +106,9 @@ def default_config() -> dict:
                 # (1: at the pace, 0: a virtual fixture that only pulls onto the path)
                 "normal": 1.0,
                 "tangential": 1.0,
+                # how an ellipse's (n = 2) |d / a| is squared: pow (C's, the papers' runs
+                # and the earlier ids) | product (1 ulp apart, faster; docs/model.md 3a)
+                "square": "pow",
             },
             "gains": {name: dict(cls.default_gains) for name, cls in CONTROLLERS.items()},
             # type: a name of teleop_gym.operators.OPERATORS; each one's options under its
@@ -177,6 +180,10 @@ def check_config(c: dict) -> None:
         c["target_system"]["max_substep"],
         f"> 0 and <= dt_control = {c['dt_control']} [s]",
     )
+    square = c["velocity_field"]["square"]
+    require(
+        square in FIELD_SQUARES, "velocity_field.square", square, f"one of {list(FIELD_SQUARES)}"
+    )
     ct = c["contour"]
     require(ct["shape"] in SHAPES, "contour.shape", ct["shape"], f"one of {list(SHAPES)}")
     require(ct["pace"] > 0, "contour.pace", ct["pace"], "> 0 [m/s]")
@@ -221,6 +228,7 @@ def build_field_assist(config: dict, contour=None) -> FieldAssist:
             ct["pace"] * v["tangential"],
             v["mu"],
             ct["direction"],
+            products=v["square"] == "product",
         )
         return FieldAssist(v["gamma"], field)
     except ValueError as error:
