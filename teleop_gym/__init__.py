@@ -61,7 +61,7 @@ _CHEAP_TARGET = {"target_system": {"max_substep": 5e-4}}
 # toward a shoulder across the device, as people's are (docs/human.md, "The fixes")
 _ELONGATED_ARM = {"operator": {"human": {"stiffness_ratio": 3.0}}}
 # from the versions after those: the field squares an ellipse's |d / a| by a product,
-# not C's pow (the same field 1 ulp apart, a fifth of an evaluation's time cut;
+# not C's pow (the same field a few ulp of f apart, an evaluation 70 -> 22 ns;
 # docs/model.md 3a)
 _PRODUCTS = {"velocity_field": {"square": "product"}}
 _FAST_FIELD = _over(_CHEAP_TARGET, _PRODUCTS)

@@ -8,8 +8,8 @@ with R the rotation by +90 degrees.  For the circle ``f = |p|^2 - r_o^2`` this i
 (188)-(189).  Kernels take the field vector
 ``[cx, cy, a, b, n, k_o, eps, c_o, mu, direction, products]`` (contour first,
 docs/model.md 3a).  ``products`` (1) squares an ellipse's (n = 2) ``|d / a|`` by a
-product instead of C's ``pow``: the same function 1 ulp apart, about 50 ns faster an
-evaluation (the field's ids from their versions of docs/envs/, "Versions"); 0 keeps
+product instead of C's ``pow``: the same function a few ulp of f apart, an evaluation
+about 50 ns faster (the field's ids' newest versions, docs/model.md 3a); 0 keeps
 ``pow``, the papers' runs' and the earlier ids' bits.
 """
 

@@ -107,7 +107,7 @@ def default_config() -> dict:
                 "normal": 1.0,
                 "tangential": 1.0,
                 # how an ellipse's (n = 2) |d / a| is squared: pow (C's, the papers' runs
-                # and the earlier ids) | product (1 ulp apart, faster; docs/model.md 3a)
+                # and the earlier ids) | product (a few ulp apart, faster; docs/model.md 3a)
                 "square": "pow",
             },
             "gains": {name: dict(cls.default_gains) for name, cls in CONTROLLERS.items()},
