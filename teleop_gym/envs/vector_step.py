@@ -43,7 +43,7 @@ from teleop_gym.envs.assist_step import (
     O_EVENTS,
     O_HAND_FORCE,
     O_HAND_HELD,
-    O_OBSERVED_HAND,
+    O_SCALED_HAND,
     OBS_HAND,
     OBS_LEVERS,
     OUTPUTS_SIZE,
@@ -52,10 +52,7 @@ from teleop_gym.envs.assist_step import (
 )
 from teleop_gym.envs.operator_step import CompiledOperatorStep, operator_batch
 from teleop_gym.envs.site_step import V_DELAY_ENTRY
-from teleop_gym.envs.task import (
-    FORCE_SCALE,
-    M_RETURN,
-)
+from teleop_gym.envs.task import M_RETURN
 from teleop_gym.envs.vector_assist import failing_copies, keep_step
 from teleop_gym.envs.vector_info import stack_infos
 from teleop_gym.operators.human import HumanOperator, event_text
@@ -391,9 +388,9 @@ def _finish_together(venv, clipped, was_clipped, observations, work, logs):
     # no end (EpisodeTask.termination) and every value finite
     going = ~failing_copies(status, result, first.config["termination"]) & work["finite"]
     if assist:  # the observed hand's tanh: numpy's over all rows is its tanh of each row
-        # (its loop takes each element alike; tests/test_vector.py compares the bits)
-        hand = np.tanh(outputs[:, O_OBSERVED_HAND : O_OBSERVED_HAND + 2] / FORCE_SCALE)
-        going &= ~np.isnan(hand[:, 0]) & ~np.isnan(hand[:, 1])
+        # (its loop takes each element alike; tests/test_vector.py compares the bits); the
+        # kernel wrote hand / FORCE_SCALE, and its finite is false where that is NaN
+        hand = np.tanh(outputs[:, O_SCALED_HAND : O_SCALED_HAND + 2])
     if max(steps) >= first.max_steps or not going.all():  # or a time limit
         return None
     lasts = logs[np.arange(n), done - 1]  # every copy ticked: its new last row

@@ -174,11 +174,16 @@ def draw_human(population: Population, rng: np.random.Generator) -> tuple[str, d
     for key, (low, high) in kind.ranges.items():
         options[key] = float(rng.uniform(low, high))
     if population.reaction_floor is not None:
-        from teleop_gym.operators.human import HUMAN_DEFAULTS
-
-        delay = options.get("delay", HUMAN_DEFAULTS["delay"])
-        options["goal_reaction"] = max(float(delay), population.reaction_floor)
+        options["goal_reaction"] = floored_reaction(options, population.reaction_floor)
     return kind.name, options
+
+
+def floored_reaction(options: dict, floor: float) -> float:
+    """A human's reaction time to a new goal [s]: its ``delay`` (the human's default
+    where ``options`` has none), at least ``floor``."""
+    from teleop_gym.operators.human import HUMAN_DEFAULTS
+
+    return max(float(options.get("delay", HUMAN_DEFAULTS["delay"])), float(floor))
 
 
 def population_names(file: str = POPULATION_FILE) -> list[str]:

@@ -15,6 +15,7 @@ import numpy as np
 from teleop_gym.core.config import ConfigError
 from teleop_gym.operators.population import (
     draw_human,
+    floored_reaction,
     load_population,
     population_file,
     population_names,
@@ -84,8 +85,7 @@ def drawn_variants(e: dict) -> dict[str, dict]:
             kind, options = draw_human(population, rng)
             human = {k: options[k] for k in DRAWN_OPTIONS if k in options}
             if "reaction_floor" in draw:
-                delay = human.get("delay", 0.15)
-                human["goal_reaction"] = max(delay, float(draw["reaction_floor"]))
+                human["goal_reaction"] = floored_reaction(human, draw["reaction_floor"])
             human.update(draw.get("human") or {})
             out[f"{draw['population']} {i}"] = {
                 "preset": "default",
